@@ -1,0 +1,51 @@
+# leash: benchmark and evaluation harness for obstacle-avoidant leader following.
+# One library per folder (leash::<name>), the `leash` executable at <build>/bin/leash.
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because PCL's VTK config (later issues) fails without it.
+project(leash VERSION 0.1.0 LANGUAGES C CXX)
+
+option(LEASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LEASH_BUILD_TESTS "Build the GoogleTest suites under tests/" ON)
+option(LEASH_BUILD_BENCH "Build the Google Benchmark programs under bench/" ON)
+option(LEASH_WERROR "Treat compiler warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(LeashTargets)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+# Build context compiled into the binary (results carry it); the git sha is re-read at run time.
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE LEASH_CONFIGURE_GIT_SHA OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+
+# Areas in dependency order (core <- algorithms <- baselines; datasets, metrics <- core; experiments wires all).
+foreach(area algorithms/core algorithms/aoa baselines/aoa datasets/sim datasets/recorded metrics experiments
+             experiments/cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+
+if(LEASH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LEASH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

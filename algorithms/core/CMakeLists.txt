@@ -1,0 +1,8 @@
+# leash_core: time, angles, random streams, Params reflection and errors, shared sensor descriptions.
+leash_add_library(core
+  SOURCES
+    src/aoa_sensor.cc
+    src/error.cc
+    src/params.cc
+    src/rng.cc
+  PUBLIC_DEPS Eigen3::Eigen)

@@ -1,0 +1,39 @@
+# Shared target settings for every leash target: standard, warnings, sanitizers.
+
+# leash_target_properties(<target>): C++17, -Wall -Wextra -Wpedantic (and friends), optional
+# -Werror (LEASH_WERROR) and ASan/UBSan (LEASH_SANITIZE).
+function(leash_target_properties target)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+    $<$<BOOL:${LEASH_WERROR}>:-Werror>)
+  if(LEASH_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# leash_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...]):
+# a static library leash_<name> with alias leash::<name>, public headers in ./include.
+function(leash_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(leash_${name} STATIC ${ARG_SOURCES})
+  add_library(leash::${name} ALIAS leash_${name})
+  target_include_directories(leash_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(leash_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  leash_target_properties(leash_${name})
+endfunction()
+
+# leash_add_test(<name> SOURCES ... DEPS ...): one gtest executable registered with CTest
+# (tests are discovered per case so a failure names the case).
+function(leash_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LEASH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  leash_target_properties(${name})
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package leash needs to build, test, benchmark and report.
+# Idempotent: packages already present are skipped by apt; safe to run repeatedly. Needs root.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake git pkg-config
+  libeigen3-dev libopencv-dev libpcl-dev libopenmpi-dev libompl-dev libfcl-dev
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libsqlite3-dev libtbb-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libboost-dev
+  python3 python3-matplotlib python3-numpy python3-jsonschema
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install_deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install_deps: done"
