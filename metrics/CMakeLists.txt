@@ -1,0 +1,15 @@
+# leash_metrics: metric registry, aggregation over seeds, AoA error metrics and Cramer-Rao bound,
+# runtime metrics. Depends on core only (never on algorithms/ or datasets/).
+if(TARGET Boost::boost)
+  set(LEASH_METRICS_BOOST Boost::boost)
+else()
+  set(LEASH_METRICS_BOOST Boost::headers)
+endif()
+leash_add_library(metrics
+  SOURCES
+    src/aoa_metrics.cc
+    src/registry.cc
+    src/runtime_metrics.cc
+    src/seed_stats.cc
+  PUBLIC_DEPS leash::core
+  PRIVATE_DEPS ${LEASH_METRICS_BOOST})

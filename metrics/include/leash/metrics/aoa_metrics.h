@@ -1,0 +1,147 @@
+#pragma once
+/// @file aoa_metrics.h
+/// AoA accuracy metrics: error statistics of bearing estimates against ground truth, the
+/// estimator's noise-free bias floor, and the Cramer-Rao bound (CRB) of the array configuration
+/// that `aoa_rmse_over_crb` compares against (reference/aoa.md, "The physical limit").
+///
+/// Errors are `wrap(estimate - truth)` in degrees in [-180, 180), so an estimate of 179 deg for a
+/// truth of -179 deg is an error of -2 deg. Statistics are linear (not circular) over these wrapped
+/// errors, which is what "mean error" and "std" mean in the paper's table.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace leash::metrics {
+
+/// Error statistics of one run's bearing estimates. Every angle member is in degrees; a member
+/// that is undefined for the input (no valid estimate; std with fewer than two) is NaN, which
+/// summarizeSeeds turns into a null value.
+struct AoaErrorSummary {
+  int estimates = 0;                ///< aoa_estimates: estimates requested (valid or not)
+  double valid_rate = 0;            ///< aoa_valid_rate: share of estimates that are finite (NaN if none requested)
+  double error_mean_deg = 0;        ///< aoa_error_mean_deg: mean of the signed wrapped error
+  double error_std_deg = 0;         ///< aoa_error_std_deg: sample std (n - 1) of the signed error
+  double abs_error_mean_deg = 0;    ///< aoa_abs_error_mean_deg: mean |error|
+  double abs_error_median_deg = 0;  ///< aoa_abs_error_median_deg: median |error| (seed_stats.h percentile)
+  double abs_error_p95_deg = 0;     ///< aoa_abs_error_p95_deg: 95th percentile of |error| (linear interpolation)
+  double rmse_deg = 0;              ///< aoa_rmse_deg: sqrt(mean(error^2))
+  double outlier_rate = 0;          ///< aoa_outlier_rate: share of valid estimates with |error| > threshold
+  double outlier_threshold_deg = 20;  ///< the threshold used (not a metric)
+};
+
+/// Error statistics of `estimate_rad` against `truth_rad` (bearings in radians, same frame, pairwise).
+/// A non-finite estimate (NaN: the estimator returned no bearing) counts as invalid: it lowers
+/// `valid_rate` and is excluded from every error statistic, including the outlier rate.
+/// Throws std::invalid_argument with
+/// "aoaErrorSummary: 3 estimates but 4 truth values" on a size mismatch,
+/// "aoaErrorSummary: truth_rad[I] is not finite" for a non-finite truth, and
+/// "aoaErrorSummary: outlier_threshold_deg must be in (0, 180], got X".
+AoaErrorSummary aoaErrorSummary(const std::vector<double>& estimate_rad, const std::vector<double>& truth_rad,
+                                double outlier_threshold_deg = 20.0);
+
+/// The AoA error metrics by registry name, in registry order: aoa_error_mean_deg, aoa_error_std_deg,
+/// aoa_abs_error_mean_deg, aoa_abs_error_median_deg, aoa_abs_error_p95_deg, aoa_rmse_deg,
+/// aoa_outlier_rate, aoa_valid_rate, aoa_estimates. Undefined values are NaN.
+std::vector<std::pair<std::string, double>> toNamedValues(const AoaErrorSummary& summary);
+
+/// The noise-free bias floor of an estimator: |error| statistics of noise-free estimates over the
+/// full circle of true bearings (e.g. at `fullCircleBearingsRad`). For phase-mode smoothing with
+/// M = 3 on the paper's array, about 0.9 deg mean and 1.4 deg max (reference/aoa.md).
+struct AoaBiasFloor {
+  double mean_deg = 0;  ///< aoa_bias_floor_mean_deg: mean |error| over the valid estimates
+  double max_deg = 0;   ///< aoa_bias_floor_max_deg: max |error| over the valid estimates
+};
+
+/// The bias floor from noise-free estimates and their truths (radians); invalid (NaN) estimates are
+/// excluded; both members NaN if none is valid. Throws as aoaErrorSummary on size or truth errors.
+AoaBiasFloor aoaBiasFloor(const std::vector<double>& estimate_rad, const std::vector<double>& truth_rad);
+/// `count` bearings 2 pi k / count, k = 0..count-1 [rad]. Throws std::invalid_argument
+/// "fullCircleBearingsRad: count must be >= 1, got C".
+std::vector<double> fullCircleBearingsRad(int count);
+/// aoa_bias_floor_mean_deg, aoa_bias_floor_max_deg.
+std::vector<std::pair<std::string, double>> toNamedValues(const AoaBiasFloor& floor);
+
+// ---------------------------------------------------------------------------------------------
+// Cramer-Rao bound
+//
+// Model: one far-field narrowband source in the plane of an ideal uniform circular array of N >= 3
+// elements (no mutual coupling, no gain/phase errors, no multipath), T independent snapshots
+// x(t) = a(phi) s(t) + n(t), a_n = exp(j k r cos(phi - gamma_n)), gamma_n = 2 pi n / N, noise
+// spatially and temporally white circular complex Gaussian of variance sigma^2 per element,
+// SNR = |s|^2 / sigma^2 per element per snapshot. With d = da/dphi, ||d||^2 = (k r)^2 sum_n
+// sin^2(phi - gamma_n) = N (k r)^2 / 2 and a^H d = 0 (both exact for N >= 3, any phi), so
+// - deterministic (conditional) CRB, s(t) unknown deterministic (Stoica and Nehorai 1989):
+//   CRB_det = sigma^2 / (2 T |s|^2 d^H P_a^perp d) = 1 / (T N (k r)^2 SNR)   [rad^2]
+// - stochastic (unconditional) CRB, s(t) circular Gaussian of power |s|^2:
+//   CRB_sto = (1 + 1 / (N SNR)) / (T N (k r)^2 SNR)                      [rad^2]
+// Neither depends on the azimuth. For the paper's array N (k r)^2 = 8 * 4.105^2 = 134.8. A source
+// at elevation el above the plane scales k r by cos(el). Both bound the variance of unbiased
+// estimators only: a biased estimator (phase-mode smoothing's aliasing bias) can have an RMSE below
+// them at high SNR in principle, and an RMSE far above them in multipath, which the model excludes.
+//
+// Note: reference/aoa.md's "sqrt(CRB)" column (T = 100, N = 8: 0.049, 0.157, 0.52, 1.04, 2.3 deg at
+// +20, +10, 0, -5, -10 dB) is the stochastic bound; the deterministic bound is 0.049, 0.156, 0.49,
+// 0.88, 1.56 deg. The two agree when N SNR >> 1.
+// ---------------------------------------------------------------------------------------------
+
+/// CRB_det above [rad^2], `kr` = 2 pi r / lambda, `snapshot_snr_lin` linear (not dB).
+/// Throws std::invalid_argument "crbDeterministicRad2: ring_elements must be >= 3, got N" (likewise
+/// "kr must be > 0", "snapshots must be > 0", "snapshot_snr_lin must be > 0", each with the value).
+double crbDeterministicRad2(int ring_elements, double kr, double snapshots, double snapshot_snr_lin);
+/// CRB_sto above [rad^2]; arguments and errors as crbDeterministicRad2 (prefix "crbStochasticRad2").
+double crbStochasticRad2(int ring_elements, double kr, double snapshots, double snapshot_snr_lin);
+
+/// Effective SNR of one pseudo-coherent snapshot of the switched array (paper eq. 1):
+/// y = (1/B) sum_{b=1..B} (a_b + n_A,b) conj(c_b + n_B,b), where a_b, c_b are the ring element's and the
+/// reference's signal samples with |a_b|^2 = |c_b|^2 = s sigma^2, the same tone on both channels (so
+/// a_b conj(c_b) is constant over the block), and n_A, n_B independent white circular noise of
+/// variance sigma^2. The signal term a conj(c) has power s^2 sigma^4. The noise terms
+/// a conj(n_B), n_A conj(c) and n_A conj(n_B) are zero-mean and mutually uncorrelated, with powers
+/// s sigma^4, s sigma^4 and sigma^4, so the per-sample noise power is (2 s + 1) sigma^4; they are
+/// independent from sample to sample, so averaging B samples divides it by B:
+///   SNR_y = B s^2 / (2 s + 1).
+/// Limits: B s / 2 at high SNR (the two channels' noise adds), B s^2 at low SNR (the noise x noise
+/// term dominates: the squaring loss). `per_sample_snr_lin` is s, linear, per sample per channel.
+/// Throws std::invalid_argument "productSnapshotSnr: per_sample_snr_lin must be > 0, got S" or
+/// "productSnapshotSnr: block_samples must be >= 1, got B".
+double productSnapshotSnr(double per_sample_snr_lin, int block_samples);
+
+/// The bound of one AoA estimate of a configuration, with what it was computed from.
+struct AoaBound {
+  double crb_rad2 = 0;         ///< deterministic CRB of the effective snapshots [rad^2]
+  double snapshots = 0;        ///< aoa_snapshots: effective snapshots T per estimate
+  double snapshot_snr_db = 0;  ///< aoa_snapshot_snr_db: per-element SNR of one effective snapshot [dB]
+};
+
+/// The CRB of one estimate of the switched 8+1 array (reference/aoa.md): each TDM slot keeps
+/// `usable_samples_per_slot` samples (after the settle time), split into `snapshots_per_slot`
+/// consecutive sub-blocks of B = floor(usable_samples_per_slot / snapshots_per_slot) samples (the
+/// remainder is unused); each sub-block's reference product is one element of one snapshot. One
+/// cycle visits every ring element once, so an estimate over `cycles_per_estimate` cycles has
+/// T = snapshots_per_slot * cycles_per_estimate snapshots, each of SNR productSnapshotSnr(s, B).
+/// Returned is the deterministic CRB of those T snapshots on an ideal coherent UCA with
+/// k r = 2 pi radius_m carrier_hz / c.
+///
+/// Why deterministic: a CW beacon's snapshot amplitude is a fixed (unknown) constant, not a
+/// Gaussian process, so the conditional model is the matching one; it is also the smaller bound,
+/// so `aoa_rmse_over_crb` is never flattered. Assumptions: in-plane source, equal per-sample SNR
+/// `per_sample_snr_db` on the ring and the reference channel, the product noise treated as white
+/// Gaussian of the variance above (it is non-Gaussian for small B), no switching jitter, no
+/// multipath. It bounds estimators that consume these product snapshots; an estimator that also
+/// used the reference channel's samples between slots could in principle do better.
+/// Throws std::invalid_argument naming the argument ("switchedArrayCrb: snapshots_per_slot must be in
+/// [1, usable_samples_per_slot = U], got K", "radius_m must be > 0", "carrier_hz must be > 0",
+/// "cycles_per_estimate must be >= 1", "usable_samples_per_slot must be >= 1"), and as
+/// crbDeterministicRad2 for ring_elements.
+AoaBound switchedArrayCrb(int ring_elements, double radius_m, double carrier_hz, double per_sample_snr_db,
+                          int usable_samples_per_slot, int snapshots_per_slot, int cycles_per_estimate);
+
+/// sqrt(crb_rad2) in degrees (aoa_crb_deg).
+double crbDeg(const AoaBound& bound);
+/// aoa_crb_deg, aoa_snapshots, aoa_snapshot_snr_db.
+std::vector<std::pair<std::string, double>> toNamedValues(const AoaBound& bound);
+/// The error metrics, then the bound's, then aoa_rmse_over_crb = rmse_deg / crbDeg(bound).
+std::vector<std::pair<std::string, double>> toNamedValues(const AoaErrorSummary& summary, const AoaBound& bound);
+
+}  // namespace leash::metrics

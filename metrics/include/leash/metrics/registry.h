@@ -1,0 +1,81 @@
+#pragma once
+/// @file registry.h
+/// The metric registry: every metric leash reports is registered once with its unit, which direction
+/// is an improvement, how per-seed values combine into a headline, and the tolerance a regression
+/// gate may allow. `leash list` prints it; the report and the gate read it.
+///
+/// Naming (DESIGN.md, "Results folder"): snake_case matching ^[a-z][a-z0-9_]*$, family prefix first,
+/// unit last (`aoa_abs_error_p95_deg`, `runtime_aoa_p95_ms`); dimensionless rates and ratios carry no
+/// unit suffix (`aoa_outlier_rate`, `aoa_rmse_over_crb`).
+
+#include <string>
+#include <vector>
+
+namespace leash::metrics {
+
+/// Which direction of a metric's value is an improvement. kNone: not ordered (a configuration
+/// property such as the number of snapshots, or a signed bias whose sign carries no preference);
+/// a gate does not flag changes of kNone metrics as regressions.
+enum class Better { kLower, kHigher, kNone };
+
+/// How the per-seed values of one case combine into the single headline number the report shows
+/// and the gate compares: the mean, median, max, min or sum of the seeds' defined values.
+enum class Aggregation { kMean, kMedian, kMax, kMin, kSum };
+
+/// One registered metric.
+struct MetricInfo {
+  std::string name;         ///< snake_case, unit last, e.g. "aoa_abs_error_p95_deg"
+  std::string unit;         ///< "deg", "ratio", "ms", "count", "dB", "x"
+  std::string description;  ///< one sentence: what is measured, over what
+  std::string family;       ///< "aoa", "runtime", ...
+  Better better = Better::kLower;
+  Aggregation aggregation = Aggregation::kMean;
+  /// Runtime metrics may differ between two identical runs (CPU time); everything else must not.
+  bool runtime = false;
+  /// Relative tolerance for a regression gate: a headline counts as regressed when it is worse
+  /// (in the `better` direction) than the baseline by more than
+  /// max(gate_tolerance * |baseline|, gate_abs_tolerance). 0 for both: any worsening counts.
+  double gate_tolerance = 0;
+  /// Absolute tolerance in the metric's unit, for metrics whose baseline may be 0 (rates); see above.
+  double gate_abs_tolerance = 0;
+};
+
+/// An ordered set of metrics with unique names. Registration order is kept (it is the order
+/// `leash list` prints and the report shows).
+class MetricRegistry {
+ public:
+  /// Adds a metric. Throws std::invalid_argument with the message
+  /// `metric "NAME" is already registered` on a duplicate name, and
+  /// `metric name "NAME" is not snake_case (expected ^[a-z][a-z0-9_]*$)` on a bad name.
+  void add(MetricInfo info);
+  /// The metric called `name`, or nullptr if none is registered.
+  const MetricInfo* find(const std::string& name) const;
+  /// Every registered metric, in registration order.
+  const std::vector<MetricInfo>& all() const { return metrics_; }
+
+ private:
+  std::vector<MetricInfo> metrics_;
+};
+
+/// True if `name` matches ^[a-z][a-z0-9_]*$ (the schema's pattern for metric names).
+bool isSnakeCaseName(const std::string& name);
+
+/// Registers the AoA accuracy family (family "aoa"): the error statistics of aoa_metrics.h, the
+/// Cramer-Rao bound of the configuration and the estimator's noise-free bias floor.
+void registerAoaMetrics(MetricRegistry& registry);
+/// Registers the runtime family (family "runtime", all `runtime = true`): per-call CPU time of the
+/// AoA estimator and its real-time factor.
+void registerRuntimeMetrics(MetricRegistry& registry);
+/// Registers `runtime_<component>_p50_ms`, `_p95_ms` and `_max_ms` for one pipeline component
+/// (per call, thread CPU time). registerRuntimeMetrics uses it with component "aoa".
+/// Throws std::invalid_argument as MetricRegistry::add does.
+void registerComponentRuntimeMetrics(MetricRegistry& registry, const std::string& component);
+/// A registry holding every family above.
+MetricRegistry defaultRegistry();
+
+/// "lower", "higher", "none".
+std::string toString(Better better);
+/// "mean", "median", "max", "min", "sum".
+std::string toString(Aggregation aggregation);
+
+}  // namespace leash::metrics

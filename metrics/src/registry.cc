@@ -1,0 +1,174 @@
+#include "leash/metrics/registry.h"
+
+#include <stdexcept>
+#include <utility>
+
+namespace leash::metrics {
+
+bool isSnakeCaseName(const std::string& name) {
+  if (name.empty() || name[0] < 'a' || name[0] > 'z') return false;
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+void MetricRegistry::add(MetricInfo info) {
+  if (!isSnakeCaseName(info.name)) {
+    throw std::invalid_argument("metric name \"" + info.name + "\" is not snake_case (expected ^[a-z][a-z0-9_]*$)");
+  }
+  if (find(info.name) != nullptr) {
+    throw std::invalid_argument("metric \"" + info.name + "\" is already registered");
+  }
+  metrics_.push_back(std::move(info));
+}
+
+const MetricInfo* MetricRegistry::find(const std::string& name) const {
+  for (const MetricInfo& m : metrics_) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+namespace {
+
+MetricInfo aoa(std::string name, std::string unit, std::string description, Better better,
+               Aggregation aggregation, double gate_tolerance, double gate_abs_tolerance) {
+  MetricInfo m;
+  m.name = std::move(name);
+  m.unit = std::move(unit);
+  m.description = std::move(description);
+  m.family = "aoa";
+  m.better = better;
+  m.aggregation = aggregation;
+  m.gate_tolerance = gate_tolerance;
+  m.gate_abs_tolerance = gate_abs_tolerance;
+  return m;
+}
+
+}  // namespace
+
+// Gate tolerances: accuracy statistics of a finite number of noisy estimates move by a few percent
+// between algorithm versions without a real change, so 10 % relative (and 0.05 deg absolute, below
+// which differences are numerical) is flagged; tail statistics (p95, rmse, std) are noisier: 15 %.
+// Rates get an absolute allowance of one percentage point since their baseline is often 0.
+// Deterministic quantities (bound, bias floor) get a tight 1 %: they change only when the
+// configuration or the algorithm changes.
+void registerAoaMetrics(MetricRegistry& r) {
+  using B = Better;
+  using A = Aggregation;
+  r.add(aoa("aoa_error_mean_deg", "deg",
+            "mean signed bearing error wrap(estimate - truth) in [-180, 180) deg over the valid estimates",
+            B::kNone, A::kMean, 0, 0));
+  r.add(aoa("aoa_error_std_deg", "deg", "sample standard deviation (n - 1) of the signed bearing error",
+            B::kLower, A::kMean, 0.15, 0.05));
+  r.add(aoa("aoa_abs_error_mean_deg", "deg", "mean absolute bearing error over the valid estimates",
+            B::kLower, A::kMean, 0.10, 0.05));
+  r.add(aoa("aoa_abs_error_median_deg", "deg", "median absolute bearing error over the valid estimates",
+            B::kLower, A::kMean, 0.10, 0.05));
+  r.add(aoa("aoa_abs_error_p95_deg", "deg",
+            "95th percentile (linear interpolation) of the absolute bearing error", B::kLower, A::kMean, 0.15, 0.05));
+  r.add(aoa("aoa_rmse_deg", "deg", "root mean square of the wrapped bearing error over the valid estimates",
+            B::kLower, A::kMean, 0.15, 0.05));
+  r.add(aoa("aoa_outlier_rate", "ratio", "share of valid estimates with absolute error above the outlier threshold (default 20 deg)",
+            B::kLower, A::kMean, 0.25, 0.01));
+  r.add(aoa("aoa_valid_rate", "ratio", "share of estimates for which the estimator returned a bearing",
+            B::kHigher, A::kMean, 0.02, 0.01));
+  r.add(aoa("aoa_crb_deg", "deg",
+            "square root of the deterministic Cramer-Rao bound of one estimate for the configuration "
+            "(ideal coherent UCA, effective snapshots aoa_snapshots at aoa_snapshot_snr_db)",
+            B::kNone, A::kMean, 0, 0));
+  r.add(aoa("aoa_rmse_over_crb", "ratio", "aoa_rmse_deg divided by aoa_crb_deg (1 = efficient estimator)",
+            B::kLower, A::kMean, 0.15, 0));
+  r.add(aoa("aoa_bias_floor_mean_deg", "deg",
+            "mean absolute error of noise-free estimates over the full circle of true bearings", B::kLower,
+            A::kMean, 0.01, 0.01));
+  r.add(aoa("aoa_bias_floor_max_deg", "deg",
+            "maximum absolute error of noise-free estimates over the full circle of true bearings", B::kLower,
+            A::kMax, 0.01, 0.01));
+  r.add(aoa("aoa_snapshots", "count", "effective snapshots T per estimate used in the bound", B::kNone,
+            A::kMean, 0, 0));
+  r.add(aoa("aoa_snapshot_snr_db", "dB",
+            "per-element SNR of one effective (reference-product, sub-block averaged) snapshot used in the bound",
+            B::kNone, A::kMean, 0, 0));
+  r.add(aoa("aoa_estimates", "count", "number of bearing estimates requested (valid or not); sum over seeds",
+            B::kNone, A::kSum, 0, 0));
+}
+
+void registerComponentRuntimeMetrics(MetricRegistry& r, const std::string& component) {
+  // CPU time on a shared machine varies by tens of percent run to run: 50 % relative, and 0.05 ms
+  // absolute below which timer resolution and cache effects dominate. The median over seeds is
+  // the headline for percentiles (robust to one disturbed run); max is the max over seeds.
+  const struct {
+    const char* suffix;
+    const char* what;
+    Aggregation aggregation;
+  } stats[] = {{"p50", "median", Aggregation::kMedian},
+               {"p95", "95th percentile", Aggregation::kMedian},
+               {"max", "maximum", Aggregation::kMax}};
+  for (const auto& s : stats) {
+    MetricInfo m;
+    m.name = "runtime_" + component + "_" + s.suffix + "_ms";
+    m.unit = "ms";
+    m.description = std::string(s.what) + " thread CPU time per " + component + " call";
+    m.family = "runtime";
+    m.better = Better::kLower;
+    m.aggregation = s.aggregation;
+    m.runtime = true;
+    m.gate_tolerance = 0.5;
+    m.gate_abs_tolerance = 0.05;
+    r.add(std::move(m));
+  }
+}
+
+void registerRuntimeMetrics(MetricRegistry& r) {
+  registerComponentRuntimeMetrics(r, "aoa");
+  MetricInfo m;
+  m.name = "aoa_realtime_factor";
+  m.unit = "x";
+  m.description = "recorded signal seconds processed per CPU second of the AoA estimator (> 1: faster than real time)";
+  m.family = "runtime";
+  m.better = Better::kHigher;
+  m.aggregation = Aggregation::kMedian;
+  m.runtime = true;
+  m.gate_tolerance = 0.5;
+  r.add(std::move(m));
+}
+
+MetricRegistry defaultRegistry() {
+  MetricRegistry r;
+  registerAoaMetrics(r);
+  registerRuntimeMetrics(r);
+  return r;
+}
+
+std::string toString(Better better) {
+  switch (better) {
+    case Better::kLower:
+      return "lower";
+    case Better::kHigher:
+      return "higher";
+    case Better::kNone:
+      return "none";
+  }
+  return "none";
+}
+
+std::string toString(Aggregation aggregation) {
+  switch (aggregation) {
+    case Aggregation::kMean:
+      return "mean";
+    case Aggregation::kMedian:
+      return "median";
+    case Aggregation::kMax:
+      return "max";
+    case Aggregation::kMin:
+      return "min";
+    case Aggregation::kSum:
+      return "sum";
+  }
+  return "mean";
+}
+
+}  // namespace leash::metrics

@@ -1,0 +1,3 @@
+leash_add_test(test_metrics
+  SOURCES test_seed_stats.cc test_aoa_metrics.cc test_crb.cc test_registry.cc test_runtime_metrics.cc
+  DEPS leash::metrics)

@@ -1,0 +1,197 @@
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "leash/core/angles.h"
+#include "leash/core/aoa_sensor.h"
+#include "leash/core/rng.h"
+#include "leash/metrics/aoa_metrics.h"
+
+namespace leash::metrics {
+namespace {
+
+constexpr int kN = 8;
+constexpr double kKr = 4.105;  // reference/aoa.md: r = 0.0817 m at 2.4 GHz
+
+double dbToLin(double db) { return std::pow(10.0, db / 10.0); }
+double sqrtDeg(double rad2) { return rad2deg(std::sqrt(rad2)); }
+
+template <class F>
+void expectInvalidArgument(F&& f, const std::string& message) {
+  try {
+    f();
+    FAIL() << "expected std::invalid_argument: " << message;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+TEST(Crb, ArrayConstantIs134p8) {
+  // 1 / (T SNR CRB_det) = N (k r)^2 = 134.8 for the paper's array.
+  const double crb = crbDeterministicRad2(kN, kKr, 1.0, 1.0);
+  EXPECT_NEAR(1.0 / crb, 134.8, 0.05);
+}
+
+// reference/aoa.md's table, T = 100, N = 8: its sqrt(CRB) column is the stochastic bound
+// (the deterministic one gives 0.49 deg at 0 dB, not 0.52).
+TEST(Crb, StochasticBoundReproducesTheReferenceTable) {
+  const double T = 100;
+  EXPECT_NEAR(sqrtDeg(crbStochasticRad2(kN, kKr, T, dbToLin(20))), 0.049, 0.0005);
+  EXPECT_NEAR(sqrtDeg(crbStochasticRad2(kN, kKr, T, dbToLin(10))), 0.157, 0.0005);
+  EXPECT_NEAR(sqrtDeg(crbStochasticRad2(kN, kKr, T, dbToLin(0))), 0.52, 0.005);
+  EXPECT_NEAR(sqrtDeg(crbStochasticRad2(kN, kKr, T, dbToLin(-5))), 1.04, 0.005);
+  EXPECT_NEAR(sqrtDeg(crbStochasticRad2(kN, kKr, T, dbToLin(-10))), 2.3, 0.05);
+}
+
+TEST(Crb, DeterministicBoundValuesAndRelationToStochastic) {
+  const double T = 100;
+  EXPECT_NEAR(sqrtDeg(crbDeterministicRad2(kN, kKr, T, dbToLin(20))), 0.049, 0.0005);
+  EXPECT_NEAR(sqrtDeg(crbDeterministicRad2(kN, kKr, T, dbToLin(10))), 0.156, 0.0005);
+  EXPECT_NEAR(sqrtDeg(crbDeterministicRad2(kN, kKr, T, dbToLin(0))), 0.4935, 0.0005);
+  EXPECT_NEAR(sqrtDeg(crbDeterministicRad2(kN, kKr, T, dbToLin(-10))), 1.561, 0.0005);
+  for (double snr_db : {-10.0, 0.0, 10.0, 20.0}) {
+    const double snr = dbToLin(snr_db);
+    EXPECT_NEAR(crbStochasticRad2(kN, kKr, T, snr) / crbDeterministicRad2(kN, kKr, T, snr), 1.0 + 1.0 / (kN * snr),
+                1e-12);
+  }
+  // CRB scales as 1 / T and 1 / SNR.
+  EXPECT_NEAR(crbDeterministicRad2(kN, kKr, 400, 2.0) * 8.0, crbDeterministicRad2(kN, kKr, 100, 1.0), 1e-18);
+}
+
+// The closed form rests on ||da/dphi||^2 = N (kr)^2 / 2 and a^H da/dphi = 0 at every azimuth; check
+// against the Fisher information computed numerically from the steering vector (deterministic model:
+// CRB = 1 / (2 T SNR d^H P_a^perp d)), including a 5-element array.
+TEST(Crb, ClosedFormMatchesNumericalFisherInformationAtEveryAzimuth) {
+  for (int n : {5, 8}) {
+    for (double phi_deg = 0; phi_deg < 360; phi_deg += 7.3) {
+      const double phi = deg2rad(phi_deg);
+      std::vector<std::complex<double>> a(n), d(n);
+      for (int i = 0; i < n; ++i) {
+        const double g = kTwoPi * i / n;
+        a[i] = std::polar(1.0, kKr * std::cos(phi - g));
+        d[i] = std::complex<double>(0.0, -kKr * std::sin(phi - g)) * a[i];
+      }
+      std::complex<double> ad = 0;
+      double dd = 0;
+      for (int i = 0; i < n; ++i) {
+        ad += std::conj(a[i]) * d[i];
+        dd += std::norm(d[i]);
+      }
+      const double dpd = dd - std::norm(ad) / n;  // d^H (I - a a^H / N) d
+      const double T = 50, snr = 3.0;
+      EXPECT_NEAR(1.0 / (2.0 * T * snr * dpd), crbDeterministicRad2(n, kKr, T, snr), 1e-12)
+          << "N = " << n << ", phi = " << phi_deg;
+    }
+  }
+}
+
+TEST(Crb, RejectsBadArguments) {
+  expectInvalidArgument([] { crbDeterministicRad2(2, kKr, 10, 1); },
+                        "crbDeterministicRad2: ring_elements must be >= 3, got 2");
+  expectInvalidArgument([] { crbStochasticRad2(8, 0.0, 10, 1); }, "crbStochasticRad2: kr must be > 0, got 0");
+  expectInvalidArgument([] { crbStochasticRad2(8, kKr, 0, 1); }, "crbStochasticRad2: snapshots must be > 0, got 0");
+  expectInvalidArgument([] { crbDeterministicRad2(8, kKr, 10, -1); },
+                        "crbDeterministicRad2: snapshot_snr_lin must be > 0, got -1");
+}
+
+TEST(ProductSnapshotSnr, FormulaAndLimits) {
+  EXPECT_DOUBLE_EQ(productSnapshotSnr(1.0, 3), 1.0);  // 3 * 1 / 3
+  // High SNR: -> B s / 2 (relative deviation 1 / (2 s + 1)).
+  EXPECT_NEAR(productSnapshotSnr(1e4, 10) / (10 * 1e4 / 2), 1.0, 1e-4);
+  // Low SNR: -> B s^2 (relative deviation 2 s).
+  EXPECT_NEAR(productSnapshotSnr(1e-4, 10) / (10 * 1e-8), 1.0, 3e-4);
+  EXPECT_LT(productSnapshotSnr(1e-4, 10), 10 * 1e-8);
+  expectInvalidArgument([] { productSnapshotSnr(0.0, 1); }, "productSnapshotSnr: per_sample_snr_lin must be > 0, got 0");
+  expectInvalidArgument([] { productSnapshotSnr(1.0, 0); }, "productSnapshotSnr: block_samples must be >= 1, got 0");
+}
+
+// Simulate y = (1/B) sum (a_b + n_A)(c_b + n_B)^* with a CW tone on both channels and compare the
+// measured SNR |a c^*|^2 / E|y - a c^*|^2 with B s^2 / (2 s + 1).
+TEST(ProductSnapshotSnr, MonteCarloMatchesFormula) {
+  Rng rng(20261213, "metrics/product_snr");
+  const struct {
+    double s;
+    int block;
+  } cases[] = {{0.1, 16}, {1.0, 8}, {10.0, 4}, {3.0, 1}, {0.5, 64}};
+  const int trials = 20000;
+  for (const auto& c : cases) {
+    const double amp = std::sqrt(c.s);
+    const double phase_a = rng.uniform(0, kTwoPi), phase_c = rng.uniform(0, kTwoPi);
+    const double tone = 0.37;  // rad per sample, common to both channels
+    const std::complex<double> product = std::polar(amp, phase_a) * std::conj(std::polar(amp, phase_c));
+    double noise_power = 0.0;
+    std::complex<double> mean_y = 0.0;
+    for (int t = 0; t < trials; ++t) {
+      std::complex<double> y = 0.0;
+      for (int b = 0; b < c.block; ++b) {
+        const double theta = tone * (t * c.block + b);
+        const std::complex<double> xa = std::polar(amp, phase_a + theta) + rng.complexNormal(1.0);
+        const std::complex<double> xb = std::polar(amp, phase_c + theta) + rng.complexNormal(1.0);
+        y += xa * std::conj(xb);
+      }
+      y /= static_cast<double>(c.block);
+      mean_y += y;
+      noise_power += std::norm(y - product);
+    }
+    mean_y /= static_cast<double>(trials);
+    noise_power /= trials;
+    const double measured = std::norm(product) / noise_power;
+    const double expected = productSnapshotSnr(c.s, c.block);
+    EXPECT_NEAR(measured / expected, 1.0, 0.04) << "s = " << c.s << ", B = " << c.block;
+    // The product is an unbiased estimate of a c^*: the mean is within a few noise std / sqrt(trials).
+    EXPECT_LT(std::abs(mean_y - product), 4.0 * std::sqrt(noise_power / trials)) << "s = " << c.s;
+  }
+}
+
+TEST(SwitchedArrayCrb, PaperArray) {
+  // r = 0.0817 m, 2.4 GHz, 0 dB per sample, 960 usable samples per slot in 4 sub-blocks of 240,
+  // 10 cycles per estimate: T = 40 snapshots of SNR 240 * 1 / 3 = 80 (19.03 dB).
+  const AoaBound b = switchedArrayCrb(8, 0.0817, 2.4e9, 0.0, 960, 4, 10);
+  EXPECT_DOUBLE_EQ(b.snapshots, 40.0);
+  EXPECT_NEAR(b.snapshot_snr_db, 10.0 * std::log10(80.0), 1e-12);
+  const double kr = kTwoPi * 0.0817 * 2.4e9 / kSpeedOfLight;
+  EXPECT_NEAR(kr, 4.105, 0.01);
+  EXPECT_NEAR(b.crb_rad2, 1.0 / (40.0 * 8.0 * kr * kr * 80.0), 1e-18);
+  EXPECT_NEAR(crbDeg(b), rad2deg(std::sqrt(b.crb_rad2)), 1e-15);
+  // Samples that do not fill a whole sub-block are unused.
+  const AoaBound r = switchedArrayCrb(8, 0.0817, 2.4e9, 0.0, 963, 4, 10);
+  EXPECT_DOUBLE_EQ(r.crb_rad2, b.crb_rad2);
+  // The bound depends on T B (all product samples of the estimate) only: splitting a slot into more,
+  // shorter sub-blocks changes T and the per-snapshot SNR but not the bound.
+  const AoaBound one_block = switchedArrayCrb(8, 0.0817, 2.4e9, 30.0, 960, 1, 10);
+  const AoaBound many = switchedArrayCrb(8, 0.0817, 2.4e9, 30.0, 960, 96, 10);
+  EXPECT_NEAR(one_block.crb_rad2 / many.crb_rad2, 1.0, 1e-12);
+  EXPECT_GT(one_block.snapshot_snr_db, many.snapshot_snr_db);
+
+  const auto named = toNamedValues(b);
+  ASSERT_EQ(named.size(), 3u);
+  EXPECT_EQ(named[0].first, "aoa_crb_deg");
+  EXPECT_EQ(named[1].first, "aoa_snapshots");
+  EXPECT_EQ(named[2].first, "aoa_snapshot_snr_db");
+
+  AoaErrorSummary s;
+  s.rmse_deg = 2.0 * crbDeg(b);
+  const auto all = toNamedValues(s, b);
+  EXPECT_EQ(all.back().first, "aoa_rmse_over_crb");
+  EXPECT_NEAR(all.back().second, 2.0, 1e-12);
+}
+
+TEST(SwitchedArrayCrb, RejectsBadArguments) {
+  expectInvalidArgument([] { switchedArrayCrb(8, 0.0817, 2.4e9, 0.0, 960, 0, 10); },
+                        "switchedArrayCrb: snapshots_per_slot must be in [1, usable_samples_per_slot = 960], got 0");
+  expectInvalidArgument([] { switchedArrayCrb(8, 0.0817, 2.4e9, 0.0, 960, 961, 10); },
+                        "switchedArrayCrb: snapshots_per_slot must be in [1, usable_samples_per_slot = 960], got 961");
+  expectInvalidArgument([] { switchedArrayCrb(8, -1.0, 2.4e9, 0.0, 960, 4, 10); },
+                        "switchedArrayCrb: radius_m must be > 0, got -1");
+  expectInvalidArgument([] { switchedArrayCrb(8, 0.0817, 2.4e9, 0.0, 960, 4, 0); },
+                        "switchedArrayCrb: cycles_per_estimate must be >= 1, got 0");
+  expectInvalidArgument([] { switchedArrayCrb(2, 0.0817, 2.4e9, 0.0, 960, 4, 1); },
+                        "crbDeterministicRad2: ring_elements must be >= 3, got 2");
+}
+
+}  // namespace
+}  // namespace leash::metrics

@@ -1,0 +1,131 @@
+#include <algorithm>
+#include <regex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "leash/metrics/aoa_metrics.h"
+#include "leash/metrics/registry.h"
+#include "leash/metrics/runtime_metrics.h"
+
+namespace leash::metrics {
+namespace {
+
+template <class F>
+void expectInvalidArgument(F&& f, const std::string& message) {
+  try {
+    f();
+    FAIL() << "expected std::invalid_argument: " << message;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+TEST(Registry, EveryNameIsSnakeCaseWithItsUnitLast) {
+  const std::regex pattern("^[a-z][a-z0-9_]*$");
+  const std::set<std::string> units{"deg", "ratio", "ms", "count", "dB", "x"};
+  const MetricRegistry r = defaultRegistry();
+  ASSERT_FALSE(r.all().empty());
+  for (const MetricInfo& m : r.all()) {
+    EXPECT_TRUE(std::regex_match(m.name, pattern)) << m.name;
+    EXPECT_EQ(units.count(m.unit), 1u) << m.name << ": " << m.unit;
+    EXPECT_FALSE(m.description.empty()) << m.name;
+    EXPECT_FALSE(m.family.empty()) << m.name;
+    EXPECT_GE(m.gate_tolerance, 0.0) << m.name;
+    EXPECT_GE(m.gate_abs_tolerance, 0.0) << m.name;
+    if (m.unit == "deg") {
+      EXPECT_TRUE(endsWith(m.name, "_deg")) << m.name;
+    }
+    if (m.unit == "ms") {
+      EXPECT_TRUE(endsWith(m.name, "_ms")) << m.name;
+    }
+    if (m.unit == "dB") {
+      EXPECT_TRUE(endsWith(m.name, "_db")) << m.name;
+    }
+    EXPECT_EQ(m.runtime, m.family == "runtime") << m.name;
+    EXPECT_EQ(r.find(m.name), &m);
+  }
+  EXPECT_EQ(r.find("no_such_metric"), nullptr);
+}
+
+TEST(Registry, HoldsExactlyTheAoaAndRuntimeMetrics) {
+  const std::vector<std::string> expected{
+      "aoa_error_mean_deg",      "aoa_error_std_deg",      "aoa_abs_error_mean_deg", "aoa_abs_error_median_deg",
+      "aoa_abs_error_p95_deg",   "aoa_rmse_deg",           "aoa_outlier_rate",       "aoa_valid_rate",
+      "aoa_crb_deg",             "aoa_rmse_over_crb",      "aoa_bias_floor_mean_deg", "aoa_bias_floor_max_deg",
+      "aoa_snapshots",           "aoa_snapshot_snr_db",    "aoa_estimates",          "runtime_aoa_p50_ms",
+      "runtime_aoa_p95_ms",      "runtime_aoa_max_ms",     "aoa_realtime_factor"};
+  const MetricRegistry r = defaultRegistry();
+  std::vector<std::string> names;
+  for (const MetricInfo& m : r.all()) names.push_back(m.name);
+  EXPECT_EQ(names, expected);
+}
+
+// Everything the computing functions emit is registered, and every registered metric is emitted by one.
+TEST(Registry, NamedValuesCoverTheRegistry) {
+  std::set<std::string> emitted;
+  for (const auto& kv : toNamedValues(AoaErrorSummary{}, AoaBound{1.0, 1.0, 0.0})) emitted.insert(kv.first);
+  for (const auto& kv : toNamedValues(AoaBiasFloor{})) emitted.insert(kv.first);
+  for (const auto& kv : toNamedValues(runtimeSummary({0.001}), "aoa")) emitted.insert(kv.first);
+  emitted.insert("aoa_realtime_factor");  // a single value: realtimeFactor()
+  const MetricRegistry r = defaultRegistry();
+  std::set<std::string> registered;
+  for (const MetricInfo& m : r.all()) registered.insert(m.name);
+  EXPECT_EQ(emitted, registered);
+}
+
+TEST(Registry, DirectionsAndAggregations) {
+  const MetricRegistry r = defaultRegistry();
+  EXPECT_EQ(r.find("aoa_abs_error_p95_deg")->better, Better::kLower);
+  EXPECT_EQ(r.find("aoa_valid_rate")->better, Better::kHigher);
+  EXPECT_EQ(r.find("aoa_realtime_factor")->better, Better::kHigher);
+  EXPECT_EQ(r.find("aoa_error_mean_deg")->better, Better::kNone);  // signed: no preferred sign
+  EXPECT_EQ(r.find("aoa_estimates")->aggregation, Aggregation::kSum);
+  EXPECT_EQ(r.find("runtime_aoa_max_ms")->aggregation, Aggregation::kMax);
+  EXPECT_EQ(toString(Better::kLower), "lower");
+  EXPECT_EQ(toString(Better::kHigher), "higher");
+  EXPECT_EQ(toString(Better::kNone), "none");
+  EXPECT_EQ(toString(Aggregation::kMean), "mean");
+  EXPECT_EQ(toString(Aggregation::kMedian), "median");
+  EXPECT_EQ(toString(Aggregation::kMax), "max");
+  EXPECT_EQ(toString(Aggregation::kMin), "min");
+  EXPECT_EQ(toString(Aggregation::kSum), "sum");
+}
+
+TEST(Registry, RejectsDuplicatesAndBadNames) {
+  MetricRegistry r;
+  registerAoaMetrics(r);
+  expectInvalidArgument([&] { registerAoaMetrics(r); }, "metric \"aoa_error_mean_deg\" is already registered");
+  MetricInfo m;
+  m.unit = "deg";
+  for (const std::string bad : {"AoaRmse", "1st_metric", "_x", "", "aoa-rmse", "aoa rmse"}) {
+    m.name = bad;
+    expectInvalidArgument([&] { r.add(m); },
+                          "metric name \"" + bad + "\" is not snake_case (expected ^[a-z][a-z0-9_]*$)");
+  }
+  const std::size_t before = r.all().size();
+  m.name = "planner_path_length_m";
+  r.add(m);
+  EXPECT_EQ(r.all().size(), before + 1);
+  EXPECT_EQ(r.all().back().name, "planner_path_length_m");
+}
+
+TEST(Registry, ComponentRuntimeMetrics) {
+  MetricRegistry r;
+  registerComponentRuntimeMetrics(r, "planner");
+  ASSERT_EQ(r.all().size(), 3u);
+  EXPECT_NE(r.find("runtime_planner_p95_ms"), nullptr);
+  EXPECT_TRUE(r.find("runtime_planner_p95_ms")->runtime);
+  expectInvalidArgument([&] { registerComponentRuntimeMetrics(r, "Bad"); },
+                        "metric name \"runtime_Bad_p50_ms\" is not snake_case (expected ^[a-z][a-z0-9_]*$)");
+}
+
+}  // namespace
+}  // namespace leash::metrics
