@@ -1,0 +1,496 @@
+"""Report figures (matplotlib, Agg backend), each saved as a PNG beside index.html.
+
+Every function returns a list of Figure records (file name, title, caption); an empty list means the
+data for that figure is absent. Colours are fixed per variant across all figures.
+"""
+
+import math
+import os
+import re
+from dataclasses import dataclass
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+from matplotlib.patches import Patch  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .metrics import metric_info  # noqa: E402
+from .results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV  # noqa: E402
+
+OUTLIER_DEG = 20.0  # |error| above this counts as an outlier (matches aoa_outlier_rate)
+DPI = 110
+_PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+            "#bcbd22", "#17becf")
+
+plt.rcParams.update({
+    "font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10, "legend.fontsize": 9,
+    "axes.grid": True, "grid.alpha": 0.3, "figure.dpi": DPI,
+})
+
+
+@dataclass
+class Figure:
+    """A written PNG: `file` relative to the report folder, a title and a caption for the page."""
+
+    file: str
+    title: str
+    caption: str
+    case: str = None  # the case it belongs to, None for experiment-wide figures
+
+
+def slug(text):
+    """A file-name-safe version of a case or variant name."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_") or "x"
+
+
+class FigureMaker:
+    """Draws the report's figures for one Results object into `out_dir`."""
+
+    def __init__(self, results, out_dir):
+        self.results = results
+        self.out_dir = out_dir
+        self.colours = {v: _PALETTE[i % len(_PALETTE)] for i, v in enumerate(results.variant_names)}
+
+    def _save(self, fig, name):
+        path = os.path.join(self.out_dir, name)
+        fig.savefig(path, dpi=DPI, bbox_inches="tight")
+        plt.close(fig)
+        return name
+
+    # -- data access ------------------------------------------------------------------------
+
+    def _errors(self, case, variant):
+        """Pooled (true bearing [0, 360), error) over seeds of the valid estimates, or None."""
+        tables = self.results.load_csv(case, variant, AOA_ESTIMATES_CSV)
+        bearings, errors = [], []
+        for _, t in tables:
+            err, true = t.get("error_deg"), t.get("true_bearing_deg")
+            if err is None or true is None:
+                continue
+            keep = np.isfinite(err) & np.isfinite(true)
+            valid = t.get("valid")
+            if valid is not None:
+                keep &= valid > 0.5
+            bearings.append(np.mod(true[keep], 360.0))
+            errors.append(err[keep])
+        if not errors:
+            return None
+        return np.concatenate(bearings), np.concatenate(errors)
+
+    # -- per-case AoA figures ---------------------------------------------------------------
+
+    def error_histograms(self):
+        figures = []
+        for case in self.results.case_names:
+            data = {v: self._errors(case, v) for v in self.results.variants_of(case)}
+            data = {v: d for v, d in data.items() if d is not None and d[1].size}
+            if not data:
+                continue
+            p95 = max(float(np.percentile(np.abs(d[1]), 95)) for d in data.values())
+            zoom = float(min(OUTLIER_DEG, max(2.0, math.ceil(1.5 * p95))))
+            fig, (ax_zoom, ax_full) = plt.subplots(1, 2, figsize=(11, 4.2))
+            for variant, (_, err) in data.items():
+                weights = np.full(err.size, 1.0 / err.size)
+                rate = 100.0 * np.mean(np.abs(err) > OUTLIER_DEG)
+                label = f"{variant} (n={err.size}, {rate:.1f} % beyond \u00b1{OUTLIER_DEG:.0f}\u00b0)"
+                colour = self.colours[variant]
+                ax_zoom.hist(np.clip(err, -zoom, zoom), bins=np.linspace(-zoom, zoom, 61),
+                             weights=weights, histtype="step", lw=1.8, color=colour, label=label)
+                ax_full.hist(err, bins=np.arange(-180.0, 180.1, 5.0), weights=weights,
+                             histtype="step", lw=1.8, color=colour, label=label)
+            n_max = max(d[1].size for d in data.values())
+            for ax in (ax_zoom, ax_full):
+                ax.set_yscale("log")
+                ax.set_ylim(0.5 / n_max, 1.5)
+                ax.set_xlabel("bearing error (filtered \u2212 true) [deg]")
+                ax.set_ylabel("fraction of estimates per bin")
+            ax_zoom.set_title(f"core, |error| \u2264 {zoom:.0f}\u00b0 (edge bins hold the rest)")
+            ax_full.set_title("full circle, 5\u00b0 bins")
+            ax_full.set_xlim(-180, 180)
+            ax_full.set_xticks(np.arange(-180, 181, 45))
+            for sign in (-1, 1):
+                ax_full.axvline(sign * OUTLIER_DEG, color="k", ls="--", lw=1)
+                ax_full.axvspan(sign * OUTLIER_DEG, sign * 180, color="0.93", lw=0, zorder=0,
+                                label=f"outlier region (|error| > {OUTLIER_DEG:.0f}\u00b0)" if sign > 0 else None)
+            handles, labels = ax_full.get_legend_handles_labels()
+            fig.legend(handles, labels, loc="lower center", ncol=min(3, len(labels)), framealpha=0.9,
+                       bbox_to_anchor=(0.5, -0.02))
+            fig.suptitle(f"{case}: bearing error distribution, pooled over seeds")
+            fig.tight_layout(rect=(0, 0.08 + 0.04 * ((len(labels) - 1) // 3), 1, 1))
+            name = self._save(fig, f"aoa_error_hist_{slug(case)}.png")
+            figures.append(Figure(name, f"{case}: error histogram",
+                                  f"Histogram of the filtered bearing error (valid estimates, all seeds pooled) "
+                                  f"per variant, as a fraction of that variant's estimates, log scale so that "
+                                  f"tails show. Left: the core up to \u00b1{zoom:.0f}\u00b0 (values beyond are "
+                                  f"piled into the edge bins). Right: the full circle; the shaded region beyond "
+                                  f"the dashed lines is |error| > {OUTLIER_DEG:.0f}\u00b0, counted by "
+                                  f"aoa_outlier_rate.", case))
+        return figures
+
+    def error_vs_bearing(self):
+        figures = []
+        for case in self.results.case_names:
+            data = {v: self._errors(case, v) for v in self.results.variants_of(case)}
+            data = {v: d for v, d in data.items() if d is not None and d[1].size}
+            if not data:
+                continue
+            all_bearings = np.concatenate([d[0] for d in data.values()])
+            all_errors = np.concatenate([d[1] for d in data.values()])
+            distinct = np.unique(np.round(all_bearings, 1))
+            if distinct.size <= 24:
+                centres = distinct
+
+                def assign(b, centres=centres):
+                    return np.argmin(np.abs(np.round(b, 1)[:, None] - centres[None, :]), axis=1)
+                width_deg = min(30.0, 0.8 * np.min(np.diff(centres))) if centres.size > 1 else 30.0
+                binning = "one box per beacon bearing"
+            else:
+                edges = np.arange(0.0, 360.1, 15.0)
+                centres = 0.5 * (edges[:-1] + edges[1:])
+
+                def assign(b, edges=edges, centres=centres):
+                    return np.clip(np.digitize(b, edges) - 1, 0, centres.size - 1)
+                width_deg = 13.0
+                binning = "15\u00b0 bins of true bearing"
+            # Linear near zero, logarithmic beyond: the core and the multipath tails both stay readable.
+            linthresh = float(np.clip(_nice(2.0 * np.percentile(np.abs(all_errors), 75)), 1.0, 10.0))
+            fig, ax = plt.subplots(figsize=(11, 5.0))
+            k = len(data)
+            box_w = width_deg / k
+            for j, (variant, (bearing, err)) in enumerate(data.items()):
+                index = assign(bearing)
+                groups, positions = [], []
+                for i, c in enumerate(centres):
+                    g = err[index == i]
+                    if g.size:
+                        groups.append(g)
+                        positions.append(c + (j - (k - 1) / 2) * box_w)
+                colour = self.colours[variant]
+                parts = ax.boxplot(groups, positions=positions, widths=box_w * 0.85, whis=(5, 95),
+                                   showfliers=True, patch_artist=True, manage_ticks=False,
+                                   flierprops={"marker": "o", "markersize": 2.5, "markerfacecolor": colour,
+                                               "markeredgecolor": "none", "alpha": 0.6})
+                for box in parts["boxes"]:
+                    box.set(facecolor=colour, alpha=0.35, edgecolor=colour)
+                for key in ("whiskers", "caps", "medians"):
+                    for line in parts[key]:
+                        line.set(color=colour, lw=1.3)
+                ax.plot([], [], color=colour, lw=6, alpha=0.5, label=variant)
+            ax.set_yscale("symlog", linthresh=linthresh, linscale=1.0)
+            top = float(np.max(np.abs(all_errors)))
+            ax.set_ylim(-max(top * 1.3, 2 * linthresh), max(top * 1.3, 2 * linthresh))
+            ticks = [t for t in (1, 2, 5, 10, 20, 45, 90, 180) if t <= max(top * 1.3, 2 * linthresh)]
+            ticks = [t for t in ticks if t >= linthresh / 2 or t == ticks[-1]]
+            ax.set_yticks([-t for t in reversed(ticks)] + [0] + ticks)
+            ax.set_yticklabels([f"{-t:g}" for t in reversed(ticks)] + ["0"] + [f"{t:g}" for t in ticks])
+            ax.axhline(0, color="k", lw=0.8)
+            for sign in (-1, 1):
+                if top > OUTLIER_DEG:
+                    ax.axhline(sign * OUTLIER_DEG, color="k", ls="--", lw=0.8)
+            ax.plot([], [], color="k", ls="--", lw=0.8, label=f"\u00b1{OUTLIER_DEG:.0f}\u00b0 outlier threshold")
+            if centres.size > 1:
+                ax.set_xlim(-15, 375)
+            else:
+                ax.set_xlim(centres[0] - 30, centres[0] + 30)
+            ax.set_xticks(np.arange(0, 361, 45) if centres.size > 8 else centres)
+            ax.set_xlabel("true bearing [deg, counter-clockwise from the robot's +x]")
+            ax.set_ylabel(f"bearing error [deg] (linear within \u00b1{linthresh:g}\u00b0, log beyond)")
+            ax.set_title(f"{case}: bearing error vs true bearing ({binning})")
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=k + 1, framealpha=0.9)
+            name = self._save(fig, f"aoa_error_vs_bearing_{slug(case)}.png")
+            figures.append(Figure(name, f"{case}: error vs bearing",
+                                  f"Signed bearing error against the true bearing, {binning}, all seeds pooled, "
+                                  f"one box per variant: box = quartiles, line = median, whiskers = 5th-95th "
+                                  f"percentile, dots = single estimates beyond the whiskers. The y axis is "
+                                  f"linear within \u00b1{linthresh:g}\u00b0 and logarithmic beyond so that "
+                                  f"the core and the outliers (dashed: \u00b1{OUTLIER_DEG:.0f}\u00b0) both "
+                                  f"show.", case))
+        return figures
+
+    def _bias_curves(self, case):
+        """{variant: (bearing grid [0, 360), per-seed errors stacked)} from aoa_bias.csv."""
+        curves = {}
+        for variant in self.results.variants_of(case):
+            tables = self.results.load_csv(case, variant, AOA_BIAS_CSV)
+            rows = [(t.get("true_bearing_deg"), t.get("error_deg")) for _, t in tables]
+            rows = [(b, e) for b, e in rows if b is not None and e is not None and b.size]
+            if not rows:
+                continue
+            b0, e0 = rows[0]
+            order = np.argsort(np.mod(b0, 360.0))
+            grid = np.mod(b0, 360.0)[order]
+            stack = [e0[order]]
+            for b, e in rows[1:]:
+                o = np.argsort(np.mod(b, 360.0))
+                stack.append(np.interp(grid, np.mod(b, 360.0)[o], e[o], period=360.0))
+            curves[variant] = (grid, np.vstack(stack))
+        return curves
+
+    def bias_floor(self):
+        """One figure per distinct set of bias curves (cases with identical curves share a figure)."""
+        groups = []  # [ [case, ...], curves ]
+        for case in self.results.case_names:
+            curves = self._bias_curves(case)
+            if not curves:
+                continue
+            for group in groups:
+                if _same_curves(group[1], curves):
+                    group[0].append(case)
+                    break
+            else:
+                groups.append([[case], curves])
+        figures = []
+        for cases, curves in groups:
+            case, repeats = cases[0], cases[1:]
+            fig, ax = plt.subplots(figsize=(11, 4.0))
+            any_spread = False
+            for variant, (grid, stack) in curves.items():
+                colour = self.colours[variant]
+                mean = np.nanmean(stack, axis=0)
+                ax.plot(grid, mean, color=colour, lw=1.6,
+                        label=f"{variant} (mean |bias| {np.nanmean(np.abs(mean)):.2f}\u00b0, "
+                              f"max {np.nanmax(np.abs(mean)):.2f}\u00b0)")
+                if stack.shape[0] > 1 and np.nanmax(np.ptp(stack, axis=0)) > 1e-9:
+                    any_spread = True
+                    ax.fill_between(grid, np.nanmin(stack, axis=0), np.nanmax(stack, axis=0),
+                                    color=colour, alpha=0.2, lw=0)
+            ax.axhline(0, color="k", lw=0.8)
+            ax.set_xlim(0, 360)
+            ax.set_xticks(np.arange(0, 361, 45))
+            ax.set_xlabel("true bearing [deg, counter-clockwise from the robot's +x]")
+            ax.set_ylabel("noise-free bearing error [deg]")
+            shown = case if not repeats else f"{case} (identical for {', '.join(repeats)})"
+            ax.set_title(f"{shown}: bias floor without noise")
+            ax.legend(loc="upper right", framealpha=0.9)
+            name = self._save(fig, f"aoa_bias_floor_{slug(case)}.png")
+            spread = " Shaded: the range over seeds (the per-seed array model differs)." if any_spread else ""
+            same = f" The curves of {', '.join(repeats)} are identical and not drawn again." if repeats else ""
+            figures.append(Figure(name, f"{case}: bias floor",
+                                  f"Deterministic estimator error with noise switched off, over the full circle "
+                                  f"of true bearings (aoa_bias.csv), mean over seeds per variant.{spread} "
+                                  f"This is the floor no amount of averaging removes.{same}", case))
+        return figures
+
+    # -- experiment-wide figures ------------------------------------------------------------
+
+    def snr_axis(self):
+        """(params key, {case: snr}) when cases differ by a numeric param ending in snr_db, else None."""
+        keys = {}
+        for c in self.results.cases:
+            for key, value in c.params.items():
+                if key.endswith("snr_db") and isinstance(value, (int, float)) and not isinstance(value, bool):
+                    keys.setdefault(key, {}).setdefault(c.case, float(value))
+        best = None
+        for key, by_case in keys.items():
+            if len(set(by_case.values())) >= 2 and (best is None or len(by_case) > len(best[1])):
+                best = (key, by_case)
+        return best
+
+    def snr_sweep(self):
+        axis = self.snr_axis()
+        if axis is None:
+            return []
+        key, by_case = axis
+        r = self.results
+        cases = sorted(by_case, key=lambda c: by_case[c])
+        fig, (ax, ax_ratio) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [3, 2]})
+        bound_by_variant = {}
+        thresholds = []
+        crb_unit = metric_info("aoa_crb_deg", r.metrics_info).unit
+        for variant in r.variant_names:
+            xs, rmse, lo, hi, crb, ratio, t_snap, snr_snap = [], [], [], [], [], [], [], []
+            for case in cases:
+                e = r.entry(case, variant)
+                if e is None:
+                    continue
+                value = e.stat("aoa_rmse_deg")
+                if value is None:
+                    continue
+                xs.append(by_case[case])
+                rmse.append(value)
+                ci = e.ci95("aoa_rmse_deg")
+                lo.append(value - ci[0] if ci else 0.0)
+                hi.append(ci[1] - value if ci else 0.0)
+                bound = e.stat("aoa_crb_deg")
+                if bound is not None and crb_unit.replace(" ", "") in ("deg^2", "deg2"):
+                    bound = math.sqrt(bound)
+                crb.append(bound)
+                ratio.append(e.stat("aoa_rmse_over_crb") if e.stat("aoa_rmse_over_crb") is not None
+                             else (value / bound if bound else None))
+                t_snap.append(e.stat("aoa_snapshots"))
+                snr_snap.append(e.stat("aoa_snapshot_snr_db"))
+            if not xs:
+                continue
+            colour = self.colours[variant]
+            ax.errorbar(xs, rmse, yerr=[lo, hi], color=colour, marker="o", lw=1.6, capsize=3,
+                        label=f"{variant} RMSE")
+            pairs = [(x, q) for x, q in zip(xs, ratio) if q is not None]
+            if pairs:
+                ax_ratio.plot([p[0] for p in pairs], [p[1] for p in pairs], color=colour, marker="o",
+                              lw=1.6, label=variant)
+                ok_from = None
+                for x, q in sorted(pairs, reverse=True):
+                    if q <= 2.0:
+                        ok_from = x
+                    else:
+                        break
+                thresholds.append((variant, ok_from, max(p[0] for p in pairs)))
+            bound_by_variant[variant] = (xs, crb, t_snap, snr_snap)
+        if not bound_by_variant:
+            plt.close(fig)
+            return []
+        # The bound: one black line when all variants share it, else one dashed line per variant.
+        curves = list(bound_by_variant.items())
+        shared = all(_close(curves[0][1][1], c[1][1]) and curves[0][1][0] == c[1][0] for c in curves[1:])
+        annotate_from = curves[:1] if shared else curves
+        for variant, (xs, crb, t_snap, snr_snap) in annotate_from:
+            pts = [(x, b) for x, b in zip(xs, crb) if b is not None]
+            if not pts:
+                continue
+            colour = "k" if shared else self.colours[variant]
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], color=colour, ls="--", lw=1.4,
+                    label="\u221aCRB" if shared else f"\u221aCRB ({variant})")
+        xs, crb, t_snap, snr_snap = curves[0][1]
+        t_values = {t for t in t_snap if t is not None}
+        t_common = len(t_values) == 1
+        for x, b, t, s in zip(xs, crb, t_snap, snr_snap):
+            if b is None:
+                continue
+            parts = []
+            if t is not None and not t_common:
+                parts.append(f"T={t:.0f}")
+            if s is not None:
+                parts.append(f"{s:+.1f} dB")
+            if parts:
+                ax.annotate("\n".join(parts), (x, b), textcoords="offset points", xytext=(0, -22),
+                            ha="center", va="top", fontsize=7, color="0.25")
+        ax.set_yscale("log")
+        ax.margins(x=0.08)
+        ax_ratio.margins(x=0.08)
+        ax.set_xlabel(f"{key} [dB]")
+        ax.set_ylabel("bearing error [deg]")
+        t_text = f", T = {next(iter(t_values)):.0f} snapshots" if t_common else ""
+        ax.set_title(f"RMSE and \u221aCRB vs SNR{t_text}\n(labels under the bound: per-snapshot SNR"
+                     f"{'' if t_common else ' and snapshot count T'})")
+        ax.legend(loc="best", framealpha=0.9)
+        bottom = min(v for _, (xs_, crb_, _, _) in curves for v in crb_ if v is not None) \
+            if any(v is not None for _, (_, crb_, _, _) in curves for v in crb_) else None
+        if bottom:
+            ymin, ymax = ax.get_ylim()
+            ax.set_ylim(min(ymin, bottom / 3.0), ymax)
+        ax_ratio.set_yscale("log")
+        ax_ratio.axhline(1.0, color="k", ls="--", lw=1.2, label="RMSE = \u221aCRB")
+        ax_ratio.axhline(2.0, color="0.4", ls=":", lw=1.2, label="2 \u00d7 \u221aCRB")
+        ax_ratio.set_xlabel(f"{key} [dB]")
+        ax_ratio.set_ylabel("RMSE / \u221aCRB [-]")
+        ax_ratio.set_title("RMSE relative to the bound (1 = efficient)")
+        ax_ratio.legend(loc="best", framealpha=0.9)
+        name = self._save(fig, "aoa_snr_sweep.png")
+        sentences = []
+        for variant, ok_from, top in thresholds:
+            if ok_from is None:
+                sentences.append(f"{variant} stays above 2\u00d7\u221aCRB even at {top:g} dB")
+            else:
+                sentences.append(f"{variant} is within 2\u00d7\u221aCRB from {ok_from:g} dB up")
+        t_caption = (f"T = {next(iter(t_values)):.0f} effective snapshots per estimate at every point"
+                     if t_common else "the effective snapshot count T is written under each point")
+        figures = [Figure(name, "RMSE against the Cramer-Rao bound",
+                          f"Left: RMSE over seeds (error bars: 95 % CI) and the square root of the Cramer-Rao "
+                          f"bound against {key}, log scale; {t_caption}, and the per-snapshot SNR (after slot "
+                          f"averaging and the reference product) is written under each bound point. Right: "
+                          f"RMSE / \u221aCRB; where it leaves 1 the estimator enters its threshold region. "
+                          + ("; ".join(sentences) + "." if sentences else ""))]
+        return figures
+
+    def runtime(self):
+        """One bar figure per component with runtime_<component>_p50_ms metrics."""
+        r = self.results
+        names = r.metric_names()
+        components = [m[len("runtime_"):-len("_p50_ms")] for m in names
+                      if m.startswith("runtime_") and m.endswith("_p50_ms")]
+        figures = []
+        for comp in components:
+            p50, p95 = f"runtime_{comp}_p50_ms", f"runtime_{comp}_p95_ms"
+            cases = r.case_names
+            variants = [v for v in r.variant_names if any(r.entry(c, v) for c in cases)]
+            k = len(variants)
+            width = 0.8 / max(k, 1)
+            fig, ax = plt.subplots(figsize=(max(6.0, min(14.0, 1.2 + 0.9 * len(cases) * max(k, 1) * 0.6)), 4.2))
+            values = []
+            for j, variant in enumerate(variants):
+                colour = self.colours[variant]
+                xs, a, b = [], [], []
+                for i, case in enumerate(cases):
+                    e = r.entry(case, variant)
+                    if e is None or e.stat(p50) is None:
+                        continue
+                    xs.append(i + (j - (k - 1) / 2) * width)
+                    a.append(e.stat(p50))
+                    b.append(e.stat(p95))
+                if not xs:
+                    continue
+                b_drawn = [q if q is not None else p for p, q in zip(a, b)]
+                ax.bar(xs, b_drawn, width * 0.9, color=colour, alpha=0.3, edgecolor=colour, hatch="//")
+                ax.bar(xs, a, width * 0.9, color=colour, label=f"{variant}")
+                values += [v for v in a + b_drawn if v and v > 0]
+            if not values:
+                plt.close(fig)
+                continue
+            if max(values) / min(values) > 30:
+                ax.set_yscale("log")
+                ax.set_ylim(min(values) / 2, max(values) * 6)
+            else:
+                ax.set_ylim(0, max(values) * 1.3)
+            handles, labels = ax.get_legend_handles_labels()
+            handles += [Patch(facecolor="0.45", label="p50 (solid)"),
+                        Patch(facecolor="0.85", edgecolor="0.45", hatch="//", label="p95 (hatched)")]
+            ax.set_xticks(range(len(cases)))
+            ax.set_xticklabels(cases, rotation=30 if len(cases) > 4 else 0, ha="right" if len(cases) > 4 else "center")
+            ax.set_xlabel("case")
+            ax.set_ylabel(f"CPU time per {comp} call [ms]")
+            ax.set_title(f"runtime per {comp} call (mean over seeds of the per-run p50 / p95)")
+            ax.legend(handles=handles, loc="upper left", framealpha=0.9, ncol=2)
+            name = self._save(fig, f"runtime_{slug(comp)}.png")
+            build = r.context.get("build_type", "?")
+            figures.append(Figure(name, f"runtime per {comp} call",
+                                  f"CPU time per {comp} call for each case and variant: solid bar = median (p50), "
+                                  f"hatched bar behind it = 95th percentile, each the mean over seeds of the "
+                                  f"per-run value. Measured on {r.context.get('host', '?')} in a {build} build; "
+                                  f"runtime is the one result that differs between machines."))
+        return figures
+
+
+def _nice(x):
+    """The smallest of 1, 2, 5 x 10^k that is >= x (x > 0)."""
+    if x <= 0:
+        return 1.0
+    exp = math.floor(math.log10(x))
+    for m in (1, 2, 5, 10):
+        if m * 10 ** exp >= x:
+            return float(m * 10 ** exp)
+    return float(10 ** (exp + 1))
+
+
+def _close(a, b, rel=1e-6):
+    if len(a) != len(b):
+        return False
+    for x, y in zip(a, b):
+        if x is None or y is None:
+            if x is not y:
+                return False
+        elif abs(x - y) > rel * max(1.0, abs(x)):
+            return False
+    return True
+
+
+def _same_curves(a, b):
+    if not a or set(a) != set(b):
+        return False
+    for v in a:
+        (ga, sa), (gb, sb) = a[v], b[v]
+        if ga.shape != gb.shape or not np.allclose(ga, gb) or not np.allclose(np.nanmean(sa, axis=0),
+                                                                             np.nanmean(sb, axis=0)):
+            return False
+    return True
