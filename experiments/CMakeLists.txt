@@ -1,0 +1,18 @@
+# leash_experiments: spec parsing + validation + overrides, sweeps, worker-process runner, results store,
+# and the experiment kinds that wire sources, algorithms and metrics together.
+leash_add_library(experiments
+  SOURCES
+    src/aoa_experiment.cc
+    src/context.cc
+    src/kind.cc
+    src/params_io.cc
+    src/results_store.cc
+    src/runner.cc
+    src/spec.cc
+  PUBLIC_DEPS leash::core leash::aoa leash::sim yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE_DEPS leash::baselines_aoa leash::recorded leash::metrics SQLite::SQLite3)
+target_compile_definitions(leash_experiments PRIVATE
+  LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LEASH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  LEASH_CONFIGURE_GIT_SHA="${LEASH_CONFIGURE_GIT_SHA}"
+  LEASH_VERSION="${PROJECT_VERSION}")

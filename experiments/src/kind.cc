@@ -1,0 +1,48 @@
+#include "leash/experiments/kind.h"
+
+#include "leash/core/error.h"
+
+namespace leash::experiments {
+
+std::unique_ptr<ExperimentKind> makeAoaKind();
+
+void ExperimentKind::record(const RunRequest&, const std::string&) const {
+  throw InputError("kind " + name() + " cannot record (no source that writes a recording)");
+}
+
+KindRegistry KindRegistry::builtin() {
+  KindRegistry r;
+  r.add(makeAoaKind());
+  return r;
+}
+
+void KindRegistry::add(std::unique_ptr<ExperimentKind> kind) { kinds_.push_back(std::move(kind)); }
+
+const ExperimentKind& KindRegistry::get(const std::string& name, const std::string& location) const {
+  std::vector<std::string> names;
+  for (const auto& k : kinds_) {
+    if (k->name() == name) return *k;
+    names.push_back(k->name());
+  }
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  std::string msg = "unknown experiment kind '" + name + "'";
+  const std::string near = closestMatch(name, names);
+  if (!near.empty()) msg += "; did you mean " + near + "?";
+  msg += " (known: " + list + ")";
+  throw InputError(formatError(location, "kind", msg));
+}
+
+std::vector<const ExperimentKind*> KindRegistry::all() const {
+  std::vector<const ExperimentKind*> out;
+  for (const auto& k : kinds_) out.push_back(k.get());
+  return out;
+}
+
+std::string resolveRunPath(const RunRequest& request, const std::string& dotted, const std::string& path) {
+  if (path.empty() || path[0] == '/') return path;
+  if (request.origins.fromCommandLine(dotted)) return path;
+  return request.spec_dir + "/" + path;
+}
+
+}  // namespace leash::experiments

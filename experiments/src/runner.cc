@@ -1,0 +1,388 @@
+#include "leash/experiments/runner.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "leash/core/error.h"
+#include "leash/core/stopwatch.h"
+#include "leash/experiments/context.h"
+#include "leash/experiments/results_store.h"
+#include "leash/metrics/registry.h"
+#include "leash/metrics/seed_stats.h"
+
+namespace fs = std::filesystem;
+
+namespace leash::experiments {
+namespace {
+
+constexpr int kSchemaVersion = 1;
+
+struct Job {
+  std::size_t index = 0;
+  const ValidatedCase* vc = nullptr;
+  std::int64_t seed = 0;
+  std::string run_dir;
+};
+
+struct Finished {
+  Job job;
+  StoredRun run;
+};
+
+std::string fmtDuration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%02ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+class Progress {
+ public:
+  Progress(std::size_t total, bool bar) : total_(total), bar_(bar), start_(std::chrono::steady_clock::now()) {}
+  void update(std::size_t done, std::size_t failed, std::size_t running) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double remaining = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total_ - done) : NAN;
+    if (bar_) {
+      const int width = 28;
+      const int filled = total_ ? static_cast<int>(width * done / total_) : width;
+      std::string b(filled, '=');
+      if (filled < width) b += '>' + std::string(width - filled - 1, ' ');
+      std::fprintf(stderr, "\r[%s] %zu/%zu runs  %zu failed  %zu running  %s elapsed  %s left ", b.c_str(), done,
+                   total_, failed, running, fmtDuration(elapsed).c_str(), fmtDuration(remaining).c_str());
+      if (done == total_) std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    } else if (done == total_ || done * 10 / std::max<std::size_t>(total_, 1) != last_decile_) {
+      last_decile_ = done * 10 / std::max<std::size_t>(total_, 1);
+      std::fprintf(stderr, "leash: %zu/%zu runs done, %zu failed, %s elapsed\n", done, total_, failed,
+                   fmtDuration(elapsed).c_str());
+    }
+  }
+
+ private:
+  std::size_t total_;
+  bool bar_;
+  std::chrono::steady_clock::time_point start_;
+  std::size_t last_decile_ = 0;
+};
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error(path + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+// Executes one job in the current (child) process and writes run.json; never returns.
+[[noreturn]] void workerMain(const Job& job, const Spec& spec, const ExperimentKind& kind) {
+  const std::string log = job.run_dir + "/log.txt";
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    ::close(fd);
+  }
+  nlohmann::json result;
+  Stopwatch sw;
+  try {
+    RunRequest req;
+    req.experiment = spec.experiment;
+    req.case_name = job.vc->resolved.case_name;
+    req.variant = job.vc->resolved.variant;
+    req.seed = job.seed;
+    req.body = job.vc->resolved.body;
+    req.origins = job.vc->resolved.origins;
+    req.spec_dir = spec.dir;
+    req.run_dir = job.run_dir;
+    const MetricValues metrics = kind.run(req);
+    result["status"] = "ok";
+    result["metrics"] = nlohmann::json::object();
+    for (const auto& [k, v] : metrics)
+      if (std::isfinite(v)) result["metrics"][k] = v;
+  } catch (const std::exception& e) {
+    result["status"] = "failed";
+    result["error"] = e.what();
+    std::fprintf(stderr, "run failed: %s\n", e.what());
+  } catch (...) {
+    result["status"] = "failed";
+    result["error"] = "unknown exception";
+  }
+  result["cpu_s"] = sw.elapsedCpuS();
+  result["wall_s"] = sw.elapsedWallS();
+  try {
+    writeFileAtomic(job.run_dir + "/run.json", result.dump(2));
+  } catch (...) {
+    _exit(3);
+  }
+  std::fflush(stdout);
+  std::fflush(stderr);
+  _exit(0);
+}
+
+StoredRun collect(const Job& job, int wait_status, const std::string& started_at) {
+  StoredRun run;
+  run.case_name = job.vc->resolved.case_name;
+  run.variant = job.vc->resolved.variant;
+  run.seed = job.seed;
+  run.params_json = job.vc->typed_params.dump();
+  run.started_at = started_at;
+  run.run_dir = job.run_dir;
+  std::ifstream in(job.run_dir + "/run.json");
+  nlohmann::json j;
+  bool parsed = false;
+  if (in) {
+    try {
+      in >> j;
+      parsed = true;
+    } catch (...) {
+    }
+  }
+  if (!parsed) {
+    run.status = "failed";
+    if (WIFSIGNALED(wait_status))
+      run.error = "worker crashed with signal " + std::to_string(WTERMSIG(wait_status)) + " (" +
+                  strsignal(WTERMSIG(wait_status)) + "); see " + job.run_dir + "/log.txt";
+    else
+      run.error = "worker exited with code " + std::to_string(WEXITSTATUS(wait_status)) + " without a result";
+    return run;
+  }
+  run.status = j.value("status", "failed");
+  run.error = j.value("error", "");
+  run.cpu_s = j.value("cpu_s", 0.0);
+  run.wall_s = j.value("wall_s", 0.0);
+  if (j.contains("metrics"))
+    for (auto it = j["metrics"].begin(); it != j["metrics"].end(); ++it) run.metrics[it.key()] = it.value().get<double>();
+  return run;
+}
+
+nlohmann::json statsJson(const metrics::SeedStats& s) {
+  auto opt = [](const std::optional<double>& v) -> nlohmann::json { return v ? nlohmann::json(*v) : nlohmann::json(); };
+  nlohmann::json j{{"mean", opt(s.mean)}, {"std", opt(s.std)}, {"median", opt(s.median)}, {"p95", opt(s.p95)},
+                   {"min", opt(s.min)}, {"max", opt(s.max)}, {"n", s.n}};
+  nlohmann::json values = nlohmann::json::array();
+  for (const auto& v : s.values) values.push_back(opt(v));
+  j["values"] = values;
+  j["ci95"] = nlohmann::json::array({opt(s.ci95_lo), opt(s.ci95_hi)});
+  return j;
+}
+
+void prepareOutDir(const std::string& dir) {
+  if (fs::exists(dir)) {
+    if (!fs::is_directory(dir)) throw InputError(dir + ": output path exists and is not a folder");
+    const bool looks_like_results = fs::exists(fs::path(dir) / "summary.json") ||
+                                    fs::exists(fs::path(dir) / "results.sqlite") || fs::exists(fs::path(dir) / "runs");
+    if (!looks_like_results && !fs::is_empty(dir))
+      throw InputError(dir + ": output folder is not empty and holds no leash results; choose another --out");
+    // summary.json goes first, so an interrupted re-run never looks complete.
+    for (const char* name : {"summary.json", "results.sqlite", "results.sqlite-wal", "results.sqlite-shm"})
+      fs::remove(fs::path(dir) / name);
+    fs::remove_all(fs::path(dir) / "runs");
+    fs::remove_all(fs::path(dir) / "report");
+  }
+  fs::create_directories(dir);
+}
+
+}  // namespace
+
+std::string safeName(const std::string& s) {
+  std::string out = s;
+  for (char& c : out)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
+  return out.empty() ? "_" : out;
+}
+
+void parseShard(const std::string& text, int& index, int& count) {
+  const auto slash = text.find('/');
+  bool ok = slash != std::string::npos;
+  if (ok) {
+    try {
+      std::size_t a = 0, b = 0;
+      index = std::stoi(text.substr(0, slash), &a);
+      count = std::stoi(text.substr(slash + 1), &b);
+      ok = a == slash && b == text.size() - slash - 1 && count >= 1 && index >= 1 && index <= count;
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) throw InputError("--shard " + text + ": expected K/N with 1 <= K <= N");
+}
+
+std::vector<ValidatedCase> validateSpec(const Spec& spec, const KindRegistry& kinds) {
+  const ExperimentKind& kind = kinds.get(spec.kind, spec.origins.locate("kind"));
+  std::vector<ValidatedCase> out;
+  for (auto& rc : resolveCases(spec)) {
+    ValidatedCase vc;
+    try {
+      vc.typed_params = kind.validate(rc.body, rc.origins);
+    } catch (const InputError& e) {
+      const bool implicit = rc.case_name == "default" && rc.variant == "default";
+      throw InputError(std::string(e.what()) +
+                       (implicit ? "" : " (case " + rc.case_name + ", variant " + rc.variant + ")"));
+    }
+    vc.resolved = std::move(rc);
+    out.push_back(std::move(vc));
+  }
+  return out;
+}
+
+int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& options, std::ostream& out) {
+  const ExperimentKind& kind = kinds.get(spec.kind, spec.origins.locate("kind"));
+  const std::vector<ValidatedCase> cases = validateSpec(spec, kinds);  // bad input fails before any folder exists
+  const metrics::MetricRegistry registry = metrics::defaultRegistry();
+
+  const std::string dir = options.out_dir.empty() ? "results/" + safeName(spec.experiment) : options.out_dir;
+  const std::string shard = options.shard_count > 1
+                                ? std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count)
+                                : "";
+  const RunContext context = currentContext(options.command_line, shard);
+
+  // Expand and shard.
+  std::vector<Job> jobs;
+  std::size_t index = 0;
+  for (const auto& vc : cases) {
+    for (int s = 0; s < spec.seeds.count; ++s, ++index) {
+      if (static_cast<int>(index % options.shard_count) != options.shard_index - 1) continue;
+      Job j;
+      j.index = index;
+      j.vc = &vc;
+      j.seed = spec.seeds.start + s;
+      j.run_dir = dir + "/runs/" + safeName(vc.resolved.case_name) + "/" + safeName(vc.resolved.variant) + "/" +
+                  std::to_string(j.seed);
+      jobs.push_back(j);
+    }
+  }
+
+  prepareOutDir(dir);
+  const nlohmann::json resolved_spec = yamlToJson(spec.root);
+  {
+    std::ofstream(dir + "/spec.resolved.json") << resolved_spec.dump(2) << "\n";
+  }
+  ResultsStore store(dir + "/results.sqlite");
+  std::map<std::string, std::string> ctx;
+  const nlohmann::json cj = context.toJson();
+  for (auto it = cj.begin(); it != cj.end(); ++it) ctx[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
+  ctx["experiment"] = spec.experiment;
+  ctx["spec_json"] = resolved_spec.dump();
+  ctx["schema_version"] = std::to_string(kSchemaVersion);
+  store.setContext(ctx);
+
+  const int max_jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const bool bar = options.progress == 1 || (options.progress == -1 && isatty(STDERR_FILENO));
+  Progress progress(jobs.size(), bar);
+  std::map<pid_t, std::pair<Job, std::string>> running;
+  std::vector<Finished> finished;
+  std::size_t next = 0, failed = 0;
+  std::fflush(stdout);
+  std::fflush(stderr);
+  progress.update(0, 0, 0);
+  while (next < jobs.size() || !running.empty()) {
+    while (next < jobs.size() && static_cast<int>(running.size()) < max_jobs) {
+      const Job& job = jobs[next++];
+      fs::create_directories(job.run_dir);
+      const std::string started = isoTimeNow();
+      std::fflush(stdout);
+      std::fflush(stderr);
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("fork failed");
+      if (pid == 0) workerMain(job, spec, kind);
+      running.emplace(pid, std::make_pair(job, started));
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    Finished f{it->second.first, collect(it->second.first, status, it->second.second)};
+    running.erase(it);
+    if (f.run.status != "ok") ++failed;
+    store.addRun(f.run);
+    finished.push_back(std::move(f));
+    progress.update(finished.size(), failed, running.size());
+  }
+
+  // Summary: per (case, variant), metrics over seeds in seed order.
+  std::sort(finished.begin(), finished.end(), [](const Finished& a, const Finished& b) { return a.job.index < b.job.index; });
+  nlohmann::json summary;
+  summary["schema_version"] = kSchemaVersion;
+  summary["experiment"] = spec.experiment;
+  summary["spec"] = resolved_spec;
+  summary["context"] = context.toJson();
+  summary["cases"] = nlohmann::json::array();
+  nlohmann::json info = nlohmann::json::object();
+  std::set<std::string> unregistered;
+  for (const auto& vc : cases) {
+    std::vector<const Finished*> runs;
+    for (const auto& f : finished)
+      if (f.job.vc == &vc) runs.push_back(&f);
+    if (runs.empty()) continue;  // not in this shard
+    nlohmann::json c;
+    c["case"] = vc.resolved.case_name;
+    c["variant"] = vc.resolved.variant;
+    c["params"] = vc.resolved.params;
+    c["seeds"] = static_cast<int>(runs.size());
+    nlohmann::json seeds = nlohmann::json::array();
+    int failed_runs = 0;
+    std::set<std::string> names;
+    for (const auto* f : runs) {
+      seeds.push_back(f->job.seed);
+      if (f->run.status != "ok") ++failed_runs;
+      for (const auto& [k, v] : f->run.metrics) names.insert(k);
+    }
+    c["seed_values"] = seeds;
+    c["failed_runs"] = failed_runs;
+    c["metrics"] = nlohmann::json::object();
+    for (const auto& name : names) {
+      std::vector<std::optional<double>> values;
+      for (const auto* f : runs) {
+        auto it = f->run.metrics.find(name);
+        values.push_back(it == f->run.metrics.end() ? std::nullopt : std::optional<double>(it->second));
+      }
+      c["metrics"][name] = statsJson(metrics::summarizeSeeds(values));
+      if (const metrics::MetricInfo* mi = registry.find(name)) {
+        info[name] = {{"unit", mi->unit}, {"better", metrics::toString(mi->better)},
+                      {"aggregation", metrics::toString(mi->aggregation)}, {"description", mi->description},
+                      {"runtime", mi->runtime}};
+      } else {
+        unregistered.insert(name);
+      }
+    }
+    summary["cases"].push_back(c);
+  }
+  for (auto it = info.begin(); it != info.end(); ++it)
+    store.addMetricInfo(it.key(), (*it)["unit"], (*it)["better"], (*it)["aggregation"], (*it)["description"],
+                        (*it)["runtime"].get<bool>());
+  summary["metrics_info"] = info;
+  for (const auto& name : unregistered) std::fprintf(stderr, "leash: warning: metric %s is not registered\n", name.c_str());
+  writeFileAtomic(dir + "/summary.json", summary.dump(2) + "\n");
+
+  out << "leash: " << finished.size() << " runs, " << failed << " failed; summary: " << dir << "/summary.json\n";
+  if (failed > 0) {
+    for (const auto& f : finished)
+      if (f.run.status != "ok")
+        std::fprintf(stderr, "leash: failed run %s/%s/%lld: %s\n", f.run.case_name.c_str(), f.run.variant.c_str(),
+                     static_cast<long long>(f.run.seed), f.run.error.c_str());
+  }
+  return failed > 0 ? 1 : 0;
+}
+
+}  // namespace leash::experiments
