@@ -1,0 +1,1 @@
+leash_add_test(test_sim SOURCES test_rf_params.cc test_rf_simulator.cc DEPS leash::sim)
