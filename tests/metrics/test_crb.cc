@@ -89,6 +89,67 @@ TEST(Crb, ClosedFormMatchesNumericalFisherInformationAtEveryAzimuth) {
   }
 }
 
+// Independent check of the bound's constant: for one source the deterministic maximum-likelihood
+// estimate is the peak of a^H R a (the beamformer), whose large-T variance is CRB_sto (Stoica and
+// Nehorai 1989). Simulate it on the ideal UCA with a CW source of random phase per snapshot.
+double mlBearing(const std::vector<std::vector<std::complex<double>>>& x, int n) {
+  const auto power = [&](double phi) {
+    std::vector<std::complex<double>> a(n);
+    for (int i = 0; i < n; ++i) a[i] = std::polar(1.0, kKr * std::cos(phi - kTwoPi * i / n));
+    double p = 0;
+    for (const auto& snap : x) {
+      std::complex<double> y = 0;
+      for (int i = 0; i < n; ++i) y += std::conj(a[i]) * snap[i];
+      p += std::norm(y);
+    }
+    return p;
+  };
+  const int grid = 720;
+  double best = 0, best_p = -1;
+  for (int k = 0; k < grid; ++k) {
+    const double phi = kTwoPi * k / grid;
+    const double p = power(phi);
+    if (p > best_p) best_p = p, best = phi;
+  }
+  double lo = best - kTwoPi / grid, hi = best + kTwoPi / grid;  // golden-section refinement
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double c = hi - g * (hi - lo), d = lo + g * (hi - lo);
+  double pc = power(c), pd = power(d);
+  while (hi - lo > 1e-10) {
+    if (pc > pd) {
+      hi = d, d = c, pd = pc, c = hi - g * (hi - lo), pc = power(c);
+    } else {
+      lo = c, c = d, pc = pd, d = lo + g * (hi - lo), pd = power(d);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(Crb, MaximumLikelihoodVarianceReachesTheBound) {
+  Rng rng(7, "metrics/crb_ml");
+  const int T = 100, trials = 400;
+  for (double snr_db : {0.0, 10.0}) {
+    const double snr = dbToLin(snr_db);
+    double sum_sq = 0;
+    for (int trial = 0; trial < trials; ++trial) {
+      const double phi = rng.uniform(0, kTwoPi);
+      std::vector<std::vector<std::complex<double>>> x(T, std::vector<std::complex<double>>(kN));
+      for (auto& snap : x) {
+        const std::complex<double> s = std::polar(std::sqrt(snr), rng.uniform(0, kTwoPi));
+        for (int i = 0; i < kN; ++i) {
+          snap[i] = s * std::polar(1.0, kKr * std::cos(phi - kTwoPi * i / kN)) + rng.complexNormal(1.0);
+        }
+      }
+      const double e = angleDiff(mlBearing(x, kN), phi);
+      sum_sq += e * e;
+    }
+    const double mse = sum_sq / trials;
+    // 400 trials: the variance estimate has a relative std of sqrt(2 / 400) = 7 %.
+    EXPECT_NEAR(mse / crbStochasticRad2(kN, kKr, T, snr), 1.0, 0.25) << snr_db << " dB";
+    EXPECT_GT(mse / crbDeterministicRad2(kN, kKr, T, snr), 0.75) << snr_db << " dB";
+  }
+}
+
 TEST(Crb, RejectsBadArguments) {
   expectInvalidArgument([] { crbDeterministicRad2(2, kKr, 10, 1); },
                         "crbDeterministicRad2: ring_elements must be >= 3, got 2");
