@@ -24,19 +24,19 @@ _FALLBACK_INFO = {
     "aoa_abs_error_median_deg": ("deg", "lower", "median absolute bearing error"),
     "aoa_abs_error_p95_deg": ("deg", "lower", "95th percentile of the absolute bearing error"),
     "aoa_rmse_deg": ("deg", "lower", "root mean square bearing error"),
-    "aoa_outlier_rate": ("1", "lower", "fraction of estimates with |error| > 20 deg"),
-    "aoa_valid_rate": ("1", "higher", "fraction of cycles that produced a valid estimate"),
+    "aoa_outlier_rate": ("ratio", "lower", "fraction of estimates with |error| > 20 deg"),
+    "aoa_valid_rate": ("ratio", "higher", "fraction of cycles that produced a valid estimate"),
     "aoa_crb_deg": ("deg", "none", "square root of the Cramer-Rao bound of the configuration"),
-    "aoa_rmse_over_crb": ("1", "lower", "RMSE divided by sqrt(CRB)"),
+    "aoa_rmse_over_crb": ("ratio", "lower", "RMSE divided by sqrt(CRB) (1 = efficient)"),
     "aoa_bias_floor_mean_deg": ("deg", "lower", "mean |error| without noise over the full circle"),
     "aoa_bias_floor_max_deg": ("deg", "lower", "max |error| without noise over the full circle"),
-    "aoa_snapshots": ("1", "none", "effective snapshot count T per estimate"),
+    "aoa_snapshots": ("count", "none", "effective snapshot count T per estimate"),
     "aoa_snapshot_snr_db": ("dB", "none", "per-element SNR of one effective snapshot"),
-    "aoa_estimates": ("1", "none", "number of estimates"),
+    "aoa_estimates": ("count", "none", "number of estimates"),
     "runtime_aoa_p50_ms": ("ms", "lower", "median CPU time per estimator call"),
     "runtime_aoa_p95_ms": ("ms", "lower", "95th percentile CPU time per estimator call"),
     "runtime_aoa_max_ms": ("ms", "lower", "max CPU time per estimator call"),
-    "aoa_realtime_factor": ("1", "lower", "CPU seconds per simulated second (cores at real time)"),
+    "aoa_realtime_factor": ("x", "higher", "signal seconds processed per CPU second (> 1: faster than real time)"),
 }
 
 ARROWS = {"lower": "\u2193", "higher": "\u2191", "none": ""}
@@ -51,6 +51,7 @@ class MetricInfo:
     better: str  # "lower" | "higher" | "none"
     description: str
     runtime: bool
+    aggregation: str = "mean"  # how per-seed values combine into the headline: mean|median|max|min|sum
 
     @property
     def arrow(self):
@@ -64,7 +65,7 @@ class MetricInfo:
         """Unit as shown in a table; fractions are shown as percentages."""
         if self.is_rate and self.unit in ("1", "", "fraction", "ratio"):
             return "%"
-        return "" if self.unit == "1" else self.unit
+        return "" if self.unit in ("1", "count") else self.unit
 
     def fmt(self, value):
         """Format a value in this metric's display unit (rates as percent)."""
@@ -86,7 +87,19 @@ def metric_info(name, metrics_info):
         better = "none"
     description = given.get("description", description)
     runtime = given.get("runtime", name.startswith("runtime_") or name.endswith("realtime_factor"))
-    return MetricInfo(name, str(unit or ""), better, str(description or ""), bool(runtime))
+    aggregation = given.get("aggregation", "mean")
+    if aggregation not in ("mean", "median", "max", "min", "sum"):
+        aggregation = "mean"
+    return MetricInfo(name, str(unit or ""), better, str(description or ""), bool(runtime), aggregation)
+
+
+def headline(entry, info):
+    """The single number of `entry` (a CaseResult) for a metric under its aggregation, or None."""
+    if info.aggregation == "sum":
+        mean = entry.stat(info.name, "mean")
+        n = (entry.metrics.get(info.name) or {}).get("n")
+        return None if mean is None or not isinstance(n, int) else mean * n
+    return entry.stat(info.name, info.aggregation)
 
 
 def order_metrics(names, metrics_info):

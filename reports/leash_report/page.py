@@ -116,9 +116,9 @@ def statements_section(page, statements):
     if not statements:
         return
     page.section("statements", "What the numbers say")
-    page.add("<p>Generated from the means over seeds: a variant \"beats\" another when its mean is "
-             "better in the metric's direction, and the note says whether the 95 % confidence intervals "
-             "over seeds separate them.</p>")
+    page.add("<p>Generated from the numbers over seeds (the mean unless the metric registry names another "
+             "headline): a variant \"beats\" another when its value is better in the metric's direction, and "
+             "the note says whether the 95 % confidence intervals of the means over seeds separate them.</p>")
     items = "".join(f'<li class="statement" data-case="{esc(s.case)}" data-metric="{esc(s.metric)}" '
                     f'data-winner="{esc(s.winner or "")}">{esc(s.text)}</li>' for s in statements)
     page.add(f'<ul class="statements">{items}</ul>')
@@ -199,8 +199,9 @@ def metric_tables_section(page, results, tables):
     page.section("metrics", "Metrics per case")
     page.add("<p>Each cell: mean \u00b1 standard deviation over seeds, below it the 95 % confidence "
              "interval of the mean and the number of seeds n. \u2193 lower is better, \u2191 higher is better; "
-             "the better variant is <b>bold</b> on a green background (ties are not marked). Rates are "
-             "shown in percent.</p>")
+             "the better variant is <b>bold</b> on a green background (ties are not marked), compared on the "
+             "metric's headline (the mean, or the median / max / sum over seeds where the metric registry "
+             "says so; that value is then shown too). Rates are shown in percent.</p>")
     page.add('<div id="metric-tables">')
     for t in tables:
         page.section(f"case-{t.case}", f"case {t.case}", level=3)
@@ -231,9 +232,11 @@ def metric_tables_section(page, results, tables):
                     main += f" \u00b1 {info.fmt(std)}"
                 ci = (f"[{info.fmt(cell.ci95[0])}, {info.fmt(cell.ci95[1])}]" if cell.ci95 else "[\u2014]")
                 ci += f" n={cell.n}"
+                if info.aggregation != "mean" and cell.headline is not None:
+                    ci += f"; {info.aggregation} over seeds {info.fmt(cell.headline)}"
                 main = f"<b>{esc(main)}</b>" if cell.best else esc(main)
                 cls = "num best" if cell.best else "num"
-                cells.append(f'<td class="{cls}">{main}<span class="ci">{esc(ci)}</span></td>')
+                cells.append(f'<td class="{cls}">{main} <span class="ci">{esc(ci)}</span></td>')
             title = f' title="{esc(info.description)}"' if info.description else ""
             rows.append(f"<tr><td><code{title}>{esc(info.name)}</code></td><td>{esc(info.unit_label())}</td>"
                         f"<td>{esc(info.arrow)}</td>{''.join(cells)}</tr>")

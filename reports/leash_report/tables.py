@@ -6,7 +6,7 @@ import json
 import os
 from dataclasses import dataclass, field
 
-from .metrics import better_of, fmt_number, metric_info, order_metrics
+from .metrics import better_of, fmt_number, headline, metric_info, order_metrics
 from .results import InputError
 
 # Metrics the honest statements compare, in order, with the words used for them.
@@ -25,6 +25,7 @@ class Cell:
     ci95: tuple = None
     n: int = 0
     best: bool = False
+    headline: float = None  # the value under the metric's aggregation (== mean for "mean")
 
 
 @dataclass
@@ -58,8 +59,8 @@ def metric_tables(results):
                 stats = e.metrics.get(name) or {}
                 n = stats.get("n")
                 cells.append(Cell(e.stat(name, "mean"), e.stat(name, "std"), e.ci95(name),
-                                  n if isinstance(n, int) else 0))
-            for i in better_of([c.mean for c in cells], info.better):
+                                  n if isinstance(n, int) else 0, False, headline(e, info)))
+            for i in better_of([c.headline for c in cells], info.better):
                 cells[i].best = True
             rows.append(MetricRow(info, cells))
         tables.append(MetricTable(case, variants, rows,
@@ -198,7 +199,7 @@ def honest_statements(results):
             info = metric_info(metric, results.metrics_info)
             unit = info.unit_label()
             unit_text = f" {unit}" if unit else ""
-            values = [(v, results.entry(case, v).stat(metric, "mean")) for v in variants]
+            values = [(v, headline(results.entry(case, v), info)) for v in variants]
             present = [(v, x) for v, x in values if x is not None]
             absent = [v for v, x in values if x is None]
             if len(variants) < 2:

@@ -1,0 +1,6 @@
+# The report generator is Python (Debian's python3 + matplotlib + numpy): one unittest suite that
+# builds fixture results folders, renders them and checks the HTML, the PNGs and a golden table.
+add_test(NAME reports.smoke
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_report.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reports.smoke PROPERTIES TIMEOUT 300 LABELS "reports")

@@ -1,0 +1,344 @@
+#!/usr/bin/python3
+"""Smoke and content tests of reports/report.py on deterministic fixture results folders.
+
+    /usr/bin/python3 tests/reports/test_report.py                   # run
+    /usr/bin/python3 tests/reports/test_report.py --update-golden   # rewrite tests/reports/golden/*
+    (or LEASH_UPDATE_GOLDEN=1)
+
+Expected values are recomputed here from the fixture's run.json files, independently of the report code.
+"""
+
+import html.parser
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE = os.path.dirname(os.path.dirname(HERE))
+REPORT = os.path.join(SOURCE, "reports", "report.py")
+PYTHON = "/usr/bin/python3"
+GOLDEN_DIR = os.path.join(HERE, "golden")
+UPDATE_GOLDEN = os.environ.get("LEASH_UPDATE_GOLDEN") == "1"
+
+sys.path.insert(0, HERE)
+import make_fixture  # noqa: E402
+
+VOID = {"img", "meta", "br", "hr", "link", "input"}
+
+
+class Node:
+    def __init__(self, tag, attrs, parent):
+        self.tag, self.attrs, self.parent = tag, dict(attrs), parent
+        self.children = []
+
+    def text(self):
+        return "".join(c if isinstance(c, str) else c.text() for c in self.children)
+
+    def norm_text(self):
+        return re.sub(r"\s+", " ", self.text()).strip()
+
+    def iter(self, tag=None):
+        for c in self.children:
+            if isinstance(c, Node):
+                if tag is None or c.tag == tag:
+                    yield c
+                yield from c.iter(tag)
+
+    def has_class(self, name):
+        return name in self.attrs.get("class", "").split()
+
+
+class TreeBuilder(html.parser.HTMLParser):
+    """A minimal DOM of the report (which is well-formed HTML written by report.py)."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.root = Node("#root", {}, None)
+        self.cur = self.root
+
+    def handle_starttag(self, tag, attrs):
+        node = Node(tag, attrs, self.cur)
+        self.cur.children.append(node)
+        if tag not in VOID:
+            self.cur = node
+
+    def handle_endtag(self, tag):
+        node = self.cur
+        while node is not self.root and node.tag != tag:
+            node = node.parent
+        if node is not self.root:
+            self.cur = node.parent
+
+    def handle_data(self, data):
+        self.cur.children.append(data)
+
+
+def parse_html(path):
+    builder = TreeBuilder()
+    with open(path, encoding="utf-8") as handle:
+        builder.feed(handle.read())
+    return builder.root
+
+
+def run_report(results_dir, *extra):
+    return subprocess.run([PYTHON, REPORT, results_dir, *extra], capture_output=True, text=True, timeout=240)
+
+
+def per_seed_metric(root, case, variant, metric):
+    """Per-seed values of `metric` from the fixture's run.json files (successful runs only)."""
+    values = []
+    for seed in make_fixture.SEEDS:
+        with open(os.path.join(root, "runs", case, variant, str(seed), "run.json")) as handle:
+            run = json.load(handle)
+        if run["status"] == "ok":
+            values.append(run["metrics"][metric])
+    return values
+
+
+def mean(values):
+    return sum(values) / len(values)
+
+
+def first_number(text):
+    match = re.search(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?", text)
+    return float(match.group(0)) if match else None
+
+
+def metric_tables_extract(doc):
+    """Normalised text of every metric table: one line per row, cells joined by ' | ', the cells
+    marked best wrapped in *...*."""
+    lines = []
+    for table in doc.iter("table"):
+        if not table.has_class("metrics"):
+            continue
+        lines.append(f"## case {table.attrs.get('data-case')}")
+        for row in table.iter("tr"):
+            cells = []
+            for cell in row.children:
+                if isinstance(cell, Node) and cell.tag in ("td", "th"):
+                    text = cell.norm_text()
+                    cells.append(f"*{text}*" if cell.has_class("best") else text)
+            lines.append(" | ".join(cells))
+    return "\n".join(lines) + "\n"
+
+
+class AoaPaperReport(unittest.TestCase):
+    """Two cases x two variants x three seeds with per-run CSVs and one failed run."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="leash-report-test-")
+        cls.root = make_fixture.make_aoa_paper(os.path.join(cls.tmp, "aoa_paper"))
+        cls.proc = run_report(cls.root)
+        cls.index = os.path.join(cls.root, "report", "index.html")
+        cls.doc = parse_html(cls.index) if os.path.isfile(cls.index) else None
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def setUp(self):
+        self.assertEqual(self.proc.returncode, 0, f"report.py failed:\n{self.proc.stdout}\n{self.proc.stderr}")
+        self.assertIsNotNone(self.doc, "index.html was not written")
+
+    def by_id(self, ident):
+        return next((n for n in self.doc.iter() if n.attrs.get("id") == ident), None)
+
+    def test_prints_index_path_last(self):
+        self.assertEqual(self.proc.stdout.strip().splitlines()[-1], self.index)
+        self.assertEqual(self.proc.stderr.strip(), "")
+
+    def test_every_image_is_a_nonempty_png(self):
+        images = [img.attrs["src"] for img in self.doc.iter("img")]
+        # per case: histogram, error vs bearing, bias floor; plus the runtime bars
+        self.assertEqual(len(images), 7, images)
+        for src in images:
+            path = os.path.join(self.root, "report", src)
+            self.assertTrue(os.path.isfile(path), src)
+            with open(path, "rb") as handle:
+                head = handle.read(8)
+            self.assertEqual(head, b"\x89PNG\r\n\x1a\n", src)
+            self.assertGreater(os.path.getsize(path), 5000, src)
+        for figure in self.doc.iter("figure"):
+            self.assertTrue(any(c.tag == "figcaption" and len(c.norm_text()) > 40 for c in figure.iter()),
+                            "every figure has a caption")
+
+    def test_context_and_no_build_warning_for_release(self):
+        text = self.doc.norm_text()
+        self.assertIn(make_fixture.context("Release")["git_sha"], text)
+        self.assertIn("fixture-host", text)
+        self.assertIn("Fixture: paper AoA conditions", text)
+        self.assertIsNone(self.by_id("warn-build"))
+
+    def test_failed_run_is_listed_with_its_error(self):
+        banner = self.by_id("failed-runs")
+        self.assertIsNotNone(banner)
+        rows = [[c.norm_text() for c in r.iter("td")] for r in banner.iter("tr")]
+        rows = [r for r in rows if r]
+        case, variant, seed = make_fixture.FAILED
+        self.assertEqual(rows, [[case, variant, str(seed), make_fixture.FAILED_ERROR]])
+
+    def test_paper_table_has_paper_and_harness_numbers(self):
+        table = self.by_id("paper-table")
+        self.assertIsNotNone(table)
+        expected_paper = {("open_space", "aoa_error_mean_deg"): 3, ("open_space", "aoa_error_std_deg"): 11,
+                          ("elevated", "aoa_error_mean_deg"): 4, ("elevated", "aoa_error_std_deg"): 14,
+                          ("wall", "aoa_error_mean_deg"): 7, ("wall", "aoa_error_std_deg"): 27}
+        seen = set()
+        for row in table.iter("tr"):
+            key = (row.attrs.get("data-case"), row.attrs.get("data-metric"))
+            if key not in expected_paper:
+                continue
+            seen.add(key)
+            cells = {c.attrs.get("class", ""): c for c in row.iter("td")}
+            paper_cell = next(c for k, c in cells.items() if "paper-value" in k)
+            harness_cell = next(c for k, c in cells.items() if "harness-value" in k)
+            self.assertEqual(paper_cell.norm_text(), f"{expected_paper[key]} deg")
+            case, metric = key
+            if case == "elevated":  # the fixture has no elevated case
+                self.assertEqual(harness_cell.norm_text(), "\u2014")
+                continue
+            harness = mean(per_seed_metric(self.root, case, "paper", metric))
+            shown = first_number(harness_cell.norm_text())
+            self.assertAlmostEqual(shown, harness, delta=0.006 * abs(harness) + 1e-9,
+                                   msg=f"{key}: shown {shown}, expected {harness}")
+            row_text = row.norm_text()
+            if metric == "aoa_error_std_deg":
+                ratio = harness / expected_paper[key]
+                self.assertIn(f"{ratio:.2f}", row_text)
+                self.assertIn("yes" if 0.5 <= ratio <= 2 else "no", row_text)
+        self.assertEqual(seen, set(expected_paper))
+        self.assertIn("No harness results for paper case(s) elevated", self.doc.norm_text())
+
+    def test_honest_statements_pick_the_winner(self):
+        statements = {(li.attrs["data-case"], li.attrs["data-metric"]): li
+                      for li in self.doc.iter("li") if li.has_class("statement")}
+        for case in ("open_space", "wall"):
+            for metric in ("aoa_abs_error_p95_deg", "aoa_outlier_rate"):
+                values = {v: mean(per_seed_metric(self.root, case, v, metric)) for v in ("paper", "plain_music")}
+                winner = min(values, key=values.get)
+                loser = max(values, key=values.get)
+                li = statements[(case, metric)]
+                self.assertEqual(li.attrs["data-winner"], winner, li.norm_text())
+                self.assertTrue(li.norm_text().startswith(f"{winner} beats {loser} on {case}:"), li.norm_text())
+        p95 = statements[("open_space", "aoa_abs_error_p95_deg")].norm_text()
+        self.assertRegex(p95, r"^plain_music beats paper on open_space: p95 absolute error 0\.\d+ vs 2\.\d+ deg")
+
+    def test_better_variant_is_bold(self):
+        table = next(t for t in self.doc.iter("table") if t.has_class("metrics")
+                     and t.attrs.get("data-case") == "open_space")
+        rows = {r.children[0].norm_text(): r for r in table.iter("tr")
+                if r.children and isinstance(r.children[0], Node) and r.children[0].tag == "td"}
+        cells = [c for c in rows["aoa_abs_error_p95_deg"].iter("td")][3:]
+        self.assertEqual([c.has_class("best") for c in cells], [False, True])  # paper, plain_music
+        self.assertTrue(any(n.tag == "b" for n in cells[1].iter()))
+        cells = [c for c in rows["aoa_error_mean_deg"].iter("td")][3:]  # no direction: nothing bold
+        self.assertEqual([c.has_class("best") for c in cells], [False, False])
+        self.assertEqual(rows["aoa_abs_error_p95_deg"].iter("td").__next__().norm_text(), "aoa_abs_error_p95_deg")
+
+    def test_unknown_metric_is_in_the_table(self):
+        self.assertIn("beacon_clock_drift_ppm", metric_tables_extract(self.doc))
+
+    def test_metric_tables_match_golden(self):
+        extract = metric_tables_extract(self.doc)
+        golden = os.path.join(GOLDEN_DIR, "aoa_paper_metric_tables.txt")
+        if UPDATE_GOLDEN:
+            os.makedirs(GOLDEN_DIR, exist_ok=True)
+            with open(golden, "w", encoding="utf-8") as handle:
+                handle.write(extract)
+            self.skipTest(f"golden file rewritten: {golden}")
+        self.assertTrue(os.path.isfile(golden), f"{golden} missing; run with --update-golden")
+        with open(golden, encoding="utf-8") as handle:
+            self.assertEqual(extract, handle.read(),
+                             "metric tables changed; if intended, rerun with --update-golden and review the diff")
+
+
+class SnrSweepReport(unittest.TestCase):
+    """A summary-only SNR sweep from a Debug build and one shard."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="leash-report-test-")
+        cls.root = make_fixture.make_aoa_crb(os.path.join(cls.tmp, "aoa_crb"))
+        cls.proc = run_report(cls.root)
+        cls.index = os.path.join(cls.root, "report", "index.html")
+        cls.doc = parse_html(cls.index) if os.path.isfile(cls.index) else None
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_sweep_figure_and_banners(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        self.assertEqual(self.proc.stdout.strip().splitlines()[-1], self.index)
+        images = sorted(img.attrs["src"] for img in self.doc.iter("img"))
+        self.assertEqual(images, ["aoa_snr_sweep.png", "runtime_aoa.png"])
+        for src in images:
+            with open(os.path.join(self.root, "report", src), "rb") as handle:
+                self.assertEqual(handle.read(8), b"\x89PNG\r\n\x1a\n")
+        text = self.doc.norm_text()
+        self.assertIn("Not a Release build", text)
+        self.assertIn("shard 1/2", text)
+        self.assertNotIn("failed run", text)
+        # plain MUSIC follows the bound from 0 dB up in the fixture, the paper variant never does
+        self.assertIn("plain_music is within 2\u00d7\u221aCRB from 0 dB up", text)
+        self.assertIn("paper stays above 2\u00d7\u221aCRB even at 20 dB", text)
+        self.assertIn("T = 100 effective snapshots", text)
+
+
+class BadInput(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="leash-report-test-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def test_missing_summary(self):
+        proc = run_report(self.tmp)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn(f"{os.path.join(self.tmp, 'summary.json')}: not found", proc.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp, "report", "index.html")))
+
+    def test_invalid_json_names_line(self):
+        with open(os.path.join(self.tmp, "summary.json"), "w") as handle:
+            handle.write('{\n  "schema_version": 1,\n  "experiment": \n}\n')
+        proc = run_report(self.tmp)
+        self.assertEqual(proc.returncode, 2)
+        self.assertRegex(proc.stderr, r"summary\.json:4:1: invalid JSON")
+
+    def test_missing_field_and_unsupported_version(self):
+        path = os.path.join(self.tmp, "summary.json")
+        with open(path, "w") as handle:
+            json.dump({"schema_version": 1, "experiment": "x", "spec": {}, "cases": []}, handle)
+        proc = run_report(self.tmp)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("summary.json: missing required field 'context'", proc.stderr)
+        with open(path, "w") as handle:
+            json.dump({"schema_version": 7}, handle)
+        proc = run_report(self.tmp)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn("schema_version 7 is not supported", proc.stderr)
+
+    def test_corrupt_csv_is_a_warning_not_a_crash(self):
+        root = make_fixture.make_aoa_paper(os.path.join(self.tmp, "r"))
+        bad = os.path.join(root, "runs", "open_space", "paper", "2", "aoa_estimates.csv")
+        with open(bad, "a") as handle:
+            handle.write("1,2,3\n")
+        proc = run_report(root)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        doc = parse_html(os.path.join(root, "report", "index.html"))
+        self.assertIn(f"{bad}:", doc.norm_text())
+        self.assertIn("expected 7 fields", doc.norm_text())
+
+
+if __name__ == "__main__":
+    if "--update-golden" in sys.argv:
+        sys.argv.remove("--update-golden")
+        UPDATE_GOLDEN = True
+    unittest.main(verbosity=2)
