@@ -93,18 +93,22 @@ TEST(Crb, ClosedFormMatchesNumericalFisherInformationAtEveryAzimuth) {
 // estimate is the peak of a^H R a (the beamformer), whose large-T variance is CRB_sto (Stoica and
 // Nehorai 1989). Simulate it on the ideal UCA with a CW source of random phase per snapshot.
 double mlBearing(const std::vector<std::vector<std::complex<double>>>& x, int n) {
-  const auto power = [&](double phi) {
+  std::vector<std::complex<double>> r(static_cast<std::size_t>(n * n), 0.0);  // sum of x x^H
+  for (const auto& snap : x) {
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < n; ++k) r[i * n + k] += snap[i] * std::conj(snap[k]);
+    }
+  }
+  const auto power = [&](double phi) {  // a^H R a
     std::vector<std::complex<double>> a(n);
     for (int i = 0; i < n; ++i) a[i] = std::polar(1.0, kKr * std::cos(phi - kTwoPi * i / n));
-    double p = 0;
-    for (const auto& snap : x) {
-      std::complex<double> y = 0;
-      for (int i = 0; i < n; ++i) y += std::conj(a[i]) * snap[i];
-      p += std::norm(y);
+    std::complex<double> p = 0;
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < n; ++k) p += std::conj(a[i]) * r[i * n + k] * a[k];
     }
-    return p;
+    return p.real();
   };
-  const int grid = 720;
+  const int grid = 180;  // 2 deg; the main lobe is tens of degrees wide
   double best = 0, best_p = -1;
   for (int k = 0; k < grid; ++k) {
     const double phi = kTwoPi * k / grid;
