@@ -9,14 +9,29 @@ stdout line. Exit 0 on success, 2 on bad input (the message names the file and w
 """
 
 import argparse
+import atexit
 import os
+import shutil
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-if not os.access(os.environ.get("MPLCONFIGDIR", os.path.expanduser("~/.config/matplotlib")), os.W_OK):
-    os.environ["MPLCONFIGDIR"] = tempfile.mkdtemp(prefix="leash-mpl-")
+
+
+def _writable_config_dir():
+    """matplotlib needs a writable config/cache folder; use a temporary one (removed at exit) if
+    the user's is not writable, e.g. under a sandboxed CI user."""
+    path = os.environ.get("MPLCONFIGDIR") or os.path.expanduser("~/.config/matplotlib")
+    probe = path
+    while not os.path.exists(probe) and os.path.dirname(probe) != probe:
+        probe = os.path.dirname(probe)
+    if not os.access(probe, os.W_OK):
+        os.environ["MPLCONFIGDIR"] = tempfile.mkdtemp(prefix="leash-mpl-")
+        atexit.register(shutil.rmtree, os.environ["MPLCONFIGDIR"], True)
+
+
+_writable_config_dir()
 
 from leash_report import page as html_page  # noqa: E402
 from leash_report.figures import FigureMaker  # noqa: E402

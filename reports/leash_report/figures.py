@@ -62,17 +62,16 @@ class FigureMaker:
     # -- data access ------------------------------------------------------------------------
 
     def _errors(self, case, variant):
-        """Pooled (true bearing [0, 360), error) over seeds of the valid estimates, or None."""
+        """Pooled (true bearing [0, 360), error) over seeds of the scored estimates, or None."""
         tables = self.results.load_csv(case, variant, AOA_ESTIMATES_CSV)
         bearings, errors = [], []
         for _, t in tables:
             err, true = t.get("error_deg"), t.get("true_bearing_deg")
             if err is None or true is None:
                 continue
+            # Scored rows are those with an error value: the harness scores the filtered bearing
+            # whenever the truth is known, whatever the raw estimate's `valid` flag (as the metrics do).
             keep = np.isfinite(err) & np.isfinite(true)
-            valid = t.get("valid")
-            if valid is not None:
-                keep &= valid > 0.5
             bearings.append(np.mod(true[keep], 360.0))
             errors.append(err[keep])
         if not errors:
@@ -121,7 +120,7 @@ class FigureMaker:
             fig.tight_layout(rect=(0, 0.08 + 0.04 * ((len(labels) - 1) // 3), 1, 1))
             name = self._save(fig, f"aoa_error_hist_{slug(case)}.png")
             figures.append(Figure(name, f"{case}: error histogram",
-                                  f"Histogram of the filtered bearing error (valid estimates, all seeds pooled) "
+                                  f"Histogram of the filtered bearing error (every scored estimate, all seeds pooled) "
                                   f"per variant, as a fraction of that variant's estimates, log scale so that "
                                   f"tails show. Left: the core up to \u00b1{zoom:.0f}\u00b0 (values beyond are "
                                   f"piled into the edge bins). Right: the full circle; the shaded region beyond "
@@ -186,10 +185,10 @@ class FigureMaker:
             ax.set_yticks([-t for t in reversed(ticks)] + [0] + ticks)
             ax.set_yticklabels([f"{-t:g}" for t in reversed(ticks)] + ["0"] + [f"{t:g}" for t in ticks])
             ax.axhline(0, color="k", lw=0.8)
-            for sign in (-1, 1):
-                if top > OUTLIER_DEG:
+            if top > OUTLIER_DEG:
+                for sign in (-1, 1):
                     ax.axhline(sign * OUTLIER_DEG, color="k", ls="--", lw=0.8)
-            ax.plot([], [], color="k", ls="--", lw=0.8, label=f"\u00b1{OUTLIER_DEG:.0f}\u00b0 outlier threshold")
+                ax.plot([], [], color="k", ls="--", lw=0.8, label=f"\u00b1{OUTLIER_DEG:.0f}\u00b0 outlier threshold")
             if centres.size > 1:
                 ax.set_xlim(-15, 375)
             else:
@@ -263,7 +262,7 @@ class FigureMaker:
             ax.set_ylabel("noise-free bearing error [deg]")
             shown = case if not repeats else f"{case} (identical for {', '.join(repeats)})"
             ax.set_title(f"{shown}: bias floor without noise")
-            ax.legend(loc="upper right", framealpha=0.9)
+            ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=min(3, len(curves)), framealpha=0.9)
             name = self._save(fig, f"aoa_bias_floor_{slug(case)}.png")
             spread = " Shaded: the range over seeds (the per-seed array model differs)." if any_spread else ""
             same = f" The curves of {', '.join(repeats)} are identical and not drawn again." if repeats else ""

@@ -222,6 +222,8 @@ def honest_statements(results):
                 tied = [v for v, x in ranked if abs(x - best_x) <= tol]
                 text = (f"{' and '.join(tied)} tie on {case}: {words} "
                         f"{' vs '.join(info.fmt(x) for _, x in ranked)}{unit_text}.")
+                if absent:
+                    text += f" No value for {', '.join(absent)}."
                 statements.append(Statement(case, metric, None, text))
                 continue
             note = _ci_note(results, case, best_v, second_v, metric)

@@ -292,6 +292,65 @@ class SnrSweepReport(unittest.TestCase):
         self.assertIn("T = 100 effective snapshots", text)
 
 
+def stats(values):
+    return make_fixture.aggregate(values)
+
+
+class SparseResults(unittest.TestCase):
+    """Three variants, a single-variant case, null statistics, no metrics_info, an experiment without
+    paper values, and a moving beacon (continuous true bearings) in the CSVs."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="leash-report-test-")
+        cls.root = os.path.join(cls.tmp, "sparse")
+        os.makedirs(cls.root)
+        p95 = {"a": [3.0, 3.2], "b": [1.0, 1.1], "c": [2.0, 2.1]}
+        cases = [{"case": "moving", "variant": v, "params": {"scenario.path": ["circle", 2.0]}, "seeds": 2,
+                  "seed_values": [5, 6],
+                  "metrics": {"aoa_abs_error_p95_deg": stats(p95[v]),
+                              "aoa_outlier_rate": (stats([None, None]) if v == "c" else
+                                                   stats([0.01, 0.02] if v == "a" else [0.03, 0.04])),
+                              "leader_pos_rmse_m": stats([0.2, 0.3])}} for v in ("a", "b", "c")]
+        cases.append({"case": "solo", "variant": "a", "params": {}, "seeds": 1, "seed_values": [5],
+                      "metrics": {"aoa_abs_error_p95_deg": stats([4.0])}})
+        with open(os.path.join(cls.root, "summary.json"), "w") as handle:
+            json.dump({"schema_version": 1, "experiment": "no_paper_values", "spec": {},
+                       "context": make_fixture.context("Release"), "cases": cases}, handle)
+        for variant in ("a", "b"):
+            for seed in (5, 6):
+                run_dir = os.path.join(cls.root, "runs", "moving", variant, str(seed))
+                os.makedirs(run_dir)
+                with open(os.path.join(run_dir, "aoa_estimates.csv"), "w") as handle:
+                    handle.write("t_s,true_bearing_deg,estimate_deg,filtered_deg,error_deg,valid,runtime_ms\n")
+                    for i in range(300):
+                        true = (1.2 * i) % 360.0 - 180.0
+                        err = (1.0 if variant == "a" else 0.3) * math.sin(0.7 * i + seed)
+                        handle.write(f"{0.2 * i:.1f},{true:.2f},{true + err:.3f},{true + err:.3f},{err:.4f},1,\n")
+        cls.proc = run_report(cls.root)
+        cls.index = os.path.join(cls.root, "report", "index.html")
+        cls.doc = parse_html(cls.index) if os.path.isfile(cls.index) else None
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_renders_and_says_what_it_can(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        statements = {(li.attrs["data-case"], li.attrs["data-metric"]): li.norm_text()
+                      for li in self.doc.iter("li") if li.has_class("statement")}
+        self.assertTrue(statements[("moving", "aoa_abs_error_p95_deg")].startswith(
+            "b is best on moving: p95 absolute error 1.05 deg, vs c 2.05, a 3.10 deg"))
+        self.assertIn("No value for c.", statements[("moving", "aoa_outlier_rate")])
+        self.assertTrue(statements[("moving", "aoa_outlier_rate")].startswith("a beats b on moving"))
+        self.assertEqual(statements[("solo", "aoa_abs_error_p95_deg")],
+                         "Only a ran on solo: p95 absolute error 4 deg.")
+        self.assertIsNone(next((n for n in self.doc.iter() if n.attrs.get("id") == "paper-table"), None))
+        self.assertIn("leader_pos_rmse_m", metric_tables_extract(self.doc))
+        images = sorted(img.attrs["src"] for img in self.doc.iter("img"))
+        self.assertEqual(images, ["aoa_error_hist_moving.png", "aoa_error_vs_bearing_moving.png"])
+
+
 class BadInput(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="leash-report-test-")
