@@ -6,7 +6,8 @@
 ///
 /// Errors are `wrap(estimate - truth)` in degrees in [-180, 180), so an estimate of 179 deg for a
 /// truth of -179 deg is an error of -2 deg. Statistics are linear (not circular) over these wrapped
-/// errors, which is what "mean error" and "std" mean in the paper's table.
+/// errors (the same as circular statistics while errors stay well inside +-180 deg; an outlier near
+/// 180 deg counts with its wrapped sign).
 
 #include <string>
 #include <utility>
