@@ -14,10 +14,13 @@ constexpr double kPiD = 3.14159265358979323846;
 
 // One block: radius and angle from one 64-bit word per sample, then vectorised log/sqrt/sin/cos.
 void block(Rng& rng, float sigma, std::size_t n, float* re, float* im, float* u1, float* u2) {
+  constexpr float kScale = static_cast<float>(1.0 / kTwoPow32);
+  constexpr float kAngleScale = static_cast<float>(2.0 * kPiD / kTwoPow32);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint64_t w = rng.nextU64();
-    u1[i] = static_cast<float>((static_cast<double>(w >> 32) + 0.5) / kTwoPow32);
-    u2[i] = static_cast<float>((static_cast<double>(w & 0xffffffffULL) + 0.5) / kTwoPow32 * 2.0 * kPiD - kPiD);
+    // Signed 64-bit -> float is one instruction; the +0.5 keeps u1 > 0 (log finite).
+    u1[i] = (static_cast<float>(static_cast<std::int64_t>(w >> 32)) + 0.5f) * kScale;
+    u2[i] = static_cast<float>(static_cast<std::int64_t>(w & 0xffffffffULL)) * kAngleScale - static_cast<float>(kPiD);
   }
   using Arr = Eigen::Map<Eigen::ArrayXf>;
   Arr a1(u1, static_cast<Eigen::Index>(n)), a2(u2, static_cast<Eigen::Index>(n));
