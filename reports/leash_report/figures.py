@@ -248,9 +248,14 @@ class FigureMaker:
             for variant, (grid, stack) in curves.items():
                 colour = self.colours[variant]
                 mean = np.nanmean(stack, axis=0)
-                ax.plot(grid, mean, color=colour, lw=1.6,
-                        label=f"{variant} (mean |bias| {np.nanmean(np.abs(mean)):.2f}\u00b0, "
-                              f"max {np.nanmax(np.abs(mean)):.2f}\u00b0)")
+                abs_mean = mean
+                if grid.size and grid[0] < 1e-9:  # close the circle: 360 deg is 0 deg
+                    grid = np.append(grid, 360.0)
+                    stack = np.hstack([stack, stack[:, :1]])
+                    mean = np.append(mean, mean[0])
+                ax.plot(grid, mean, color=colour, lw=1.6, marker="o" if grid.size <= 40 else None, ms=4,
+                        label=f"{variant} (mean |bias| {np.nanmean(np.abs(abs_mean)):.2f}\u00b0, "
+                              f"max {np.nanmax(np.abs(abs_mean)):.2f}\u00b0)")
                 if stack.shape[0] > 1 and np.nanmax(np.ptp(stack, axis=0)) > 1e-9:
                     any_spread = True
                     ax.fill_between(grid, np.nanmin(stack, axis=0), np.nanmax(stack, axis=0),
@@ -260,12 +265,13 @@ class FigureMaker:
             ax.set_xticks(np.arange(0, 361, 45))
             ax.set_xlabel("true bearing [deg, counter-clockwise from the robot's +x]")
             ax.set_ylabel("noise-free bearing error [deg]")
-            shown = case if not repeats else f"{case} (identical for {', '.join(repeats)})"
+            shown = case if not repeats else f"{case} (same for {', '.join(repeats)})"
             ax.set_title(f"{shown}: bias floor without noise")
             ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=min(3, len(curves)), framealpha=0.9)
             name = self._save(fig, f"aoa_bias_floor_{slug(case)}.png")
             spread = " Shaded: the range over seeds (the per-seed array model differs)." if any_spread else ""
-            same = f" The curves of {', '.join(repeats)} are identical and not drawn again." if repeats else ""
+            same = (f" The curves of {', '.join(repeats)} are the same (within 0.001\u00b0) and not drawn again."
+                    if repeats else "")
             figures.append(Figure(name, f"{case}: bias floor",
                                   f"Deterministic estimator error with noise switched off, over the full circle "
                                   f"of true bearings (aoa_bias.csv), mean over seeds per variant.{spread} "
@@ -309,9 +315,10 @@ class FigureMaker:
                     continue
                 xs.append(by_case[case])
                 rmse.append(value)
-                ci = e.ci95("aoa_rmse_deg")
-                lo.append(value - ci[0] if ci else 0.0)
-                hi.append(ci[1] - value if ci else 0.0)
+                # min-max over seeds: always positive on the log axis (a t-interval of 3 seeds often is not)
+                smin, smax = e.stat("aoa_rmse_deg", "min"), e.stat("aoa_rmse_deg", "max")
+                lo.append(max(0.0, value - smin) if smin is not None else 0.0)
+                hi.append(max(0.0, smax - value) if smax is not None else 0.0)
                 bound = e.stat("aoa_crb_deg")
                 if bound is not None and crb_unit.replace(" ", "") in ("deg^2", "deg2"):
                     bound = math.sqrt(bound)
@@ -396,7 +403,7 @@ class FigureMaker:
         t_caption = (f"T = {next(iter(t_values)):.0f} effective snapshots per estimate at every point"
                      if t_common else "the effective snapshot count T is written under each point")
         figures = [Figure(name, "RMSE against the Cramer-Rao bound",
-                          f"Left: RMSE over seeds (error bars: 95 % CI) and the square root of the Cramer-Rao "
+                          f"Left: RMSE, mean over seeds (error bars: min to max over seeds), and the square root of the Cramer-Rao "
                           f"bound against {key}, log scale; {t_caption}, and the per-snapshot SNR (after slot "
                           f"averaging and the reference product) is written under each bound point. Right: "
                           f"RMSE / \u221aCRB; where it leaves 1 the estimator enters its threshold region. "
@@ -489,7 +496,8 @@ def _same_curves(a, b):
         return False
     for v in a:
         (ga, sa), (gb, sb) = a[v], b[v]
-        if ga.shape != gb.shape or not np.allclose(ga, gb) or not np.allclose(np.nanmean(sa, axis=0),
-                                                                             np.nanmean(sb, axis=0)):
+        # equal within the CSV's print precision (the harness writes about 6 significant digits)
+        if ga.shape != gb.shape or not np.allclose(ga, gb) or not np.allclose(
+                np.nanmean(sa, axis=0), np.nanmean(sb, axis=0), rtol=1e-4, atol=1e-3, equal_nan=True):
             return False
     return True

@@ -76,6 +76,10 @@ def header(page, results):
             ("started at", ctx.get("started_at", ""))]
     if ctx.get("shard"):
         rows.append(("shard", ctx["shard"]))
+    standard = {"git_sha", "build_type", "host", "started_at", "shard"}
+    for key, value in ctx.items():  # whatever else the harness records (cpu, cores, command, ...)
+        if key not in standard and isinstance(value, (str, int, float)) and not isinstance(value, bool):
+            rows.append((key.replace("_", " "), value))
     seeds = sorted({c.seeds for c in results.cases})
     rows += [("cases", ", ".join(results.case_names)), ("variants", ", ".join(results.variant_names)),
              ("seeds per case", ", ".join(map(str, seeds))),
@@ -93,6 +97,9 @@ def banners(page, results):
                  f"<p>These results come from a <b>{esc(build or 'unknown')}</b> build. Accuracy metrics "
                  "are still valid, but runtime numbers are not representative; re-run from a Release "
                  "build before quoting them.</p></div>")
+    if not results.cases:
+        page.add('<div class="banner warn" id="no-cases"><h2>No cases</h2><p>summary.json lists no '
+                 "cases: nothing ran (or this shard received no jobs).</p></div>")
     failed = results.failed_runs()
     if failed:
         rows = "".join(f"<tr><td>{esc(c)}</td><td>{esc(v)}</td><td>{esc('' if s is None else s)}</td>"
