@@ -1,0 +1,24 @@
+#pragma once
+/// @file covariance.h
+/// Correlation matrices of the snapshot matrix Y (N elements x T snapshots).
+
+#include <Eigen/Core>
+
+namespace leash::aoa {
+
+/// Sample covariance R = (1/T) sum_j y[j] y[j]^H (N x N, Hermitian). `R` must already be N x N.
+void sampleCovariance(const Eigen::MatrixXcd& Y, Eigen::MatrixXcd& R);
+
+/// Cyclic (lag) correlation C = 1/(T - lag) sum_{j < T - lag} y[j] y[j + lag]^H (N x N).
+///
+/// The dual-channel cyclic MUSIC idea (IEEE 8695705; Gardner's cyclic correlation): after the
+/// tone front end each snapshot is the beacon term s a (s the same in every sub-block, because the
+/// mix-down at the beacon tone and the product with the reference remove the tone's rotation and the
+/// LO phase) plus noise terms that are independent between disjoint sub-blocks. Correlating sub-block
+/// j with sub-block j + lag therefore keeps |s|^2 a a^H while every noise product has zero mean,
+/// so unlike R there is no noise floor sigma^2 I; the same holds for any signal that is not
+/// coherent with the beacon over one lag. C is not Hermitian: take its subspace from an SVD.
+/// Requires T > lag (else C is set to zero). `C` must already be N x N.
+void cyclicCorrelation(const Eigen::MatrixXcd& Y, int lag, Eigen::MatrixXcd& C);
+
+}  // namespace leash::aoa

@@ -1,0 +1,103 @@
+#include "leash/aoa/music.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "leash/core/angles.h"
+
+namespace leash::aoa {
+
+BearingGrid::BearingGrid(double step_deg) {
+  if (!(step_deg > 0) || step_deg > 180)
+    throw std::invalid_argument("BearingGrid: step_deg must be in (0, 180], got " + std::to_string(step_deg));
+  size_ = std::max(2, static_cast<int>(std::lround(360.0 / step_deg)));
+  step_rad_ = kTwoPi / size_;
+}
+
+std::vector<double> BearingGrid::anglesRad() const {
+  std::vector<double> out(size_);
+  for (int i = 0; i < size_; ++i) out[i] = angle(i);
+  return out;
+}
+
+UcaManifold::UcaManifold(const ArrayGeometry& geometry, double carrier_frequency_hz) {
+  const int ne = static_cast<int>(geometry.p_AE.size());
+  const int ref = geometry.reference_element;
+  if (ref < 0 || ref >= ne) throw std::invalid_argument("UcaManifold: reference_element is not an element index");
+  const double k = kTwoPi * carrier_frequency_hz / kSpeedOfLight;
+  kx_.resize(ne - 1);
+  ky_.resize(ne - 1);
+  int row = 0;
+  for (int e = 0; e < ne; ++e) {
+    if (e == ref) continue;
+    const Eigen::Vector3d d = geometry.p_AE[e] - geometry.p_AE[ref];
+    kx_(row) = k * d.x();
+    ky_(row) = k * d.y();
+    ++row;
+  }
+}
+
+void UcaManifold::steering(double phi, Eigen::VectorXcd& a) const {
+  const double c = std::cos(phi), s = std::sin(phi);
+  for (int n = 0; n < kx_.size(); ++n) a(n) = std::polar(1.0, kx_(n) * c + ky_(n) * s);
+}
+
+void ulaSteering(double phi, Eigen::VectorXcd& v) {
+  const int s = static_cast<int>(v.size());
+  const double c0 = -0.5 * (s - 1);
+  for (int i = 0; i < s; ++i) v(i) = std::polar(1.0, (c0 + i) * phi);
+}
+
+NoiseSubspace::NoiseSubspace(int dim, int num_sources, bool hermitian)
+    : dim_(dim), k_(num_sources), hermitian_(hermitian) {
+  if (num_sources < 1 || num_sources >= dim)
+    throw std::invalid_argument("NoiseSubspace: need 1 <= num_sources < " + std::to_string(dim) + ", got " +
+                                std::to_string(num_sources));
+  if (hermitian)
+    eig_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>(dim);
+  else
+    svd_ = Eigen::JacobiSVD<Eigen::MatrixXcd>(dim, dim, Eigen::ComputeFullU);
+  en_ = Eigen::MatrixXcd::Zero(dim, dim - num_sources);
+  for (int i = 0; i < dim - num_sources; ++i) en_(num_sources + i, i) = 1.0;
+}
+
+bool NoiseSubspace::compute(const Eigen::MatrixXcd& m) {
+  if (!m.allFinite()) return false;
+  if (m.cwiseAbs2().sum() <= 0) return false;
+  if (hermitian_) {
+    eig_.compute(m, Eigen::ComputeEigenvectors);
+    if (eig_.info() != Eigen::Success) return false;
+    en_ = eig_.eigenvectors().leftCols(dim_ - k_);
+  } else {
+    svd_.compute(m, Eigen::ComputeFullU);
+    en_ = svd_.matrixU().rightCols(dim_ - k_);
+  }
+  return true;
+}
+
+Eigen::VectorXd NoiseSubspace::values() const {
+  return hermitian_ ? Eigen::VectorXd(eig_.eigenvalues()) : Eigen::VectorXd(svd_.singularValues());
+}
+
+double musicCost(const Eigen::MatrixXcd& en, const Eigen::VectorXcd& a, Eigen::VectorXcd& work) {
+  work.noalias() = en.adjoint() * a;
+  return work.squaredNorm() / a.squaredNorm();
+}
+
+void musicSpectrumDb(const Eigen::MatrixXcd& en, const Eigen::MatrixXcd& a_grid, const Eigen::VectorXd& a_norm2,
+                     Eigen::MatrixXcd& work, std::vector<double>& out_db) {
+  work.noalias() = en.adjoint() * a_grid;
+  const int g = static_cast<int>(a_grid.cols());
+  for (int i = 0; i < g; ++i) {
+    const double den = std::max(work.col(i).squaredNorm(), 1e-30 * a_norm2(i));
+    out_db[i] = 10.0 * std::log10(a_norm2(i) / den);
+  }
+}
+
+int argmax(const std::vector<double>& v) {
+  if (v.empty()) return -1;
+  return static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+}
+
+}  // namespace leash::aoa

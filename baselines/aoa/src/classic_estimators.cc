@@ -1,0 +1,133 @@
+#include "leash/baselines/aoa/classic_estimators.h"
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <Eigen/Cholesky>
+
+#include "leash/aoa/covariance.h"
+#include "leash/aoa/music.h"
+#include "leash/aoa/music_estimator.h"
+#include "leash/aoa/snapshots.h"
+#include "leash/core/angles.h"
+
+namespace leash::baselines::aoa {
+namespace {
+
+using leash::aoa::Estimate;
+using leash::aoa::EstimatorParams;
+using leash::aoa::SensorSetup;
+
+// Golden-section tolerance of the peak refinement [rad].
+constexpr double kRefineTolRad = 1e-7;
+
+/// Bartlett or MVDR on the product-front-end sample covariance.
+class BeamformerEstimator : public leash::aoa::Estimator {
+ public:
+  enum class Kind { kBartlett, kMvdr };
+
+  BeamformerEstimator(const EstimatorParams& params, const SensorSetup& setup, Kind kind)
+      : params_((params.validate(), params)),
+        kind_(kind),
+        layout_(setup.geometry, setup.schedule, params.snapshots_per_slot),
+        grid_(params.grid_step_deg),
+        uca_(setup.geometry, setup.carrier_frequency_hz),
+        ldlt_(layout_.ringElements()) {
+    if (!(setup.carrier_frequency_hz > 0) || !std::isfinite(setup.carrier_frequency_hz))
+      throw std::invalid_argument("SensorSetup: carrier_frequency_hz must be > 0");
+    const int n = layout_.ringElements();
+    y_ = Eigen::MatrixXcd::Zero(n, params.snapshots_per_slot);
+    r_ = Eigen::MatrixXcd::Zero(n, n);
+    a_.resize(n);
+    x_.resize(n);
+    a_grid_.resize(n, grid_.size());
+    for (int i = 0; i < grid_.size(); ++i) {
+      uca_.steering(grid_.angle(i), a_);
+      a_grid_.col(i) = a_;
+    }
+    spectrum_db_.assign(grid_.size(), 0.0);
+  }
+
+  Estimate estimate(const AoaCycle& cycle) override {
+    leash::aoa::checkCycle(cycle, layout_);
+    leash::aoa::productSnapshots(cycle, layout_, y_);
+    leash::aoa::sampleCovariance(y_, r_);
+    if (!r_.allFinite() || !(r_.trace().real() > 0)) return Estimate{};
+    if (kind_ == Kind::kMvdr) {
+      const double load = params_.diagonal_loading * r_.trace().real() / r_.rows();
+      r_.diagonal().array() += load;
+      ldlt_.compute(r_);
+      if (ldlt_.info() != Eigen::Success) return Estimate{};
+    }
+    for (int i = 0; i < grid_.size(); ++i) {
+      a_ = a_grid_.col(i);
+      spectrum_db_[i] = 10.0 * std::log10(std::max(power(), 1e-300));
+    }
+    const int best = leash::aoa::argmax(spectrum_db_);
+    const double step = grid_.stepRad();
+    auto f = [&](double phi) {
+      uca_.steering(phi, a_);
+      return power();
+    };
+    const double phi = leash::aoa::goldenSectionMaximize(f, grid_.angle(best) - step, grid_.angle(best) + step,
+                                                         kRefineTolRad);
+    Estimate e;
+    e.valid = true;
+    e.bearing_rad = wrapToPi(phi);
+    e.peak_db = 10.0 * std::log10(std::max(f(phi), 1e-300));
+    return e;
+  }
+
+  const std::vector<double>& lastSpectrumDb() const override { return spectrum_db_; }
+  std::vector<double> spectrumGridRad() const override { return grid_.anglesRad(); }
+  std::string name() const override { return kind_ == Kind::kBartlett ? "bartlett" : "mvdr"; }
+
+ private:
+  // Spectrum at the steering vector in a_ (linear power).
+  double power() {
+    const double norm2 = a_.squaredNorm();
+    if (kind_ == Kind::kBartlett) {
+      x_.noalias() = r_ * a_;
+      return a_.dot(x_).real() / norm2;
+    }
+    x_ = ldlt_.solve(a_);
+    return norm2 / std::max(a_.dot(x_).real(), 1e-300);
+  }
+
+  EstimatorParams params_;
+  Kind kind_;
+  leash::aoa::SnapshotLayout layout_;
+  leash::aoa::BearingGrid grid_;
+  leash::aoa::UcaManifold uca_;
+  Eigen::LDLT<Eigen::MatrixXcd> ldlt_;
+  Eigen::MatrixXcd y_, r_, a_grid_;
+  Eigen::VectorXcd a_, x_;
+  std::vector<double> spectrum_db_;
+};
+
+}  // namespace
+
+void registerBaselineEstimators(leash::aoa::EstimatorRegistry& r) {
+  r.add("plain_music",
+        "the paper's baseline: element-space MUSIC, product front end (eq. 1), sample covariance "
+        "(front_end / correlation / smoothing are ignored)",
+        [](const EstimatorParams& p, const SensorSetup& s) -> std::unique_ptr<leash::aoa::Estimator> {
+          EstimatorParams q = p;
+          q.front_end = leash::aoa::FrontEnd::kProduct;
+          q.correlation = leash::aoa::Correlation::kSample;
+          q.smoothing = leash::aoa::Smoothing::kNone;
+          q.bias_correction = false;
+          return std::make_unique<leash::aoa::MusicEstimator>(q, s, "plain_music");
+        });
+  r.add("bartlett", "delay-and-sum (Bartlett) beamformer on the product-front-end sample covariance",
+        [](const EstimatorParams& p, const SensorSetup& s) -> std::unique_ptr<leash::aoa::Estimator> {
+          return std::make_unique<BeamformerEstimator>(p, s, BeamformerEstimator::Kind::kBartlett);
+        });
+  r.add("mvdr", "Capon / MVDR beamformer (diagonally loaded) on the product-front-end sample covariance",
+        [](const EstimatorParams& p, const SensorSetup& s) -> std::unique_ptr<leash::aoa::Estimator> {
+          return std::make_unique<BeamformerEstimator>(p, s, BeamformerEstimator::Kind::kMvdr);
+        });
+}
+
+}  // namespace leash::baselines::aoa

@@ -1,0 +1,9 @@
+leash_add_test(test_aoa
+  SOURCES
+    synth.cc
+    test_estimator_params.cc
+    test_median_filter.cc
+    test_phase_mode.cc
+    test_snapshots.cc
+    test_music.cc
+  DEPS leash::aoa)
