@@ -9,8 +9,10 @@
 ///   forced: the spec's front_end / correlation / smoothing / num_modes / whiten / bias_correction
 ///   fields are ignored.
 /// - `bartlett`: delay-and-sum beamformer, P(phi) = a^H R a / (a^H a).
-/// - `mvdr`: Capon's minimum-variance distortionless response, P(phi) = 1 / (a^H (R + d I)^-1 a) with
-///   d = diagonal_loading * trace(R) / N.
+/// - `mvdr`: Capon's minimum-variance distortionless response, P(phi) = a^H a / (a^H (R + d I)^-1 a)
+///   with d = diagonal_loading * trace(R) / N.
+/// Both spectra use the unit-norm steering vector a / ||a||, so for R = P a0 a0^H the peaks are P N
+/// (Bartlett) and P N + d (MVDR); peak_db = 10 log10 of the refined peak.
 /// For bartlett and mvdr the same fields are ignored too; they use snapshots_per_slot, grid_step_deg
 /// and (mvdr) diagonal_loading.
 
