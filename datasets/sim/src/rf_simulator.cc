@@ -228,6 +228,8 @@ void RfSimulator::checkBeaconPosition(const Eigen::Vector3d& p_AB) const {
   for (std::size_t e = 0; e < true_geometry_.p_AE.size(); ++e)
     if ((true_geometry_.p_AE[e] - p_AB).norm() < kMinElementDistanceM)
       throw std::invalid_argument("RfSimulator: beacon position is within 1 mm of element " + std::to_string(e));
+  if (p_AB.norm() < kMinElementDistanceM)
+    throw std::invalid_argument("RfSimulator: beacon position is within 1 mm of the array centre");
 }
 
 bool RfSimulator::chainValid(const Eigen::Vector3d& p_AE, const Eigen::Vector3d& p_AB,
@@ -418,7 +420,8 @@ AoaCycle RfSimulator::simulateCycle(const Eigen::Vector3d& p_AB, TimeNs t) {
   renderTone(theta0, kTwoPi * tone_hz_ / fs, pn_ptr, tone_.data(), total, phase_, scratch_);
 
   // Switching instants (fractional samples): slot k starts at k * slot + jitter.
-  std::vector<double> sw(slots + 1);
+  std::vector<double>& sw = switch_samples_;
+  sw.resize(slots + 1);
   sw[0] = next_first_jitter_;
   for (int k = 1; k <= slots; ++k) sw[k] = static_cast<double>(k) * rx.slot_samples + drawJitter();
   next_first_jitter_ = sw[slots] - static_cast<double>(total);
@@ -444,7 +447,7 @@ AoaCycle RfSimulator::simulateCycle(const Eigen::Vector3d& p_AB, TimeNs t) {
       }
     }
     if (ip.center_offset_hz != 0.0) {
-      std::vector<std::complex<float>> shift(total);
+      std::vector<std::complex<float>>& shift = white_;  // the white samples are no longer needed
       renderTone(kTwoPi * frac(ip.center_offset_hz * nsToSeconds(t)), kTwoPi * ip.center_offset_hz / fs, nullptr,
                  shift.data(), total, phase_, scratch_);
       for (int n = 0; n < total; ++n) interference_[n] *= shift[n];

@@ -348,6 +348,26 @@ TEST(RfSimulator, HardwareDrawsArePerSeed) {
   EXPECT_NE(a.toneFrequencyHz(), c.toneFrequencyHz());
 }
 
+TEST(RfSimulator, PropagationUsesTheTrueElementPositions) {
+  RfScenarioParams p = idealWithSnr(20.0);
+  p.hardware.position_error_std_m = 0.005;
+  RfSimulator sim(p, kSeed);
+  const TdmSchedule s = sim.schedule();
+  const Eigen::Vector3d p_AB = sim.beaconPosition(0.8);
+  const AoaCycle c = sim.simulateCycleNoiseFree(p_AB);
+  const double k = wavenumber(p);
+  const auto& truth = sim.trueGeometry().p_AE;
+  const auto& nominal = sim.nominalGeometry().p_AE;
+  double worst_nominal = 0.0;
+  for (int n = 0; n < 8; ++n) {
+    const double measured = std::arg(slotProduct(c, s, n));
+    EXPECT_NEAR(angleDiff(measured, k * ((p_AB - truth[8]).norm() - (p_AB - truth[n]).norm())), 0.0, 1e-4);
+    worst_nominal = std::max(
+        worst_nominal, std::abs(angleDiff(measured, k * ((p_AB - nominal[8]).norm() - (p_AB - nominal[n]).norm()))));
+  }
+  EXPECT_GT(worst_nominal, 0.05);  // 5 mm errors are ~0.26 rad of phase: the estimator's model is wrong
+}
+
 TEST(RfSimulator, ZeroErrorsGiveTheNominalArray) {
   const RfScenarioParams p = idealWithSnr(20.0);
   RfSimulator sim(p, 99);

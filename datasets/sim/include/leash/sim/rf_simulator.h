@@ -83,7 +83,7 @@ class RfSimulator {
 
   /// One full noisy TDM cycle starting at time `t` with the beacon at `p_AB` (frame A, metres).
   /// Channel gains are cached for the last position. Throws std::invalid_argument if the beacon is
-  /// within 1 mm of an element.
+  /// within 1 mm of an element or of the array centre (or not finite).
   AoaCycle simulateCycle(const Eigen::Vector3d& p_AB, TimeNs t);
   /// The same cycle without receiver noise, phase noise, switch jitter, interferer or the per-seed CFO
   /// draw (tone at tone_offset_hz + cfo_hz, starting with phase 0, t_ns = 0); multipath, hardware
@@ -167,6 +167,7 @@ class RfSimulator {
   std::vector<std::complex<float>> white_;
   std::vector<double> phase_;
   std::vector<double> pn_;
+  std::vector<double> switch_samples_;
   std::vector<float> scratch_;
 };
 
