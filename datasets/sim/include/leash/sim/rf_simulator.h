@@ -95,9 +95,11 @@ class RfSimulator {
   double directPathSnrDb(const Eigen::Vector3d& p_AB) const;
   /// Complex channel gain of every element (index as in trueGeometry) for a beacon at p_AB, in output
   /// units (noise E|n|^2 = 1): sum over paths, then mutual coupling, then per-element gain/phase errors.
+  /// Throws std::invalid_argument for a bad beacon position (as simulateCycle).
   std::vector<std::complex<double>> channelGains(const Eigen::Vector3d& p_AB) const;
   /// The propagation paths from a beacon at p_AB to `element` (true geometry), before coupling and
-  /// hardware errors. Throws std::out_of_range for a bad element index.
+  /// hardware errors. Throws std::out_of_range for a bad element index, std::invalid_argument for a
+  /// bad beacon position.
   std::vector<RfPath> propagationPaths(const Eigen::Vector3d& p_AB, int element) const;
   /// Scatterer positions drawn for this seed, frame A [m].
   const std::vector<Eigen::Vector3d>& scattererPositions() const { return p_AS_; }
