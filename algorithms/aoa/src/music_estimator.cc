@@ -70,7 +70,7 @@ MusicEstimator::MusicEstimator(const EstimatorParams& params, const SensorSetup&
       throw ParamError("num_sources", "expected num_sources < " + std::to_string(dim_) + " (the ring elements), got " +
                                           std::to_string(params_.num_sources));
   }
-  if (params_.front_end == FrontEnd::kTone) tone_.emplace(layout_.cycleSamples());
+  if (params_.front_end == FrontEnd::kTone) tone_.emplace(layout_.cycleSamples(), params_.tone_fft_samples);
   subspace_.emplace(dim_, params_.num_sources, params_.correlation == Correlation::kSample);
   y_ = Eigen::MatrixXcd::Zero(n, t);
   z_ref_ = Eigen::MatrixXcd::Zero(n, t);

@@ -1,5 +1,6 @@
 #include "leash/aoa/tone.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -15,12 +16,12 @@ struct ToneOffsetEstimator::Impl {
   std::vector<std::complex<float>> out;
 };
 
-ToneOffsetEstimator::ToneOffsetEstimator(int samples_available) : impl_(std::make_unique<Impl>()) {
-  if (samples_available < 4)
-    throw std::invalid_argument("ToneOffsetEstimator: need at least 4 samples, got " +
-                                std::to_string(samples_available));
+ToneOffsetEstimator::ToneOffsetEstimator(int samples_available, int max_fft_size)
+    : impl_(std::make_unique<Impl>()) {
+  const int limit = std::min(samples_available, max_fft_size);
+  if (limit < 4) throw std::invalid_argument("ToneOffsetEstimator: need at least 4 samples, got " + std::to_string(limit));
   fft_size_ = 1;
-  while (fft_size_ * 2 <= samples_available) fft_size_ *= 2;
+  while (fft_size_ * 2 <= limit) fft_size_ *= 2;
   impl_->in.assign(fft_size_, {});
   impl_->out.assign(fft_size_, {});
   impl_->fft.fwd(impl_->out, impl_->in);  // builds and caches the plan

@@ -1,5 +1,6 @@
 leash_add_test(test_aoa
   SOURCES
+    alloc_counter.cc
     synth.cc
     test_estimator_params.cc
     test_median_filter.cc

@@ -75,7 +75,7 @@ TEST(EstimatorParams, EveryFieldIsVisitedWithADocLine) {
   EstimatorParams p;
   CountFields c;
   p.visit(c);
-  EXPECT_EQ(c.n, 17);
+  EXPECT_EQ(c.n, 18);
 }
 
 TEST(EstimatorRegistry, MakesMusicAndNamesTheKnownOnesForAnUnknownType) {

@@ -1,28 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include "leash/aoa/estimator.h"
 #include "leash/aoa/music_estimator.h"
 #include "leash/core/angles.h"
+#include "alloc_counter.h"
 #include "synth.h"
-
-// Counts heap allocations so the test can check that estimate() does not allocate.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace leash::aoa {
 namespace {
@@ -283,11 +269,15 @@ TEST(MusicEstimator, PaperEstimateDoesNotAllocate) {
   const AoaCycle cyc = test::synthesize(c, rng);
   MusicEstimator est(EstimatorParams{}, test::setupOf(c));
   est.estimate(cyc);
-  const long before = g_allocations.load();
+  const long before = test::allocationCount();
   const Estimate e = est.estimate(cyc);
-  const long after = g_allocations.load();
+  const long after = test::allocationCount();
   EXPECT_TRUE(e.valid);
   EXPECT_EQ(after - before, 0);
+  // The counter does see allocations.
+  const long c0 = test::allocationCount();
+  auto v = std::make_unique<std::vector<double>>(16);
+  EXPECT_GE(test::allocationCount() - c0, 2);
 }
 
 }  // namespace

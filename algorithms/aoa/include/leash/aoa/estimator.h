@@ -75,6 +75,7 @@ struct EstimatorParams {
   double tone_search_max_hz = 450e3;
   int cyclic_lag = 1;
   bool tone_slot_reference = true;
+  int tone_fft_samples = 2048;
   double min_bessel_magnitude = 0.05;
   double bias_table_step_deg = 0.5;
   double diagonal_loading = 1e-3;
@@ -115,6 +116,10 @@ struct EstimatorParams {
             "tone front end: one reference value per slot (mean over its usable samples) instead of one per "
             "sub-block; cuts the interferer term common to both channels and the reference noise by "
             "snapshots_per_slot");
+    v.field("tone_fft_samples", tone_fft_samples,
+            "tone front end: reference samples (from the cycle start; rounded down to a power of two, at most "
+            "the cycle) whose FFT locates the tone; 2048 gives ~0.5 kHz bins at 1 MS/s, refined far below",
+            params::atLeast(16));
     v.field("cyclic_lag", cyclic_lag, "lag of the cyclic correlation in sub-blocks (cyclic only)",
             params::atLeast(1));
     v.field("min_bessel_magnitude", min_bessel_magnitude,

@@ -15,9 +15,9 @@ namespace leash::aoa {
 /// Preallocates in the constructor; `estimate` does not allocate.
 class ToneOffsetEstimator {
  public:
-  /// FFT over the first fft_size samples; fft_size = the largest power of two <= samples_available.
-  /// Throws std::invalid_argument if samples_available < 4.
-  explicit ToneOffsetEstimator(int samples_available);
+  /// FFT over the first fft_size samples; fft_size = the largest power of two <= min(samples_available,
+  /// max_fft_size). Throws std::invalid_argument if that is < 4.
+  explicit ToneOffsetEstimator(int samples_available, int max_fft_size = 1 << 30);
   ~ToneOffsetEstimator();
   ToneOffsetEstimator(ToneOffsetEstimator&&) noexcept;
   ToneOffsetEstimator& operator=(ToneOffsetEstimator&&) noexcept;
