@@ -13,6 +13,9 @@ SnapshotLayout::SnapshotLayout(const ArrayGeometry& geometry, const TdmSchedule&
   if (geometry.reference_element < 0 || geometry.reference_element >= num_elements)
     throw std::invalid_argument("geometry: reference_element " + std::to_string(geometry.reference_element) +
                                 " is not an element index (" + std::to_string(num_elements) + " elements)");
+  if (schedule.reference_element != geometry.reference_element)
+    throw std::invalid_argument("schedule: reference_element " + std::to_string(schedule.reference_element) +
+                                " differs from the geometry's " + std::to_string(geometry.reference_element));
   if (num_elements - 1 < 3)
     throw std::invalid_argument("geometry: expected at least 3 ring elements, got " +
                                 std::to_string(num_elements - 1));

@@ -205,6 +205,10 @@ TEST(MusicEstimator, ForwardBackwardSmoothingBeatsPlainMusicOnAStrongCoherentRef
   EXPECT_LT(paper.outlier_rate, 0.01);
   EXPECT_LT(paper.p95_deg, 25);
   EXPECT_LT(paper.rms_deg, 0.5 * plain.rms_deg);
+  // With a weaker reflection (0.6) plain MUSIC is the more accurate one. reference/aoa.md: plain
+  // 2.6 std / 5.2 p95, FB 6.3 / 13.3 deg; measured here: plain 3.1 rms / 6.8 p95, paper 5.6 / 11.1.
+  const auto w = wallErrors(0.6, {baselineParams(), EstimatorParams{}});
+  EXPECT_LT(w[0].p95_deg, w[1].p95_deg);
 }
 
 TEST(MusicEstimator, ToneFrontEndRejectsAWidebandInterfererTheProductFrontEndDoesNot) {

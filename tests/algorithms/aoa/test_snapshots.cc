@@ -42,6 +42,9 @@ TEST(SnapshotLayout, RejectsSchedulesThatDoNotSwitchEveryRingElementOnce) {
   s.sequence = {0, 1, 2, 3, 4, 5, 6, 9};
   EXPECT_EQ(layoutError(s), "sequence: element 9 does not exist (9 elements)");
   s = TdmSchedule();
+  s.reference_element = 7;
+  EXPECT_EQ(layoutError(s), "schedule: reference_element 7 differs from the geometry's 8");
+  s = TdmSchedule();
   s.slot_samples = 70;
   EXPECT_EQ(layoutError(s), "snapshots_per_slot: 8 sub-blocks do not fit in the 6 usable samples of a slot");
 }

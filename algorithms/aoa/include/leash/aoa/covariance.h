@@ -18,6 +18,9 @@ void sampleCovariance(const Eigen::MatrixXcd& Y, Eigen::MatrixXcd& R);
 /// j with sub-block j + lag therefore keeps |s|^2 a a^H while every noise product has zero mean,
 /// so unlike R there is no noise floor sigma^2 I; the same holds for any signal that is not
 /// coherent with the beacon over one lag. C is not Hermitian: take its subspace from an SVD.
+/// What it cannot remove is a term with a non-zero mean in y itself: a wideband interferer seen by
+/// both channels leaves E[z_0 conj(z_1)] = (P_I / B) h_I,e conj(h_I,ref) in every sub-block; the
+/// tone front end's slot reference (toneSnapshots) shrinks that term by another factor T.
 /// Requires T > lag (else C is set to zero). `C` must already be N x N.
 void cyclicCorrelation(const Eigen::MatrixXcd& Y, int lag, Eigen::MatrixXcd& C);
 

@@ -23,7 +23,7 @@ namespace leash::aoa {
 class SnapshotLayout {
  public:
   /// Throws std::invalid_argument if the schedule is invalid, the geometry has fewer than 3 ring
-  /// elements or a bad reference index, a ring element is not switched in exactly one slot of the
+  /// elements or a bad reference index (or one that differs from the schedule's), a ring element is not switched in exactly one slot of the
   /// sequence, the sequence names the reference or an unknown element, or a sub-block would be empty.
   SnapshotLayout(const ArrayGeometry& geometry, const TdmSchedule& schedule, int snapshots_per_slot);
 
