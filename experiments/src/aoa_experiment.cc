@@ -282,6 +282,14 @@ void AoaKind::record(const RunRequest& req, const std::string& out_dir) const {
   header.sample_rate_hz = p.scenario.receiver.sample_rate_hz;
   header.schedule = sim.schedule();
   header.geometry = sim.nominalGeometry();
+  {
+    // Samples are in units of the noise standard deviation; leave headroom for multipath (coherent sum of
+    // up to ~2x the direct path), the interferer and 5 sigma of noise so ci16 never clips.
+    const double snr_lin = std::pow(10.0, sim.directPathSnrDb(sim.beaconPosition(0.0)) / 10.0);
+    const double inr_lin = p.scenario.interferer.enabled ? std::pow(10.0, p.scenario.interferer.inr_db / 10.0) : 0.0;
+    const double peak = 2.5 * std::sqrt(snr_lin) + 4.0 * std::sqrt(inr_lin) + 5.0;
+    header.ci16_scale = 32767.0 / peak;
+  }
   header.cycle_interval_s = 1.0 / p.protocol.rate_hz;
   header.description = "leash record: experiment " + req.experiment + ", case " + req.case_name + ", seed " +
                        std::to_string(req.seed) + "; one TDM cycle per " + params::formatNumber(1.0 / p.protocol.rate_hz) +

@@ -41,13 +41,6 @@ std::string scalarOr(const YAML::Node& n, const std::string& fallback) {
   return n.IsDefined() && n.IsScalar() ? n.Scalar() : fallback;
 }
 
-std::vector<std::string> mapKeys(const YAML::Node& n) {
-  std::vector<std::string> keys;
-  if (n.IsMap())
-    for (const auto& kv : n) keys.push_back(kv.first.Scalar());
-  return keys;
-}
-
 [[noreturn]] void failAt(const std::string& loc, const std::string& field, const std::string& msg) {
   throw InputError(formatError(loc, field, msg));
 }

@@ -155,6 +155,14 @@ double productSnapshotSnr(double per_sample_snr_lin, int block_samples) {
   return block_samples * s * s / (2.0 * s + 1.0);
 }
 
+double rawSnapshotSnr(double per_sample_snr_lin, int block_samples) {
+  if (!(per_sample_snr_lin > 0.0) || !std::isfinite(per_sample_snr_lin))
+    throw std::invalid_argument("rawSnapshotSnr: per_sample_snr_lin must be > 0, got " + internal::str(per_sample_snr_lin));
+  if (block_samples < 1)
+    throw std::invalid_argument("rawSnapshotSnr: block_samples must be >= 1, got " + internal::str(block_samples));
+  return 0.5 * block_samples * per_sample_snr_lin;
+}
+
 AoaBound switchedArrayCrb(int ring_elements, double radius_m, double carrier_hz, double per_sample_snr_db,
                           int usable_samples_per_slot, int snapshots_per_slot, int cycles_per_estimate) {
   const std::string w = "switchedArrayCrb: ";
@@ -181,7 +189,7 @@ AoaBound switchedArrayCrb(int ring_elements, double radius_m, double carrier_hz,
   const double kr = kTwoPi * radius_m * carrier_hz / kSpeedOfLight;
   const int block = usable_samples_per_slot / snapshots_per_slot;
   const double s = std::pow(10.0, per_sample_snr_db / 10.0);
-  const double snr = productSnapshotSnr(s, block);
+  const double snr = rawSnapshotSnr(s, block);
   AoaBound b;
   b.snapshots = static_cast<double>(snapshots_per_slot) * cycles_per_estimate;
   b.snapshot_snr_db = 10.0 * std::log10(snr);

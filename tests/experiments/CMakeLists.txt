@@ -3,3 +3,5 @@ leash_add_test(test_experiments
   DEPS leash::experiments)
 add_dependencies(test_experiments leash)
 target_compile_definitions(test_experiments PRIVATE LEASH_EXE="$<TARGET_FILE:leash>")
+add_test(NAME experiments.shipped_specs_schema
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_shipped_specs.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})

@@ -87,7 +87,7 @@ TEST(Cli, BadInputExitsTwoWithTheMessage) {
   const std::string bad = writeSpec("bad.yaml", "experiment: x\nkind: aoa\nscenario:\n  noise:\n    snr_db: 500\n");
   r = leash("validate " + bad);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.out, "leash: " + bad + ":5: scenario.noise.snr_db: expected a number in [-60, 100], got 500\n");
+  EXPECT_EQ(r.out, "leash: " + bad + ":5: scenario.noise.snr_db: expected a number in [-100, 200], got 500\n");
   const std::string kind = writeSpec("kind.yaml", "experiment: x\nkind: aao\n");
   r = leash("validate " + kind);
   EXPECT_EQ(r.code, 2);

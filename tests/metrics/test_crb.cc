@@ -214,13 +214,13 @@ TEST(ProductSnapshotSnr, MonteCarloMatchesFormula) {
 
 TEST(SwitchedArrayCrb, PaperArray) {
   // r = 0.0817 m, 2.4 GHz, 0 dB per sample, 960 usable samples per slot in 4 sub-blocks of 240,
-  // 10 cycles per estimate: T = 40 snapshots of SNR 240 * 1 / 3 = 80 (19.03 dB).
+  // 10 cycles per estimate: T = 40 snapshots of raw-data SNR 240 * 1 / 2 = 120 (20.8 dB).
   const AoaBound b = switchedArrayCrb(8, 0.0817, 2.4e9, 0.0, 960, 4, 10);
   EXPECT_DOUBLE_EQ(b.snapshots, 40.0);
-  EXPECT_NEAR(b.snapshot_snr_db, 10.0 * std::log10(80.0), 1e-12);
+  EXPECT_NEAR(b.snapshot_snr_db, 10.0 * std::log10(120.0), 1e-12);
   const double kr = kTwoPi * 0.0817 * 2.4e9 / kSpeedOfLight;
   EXPECT_NEAR(kr, 4.105, 0.01);
-  EXPECT_NEAR(b.crb_rad2, 1.0 / (40.0 * 8.0 * kr * kr * 80.0), 1e-18);
+  EXPECT_NEAR(b.crb_rad2, 2.0 / (8.0 * kr * kr * 9600.0 * 1.0), 1e-18);  // L = 10 cycles x 960 samples
   EXPECT_NEAR(crbDeg(b), rad2deg(std::sqrt(b.crb_rad2)), 1e-15);
   // Samples that do not fill a whole sub-block are unused.
   const AoaBound r = switchedArrayCrb(8, 0.0817, 2.4e9, 0.0, 963, 4, 10);
@@ -243,6 +243,16 @@ TEST(SwitchedArrayCrb, PaperArray) {
   const auto all = toNamedValues(s, b);
   EXPECT_EQ(all.back().first, "aoa_rmse_over_crb");
   EXPECT_NEAR(all.back().second, 2.0, 1e-12);
+}
+
+TEST(SwitchedArrayCrb, RawSnapshotSnrBoundsTheProduct) {
+  // The raw-data SNR B s / 2 is never below the product's B s^2 / (2 s + 1), and equal at high SNR.
+  for (double s : {0.01, 0.1, 1.0, 10.0, 1e4}) {
+    EXPECT_GE(rawSnapshotSnr(s, 64), productSnapshotSnr(s, 64)) << s;
+  }
+  EXPECT_NEAR(rawSnapshotSnr(1e4, 64) / productSnapshotSnr(1e4, 64), 1.0, 1e-4);
+  expectInvalidArgument([] { rawSnapshotSnr(0.0, 4); }, "rawSnapshotSnr: per_sample_snr_lin must be > 0, got 0");
+  expectInvalidArgument([] { rawSnapshotSnr(1.0, 0); }, "rawSnapshotSnr: block_samples must be >= 1, got 0");
 }
 
 TEST(SwitchedArrayCrb, RejectsBadArguments) {

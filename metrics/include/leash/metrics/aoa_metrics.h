@@ -115,22 +115,34 @@ struct AoaBound {
   double snapshot_snr_db = 0;  ///< aoa_snapshot_snr_db: per-element SNR of one effective snapshot [dB]
 };
 
+/// Effective SNR of one sub-block of B samples of the raw two-channel data about the ring element's
+/// phase relative to the reference, when the common phase of each slot is unknown (LO phase noise,
+/// switching jitter: the reason the paper needs the reference channel). The ring and the reference
+/// channel each measure a phase with variance 1 / (2 B s) (deterministic CRB of the phase of a tone
+/// of known amplitude in white noise); their difference has variance 1 / (B s), i.e. the information
+/// of a coherent snapshot of SNR B s / 2. This is no larger than productSnapshotSnr (equal in the
+/// high-SNR limit), because it bounds every front end, including those that filter at the tone
+/// before multiplying (which avoid the product's squaring loss at low SNR).
+/// Throws std::invalid_argument "rawSnapshotSnr: per_sample_snr_lin must be > 0, got S" or
+/// "rawSnapshotSnr: block_samples must be >= 1, got B".
+double rawSnapshotSnr(double per_sample_snr_lin, int block_samples);
+
 /// The CRB of one estimate of the switched 8+1 array (reference/aoa.md): each TDM slot keeps
 /// `usable_samples_per_slot` samples (after the settle time), split into `snapshots_per_slot`
 /// consecutive sub-blocks of B = floor(usable_samples_per_slot / snapshots_per_slot) samples (the
-/// remainder is unused); each sub-block's reference product is one element of one snapshot. One
-/// cycle visits every ring element once, so an estimate over `cycles_per_estimate` cycles has
-/// T = snapshots_per_slot * cycles_per_estimate snapshots, each of SNR productSnapshotSnr(s, B).
+/// remainder is unused); each sub-block is one element of one snapshot. One cycle visits every ring
+/// element once, so an estimate over `cycles_per_estimate` cycles has T = snapshots_per_slot *
+/// cycles_per_estimate snapshots, each of the effective SNR rawSnapshotSnr(s, B) = B s / 2.
 /// Returned is the deterministic CRB of those T snapshots on an ideal coherent UCA with
-/// k r = 2 pi radius_m carrier_hz / c.
+/// k r = 2 pi radius_m carrier_hz / c: CRB = 2 / (N (k r)^2 L s) with L = T B the samples of each
+/// element used.
 ///
 /// Why deterministic: a CW beacon's snapshot amplitude is a fixed (unknown) constant, not a
 /// Gaussian process, so the conditional model is the matching one; it is also the smaller bound,
-/// so `aoa_rmse_over_crb` is never flattered. Assumptions: in-plane source, equal per-sample SNR
-/// `per_sample_snr_db` on the ring and the reference channel, the product noise treated as white
-/// Gaussian of the variance above (it is non-Gaussian for small B), no switching jitter, no
-/// multipath. It bounds estimators that consume these product snapshots; an estimator that also
-/// used the reference channel's samples between slots could in principle do better.
+/// so `aoa_rmse_over_crb` is never flattered. Why the raw-data SNR and not productSnapshotSnr: the
+/// bound must hold for every front end (the tone front end beats the product's bound below 0 dB).
+/// Assumptions: in-plane source, equal per-sample SNR `per_sample_snr_db` on the ring and the
+/// reference channel, an unknown common phase per slot, known tone frequency, no multipath.
 /// Throws std::invalid_argument naming the argument ("switchedArrayCrb: snapshots_per_slot must be in
 /// [1, usable_samples_per_slot = U], got K", "radius_m must be > 0", "carrier_hz must be > 0",
 /// "cycles_per_estimate must be >= 1", "usable_samples_per_slot must be >= 1"), and as

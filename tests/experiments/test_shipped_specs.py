@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""Runs every shipped spec (experiments/specs/*.yaml) in a reduced form and validates its summary.json
+against the results schema. The schema is the repository's copy (experiments/schemas/); when the
+shared original is present (../shared/schemas/), the copy must equal it.
+
+Usage: test_shipped_specs.py LEASH_EXE SOURCE_DIR
+"""
+import glob
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import jsonschema
+
+LEASH, SRC = sys.argv[1], sys.argv[2]
+SCHEMA = os.path.join(SRC, "experiments", "schemas", "summary.schema.json")
+SHARED = os.path.join(SRC, "..", "shared", "schemas", "summary.schema.json")
+# Small enough for CI, large enough that every metric is computed (two seeds for the interval).
+REDUCE = ["--seeds", "2", "--set", "protocol.duration_s=1", "--set", "protocol.bias_floor_step_deg=90",
+          "--no-progress"]
+
+
+class ShippedSpecs(unittest.TestCase):
+    def test_schema_copy_matches_shared(self):
+        if not os.path.exists(SHARED):
+            self.skipTest("../shared/schemas absent (fresh clone): nothing to compare")
+        with open(SCHEMA) as a, open(SHARED) as b:
+            self.assertEqual(json.load(a), json.load(b))
+
+    def test_every_spec_output_matches_schema(self):
+        with open(SCHEMA) as f:
+            schema = json.load(f)
+        specs = sorted(glob.glob(os.path.join(SRC, "experiments", "specs", "*.yaml")))
+        self.assertGreater(len(specs), 0)
+        for spec in specs:
+            with self.subTest(spec=os.path.basename(spec)), tempfile.TemporaryDirectory() as out:
+                r = subprocess.run([LEASH, "run", spec, "--out", out] + REDUCE, capture_output=True, text=True)
+                self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+                with open(os.path.join(out, "summary.json")) as f:
+                    summary = json.load(f)
+                jsonschema.validate(summary, schema)
+                self.assertGreater(len(summary["cases"]), 0)
+                for case in summary["cases"]:
+                    self.assertEqual(case["failed_runs"], 0, case["case"])
+                    for name, stats in case["metrics"].items():
+                        self.assertIn(name, summary["metrics_info"], name)
+                        self.assertEqual(len(stats["values"]), case["seeds"], name)
+
+
+if __name__ == "__main__":
+    unittest.main(argv=sys.argv[:1])
