@@ -41,6 +41,8 @@ class BeamformerEstimator : public leash::aoa::Estimator {
     r_ = Eigen::MatrixXcd::Zero(n, n);
     a_.resize(n);
     x_.resize(n);
+    m_.resize(n, n);
+    work_.resize(n, grid_.size());
     a_grid_.resize(n, grid_.size());
     for (int i = 0; i < grid_.size(); ++i) {
       uca_.steering(grid_.angle(i), a_);
@@ -60,9 +62,19 @@ class BeamformerEstimator : public leash::aoa::Estimator {
       ldlt_.compute(r_);
       if (ldlt_.info() != Eigen::Success) return Estimate{};
     }
+    // Grid: M = R (Bartlett) or (R + d I)^-1 (MVDR), then a^H M a for all grid vectors in one product.
+    if (kind_ == Kind::kMvdr) {
+      m_.setIdentity();
+      ldlt_.solveInPlace(m_);
+    } else {
+      m_ = r_;
+    }
+    work_.noalias() = m_ * a_grid_;
     for (int i = 0; i < grid_.size(); ++i) {
-      a_ = a_grid_.col(i);
-      spectrum_db_[i] = 10.0 * std::log10(std::max(power(), 1e-300));
+      const double q = a_grid_.col(i).dot(work_.col(i)).real();
+      const double n2 = a_grid_.col(i).squaredNorm();
+      const double p = kind_ == Kind::kBartlett ? q / n2 : n2 / std::max(q, 1e-300);
+      spectrum_db_[i] = 10.0 * std::log10(std::max(p, 1e-300));
     }
     const int best = leash::aoa::argmax(spectrum_db_);
     const double step = grid_.stepRad();
@@ -84,15 +96,12 @@ class BeamformerEstimator : public leash::aoa::Estimator {
   std::string name() const override { return kind_ == Kind::kBartlett ? "bartlett" : "mvdr"; }
 
  private:
-  // Spectrum at the steering vector in a_ (linear power).
+  // Spectrum at the steering vector in a_ (linear power), with m_ set by estimate().
   double power() {
     const double norm2 = a_.squaredNorm();
-    if (kind_ == Kind::kBartlett) {
-      x_.noalias() = r_ * a_;
-      return a_.dot(x_).real() / norm2;
-    }
-    x_ = ldlt_.solve(a_);
-    return norm2 / std::max(a_.dot(x_).real(), 1e-300);
+    x_.noalias() = m_ * a_;
+    const double q = a_.dot(x_).real();
+    return kind_ == Kind::kBartlett ? q / norm2 : norm2 / std::max(q, 1e-300);
   }
 
   EstimatorParams params_;
@@ -101,7 +110,7 @@ class BeamformerEstimator : public leash::aoa::Estimator {
   leash::aoa::BearingGrid grid_;
   leash::aoa::UcaManifold uca_;
   Eigen::LDLT<Eigen::MatrixXcd> ldlt_;
-  Eigen::MatrixXcd y_, r_, a_grid_;
+  Eigen::MatrixXcd y_, r_, m_, work_, a_grid_;
   Eigen::VectorXcd a_, x_;
   std::vector<double> spectrum_db_;
 };
