@@ -56,9 +56,10 @@ const params::Choices<Smoothing>& smoothingChoices();
 ///   bias_correction on (either whiten): < 1e-4 deg (the table is exact for the nominal model)
 /// Whitening here is applied after smoothing (see MusicEstimator); on this array every smoothed
 /// sub-array position averages over one of the modes +-1, so the smoothed beamspace noise is already
-/// nearly white and whitening changed neither the bias (above) nor the RMSE in white noise (0.98 vs
-/// 0.99 deg at 0 dB per-sample SNR, 300 trials). Hence whiten = false (two fewer products) and
-/// bias_correction = true (removes ~1 deg for ~10 ms once at construction). Element-space MUSIC
+/// nearly white and whitening changed neither the bias (above) nor the RMSE in white noise by more
+/// than 1 % (0.966 vs 0.973 deg at 0 dB per-sample SNR, 0.305 vs 0.307 deg at 10 dB, 300 trials).
+/// Hence whiten = false (two fewer products, one less thing to explain) and bias_correction = true
+/// (removes the ~1 deg bias for ~25 ms once at construction: 720 noise-free estimates). Element-space MUSIC
 /// (`smoothing: none`) has no model bias; both flags are ignored there.
 struct EstimatorParams {
   std::string type = "music";
