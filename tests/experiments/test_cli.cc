@@ -167,6 +167,15 @@ TEST(Cli, ListPrintsRegistries) {
   EXPECT_NE(f.out.find("scenario.noise.snr_db"), std::string::npos);
 }
 
+TEST(Cli, FieldDocsInTheRepositoryAreCurrent) {
+  // docs/spec_fields_aoa.md is generated; regenerate with `leash list --fields aoa > docs/spec_fields_aoa.md`.
+  const Result r = leash("list --fields aoa");
+  ASSERT_EQ(r.code, 0);
+  std::ifstream in(std::string(LEASH_SOURCE_DIR) + "/docs/spec_fields_aoa.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(r.out, doc) << "docs/spec_fields_aoa.md is stale: regenerate it with leash list --fields aoa";
+}
+
 TEST(Cli, RecordThenReplayScoresTheRecording) {
   const fs::path rec = tempDir("rec"), out = tempDir("replay");
   Result r = leash("record " + fixture("tiny_aoa.yaml") + " --out " + rec.string() + " --case free");
