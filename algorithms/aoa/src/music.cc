@@ -49,15 +49,17 @@ void ulaSteering(double phi, Eigen::VectorXcd& v) {
   for (int i = 0; i < s; ++i) v(i) = std::polar(1.0, (c0 + i) * phi);
 }
 
+// The solvers are built in place (not assigned: Eigen's solvers leave their status uninitialised
+// until the first compute(), and copying it is undefined behaviour); the unused one is 1 x 1.
 NoiseSubspace::NoiseSubspace(int dim, int num_sources, bool hermitian)
-    : dim_(dim), k_(num_sources), hermitian_(hermitian) {
+    : dim_(dim),
+      k_(num_sources),
+      hermitian_(hermitian),
+      eig_(hermitian ? std::max(dim, 1) : 1),
+      svd_(hermitian ? 1 : std::max(dim, 1), hermitian ? 1 : std::max(dim, 1), Eigen::ComputeFullU) {
   if (num_sources < 1 || num_sources >= dim)
     throw std::invalid_argument("NoiseSubspace: need 1 <= num_sources < " + std::to_string(dim) + ", got " +
                                 std::to_string(num_sources));
-  if (hermitian)
-    eig_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>(dim);
-  else
-    svd_ = Eigen::JacobiSVD<Eigen::MatrixXcd>(dim, dim, Eigen::ComputeFullU);
   en_ = Eigen::MatrixXcd::Zero(dim, dim - num_sources);
   for (int i = 0; i < dim - num_sources; ++i) en_(num_sources + i, i) = 1.0;
 }

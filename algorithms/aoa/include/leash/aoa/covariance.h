@@ -20,7 +20,9 @@ void sampleCovariance(const Eigen::MatrixXcd& Y, Eigen::MatrixXcd& R);
 /// coherent with the beacon over one lag. C is not Hermitian: take its subspace from an SVD.
 /// What it cannot remove is a term with a non-zero mean in y itself: a wideband interferer seen by
 /// both channels leaves E[z_0 conj(z_1)] = (P_I / B) h_I,e conj(h_I,ref) in every sub-block; the
-/// tone front end's slot reference (toneSnapshots) shrinks that term by another factor T.
+/// tone front end's slot reference (toneSnapshots) shrinks that term by another factor T. With the
+/// slot reference the reference noise is shared by the sub-blocks of a slot, which leaves an equal
+/// term |s|^2 sigma^2 / (T B) on the diagonal of C only (white across elements, harmless to MUSIC).
 /// Requires T > lag (else C is set to zero). `C` must already be N x N.
 void cyclicCorrelation(const Eigen::MatrixXcd& Y, int lag, Eigen::MatrixXcd& C);
 
