@@ -102,7 +102,6 @@ int recordCommand(const std::string& spec_file, const std::vector<std::string>& 
     req.seed = spec.seeds.start;
     req.body = vc.resolved.body;
     req.origins = vc.resolved.origins;
-    req.spec_dir = spec.dir;
     req.run_dir = out_dir;
     kind.record(req, out_dir);
     std::printf("leash: recorded case %s (seed %lld) into %s\n", req.case_name.c_str(),

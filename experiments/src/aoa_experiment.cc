@@ -130,15 +130,20 @@ class AoaKind final : public ExperimentKind {
   }
   nlohmann::json validate(const YAML::Node& body, const Origins& origins) const override {
     const AoaExperimentParams p = parse(body, origins);
-    // Configuration checks that need the geometry (e.g. phase-mode limits) happen when the estimator is built.
+    // Checks that need the sensor (e.g. the phase-mode limits depend on k r) build the estimator; a
+    // recording is opened, so a missing or corrupt file is bad input (exit 2), not a failed run.
+    aoa::SensorSetup setup;
     if (p.source.type == AoaSourceParams::Type::kSim) {
-      const sim::RfSimulator sim(p.scenario, 0);
-      try {
-        (void)estimatorRegistry().make(p.estimator, setupOf(sim));
-      } catch (const ParamError& e) {
-        const ParamError full = e.prefixed("estimator");
-        throw InputError(formatError(origins.locate(full.field()), full.field(), full.message()));
-      }
+      setup = setupOf(sim::RfSimulator(p.scenario, 0));
+    } else {
+      const recorded::SigmfAoaReader reader(resolveSpecPath(origins, "source.path", p.source.path));
+      setup = setupOf(reader.info());
+    }
+    try {
+      (void)estimatorRegistry().make(p.estimator, setup);
+    } catch (const ParamError& e) {
+      const ParamError full = e.prefixed("estimator");
+      throw InputError(formatError(origins.locate(full.field()), full.field(), full.message()));
     }
     return toJson(p);
   }
@@ -155,6 +160,13 @@ class AoaKind final : public ExperimentKind {
     AoaExperimentParams p;
     readParams(body, "", origins, p);
     return p;
+  }
+  static aoa::SensorSetup setupOf(const recorded::AoaRecordingInfo& info) {
+    aoa::SensorSetup s;
+    s.geometry = info.geometry;
+    s.schedule = info.schedule;
+    s.carrier_frequency_hz = info.captures.empty() ? 2.44e9 : info.captures.front().frequency_hz;
+    return s;
   }
   static aoa::SensorSetup setupOf(const sim::RfSimulator& sim) {
     aoa::SensorSetup s;
@@ -232,15 +244,10 @@ MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req
 }
 
 MetricValues AoaKind::runRecorded(const AoaExperimentParams& p, const RunRequest& req) const {
-  const std::string path = resolveRunPath(req, "source.path", p.source.path);
   Stopwatch total;
-  const recorded::SigmfAoaReader reader(path);
+  const recorded::SigmfAoaReader reader(resolveSpecPath(req.origins, "source.path", p.source.path));
   const auto& info = reader.info();
-  aoa::SensorSetup setup;
-  setup.geometry = info.geometry;
-  setup.schedule = info.schedule;
-  setup.carrier_frequency_hz = info.captures.empty() ? 2.44e9 : info.captures.front().frequency_hz;
-  auto estimator = estimatorRegistry().make(p.estimator, setup);
+  auto estimator = estimatorRegistry().make(p.estimator, setupOf(info));
   aoa::CircularMedianFilter median(p.protocol.median_window);
   Scorer scorer(p.protocol, req.run_dir);
   const double interval = info.effectiveCycleIntervalS();

@@ -39,10 +39,12 @@ std::vector<const ExperimentKind*> KindRegistry::all() const {
   return out;
 }
 
-std::string resolveRunPath(const RunRequest& request, const std::string& dotted, const std::string& path) {
+std::string resolveSpecPath(const Origins& origins, const std::string& dotted, const std::string& path) {
   if (path.empty() || path[0] == '/') return path;
-  if (request.origins.fromCommandLine(dotted)) return path;
-  return request.spec_dir + "/" + path;
+  if (origins.fromCommandLine(dotted)) return path;
+  const auto slash = origins.file().find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : origins.file().substr(0, slash);
+  return dir + "/" + path;
 }
 
 }  // namespace leash::experiments

@@ -102,6 +102,19 @@ YamlReader::YamlReader(const YAML::Node& node, std::string path, const Origins& 
                        std::map<std::string, std::string>* locations)
     : node_(node), path_(std::move(path)), origins_(origins), locations_(locations) {}
 
+bool YamlReader::claim(const char* name, const params::FieldOpts& opts, YAML::Node& child) {
+  names_.push_back(name);
+  const std::string path = join(name);
+  child = node_[name];
+  if (!child.IsDefined()) {
+    if (opts.required) fail(path, node_, "required field missing");
+    record(path, node_);
+    return false;
+  }
+  record(path, child);
+  return true;
+}
+
 void YamlReader::record(const std::string& path, const YAML::Node& node) {
   (void)node;
   if (locations_) (*locations_)[path] = origins_.locate(path);

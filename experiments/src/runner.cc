@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -93,6 +94,17 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   fs::rename(tmp, path);
 }
 
+// Fault injection for testing the failure path of the runner: LEASH_FAULT_INJECT="case/variant/seed"
+// makes that run throw, "case/variant/seed:crash" makes its worker abort (a signal). Never set in normal use.
+void injectFault(const Job& job) {
+  const char* spec = std::getenv("LEASH_FAULT_INJECT");
+  if (!spec) return;
+  const std::string id = job.vc->resolved.case_name + "/" + job.vc->resolved.variant + "/" + std::to_string(job.seed);
+  const std::string s = spec;
+  if (s == id) throw std::runtime_error("fault injected by LEASH_FAULT_INJECT=" + s);
+  if (s == id + ":crash") std::abort();
+}
+
 // Executes one job in the current (child) process and writes run.json; never returns.
 [[noreturn]] void workerMain(const Job& job, const Spec& spec, const ExperimentKind& kind) {
   const std::string log = job.run_dir + "/log.txt";
@@ -105,6 +117,7 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   nlohmann::json result;
   Stopwatch sw;
   try {
+    injectFault(job);
     RunRequest req;
     req.experiment = spec.experiment;
     req.case_name = job.vc->resolved.case_name;
@@ -112,7 +125,6 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     req.seed = job.seed;
     req.body = job.vc->resolved.body;
     req.origins = job.vc->resolved.origins;
-    req.spec_dir = spec.dir;
     req.run_dir = job.run_dir;
     const MetricValues metrics = kind.run(req);
     result["status"] = "ok";

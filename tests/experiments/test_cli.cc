@@ -20,8 +20,8 @@ struct Result {
   std::string out;  // stdout + stderr
 };
 
-Result leash(const std::string& args) {
-  const std::string cmd = std::string(LEASH_EXE) + " " + args + " 2>&1";
+Result leash(const std::string& args, const std::string& env = "") {
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(LEASH_EXE) + " " + args + " 2>&1";
   Result r{0, ""};
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -122,21 +122,51 @@ TEST(Cli, SameMetricsWhateverJobs) {
   EXPECT_EQ(sa["cases"][0]["metrics"]["aoa_abs_error_p95_deg"]["values"].size(), 2u);
 }
 
-TEST(Cli, AFailedRunIsRecordedAndTheSweepGoesOn) {
+TEST(Cli, FailedAndCrashedRunsAreRecordedAndTheSweepGoesOn) {
   const std::string spec = writeSpec("fail.yaml",
-                                     "experiment: fail\nkind: aoa\nseeds: {start: 1, count: 1}\n"
-                                     "cases:\n  ok: {}\n  missing: {set: {source.type: recorded, source.path: /nope.sigmf-meta}}\n"
+                                     "experiment: fail\nkind: aoa\nseeds: {start: 1, count: 2}\n"
+                                     "cases:\n  ok: {}\n  bad: {}\n"
                                      "protocol: {bearing_step_deg: 180, duration_s: 1, bias_floor_step_deg: 0}\n");
-  const fs::path out = tempDir("fail");
-  const Result r = leash("run " + spec + " --out " + out.string());
-  EXPECT_EQ(r.code, 1) << r.out;
-  const auto s = readJson(out / "summary.json");
-  ASSERT_EQ(s["cases"].size(), 2u);
-  EXPECT_EQ(s["cases"][0]["failed_runs"], 0);
-  EXPECT_EQ(s["cases"][1]["failed_runs"], 1);
-  const auto run = readJson(out / "runs/missing/default/1/run.json");
-  EXPECT_EQ(run["status"], "failed");
-  EXPECT_NE(run["error"].get<std::string>().find("/nope.sigmf-meta"), std::string::npos);
+  for (const std::string mode : {"", ":crash"}) {
+    const fs::path out = tempDir("fail" + mode.substr(mode.empty() ? 0 : 1));
+    const Result r = leash("run " + spec + " --out " + out.string(), "LEASH_FAULT_INJECT=bad/default/2" + mode);
+    EXPECT_EQ(r.code, 1) << r.out;
+    const auto s = readJson(out / "summary.json");
+    ASSERT_EQ(s["cases"].size(), 2u);
+    EXPECT_EQ(s["cases"][0]["failed_runs"], 0);
+    EXPECT_EQ(s["cases"][1]["failed_runs"], 1);
+    EXPECT_EQ(s["cases"][1]["seeds"], 2);
+    // The failed seed has no values; the other seed of the same case has its metrics.
+    const auto& values = s["cases"][1]["metrics"]["aoa_rmse_deg"]["values"];
+    ASSERT_EQ(values.size(), 2u);
+    EXPECT_TRUE(values[0].is_number());
+    EXPECT_TRUE(values[1].is_null());
+    if (mode.empty()) {
+      const auto run = readJson(out / "runs/bad/default/2/run.json");
+      EXPECT_EQ(run["status"], "failed");
+      EXPECT_EQ(run["error"], "fault injected by LEASH_FAULT_INJECT=bad/default/2");
+    } else {
+      EXPECT_NE(r.out.find("leash: failed run bad/default/2: worker crashed with signal 6 (Aborted)"), std::string::npos)
+          << r.out;
+    }
+  }
+}
+
+TEST(Cli, CorruptRecordingIsBadInputNotAFailedRun) {
+  const fs::path dir = tempDir("corrupt");
+  fs::create_directories(dir);
+  const std::string shipped = std::string(LEASH_SOURCE_DIR) + "/datasets/recorded/data/aoa_demo_open_space";
+  fs::copy_file(shipped + ".sigmf-meta", dir / "r.sigmf-meta");
+  fs::copy_file(shipped + ".sigmf-data", dir / "r.sigmf-data");
+  fs::resize_file(dir / "r.sigmf-data", fs::file_size(dir / "r.sigmf-data") - 3);
+  const fs::path out = tempDir("corrupt_out");
+  const Result r = leash("run " + std::string(LEASH_SOURCE_DIR) + "/experiments/specs/aoa_recorded.yaml --out " +
+                         out.string() + " --set source.path=" + (dir / "r.sigmf-meta").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "leash: " + (dir / "r.sigmf-data").string() +
+                       ": truncated: 3932157 bytes is not a whole number of samples (2 channels x 4 bytes of ci16_le = "
+                       "8 bytes per sample index) (case recording, variant paper)\n");
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Cli, ShardsPartitionTheRuns) {

@@ -25,7 +25,6 @@ struct RunRequest {
   std::int64_t seed = 0;
   YAML::Node body;          ///< resolved kind sections
   Origins origins;          ///< where each field came from (for errors and relative paths)
-  std::string spec_dir;     ///< directory of the spec file (relative paths in the file resolve here)
   std::string run_dir;      ///< where the run writes its logs (exists)
 };
 
@@ -66,8 +65,8 @@ class KindRegistry {
   std::vector<std::shared_ptr<ExperimentKind>> kinds_;
 };
 
-/// Resolves `path` of field `dotted` in a run: absolute paths as they are; relative ones against the
-/// current directory if the value came from --set, else against the spec's directory.
-std::string resolveRunPath(const RunRequest& request, const std::string& dotted, const std::string& path);
+/// Resolves `path` of field `dotted`: absolute paths as they are; relative ones against the current
+/// directory if the value came from --set, else against the directory of the spec file (origins.file()).
+std::string resolveSpecPath(const Origins& origins, const std::string& dotted, const std::string& path);
 
 }  // namespace leash::experiments

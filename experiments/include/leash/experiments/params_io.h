@@ -64,30 +64,16 @@ class YamlReader {
 
   template <class T>
   void field(const char* name, T& value, const char* /*doc*/, params::FieldOpts opts = {}) {
-    names_.push_back(name);
-    const YAML::Node child = node_[name];
-    const std::string path = join(name);
-    if (!child.IsDefined()) {
-      if (opts.required) fail(path, node_, "required field missing");
-      record(path, node_);
-      return;
-    }
-    record(path, child);
-    read(child, path, value);
+    YAML::Node child;
+    if (claim(name, opts, child)) read(child, join(name), value);
   }
 
   template <class E>
   void choice(const char* name, E& value, const params::Choices<E>& choices, const char* /*doc*/,
               params::FieldOpts opts = {}) {
-    names_.push_back(name);
-    const YAML::Node child = node_[name];
+    YAML::Node child;
+    if (!claim(name, opts, child)) return;
     const std::string path = join(name);
-    if (!child.IsDefined()) {
-      if (opts.required) fail(path, node_, "required field missing");
-      record(path, node_);
-      return;
-    }
-    record(path, child);
     const std::string given = scalarText(child, path, "one of " + params::choiceList(choices));
     std::vector<std::string> spellings;
     for (const auto& [e, spelling] : choices) {
@@ -108,6 +94,9 @@ class YamlReader {
 
  private:
   std::string join(const std::string& name) const { return path_.empty() ? name : path_ + "." + name; }
+  /// Marks `name` as a known field and looks it up: true (with `child` set) if present; false if absent
+  /// (throws if it is required).
+  bool claim(const char* name, const params::FieldOpts& opts, YAML::Node& child);
   void record(const std::string& path, const YAML::Node& node);
   [[noreturn]] void fail(const std::string& path, const YAML::Node& node, const std::string& msg) const;
   std::string scalarText(const YAML::Node& node, const std::string& path, const std::string& expected) const;
