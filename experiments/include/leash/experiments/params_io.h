@@ -62,12 +62,15 @@ class YamlReader {
   YamlReader(const YAML::Node& node, std::string path, const Origins& origins,
              std::map<std::string, std::string>* locations);
 
+  /// Reads key `name` into `value` if present (type-checked); absent keeps the default, or throws if
+  /// `opts.required`.
   template <class T>
   void field(const char* name, T& value, const char* /*doc*/, params::FieldOpts opts = {}) {
     YAML::Node child;
     if (claim(name, opts, child)) read(child, join(name), value);
   }
 
+  /// Reads key `name` as one of the enum's spellings (a typo gets a "did you mean").
   template <class E>
   void choice(const char* name, E& value, const params::Choices<E>& choices, const char* /*doc*/,
               params::FieldOpts opts = {}) {

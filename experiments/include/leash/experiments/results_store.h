@@ -39,9 +39,11 @@ class ResultsStore {
   ResultsStore(const ResultsStore&) = delete;
   ResultsStore& operator=(const ResultsStore&) = delete;
 
+  /// Writes the context rows (key -> value; non-string values as JSON text).
   void setContext(const std::map<std::string, std::string>& context);
   /// Inserts a run and its metrics in one transaction; returns its id.
   std::int64_t addRun(const StoredRun& run);
+  /// Records a metric's registry entry (better: lower|higher|none; aggregation: mean|median|max|min|sum).
   void addMetricInfo(const std::string& name, const std::string& unit, const std::string& better,
                      const std::string& aggregation, const std::string& description, bool runtime);
 
