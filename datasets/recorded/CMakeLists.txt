@@ -7,3 +7,62 @@ leash_add_library(recorded
     src/sigmf_writer.cc
   PUBLIC_DEPS leash::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+# ETH/UCY pedestrian trajectories (own reader, no dependency).
+target_sources(leash_recorded PRIVATE src/ethucy.cc)
+
+# ROS1 bags through Debian's rosbag_storage (packages in scripts/install_deps.sh). Debian builds it
+# against ROS 2's pluginlib, whose headers sit one folder deeper, hence the extra include dirs. With
+# LEASH_ROS1=ON (the default) a missing piece stops the configure instead of silently dropping the
+# reader; -DLEASH_ROS1=OFF builds a stand-in whose Ros1Bag constructor throws InputError.
+option(LEASH_ROS1 "Read ROS1 bags (Debian rosbag packages, see scripts/install_deps.sh)" ON)
+if(LEASH_ROS1)
+  set(_leash_ros1_missing "")
+  set(_leash_ros1_includes "")
+  foreach(spec "rosbag/bag.h;" "ros/time.h;" "sensor_msgs/LaserScan.h;" "sensor_msgs/PointCloud2.h;"
+               "nav_msgs/Odometry.h;" "console_bridge/console.h;"
+               "pluginlib/class_loader.hpp;pluginlib" "class_loader/class_loader.hpp;class_loader"
+               "rcpputils/filesystem_helper.hpp;rcpputils" "rcutils/types.h;rcutils"
+               "ament_index_cpp/get_package_prefix.hpp;ament_index_cpp")
+    list(GET spec 0 _hdr)
+    list(LENGTH spec _n)
+    set(_suffix "")
+    if(_n GREATER 1)
+      list(GET spec 1 _suffix)
+    endif()
+    string(MAKE_C_IDENTIFIER "LEASH_ROS1_INC_${_hdr}" _var)
+    find_path(${_var} ${_hdr} PATH_SUFFIXES ${_suffix})
+    if(${_var})
+      list(APPEND _leash_ros1_includes ${${_var}})
+    else()
+      list(APPEND _leash_ros1_missing ${_hdr})
+    endif()
+  endforeach()
+  set(_leash_ros1_libs "")
+  foreach(lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader
+              rcpputils rcutils ament_index_cpp boost_system)
+    find_library(LEASH_ROS1_LIB_${lib} ${lib})
+    if(LEASH_ROS1_LIB_${lib})
+      list(APPEND _leash_ros1_libs ${LEASH_ROS1_LIB_${lib}})
+    else()
+      list(APPEND _leash_ros1_missing lib${lib})
+    endif()
+  endforeach()
+  if(_leash_ros1_missing)
+    message(FATAL_ERROR "LEASH_ROS1 is ON but these ROS1 bag pieces were not found: ${_leash_ros1_missing}. "
+                        "Run scripts/install_deps.sh, or configure with -DLEASH_ROS1=OFF to build without "
+                        "the ROS1 bag reader.")
+  endif()
+  list(REMOVE_DUPLICATES _leash_ros1_includes)
+  # The bag library as one interface target, also used by tests that write bags.
+  add_library(leash_ros1_deps INTERFACE)
+  add_library(leash::ros1_deps ALIAS leash_ros1_deps)
+  target_include_directories(leash_ros1_deps SYSTEM INTERFACE ${_leash_ros1_includes})
+  target_link_libraries(leash_ros1_deps INTERFACE ${_leash_ros1_libs})
+  target_sources(leash_recorded PRIVATE src/ros1_bag.cc)
+  target_link_libraries(leash_recorded PRIVATE leash::ros1_deps)
+  message(STATUS "leash: ROS1 bag reader enabled")
+else()
+  target_sources(leash_recorded PRIVATE src/ros1_bag_unsupported.cc)
+  message(STATUS "leash: ROS1 bag reader disabled (LEASH_ROS1=OFF)")
+endif()

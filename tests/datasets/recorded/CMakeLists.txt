@@ -1,1 +1,10 @@
 leash_add_test(test_recorded SOURCES test_sigmf.cc DEPS leash::recorded)
+
+# Readers for real recordings (ETH/UCY trajectories, ROS1 bags); the real files come from
+# ../shared/datasets and the tests skip with a message when it is absent.
+leash_add_test(test_recorded_real SOURCES test_ethucy.cc test_ros1_bag.cc DEPS leash::recorded)
+if(TARGET leash::ros1_deps)
+  # The round-trip test writes its own bags with the bag library.
+  target_link_libraries(test_recorded_real PRIVATE leash::ros1_deps)
+  target_compile_definitions(test_recorded_real PRIVATE LEASH_TEST_WRITE_BAGS)
+endif()
