@@ -1,0 +1,67 @@
+#pragma once
+/// @file ray_caster.h
+/// Exact analytic ray casting into a World: ground plane, oriented boxes (slab test in the box
+/// frame), vertical cylinders with flat caps, vertical capsules. The static objects sit in a
+/// bounding volume hierarchy built once; the dynamic bodies go into a small BVH rebuilt at the start
+/// of every batch call from their current positions (O(bodies), no allocation once warmed up).
+///
+/// Ranges are distances along unit ray directions in metres, in frame W. A ray reports its first
+/// surface at range in (0, max_range_m]; surfaces are opaque and one-sided hits from inside an
+/// object report its exit face (sensors are not expected to sit inside obstacles).
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "leash/sim/world.h"
+
+namespace leash::sim {
+
+/// A ray in frame W: origin [m] and UNIT direction.
+struct Ray {
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction_W = Eigen::Vector3d::UnitX();
+};
+
+/// The first surface a ray meets.
+struct RayHit {
+  double range_m = std::numeric_limits<double>::infinity();  ///< [m]; infinity if nothing within range
+  int id = kNoHitId;                                         ///< object id, kGroundId, or kNoHitId
+  SemanticClass semantic_class = SemanticClass::kNone;       ///< class of the object hit
+
+  /// True if something was hit.
+  bool hit() const { return id != kNoHitId; }
+};
+
+/// Ray caster over one World. Holds a reference: the world must outlive the caster. The static
+/// geometry of a World is immutable, so the static BVH stays valid; body positions are read at
+/// every batch call. Not thread-safe (it reuses internal buffers); use one caster per thread.
+class RayCaster {
+ public:
+  /// Builds the static BVH of `world` (O(n log n) in the number of static objects).
+  explicit RayCaster(const World& world);
+  ~RayCaster();
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  /// Casts `n` rays that share the origin `origin_W`; `directions_W[i]` must be unit vectors;
+  /// writes `hits[i]`. max_range_m > 0 bounds the search. No heap allocation per ray.
+  void castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* directions_W, std::size_t n,
+                double max_range_m, RayHit* hits);
+  /// Casts `n` independent rays (unit directions) and writes `hits[i]`.
+  void cast(const Ray* rays, std::size_t n, double max_range_m, RayHit* hits);
+  /// One ray (a batch of one; prefer the batch calls in loops).
+  RayHit castRay(const Ray& ray, double max_range_m);
+
+  /// Number of nodes of the static BVH (for tests and diagnostics).
+  std::size_t staticNodeCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace leash::sim

@@ -1,0 +1,127 @@
+#include "leash/sim/depth_camera.h"
+
+#include <algorithm>
+#include <string>
+
+#include "leash/core/error.h"
+
+namespace leash::sim {
+
+const char* cameraPlacementName(CameraPlacement placement) {
+  switch (placement) {
+    case CameraPlacement::kFront: return "front";
+    case CameraPlacement::kLeft: return "left";
+    case CameraPlacement::kRight: return "right";
+    case CameraPlacement::kBack: return "back";
+  }
+  return "?";
+}
+
+PoseParams defaultCameraMount(CameraPlacement placement) {
+  PoseParams p;
+  p.z_m = 0.45;
+  p.pitch_deg = 10.0;
+  switch (placement) {
+    case CameraPlacement::kFront: p.x_m = 0.4; break;
+    case CameraPlacement::kLeft: p.y_m = 0.2; p.yaw_deg = 90.0; break;
+    case CameraPlacement::kRight: p.y_m = -0.2; p.yaw_deg = -90.0; break;
+    case CameraPlacement::kBack: p.x_m = -0.4; p.yaw_deg = 180.0; break;
+  }
+  return p;
+}
+
+void DepthCameraParams::validate() const {
+  params::checkFields(*this);
+  if (!(min_range_m < max_range_m))
+    throw ParamError("min_range_m", "expected a number < max_range_m (" + params::formatNumber(max_range_m) +
+                                        "), got " + params::formatNumber(min_range_m));
+}
+
+DepthCameraParams DepthCameraRigParams::withMount(CameraPlacement placement) {
+  DepthCameraParams p;
+  p.mount = defaultCameraMount(placement);
+  return p;
+}
+
+const DepthCameraParams& DepthCameraRigParams::at(CameraPlacement placement) const {
+  switch (placement) {
+    case CameraPlacement::kFront: return front;
+    case CameraPlacement::kLeft: return left;
+    case CameraPlacement::kRight: return right;
+    case CameraPlacement::kBack: break;
+  }
+  return back;
+}
+
+DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name)
+    : params_((params.validate(), params)), rng_(seed, stream_name) {
+  Pose3 X_KC;
+  X_KC.R << 0, 0, 1,  //
+      -1, 0, 0,       //
+      0, -1, 0;
+  X_RC_ = params_.mount.toPose3() * X_KC;
+  const CameraIntrinsics& K = params_.intrinsics;
+  const std::size_t n = static_cast<std::size_t>(K.width) * static_cast<std::size_t>(K.height);
+  directions_C_.resize(n);
+  depth_per_range_.resize(n);
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const Eigen::Vector3d ray = K.pixelRay(u, v);
+      const double norm = ray.norm();
+      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(K.width) + static_cast<std::size_t>(u);
+      directions_C_[i] = ray / norm;
+      depth_per_range_[i] = 1.0 / norm;
+    }
+  // No pixel can see farther than max_range / (smallest cosine off the axis): search to that length.
+  double min_cos = 1.0;
+  for (double c : depth_per_range_) min_cos = std::min(min_cos, c);
+  max_ray_m_ = params_.max_range_m / min_cos * (1.0 + 1e-9);
+  directions_W_.resize(n);
+  hits_.resize(n);
+}
+
+void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, DepthImage& image,
+                         std::vector<std::int32_t>* hit_ids) {
+  const Pose3 X_WC = X_WR * X_RC_;
+  const std::size_t n = directions_C_.size();
+  for (std::size_t i = 0; i < n; ++i) directions_W_[i].noalias() = X_WC.R * directions_C_[i];
+  caster.castFrom(X_WC.p, directions_W_.data(), n, max_ray_m_, hits_.data());
+
+  image.t_ns = t_ns;
+  image.width = params_.intrinsics.width;
+  image.height = params_.intrinsics.height;
+  image.depth_m.resize(n);
+  if (hit_ids) hit_ids->resize(n);
+  const double k = params_.depth_noise_per_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RayHit& h = hits_[i];
+    const double z = h.range_m * depth_per_range_[i];
+    const bool valid = h.hit() && z >= params_.min_range_m && z <= params_.max_range_m;
+    if (!valid) {
+      image.depth_m[i] = 0.0f;
+      if (hit_ids) (*hit_ids)[i] = kNoHitId;
+      continue;
+    }
+    const double noisy = k > 0.0 ? z + k * z * z * rng_.normal() : z;
+    image.depth_m[i] = static_cast<float>(noisy > 0.0 ? noisy : 0.0);
+    if (hit_ids) (*hit_ids)[i] = h.id;
+  }
+}
+
+std::vector<DepthCamera> makeDepthCameraRig(const DepthCameraRigParams& rig, std::uint64_t seed,
+                                            std::string_view stream_prefix) {
+  std::vector<DepthCamera> cameras;
+  cameras.reserve(4);
+  for (CameraPlacement p : {CameraPlacement::kFront, CameraPlacement::kLeft, CameraPlacement::kRight,
+                            CameraPlacement::kBack}) {
+    const std::string name = cameraPlacementName(p);
+    try {
+      cameras.emplace_back(rig.at(p), seed, std::string(stream_prefix) + "/" + name);
+    } catch (const ParamError& e) {
+      throw e.prefixed(name);
+    }
+  }
+  return cameras;
+}
+
+}  // namespace leash::sim

@@ -1,0 +1,787 @@
+// Tests of the simulated world, the ray caster, the LiDAR and the depth cameras against analytic
+// geometry (fixed seeds, exact hit sets, noise statistics, exact error messages).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "leash/core/angles.h"
+#include "leash/core/error.h"
+#include "leash/core/pose.h"
+#include "leash/core/rng.h"
+#include "leash/sim/depth_camera.h"
+#include "leash/sim/lidar.h"
+#include "leash/sim/ray_caster.h"
+#include "leash/sim/world.h"
+
+namespace leash::sim {
+namespace {
+
+constexpr std::uint64_t kSeed = 20240917;
+
+BoxParams box(int id, double x, double y, double sx, double sy, double sz, double yaw_deg = 0.0,
+              SemanticClass cls = SemanticClass::kWall) {
+  BoxParams b;
+  b.id = id;
+  b.semantic_class = cls;
+  b.x_m = x;
+  b.y_m = y;
+  b.size_x_m = sx;
+  b.size_y_m = sy;
+  b.size_z_m = sz;
+  b.yaw_deg = yaw_deg;
+  return b;
+}
+
+CylinderParams cylinder(int id, double x, double y, double r, double h, SemanticClass cls = SemanticClass::kFurniture) {
+  CylinderParams c;
+  c.id = id;
+  c.semantic_class = cls;
+  c.x_m = x;
+  c.y_m = y;
+  c.radius_m = r;
+  c.height_m = h;
+  return c;
+}
+
+Body person(int id, double x, double y, BodyShape shape = BodyShape::kCapsule, double r = 0.25, double h = 1.75) {
+  Body b;
+  b.id = id;
+  b.shape = shape;
+  b.radius_m = r;
+  b.height_m = h;
+  b.p_W = Eigen::Vector2d(x, y);
+  return b;
+}
+
+LidarParams exactLidar() {
+  LidarParams p;
+  p.range_noise_std_m = 0.0;
+  return p;
+}
+
+template <class F>
+std::string paramErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+template <class F>
+std::string invalidArgumentOf(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// ---------------------------------------------------------------- poses
+
+TEST(Pose, RollPitchYawConventionAndInverse) {
+  const Pose3 X = Pose3::fromXyzRpy(1, 2, 3, 0, deg2rad(30), 0);
+  const Eigen::Vector3d x_axis = X.rotate(Eigen::Vector3d::UnitX());
+  EXPECT_NEAR(x_axis.z(), -0.5, 1e-12);  // positive pitch looks down
+  const Pose3 Y = Pose3::fromXyzRpy(-0.3, 0.2, 0.1, 0.4, -0.2, 2.5);
+  const Pose3 I = (X * Y) * (X * Y).inverse();
+  EXPECT_LT((I.R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_LT(I.p.norm(), 1e-12);
+  const Eigen::Vector3d p_B(0.7, -1.1, 0.4);
+  EXPECT_LT(((X * Y) * p_B - X * (Y * p_B)).norm(), 1e-12);
+  const Pose3 Z = Pose3::fromXyzRpy(0, 0, 0, 0, 0, deg2rad(90));
+  EXPECT_LT((Z.rotate(Eigen::Vector3d::UnitX()) - Eigen::Vector3d::UnitY()).norm(), 1e-12);
+}
+
+TEST(Pose, Pose2ComposesLikePose3) {
+  const Pose2 a{1.0, -2.0, 0.7}, b{0.3, 0.4, -2.9};
+  const Pose2 ab = a * b;
+  const Pose3 ab3 = a.toPose3() * b.toPose3();
+  EXPECT_NEAR(ab.x, ab3.p.x(), 1e-12);
+  EXPECT_NEAR(ab.y, ab3.p.y(), 1e-12);
+  EXPECT_NEAR(std::cos(ab.yaw), ab3.R(0, 0), 1e-12);
+  const Pose2 e = a * a.inverse();
+  EXPECT_NEAR(e.x, 0, 1e-12);
+  EXPECT_NEAR(e.y, 0, 1e-12);
+  EXPECT_NEAR(e.yaw, 0, 1e-12);
+  const Eigen::Vector2d p = a * Eigen::Vector2d(1, 0);
+  EXPECT_NEAR(p.x(), 1 + std::cos(0.7), 1e-12);
+}
+
+// ---------------------------------------------------------------- ray caster primitives
+
+TEST(RayCaster, GroundPlane) {
+  World world(SceneGeometryParams{});
+  RayCaster caster(world);
+  const double el = deg2rad(-20);
+  Ray ray{{3, 4, 1.5}, {std::cos(el), 0, std::sin(el)}};
+  const RayHit h = caster.castRay(ray, 100);
+  EXPECT_EQ(h.id, kGroundId);
+  EXPECT_EQ(h.semantic_class, SemanticClass::kGround);
+  EXPECT_NEAR(h.range_m, 1.5 / std::sin(deg2rad(20)), 1e-12);
+  ray.direction_W = Eigen::Vector3d(0, 1, 0);
+  EXPECT_FALSE(caster.castRay(ray, 100).hit());
+  EXPECT_TRUE(std::isinf(caster.castRay(ray, 100).range_m));
+}
+
+TEST(RayCaster, YawedBoxFacesAndCorners) {
+  SceneGeometryParams g;
+  g.ground = false;
+  g.boxes.push_back(box(7, 5, 0, 2, 1, 2, 30, SemanticClass::kObstacle));
+  World world(g);
+  RayCaster caster(world);
+  // Along the box's own x axis from its centre outwards: the face at half size 1 m.
+  const double yaw = deg2rad(30);
+  const Eigen::Vector3d c(5, 0, 1), ax(std::cos(yaw), std::sin(yaw), 0);
+  RayHit h = caster.castRay(Ray{c + 4.0 * ax, -ax}, 100);
+  EXPECT_EQ(h.id, 7);
+  EXPECT_EQ(h.semantic_class, SemanticClass::kObstacle);
+  EXPECT_NEAR(h.range_m, 3.0, 1e-12);
+  // From above onto the top face (z = 2).
+  h = caster.castRay(Ray{{5.2, 0.1, 10}, {0, 0, -1}}, 100);
+  EXPECT_NEAR(h.range_m, 8.0, 1e-12);
+  // Just outside the yawed footprint: a point 1.01 m along the box's y axis misses.
+  const Eigen::Vector3d ay(-std::sin(yaw), std::cos(yaw), 0);
+  h = caster.castRay(Ray{c + 0.51 * ay + Eigen::Vector3d(0, 0, 5), {0, 0, -1}}, 100);
+  EXPECT_FALSE(h.hit());
+  h = caster.castRay(Ray{c + 0.49 * ay + Eigen::Vector3d(0, 0, 5), {0, 0, -1}}, 100);
+  EXPECT_NEAR(h.range_m, 4.0, 1e-12);
+}
+
+TEST(RayCaster, CylinderSideAndCaps) {
+  SceneGeometryParams g;
+  g.ground = false;
+  CylinderParams c = cylinder(3, 2, 1, 0.5, 1.0);
+  c.z_min_m = 0.5;  // spans z in [0.5, 1.5]
+  g.cylinders.push_back(c);
+  World world(g);
+  RayCaster caster(world);
+  // Side, horizontal, offset 0.3 from the axis: chord entry at 2 - sqrt(0.25 - 0.09) = 1.6 m from x = 0.
+  RayHit h = caster.castRay(Ray{{0, 1.3, 1.0}, {1, 0, 0}}, 100);
+  EXPECT_EQ(h.id, 3);
+  EXPECT_NEAR(h.range_m, 2.0 - std::sqrt(0.25 - 0.09), 1e-12);
+  // Top cap from above, bottom cap from below.
+  EXPECT_NEAR(caster.castRay(Ray{{2.1, 1.1, 4}, {0, 0, -1}}, 100).range_m, 2.5, 1e-12);
+  EXPECT_NEAR(caster.castRay(Ray{{2.1, 1.1, -1}, {0, 0, 1}}, 100).range_m, 1.5, 1e-12);
+  // Above the top: misses.
+  EXPECT_FALSE(caster.castRay(Ray{{0, 1, 1.6}, {1, 0, 0}}, 100).hit());
+  // Slanted through the top cap: enters the cap at z = 1.5.
+  const Eigen::Vector3d d = Eigen::Vector3d(1, 0, -1).normalized();
+  h = caster.castRay(Ray{{1.0, 1.0, 2.5}, d}, 100);  // reaches z = 1.5 at x = 2 (inside the disk)
+  EXPECT_NEAR(h.range_m, std::sqrt(2.0), 1e-12);
+}
+
+TEST(RayCaster, CapsuleAndCylinderBodies) {
+  SceneGeometryParams g;
+  g.ground = false;
+  World world(g);
+  world.addBody(person(11, 3, 0));
+  const int cyl = world.addBody(person(12, 0, 3, BodyShape::kCylinder, 0.2, 1.8));
+  RayCaster caster(world);
+  // Capsule side at mid height.
+  RayHit h = caster.castRay(Ray{{0, 0, 1.0}, {1, 0, 0}}, 100);
+  EXPECT_EQ(h.id, 11);
+  EXPECT_EQ(h.semantic_class, SemanticClass::kPerson);
+  EXPECT_NEAR(h.range_m, 2.75, 1e-12);
+  // Capsule top: hemisphere of radius 0.25 centred at z = 1.5, from straight above at 0.1 off axis.
+  h = caster.castRay(Ray{{3.1, 0, 5}, {0, 0, -1}}, 100);
+  EXPECT_NEAR(h.range_m, 5 - (1.5 + std::sqrt(0.0625 - 0.01)), 1e-12);
+  // Near the capsule's "shoulder" a cylinder would be hit but the capsule is not.
+  EXPECT_FALSE(caster.castRay(Ray{{0, 0.24, 1.74}, {1, 0, 0}}, 100).hit());
+  // Cylinder body: flat top at 1.8.
+  EXPECT_NEAR(caster.castRay(Ray{{0.15, 3, 3}, {0, 0, -1}}, 100).range_m, 1.2, 1e-12);
+  // Moving a body moves its hits (the dynamic BVH is rebuilt per call).
+  world.setBodyPosition(cyl, {0, 5});
+  EXPECT_NEAR(caster.castRay(Ray{{0, 0, 1}, {0, 1, 0}}, 100).range_m, 4.8, 1e-12);
+}
+
+TEST(RayCaster, MaxRangeIsInclusive) {
+  SceneGeometryParams g;
+  g.ground = false;
+  g.boxes.push_back(box(1, 10.5, 0, 1, 4, 4));
+  World world(g);
+  RayCaster caster(world);
+  const Ray ray{{0, 0, 1}, {1, 0, 0}};
+  EXPECT_NEAR(caster.castRay(ray, 10.0).range_m, 10.0, 1e-12);
+  EXPECT_FALSE(caster.castRay(ray, 9.999).hit());
+}
+
+// The BVH must give exactly what testing every object gives: compare with one single-object world per
+// object on random rays through a cluttered random scene.
+TEST(RayCaster, BvhMatchesBruteForce) {
+  Rng rng(kSeed, "test/scene");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 40; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(0.05, 2),
+                          rng.uniform(0.05, 2), rng.uniform(0.3, 3), rng.uniform(-180, 180)));
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(0.01, 0.5),
+                                   rng.uniform(0.3, 2)));
+  }
+  World world(g);
+  std::vector<Body> bodies;
+  for (int i = 0; i < 12; ++i) {
+    bodies.push_back(person(id++, rng.uniform(-10, 10), rng.uniform(-10, 10),
+                            i % 2 ? BodyShape::kCapsule : BodyShape::kCylinder));
+    world.addBody(bodies.back());
+  }
+  RayCaster caster(world);
+  EXPECT_GT(caster.staticNodeCount(), 1u);
+
+  std::vector<std::unique_ptr<World>> singles;
+  for (const BoxParams& b : g.boxes) {
+    SceneGeometryParams s;
+    s.ground = false;
+    s.boxes.push_back(b);
+    singles.push_back(std::make_unique<World>(s));
+  }
+  for (const CylinderParams& c : g.cylinders) {
+    SceneGeometryParams s;
+    s.ground = false;
+    s.cylinders.push_back(c);
+    singles.push_back(std::make_unique<World>(s));
+  }
+  for (const Body& b : bodies) {
+    SceneGeometryParams s;
+    s.ground = false;
+    singles.push_back(std::make_unique<World>(s));
+    singles.back()->addBody(b);
+  }
+  std::vector<std::unique_ptr<RayCaster>> single_casters;
+  for (const auto& w : singles) single_casters.push_back(std::make_unique<RayCaster>(*w));
+
+  std::vector<Ray> rays(3000);
+  for (Ray& r : rays) {
+    r.origin_W = Eigen::Vector3d(rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(0.05, 3));
+    Eigen::Vector3d d(rng.normal(), rng.normal(), 0.3 * rng.normal());
+    r.direction_W = d.normalized();
+  }
+  std::vector<RayHit> hits(rays.size());
+  caster.cast(rays.data(), rays.size(), 50.0, hits.data());
+  int object_hits = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    int best_id = kNoHitId;
+    if (rays[i].direction_W.z() < 0) {
+      best = -rays[i].origin_W.z() / rays[i].direction_W.z();
+      best_id = kGroundId;
+      if (best > 50.0) best = std::numeric_limits<double>::infinity(), best_id = kNoHitId;
+    }
+    for (auto& sc : single_casters) {
+      const RayHit h = sc->castRay(rays[i], 50.0);
+      if (h.hit() && h.range_m < best) best = h.range_m, best_id = h.id;
+    }
+    EXPECT_EQ(hits[i].id, best_id) << "ray " << i;
+    if (best_id != kNoHitId) {
+      EXPECT_NEAR(hits[i].range_m, best, 1e-9) << "ray " << i;
+    }
+    object_hits += best_id > 0;
+  }
+  EXPECT_GT(object_hits, 300);  // the comparison exercised the objects, not only the ground
+}
+
+// ---------------------------------------------------------------- LiDAR
+
+TEST(Lidar, Vlp16Pattern) {
+  const Lidar lidar(exactLidar(), kSeed);
+  const LidarDescription& m = lidar.description();
+  EXPECT_EQ(m.azimuthSteps(), 1800);
+  EXPECT_NEAR(rad2deg(m.ringElevationRad(0)), -15, 1e-12);
+  EXPECT_NEAR(rad2deg(m.ringElevationRad(1)), -13, 1e-12);
+  EXPECT_NEAR(rad2deg(m.ringElevationRad(15)), 15, 1e-12);
+  EXPECT_NEAR(rad2deg(m.azimuthRad(1)), 0.2, 1e-12);
+  World world(SceneGeometryParams{});
+  RayCaster caster(world);
+  Lidar l(exactLidar(), kSeed);
+  LidarScan scan;
+  l.scan(caster, Pose3::identity(), 123, scan);
+  EXPECT_EQ(scan.points.size(), 28800u);
+  EXPECT_EQ(scan.t_ns, 123);
+  EXPECT_EQ(scan.num_rings, 16);
+  EXPECT_EQ(scan.azimuth_steps, 1800);
+}
+
+// Open ground: ring r with elevation el < 0 hits the ground at range h / sin(-el) from the mount
+// height h, at every azimuth; rings at el >= 0 see nothing.
+TEST(Lidar, GroundRangesPerRing) {
+  World world(SceneGeometryParams{});
+  RayCaster caster(world);
+  LidarParams p = exactLidar();
+  p.mount.z_m = 0.55;
+  Lidar lidar(p, kSeed);
+  LidarScan scan;
+  const Pose3 X_WR = Pose2{4.0, -3.0, 1.1}.toPose3();
+  lidar.scan(caster, X_WR, 0, scan);
+  for (const LidarPoint& pt : scan.points) {
+    const double el = deg2rad(-15.0 + 2.0 * pt.ring);
+    if (el < 0) {
+      ASSERT_TRUE(pt.valid) << "ring " << pt.ring;
+      EXPECT_EQ(pt.hit_id, kGroundId);
+      EXPECT_NEAR(pt.range_m, 0.55 / std::sin(-el), 1e-5);
+      EXPECT_NEAR(pt.z, -0.55, 1e-5);  // the point lies on the ground, in frame L
+    } else {
+      EXPECT_FALSE(pt.valid);
+      EXPECT_EQ(pt.hit_id, kNoHitId);
+      EXPECT_EQ(pt.range_m, 0.0f);
+    }
+  }
+}
+
+// A wall (box face) at x = 5 in front of the sensor: range = 5 / (cos el cos az) where the ray meets
+// the face inside its extent and before the ground.
+TEST(Lidar, BoxFaceRanges) {
+  SceneGeometryParams g;
+  g.ground = false;
+  g.boxes.push_back(box(5, 5.1, 0, 0.2, 6, 3));  // face at x = 5, y in [-3, 3], z in [0, 3]
+  World world(g);
+  RayCaster caster(world);
+  Lidar lidar(exactLidar(), kSeed);  // at z = 0.6
+  LidarScan scan;
+  lidar.scan(caster, Pose3::identity(), 0, scan);
+  int checked = 0;
+  for (const LidarPoint& pt : scan.points) {
+    const double el = lidar.description().ringElevationRad(pt.ring), az = pt.azimuth_rad;
+    const double t = std::cos(az) > 0 ? 5.0 / (std::cos(el) * std::cos(az)) : -1;
+    const double y = t * std::cos(el) * std::sin(az), z = 0.6 + t * std::sin(el);
+    const bool must_hit = t > 0 && std::abs(y) < 3 - 1e-6 && z > 1e-6 && z < 3 - 1e-6;
+    const bool must_miss = t < 0 || std::abs(y) > 3 + 1e-3 || z < -1e-3 || z > 3 + 1e-3;
+    if (must_hit) {
+      ASSERT_TRUE(pt.valid);
+      EXPECT_EQ(pt.hit_id, 5);
+      EXPECT_NEAR(pt.range_m, t, 1e-5);
+      EXPECT_NEAR(pt.x, 5.0, 1e-5);
+      ++checked;
+    } else if (must_miss && pt.valid) {
+      // Rays past the face's edges may still hit the box's sides; they must lie on the box.
+      EXPECT_GE(pt.x, 5.0 - 1e-4);
+      EXPECT_LE(pt.x, 5.2 + 1e-4);
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// A pillar of radius 0.5 m at 4 m: horizontal chord s = d cos D - sqrt(r^2 - d^2 sin^2 D), range s / cos el.
+TEST(Lidar, CylinderRanges) {
+  SceneGeometryParams g;
+  g.ground = false;
+  g.cylinders.push_back(cylinder(9, 4 * std::cos(0.3), 4 * std::sin(0.3), 0.5, 5.0, SemanticClass::kObstacle));
+  World world(g);
+  RayCaster caster(world);
+  Lidar lidar(exactLidar(), kSeed);
+  LidarScan scan;
+  lidar.scan(caster, Pose3::identity(), 0, scan);
+  int hits = 0;
+  for (const LidarPoint& pt : scan.points) {
+    const double el = lidar.description().ringElevationRad(pt.ring);
+    const double off = 4.0 * std::sin(pt.azimuth_rad - 0.3);
+    const double along = 4.0 * std::cos(pt.azimuth_rad - 0.3);
+    if (along > 0 && std::abs(off) < 0.5 - 1e-6) {
+      const double s = along - std::sqrt(0.25 - off * off);
+      const double z = 0.6 + s * std::tan(el);
+      if (z > 1e-6 && z < 5 - 1e-6) {
+        ASSERT_TRUE(pt.valid);
+        EXPECT_EQ(pt.hit_id, 9);
+        EXPECT_NEAR(pt.range_m, s / std::cos(el), 1e-5);
+        ++hits;
+        continue;
+      }
+    }
+    if (along > 0 && std::abs(off) > 0.5 + 1e-6) {
+      EXPECT_FALSE(pt.valid);
+    }
+  }
+  EXPECT_GT(hits, 16 * 50);
+}
+
+// A 2 cm chair leg (r = 1 cm, 0.45 m tall) at 3 m: compute in the test which (ring, azimuth) firings
+// must hit it (horizontal offset below r, hit height inside [0, 0.45], ground not reached first)
+// and check that exactly those, and no other firings, report its id.
+TEST(Lidar, ThinChairLegIsHitByExactlyTheGeometricFirings) {
+  const double r = 0.01, leg_h = 0.45, dist = 3.0, mount_h = 0.6;
+  for (double leg_az_deg : {0.1, 37.05, -123.37}) {
+    const double leg_az = deg2rad(leg_az_deg);
+    const Pose3 X_WR = Pose2{1.5, -0.5, 0.4}.toPose3();  // robot anywhere; the leg placed relative to L
+    LidarParams p = exactLidar();
+    p.mount.z_m = mount_h;
+    const Eigen::Vector3d p_W = X_WR * (p.mount.toPose3() * Eigen::Vector3d(dist * std::cos(leg_az),
+                                                                              dist * std::sin(leg_az), 0.0));
+    SceneGeometryParams g;
+    g.cylinders.push_back(cylinder(42, p_W.x(), p_W.y(), r, leg_h));
+    World world(g);
+    RayCaster caster(world);
+    Lidar lidar(p, kSeed);
+    LidarScan scan;
+    lidar.scan(caster, X_WR, 0, scan);
+
+    std::set<std::pair<int, int>> expected, got;
+    double closest_margin = 1.0;
+    for (int a = 0; a < scan.azimuth_steps; ++a) {
+      const double delta = lidar.description().azimuthRad(a) - leg_az;
+      const double off = dist * std::sin(delta), along = dist * std::cos(delta);
+      closest_margin = std::min(closest_margin, std::abs(std::abs(off) - r));
+      if (along <= 0 || std::abs(off) >= r) continue;
+      const double s = along - std::sqrt(r * r - off * off);  // horizontal distance to the leg surface
+      for (int ring = 0; ring < 16; ++ring) {
+        const double el = lidar.description().ringElevationRad(ring);
+        const double z = mount_h + s * std::tan(el);
+        if (z >= 0.0 && z <= leg_h) expected.insert({ring, a});
+      }
+    }
+    for (int a = 0; a < scan.azimuth_steps; ++a)
+      for (int ring = 0; ring < 16; ++ring) {
+        const LidarPoint& pt = scan.points[static_cast<std::size_t>(a * 16 + ring)];
+        if (pt.hit_id == 42) got.insert({ring, a});
+      }
+    ASSERT_GT(closest_margin, 1e-6) << "a firing grazes the leg; the expected set would be ambiguous";
+    // Rings -11..-3 deg reach the leg before the ground and below its top; 1 or 2 azimuth columns.
+    EXPECT_GE(expected.size(), 5u);
+    EXPECT_LE(expected.size(), 10u);
+    EXPECT_EQ(got, expected) << "leg at " << leg_az_deg << " deg";
+  }
+}
+
+TEST(Lidar, PersonOccludesWall) {
+  SceneGeometryParams g;
+  g.boxes.push_back(box(2, 6.1, 0, 0.2, 20, 3));  // wall face at x = 6
+  World world(g);
+  world.addBody(person(100, 2.0, 0.0));
+  RayCaster caster(world);
+  Lidar lidar(exactLidar(), kSeed);
+  LidarScan scan;
+  lidar.scan(caster, Pose3::identity(), 0, scan);
+  const int ring = 7;  // -1 deg: horizontal-ish, meets the capsule side
+  const double el = deg2rad(-1.0);
+  int person_hits = 0, wall_hits = 0;
+  for (int a = 0; a < scan.azimuth_steps; ++a) {
+    const LidarPoint& pt = scan.points[static_cast<std::size_t>(a * 16 + ring)];
+    const double az = pt.azimuth_rad;
+    const double off = 2.0 * std::sin(az), along = 2.0 * std::cos(az);
+    if (along > 0 && std::abs(off) < 0.25 - 1e-6) {
+      const double s = along - std::sqrt(0.0625 - off * off);
+      EXPECT_EQ(pt.hit_id, 100);
+      EXPECT_NEAR(pt.range_m, s / std::cos(el), 1e-5);
+      ++person_hits;
+    } else if (std::cos(az) > 0 && std::abs(off) > 0.25 + 1e-6 && std::abs(6.0 * std::tan(az)) < 9.0) {
+      EXPECT_EQ(pt.hit_id, 2);
+      EXPECT_NEAR(pt.range_m, 6.0 / (std::cos(el) * std::cos(az)), 1e-5);
+      ++wall_hits;
+    }
+  }
+  // The person (0.5 m wide at 2 m) blocks 2 asin(0.125) = 14.4 deg = 71-72 firings of the ring.
+  EXPECT_GE(person_hits, 71);
+  EXPECT_LE(person_hits, 73);
+  EXPECT_GT(wall_hits, 300);
+}
+
+TEST(Lidar, MaxAndMinRange) {
+  SceneGeometryParams g;
+  g.ground = false;
+  g.boxes.push_back(box(1, 99.6, 0, 1, 2, 3));    // face at x = 99.1, on the +x axis
+  g.boxes.push_back(box(2, -100.6, 0, 1, 2, 3));  // face at x = -100.1, behind
+  g.boxes.push_back(box(3, 0, 0.3, 0.2, 0.2, 3));  // 0.2 m beside the sensor: closer than min range
+  World world(g);
+  RayCaster caster(world);
+  Lidar lidar(exactLidar(), kSeed);
+  LidarScan scan;
+  lidar.scan(caster, Pose3::identity(), 0, scan);
+  const int ring = 8;  // +1 deg
+  const auto at = [&](int a) { return scan.points[static_cast<std::size_t>(a * 16 + ring)]; };
+  EXPECT_TRUE(at(0).valid);
+  EXPECT_NEAR(at(0).range_m, 99.1 / std::cos(deg2rad(1.0)), 1e-4);
+  EXPECT_FALSE(at(900).valid);  // azimuth 180 deg: 100.1 m > 100 m
+  EXPECT_EQ(at(900).hit_id, kNoHitId);
+  EXPECT_FALSE(at(450).valid);  // azimuth 90 deg: the box at 0.2 m is inside min_range_m = 0.4
+}
+
+TEST(Lidar, NoiseStatisticsAndDeterminism) {
+  World world(SceneGeometryParams{});
+  RayCaster caster(world);
+  LidarParams p;  // 3 cm noise
+  Lidar lidar(p, kSeed);
+  LidarScan scan;
+  lidar.scan(caster, Pose3::identity(), 0, scan);
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (const LidarPoint& pt : scan.points) {
+    if (!pt.valid) continue;
+    const double el = lidar.description().ringElevationRad(pt.ring);
+    const double e = pt.range_m - 0.6 / std::sin(-el);
+    sum += e;
+    sum2 += e * e;
+    ++n;
+  }
+  ASSERT_EQ(n, 8 * 1800);
+  const double mean = sum / n, std = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_LT(std::abs(mean), 4 * 0.03 / std::sqrt(n));
+  EXPECT_NEAR(std, 0.03, 0.03 * 4 / std::sqrt(2.0 * n));
+  // Same seed: the same scan; another seed: a different one.
+  Lidar same(p, kSeed), other(p, kSeed + 1);
+  LidarScan s2, s3;
+  same.scan(caster, Pose3::identity(), 0, s2);
+  other.scan(caster, Pose3::identity(), 0, s3);
+  int equal = 0, differ = 0;
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    equal += scan.points[i].range_m == s2.points[i].range_m;
+    differ += scan.points[i].valid && scan.points[i].range_m != s3.points[i].range_m;
+  }
+  EXPECT_EQ(equal, static_cast<int>(scan.points.size()));
+  EXPECT_GT(differ, n - 10);
+}
+
+// ---------------------------------------------------------------- depth cameras
+
+DepthCameraParams levelCamera(double height_m) {
+  DepthCameraParams p;
+  p.mount = PoseParams{};
+  p.mount.z_m = height_m;
+  p.depth_noise_per_m = 0.0;
+  return p;
+}
+
+// A level camera at height h sees the ground in row v (below the principal point) at depth h fy / (v - cy).
+TEST(DepthCamera, GroundDepthPerRow) {
+  World world(SceneGeometryParams{});
+  RayCaster caster(world);
+  DepthCameraParams p = levelCamera(0.5);
+  p.max_range_m = 10.0;
+  DepthCamera cam(p, kSeed);
+  DepthImage img;
+  std::vector<std::int32_t> ids;
+  cam.render(caster, Pose2{1, 1, 0.3}.toPose3(), 7, img, &ids);
+  ASSERT_EQ(img.width, 160);
+  ASSERT_EQ(img.height, 120);
+  EXPECT_EQ(img.t_ns, 7);
+  const CameraIntrinsics& K = p.intrinsics;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const float d = img.depth_m[static_cast<std::size_t>(v * K.width + u)];
+      const double z = v > K.cy ? 0.5 * K.fy / (v - K.cy) : -1.0;
+      if (z > 0 && z <= 10.0 - 1e-6) {
+        EXPECT_NEAR(d, z, 2e-6 * z) << u << "," << v;
+        EXPECT_EQ(ids[static_cast<std::size_t>(v * K.width + u)], kGroundId);
+      } else if (z < 0 || z > 10.0 + 1e-6) {
+        EXPECT_EQ(d, 0.0f) << u << "," << v;  // sky and beyond max range: invalid = 0
+        EXPECT_EQ(ids[static_cast<std::size_t>(v * K.width + u)], kNoHitId);
+      }
+    }
+}
+
+// A wall perpendicular to the optical axis has the same depth in every pixel (depth is z, not range).
+TEST(DepthCamera, FrontoParallelWallAndMaxRange) {
+  for (double d : {2.5, 5.999, 6.001}) {
+    SceneGeometryParams g;
+    g.ground = false;
+    g.boxes.push_back(box(4, d + 0.1, 0, 0.2, 30, 30));
+    g.boxes.back().z_min_m = -15;  // fills the whole field of view
+    World world(g);
+    RayCaster caster(world);
+    DepthCamera cam(levelCamera(1.0), kSeed);
+    DepthImage img;
+    cam.render(caster, Pose3::identity(), 0, img);
+    for (float z : img.depth_m) {
+      if (d < 6.0)
+        ASSERT_NEAR(z, d, 1e-5);
+      else
+        ASSERT_EQ(z, 0.0f);
+    }
+  }
+}
+
+// A pillar: per-pixel depth from the circle-ray quadratic, computed here independently.
+TEST(DepthCamera, CylinderDepths) {
+  SceneGeometryParams g;
+  g.ground = false;
+  g.cylinders.push_back(cylinder(6, 3.0, 0.4, 0.6, 4.0, SemanticClass::kObstacle));
+  World world(g);
+  RayCaster caster(world);
+  DepthCamera cam(levelCamera(1.0), kSeed);
+  DepthImage img;
+  cam.render(caster, Pose3::identity(), 0, img);
+  const CameraIntrinsics& K = cam.params().intrinsics;
+  int hits = 0;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      // Optical frame: x right, y down, z forward -> world: x = z_C, y = -x_C, z = 1 - y_C.
+      const Eigen::Vector3d c = K.pixelRay(u, v);
+      const double dx = c.z(), dy = -c.x(), dz = -c.y();
+      const double a = dx * dx + dy * dy, b = -2 * (3.0 * dx + 0.4 * dy), cc = 9.0 + 0.16 - 0.36;
+      const double disc = b * b - 4 * a * cc;
+      const float got = img.depth_m[static_cast<std::size_t>(v * K.width + u)];
+      if (disc > 1e-9) {
+        const double t = (-b - std::sqrt(disc)) / (2 * a);  // in units of the z = 1 pixel ray: t = depth
+        const double z_world = 1.0 + t * dz;
+        if (z_world > 1e-6 && z_world < 4.0 - 1e-6) {
+          EXPECT_NEAR(got, t, 1e-5 * t);
+          ++hits;
+        }
+      } else if (disc < -1e-9) {
+        EXPECT_EQ(got, 0.0f);
+      }
+    }
+  EXPECT_GT(hits, 1000);
+}
+
+TEST(DepthCamera, PersonOccludesWall) {
+  SceneGeometryParams g;
+  g.ground = false;
+  g.boxes.push_back(box(4, 5.1, 0, 0.2, 30, 30));
+  World world(g);
+  world.addBody(person(50, 2.0, 0.0, BodyShape::kCylinder, 0.3, 1.8));
+  RayCaster caster(world);
+  DepthCamera cam(levelCamera(1.0), kSeed);
+  DepthImage img;
+  std::vector<std::int32_t> ids;
+  cam.render(caster, Pose3::identity(), 0, img, &ids);
+  const CameraIntrinsics& K = cam.params().intrinsics;
+  // The row just below the axis is nearly horizontal: a pixel sees the person if its ray passes the
+  // person's axis (2 m ahead) closer than the radius, else the wall at depth 5 m.
+  const int v = 60;
+  int person_pixels = 0;
+  for (int u = 0; u < K.width; ++u) {
+    const Eigen::Vector3d c = K.pixelRay(u, v);
+    const double miss_distance = 2.0 * std::abs(c.x()) / std::sqrt(1.0 + c.x() * c.x());
+    const std::size_t i = static_cast<std::size_t>(v * K.width + u);
+    if (miss_distance < 0.3 - 1e-3) {
+      EXPECT_EQ(ids[i], 50) << u;
+      const double n = std::sqrt(1.0 + c.x() * c.x());  // length of the pixel ray (c.y ~ 0.006 ignored)
+      EXPECT_NEAR(img.depth_m[i], (2.0 / n - std::sqrt(0.09 - miss_distance * miss_distance)) / n, 1e-3) << u;
+      ++person_pixels;
+    } else if (miss_distance > 0.3 + 1e-3) {
+      EXPECT_EQ(ids[i], 4) << u;
+      EXPECT_NEAR(img.depth_m[i], 5.0, 1e-5);
+    }
+  }
+  EXPECT_GT(person_pixels, 20);
+}
+
+TEST(DepthCamera, NoiseGrowsWithDepthSquared) {
+  for (double d : {1.5, 4.0}) {
+    SceneGeometryParams g;
+    g.ground = false;
+    g.boxes.push_back(box(4, d + 0.1, 0, 0.2, 30, 30));
+    g.boxes.back().z_min_m = -15;  // fills the whole field of view
+    World world(g);
+    RayCaster caster(world);
+    DepthCameraParams p = levelCamera(1.0);
+    p.depth_noise_per_m = 0.0014;
+    DepthCamera cam(p, kSeed);
+    DepthImage img;
+    cam.render(caster, Pose3::identity(), 0, img);
+    double sum = 0, sum2 = 0;
+    for (float z : img.depth_m) {
+      sum += z - d;
+      sum2 += (z - d) * (z - d);
+    }
+    const double n = static_cast<double>(img.depth_m.size());
+    const double mean = sum / n, std = std::sqrt(sum2 / n - mean * mean);
+    const double sigma = 0.0014 * d * d;
+    EXPECT_LT(std::abs(mean), 4 * sigma / std::sqrt(n));
+    EXPECT_NEAR(std, sigma, sigma * (4 / std::sqrt(2 * n) + 1e-4));  // + float rounding of the output
+  }
+}
+
+// The four default cameras in a square room each see their own wall, at the depth the mount predicts.
+TEST(DepthCamera, FourCameraRigSeesFourWalls) {
+  const double D = 3.0;  // inner faces at +-3 m
+  SceneGeometryParams g;
+  g.boxes.push_back(box(1, D + 0.1, 0, 0.2, 8, 3));   // front
+  g.boxes.push_back(box(2, 0, D + 0.1, 8, 0.2, 3));   // left
+  g.boxes.push_back(box(3, 0, -D - 0.1, 8, 0.2, 3));  // right
+  g.boxes.push_back(box(4, -D - 0.1, 0, 0.2, 8, 3));  // back
+  World world(g);
+  RayCaster caster(world);
+  DepthCameraRigParams rig;
+  for (CameraPlacement pl : {CameraPlacement::kFront, CameraPlacement::kLeft, CameraPlacement::kRight,
+                             CameraPlacement::kBack})
+    const_cast<DepthCameraParams&>(rig.at(pl)).depth_noise_per_m = 0.0;
+  std::vector<DepthCamera> cams = makeDepthCameraRig(rig, kSeed);
+  ASSERT_EQ(cams.size(), 4u);
+  const Eigen::Vector3d normals[4] = {{1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {-1, 0, 0}};
+  for (int k = 0; k < 4; ++k) {
+    DepthImage img;
+    std::vector<std::int32_t> ids;
+    cams[static_cast<std::size_t>(k)].render(caster, Pose3::identity(), 0, img, &ids);
+    const Pose3& X_RC = cams[static_cast<std::size_t>(k)].X_RC();
+    const CameraIntrinsics& K = cams[static_cast<std::size_t>(k)].params().intrinsics;
+    const int u = 80, v = 50;  // a pixel slightly above the axis: the wall, not the ground
+    const Eigen::Vector3d d_R = X_RC.rotate(K.pixelRay(u, v));
+    const double t = (D - normals[k].dot(X_RC.p)) / normals[k].dot(d_R);  // depth (pixel ray has z_C = 1)
+    const std::size_t i = static_cast<std::size_t>(v * K.width + u);
+    EXPECT_EQ(ids[i], k + 1) << "camera " << k;
+    EXPECT_NEAR(img.depth_m[i], t, 1e-5) << "camera " << k;
+    // Pitched 10 deg down: the bottom row sees the ground.
+    EXPECT_EQ(ids[static_cast<std::size_t>(119 * K.width + u)], kGroundId) << "camera " << k;
+  }
+}
+
+// ---------------------------------------------------------------- parameters
+
+TEST(SimWorldParams, Errors) {
+  LidarParams l;
+  l.model.min_elevation_deg = 20;
+  EXPECT_EQ(paramErrorOf([&] { Lidar x(l, 1); }), "model.min_elevation_deg: expected a number < max_elevation_deg (15), got 20");
+  l = LidarParams{};
+  l.model.min_range_m = 100;
+  EXPECT_EQ(paramErrorOf([&] { Lidar x(l, 1); }), "model.min_range_m: expected a number < max_range_m (100), got 100");
+  l = LidarParams{};
+  l.model.azimuth_step_deg = 0.7;
+  EXPECT_EQ(paramErrorOf([&] { Lidar x(l, 1); }),
+            "model.azimuth_step_deg: expected a step that divides 360 deg into an integer number of firings, got 0.7");
+  l = LidarParams{};
+  l.range_noise_std_m = -0.01;
+  EXPECT_EQ(paramErrorOf([&] { l.validate(); }), "range_noise_std_m: expected a number in [0, 10], got -0.01");
+  l = LidarParams{};
+  l.model.num_rings = 0;
+  EXPECT_EQ(paramErrorOf([&] { l.validate(); }), "model.num_rings: expected an integer in [1, 256], got 0");
+
+  DepthCameraParams d;
+  d.min_range_m = 7;
+  EXPECT_EQ(paramErrorOf([&] { DepthCamera c(d, 1); }), "min_range_m: expected a number < max_range_m (6), got 7");
+  DepthCameraRigParams rig;
+  rig.left.intrinsics.fx = 0;
+  EXPECT_EQ(paramErrorOf([&] { makeDepthCameraRig(rig, 1); }), "left.intrinsics.fx: expected a number > 0, got 0");
+  EXPECT_EQ(paramErrorOf([&] { rig.validate(); }), "left.intrinsics.fx: expected a number > 0, got 0");
+
+  SceneGeometryParams g;
+  g.boxes.push_back(box(3, 0, 0, 1, 1, 1));
+  g.cylinders.push_back(cylinder(3, 1, 1, 0.1, 1));
+  EXPECT_EQ(paramErrorOf([&] { World w(g); }),
+            "cylinders[0].id: expected an id not used by another object, got 3 (also boxes[0])");
+  g.cylinders[0].id = 4;
+  g.cylinders[0].radius_m = 0;
+  EXPECT_EQ(paramErrorOf([&] { World w(g); }), "cylinders[0].radius_m: expected a number > 0, got 0");
+  g.cylinders[0].radius_m = 0.01;
+  g.boxes[0].semantic_class = SemanticClass::kPerson;
+  EXPECT_EQ(paramErrorOf([&] { World w(g); }),
+            "boxes[0].semantic_class: expected a static class (wall|obstacle|furniture), got person");
+  g.boxes[0].semantic_class = SemanticClass::kWall;
+  g.boxes[0].size_y_m = -1;
+  EXPECT_EQ(paramErrorOf([&] { World w(g); }), "boxes[0].size_y_m: expected a number > 0, got -1");
+  g.boxes[0].size_y_m = 1;
+  g.boxes[0].id = 0;
+  EXPECT_EQ(paramErrorOf([&] { World w(g); }), "boxes[0].id: expected an integer >= 1, got 0");
+  g.boxes[0].id = 3;
+
+  World w(g);
+  EXPECT_EQ(invalidArgumentOf([&] { w.addBody(person(3, 0, 0)); }), "World::addBody: body 3: id already used");
+  EXPECT_EQ(invalidArgumentOf([&] { w.addBody(person(0, 0, 0)); }), "World::addBody: expected an id >= 1, got 0");
+  EXPECT_EQ(invalidArgumentOf([&] { w.addBody(person(8, 0, 0, BodyShape::kCapsule, 0.3, 0.5)); }),
+            "World::addBody: body 8: expected a capsule height_m >= 2 radius_m (0.6), got 0.5");
+  EXPECT_EQ(invalidArgumentOf([&] { w.addBody(person(8, 0, 0, BodyShape::kCylinder, 0.0, 0.5)); }),
+            "World::addBody: body 8: expected radius_m > 0, got 0");
+  EXPECT_THROW(w.setBodyPosition(0, {1, 1}), std::out_of_range);
+  EXPECT_EQ(w.classOf(3), SemanticClass::kWall);
+  EXPECT_EQ(w.classOf(kGroundId), SemanticClass::kGround);
+  EXPECT_EQ(w.classOf(99), SemanticClass::kNone);
+}
+
+}  // namespace
+}  // namespace leash::sim
