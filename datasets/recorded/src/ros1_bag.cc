@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <fstream>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "leash/core/error.h"
@@ -31,20 +33,291 @@ std::string cannotRead(const std::string& path, const std::string& reason) {
   return path + ": cannot read ROS1 bag: " + reason;
 }
 
+// ---- structural check -------------------------------------------------------------------------------
+// rosbag_storage trusts the file's offsets and lengths: a corrupt index entry or chunk makes it read
+// outside its buffers (segfault) or loop. Before the library sees a file, walk every record of the bag
+// (format 2.0: "#ROSBAG V2.0\n", then records of [u32 header_len][header][u32 data_len][data], header
+// = fields [u32 len]["name=value"]) and check that every length stays inside its container, every
+// index entry points at a message record of the chunk before it, every chunk info at a chunk, and
+// every connection id used is declared. Records inside compressed chunks cannot be checked without
+// decompressing them; those chunks are checked as a whole only.
+
+struct BagFormatError {
+  std::string reason;
+};
+
+using Fields = std::map<std::string, std::string>;
+
+class FileWalker {
+ public:
+  explicit FileWalker(const std::string& path) : in_(path, std::ios::binary) {
+    if (!in_) throw BagFormatError{"cannot open file"};
+    in_.seekg(0, std::ios::end);
+    size_ = static_cast<std::uint64_t>(in_.tellg());
+  }
+  std::uint64_t size() const { return size_; }
+  void read(std::uint64_t pos, void* out, std::uint64_t n) {
+    if (pos > size_ || n > size_ - pos)
+      throw BagFormatError{"truncated: wanted " + std::to_string(n) + " bytes at byte " + std::to_string(pos) +
+                           " of a " + std::to_string(size_) + "-byte file"};
+    in_.seekg(static_cast<std::streamoff>(pos));
+    in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+    if (!in_) throw BagFormatError{"read error at byte " + std::to_string(pos)};
+  }
+  std::uint32_t u32(std::uint64_t pos) {
+    std::uint8_t b[4];
+    read(pos, b, 4);
+    return static_cast<std::uint32_t>(b[0]) | static_cast<std::uint32_t>(b[1]) << 8 |
+           static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
+  }
+
+ private:
+  std::ifstream in_;
+  std::uint64_t size_ = 0;
+};
+
+std::uint64_t leU(const std::string& v, std::size_t bytes, const char* name, std::uint64_t at) {
+  if (v.size() != bytes)
+    throw BagFormatError{"record at byte " + std::to_string(at) + ": field '" + name + "' has " +
+                         std::to_string(v.size()) + " bytes, expected " + std::to_string(bytes)};
+  std::uint64_t x = 0;
+  for (std::size_t i = 0; i < bytes; ++i) x |= static_cast<std::uint64_t>(static_cast<std::uint8_t>(v[i])) << (8 * i);
+  return x;
+}
+
+Fields parseFields(const std::string& h, std::uint64_t at) {
+  Fields f;
+  std::size_t i = 0;
+  while (i < h.size()) {
+    if (h.size() - i < 4) throw BagFormatError{"record at byte " + std::to_string(at) + ": truncated header field"};
+    std::uint32_t len = 0;
+    for (int k = 0; k < 4; ++k) len |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(h[i + k])) << (8 * k);
+    i += 4;
+    if (len > h.size() - i)
+      throw BagFormatError{"record at byte " + std::to_string(at) + ": header field longer than its header"};
+    const std::string field = h.substr(i, len);
+    i += len;
+    const auto eq = field.find('=');
+    if (eq == std::string::npos)
+      throw BagFormatError{"record at byte " + std::to_string(at) + ": header field without '='"};
+    f[field.substr(0, eq)] = field.substr(eq + 1);
+  }
+  return f;
+}
+
+const std::string& need(const Fields& f, const char* name, std::uint64_t at) {
+  const auto it = f.find(name);
+  if (it == f.end())
+    throw BagFormatError{"record at byte " + std::to_string(at) + ": header has no '" + name + "' field"};
+  return it->second;
+}
+
+struct Record {
+  std::uint64_t pos = 0;       // start of the record
+  std::uint64_t data_pos = 0;  // start of its data
+  std::uint32_t data_len = 0;
+  Fields fields;
+  int op = -1;
+  std::uint64_t end() const { return data_pos + data_len; }
+};
+
+/// Reads the record at `pos`, which must end at or before `limit`.
+Record readRecord(FileWalker& file, std::uint64_t pos, std::uint64_t limit) {
+  Record r;
+  r.pos = pos;
+  const std::uint32_t header_len = file.u32(pos);
+  if (header_len > limit - pos - 4 || limit - pos - 4 - header_len < 4)
+    throw BagFormatError{"record at byte " + std::to_string(pos) + ": header length " + std::to_string(header_len) +
+                         " runs past the end of its " + (limit == file.size() ? "file" : "chunk")};
+  std::string header(header_len, '\0');
+  file.read(pos + 4, header.data(), header_len);
+  r.fields = parseFields(header, pos);
+  r.data_len = file.u32(pos + 4 + header_len);
+  r.data_pos = pos + 8 + header_len;
+  if (r.data_len > limit - r.data_pos)
+    throw BagFormatError{"record at byte " + std::to_string(pos) + ": data length " + std::to_string(r.data_len) +
+                         " runs past the end of its " + (limit == file.size() ? "file" : "chunk")};
+  const std::string& op = need(r.fields, "op", pos);
+  if (op.size() != 1) throw BagFormatError{"record at byte " + std::to_string(pos) + ": op field is not one byte"};
+  r.op = static_cast<std::uint8_t>(op[0]);
+  return r;
+}
+
+void checkBagStructure(const std::string& path) {
+  FileWalker file(path);
+  const std::string magic = "#ROSBAG V2.0\n";
+  std::string first(magic.size(), '\0');
+  if (file.size() < magic.size()) throw BagFormatError{"not a ROS1 bag: no '#ROSBAG V2.0' line"};
+  file.read(0, first.data(), first.size());
+  if (first != magic) throw BagFormatError{"not a ROS1 bag 2.0: the file does not start with '#ROSBAG V2.0'"};
+
+  std::set<std::uint32_t> connections, used_connections;
+  std::set<std::uint64_t> record_starts, chunk_starts;
+  std::set<std::uint32_t> chunk_messages;  // message offsets inside the last chunk
+  bool last_chunk_checked = false, have_chunk = false, have_header = false;
+  std::uint64_t index_pos = 0;
+  std::vector<std::uint64_t> chunk_info_targets;
+  for (std::uint64_t pos = magic.size(); pos < file.size();) {
+    const Record r = readRecord(file, pos, file.size());
+    const std::string at = "record at byte " + std::to_string(pos);
+    record_starts.insert(pos);
+    switch (r.op) {
+      case 0x03:  // bag header
+        index_pos = leU(need(r.fields, "index_pos", pos), 8, "index_pos", pos);
+        have_header = true;
+        break;
+      case 0x05: {  // chunk
+        const std::string& compression = need(r.fields, "compression", pos);
+        const std::uint64_t size = leU(need(r.fields, "size", pos), 4, "size", pos);
+        chunk_starts.insert(pos);
+        have_chunk = true;
+        chunk_messages.clear();
+        last_chunk_checked = compression == "none";
+        if (compression == "none") {
+          if (size != r.data_len)
+            throw BagFormatError{at + ": uncompressed chunk of " + std::to_string(r.data_len) +
+                                 " bytes claims size " + std::to_string(size)};
+          for (std::uint64_t p = r.data_pos; p < r.end();) {
+            const Record m = readRecord(file, p, r.end());
+            if (m.op == 0x02) {
+              used_connections.insert(static_cast<std::uint32_t>(leU(need(m.fields, "conn", p), 4, "conn", p)));
+              leU(need(m.fields, "time", p), 8, "time", p);
+              chunk_messages.insert(static_cast<std::uint32_t>(p - r.data_pos));
+            } else if (m.op == 0x07) {
+              connections.insert(static_cast<std::uint32_t>(leU(need(m.fields, "conn", p), 4, "conn", p)));
+            } else {
+              throw BagFormatError{"record at byte " + std::to_string(p) + " inside a chunk has op " +
+                                   std::to_string(m.op) + ", expected a message (2) or connection (7)"};
+            }
+            p = m.end();
+          }
+        } else if (compression != "bz2" && compression != "lz4") {
+          throw BagFormatError{at + ": unknown chunk compression '" + compression + "'"};
+        }
+        break;
+      }
+      case 0x04: {  // index data of the chunk before
+        if (!have_chunk) throw BagFormatError{at + ": index record before any chunk"};
+        if (leU(need(r.fields, "ver", pos), 4, "ver", pos) != 1)
+          throw BagFormatError{at + ": index record version is not 1"};
+        used_connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
+        const std::uint64_t count = leU(need(r.fields, "count", pos), 4, "count", pos);
+        if (count * 12 != r.data_len)
+          throw BagFormatError{at + ": index record of " + std::to_string(count) + " entries has " +
+                               std::to_string(r.data_len) + " data bytes"};
+        if (last_chunk_checked)
+          for (std::uint64_t k = 0; k < count; ++k) {
+            const std::uint32_t offset = file.u32(r.data_pos + 12 * k + 8);
+            if (chunk_messages.count(offset) == 0)
+              throw BagFormatError{at + ": index entry " + std::to_string(k) + " points at offset " +
+                                   std::to_string(offset) + ", which is not a message of its chunk"};
+          }
+        break;
+      }
+      case 0x06: {  // chunk info
+        if (leU(need(r.fields, "ver", pos), 4, "ver", pos) != 1)
+          throw BagFormatError{at + ": chunk info version is not 1"};
+        chunk_info_targets.push_back(leU(need(r.fields, "chunk_pos", pos), 8, "chunk_pos", pos));
+        const std::uint64_t count = leU(need(r.fields, "count", pos), 4, "count", pos);
+        if (count * 8 != r.data_len)
+          throw BagFormatError{at + ": chunk info of " + std::to_string(count) + " connections has " +
+                               std::to_string(r.data_len) + " data bytes"};
+        for (std::uint64_t k = 0; k < count; ++k) used_connections.insert(file.u32(r.data_pos + 8 * k));
+        break;
+      }
+      case 0x07:  // connection
+        connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
+        break;
+      case 0x02:  // a message outside a chunk
+        used_connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
+        break;
+      default:
+        throw BagFormatError{at + ": unknown record op " + std::to_string(r.op)};
+    }
+    pos = r.end();
+  }
+  if (!have_header) throw BagFormatError{"no bag header record"};
+  if (index_pos == 0 || record_starts.count(index_pos) == 0)
+    throw BagFormatError{"the bag header's index position " + std::to_string(index_pos) +
+                         " is not the start of a record (unindexed or corrupt bag; 'rosbag reindex' can repair it)"};
+  for (std::uint64_t target : chunk_info_targets)
+    if (chunk_starts.count(target) == 0)
+      throw BagFormatError{"a chunk info points at byte " + std::to_string(target) + ", which is not a chunk"};
+  for (std::uint32_t c : used_connections)
+    if (connections.count(c) == 0)
+      throw BagFormatError{"connection " + std::to_string(c) + " is used but never declared"};
+}
+
 TimeNs toNs(const ros::Time& t) { return static_cast<TimeNs>(t.toNSec()); }
 
-/// Checks that `topic` exists with type `type`, then calls `fn(instance_ptr, index, record_time)` per
-/// message, translating the bag library's exceptions.
+/// Bounded reader of one serialized message: every length is checked against the bytes left before
+/// anything is allocated (ros::serialization resizes first, so a corrupt array length would allocate
+/// gigabytes).
+class Cursor {
+ public:
+  Cursor(const std::vector<std::uint8_t>& bytes, std::string where) : bytes_(bytes), where_(std::move(where)) {}
+  template <class T>
+  T pod() {
+    T x;
+    take(sizeof(T));
+    std::memcpy(&x, bytes_.data() + i_ - sizeof(T), sizeof(T));
+    return x;
+  }
+  std::string str() {
+    const std::uint32_t n = pod<std::uint32_t>();
+    take(n);
+    return std::string(reinterpret_cast<const char*>(bytes_.data()) + i_ - n, n);
+  }
+  template <class T>
+  std::vector<T> array() {
+    const std::uint32_t n = pod<std::uint32_t>();
+    if (n > (bytes_.size() - i_) / sizeof(T))
+      throw BagFormatError{where_ + ": an array of " + std::to_string(n) + " elements is longer than the message"};
+    std::vector<T> v(n);
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + i_, sizeof(T) * n);
+    i_ += sizeof(T) * n;
+    return v;
+  }
+  /// The message header (seq, stamp, frame_id): stamp in ns, frame_id into `frame_id`.
+  TimeNs header(std::string& frame_id) {
+    pod<std::uint32_t>();  // seq
+    const std::uint32_t sec = pod<std::uint32_t>();
+    const std::uint32_t nsec = pod<std::uint32_t>();
+    frame_id = str();
+    return static_cast<TimeNs>(sec) * 1'000'000'000 + nsec;
+  }
+  /// Throws unless every byte was consumed.
+  void finish() const {
+    if (i_ != bytes_.size())
+      throw BagFormatError{where_ + ": " + std::to_string(bytes_.size() - i_) + " bytes left after the message"};
+  }
+
+ private:
+  void take(std::size_t n) {
+    if (n > bytes_.size() - i_) throw BagFormatError{where_ + ": message is shorter than its type"};
+    i_ += n;
+  }
+  const std::vector<std::uint8_t>& bytes_;
+  std::size_t i_ = 0;
+  std::string where_;
+};
+
+/// Checks that `topic` exists with type `type` (and the md5sum of `Msg`), then calls
+/// `fn(cursor, index, record_time)` per message with its serialized bytes, translating the bag
+/// library's exceptions.
 template <class Msg, class Fn>
 void forEachMessage(const std::string& path, rosbag::Bag& bag, const std::string& topic,
                     const std::string& type, Fn&& fn) {
   try {
     rosbag::View all(bag);
     std::vector<std::string> names;
-    std::string found_type;
+    std::string found_type, found_md5;
     for (const rosbag::ConnectionInfo* c : all.getConnections()) {
       names.push_back(c->topic);
-      if (c->topic == topic) found_type = c->datatype;
+      if (c->topic == topic) {
+        found_type = c->datatype;
+        found_md5 = c->md5sum;
+      }
     }
     if (std::find(names.begin(), names.end(), topic) == names.end()) {
       std::sort(names.begin(), names.end());
@@ -56,19 +329,26 @@ void forEachMessage(const std::string& path, rosbag::Bag& bag, const std::string
     }
     if (found_type != type)
       throw InputError(path + ": topic " + topic + " has type " + found_type + ", not " + type);
+    const std::string md5 = ros::message_traits::MD5Sum<Msg>::value();
+    if (found_md5 != md5)
+      throw InputError(cannotRead(path, "topic " + topic + " has " + type + " md5sum " + found_md5 +
+                                            ", this reader knows " + md5));
     rosbag::View view(bag, rosbag::TopicQuery(topic));
     std::size_t index = 0;
+    std::vector<std::uint8_t> bytes;
     for (const rosbag::MessageInstance& m : view) {
-      const auto msg = m.instantiate<Msg>();
-      if (!msg)
-        throw InputError(cannotRead(path, "message " + std::to_string(index) + " on " + topic +
-                                              " does not match " + type + " (md5sum " + m.getMD5Sum() +
-                                              ")"));
-      fn(*msg, index, toNs(m.getTime()));
+      bytes.assign(m.size(), 0);
+      ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+      m.write(stream);
+      Cursor cursor(bytes, "message " + std::to_string(index) + " on " + topic);
+      fn(cursor, index, toNs(m.getTime()));
+      cursor.finish();
       ++index;
     }
   } catch (const InputError&) {
     throw;
+  } catch (const BagFormatError& e) {
+    throw InputError(cannotRead(path, e.reason));
   } catch (const std::exception& e) {
     throw InputError(cannotRead(path, e.what()));
   }
@@ -101,6 +381,11 @@ float readFloat(const std::uint8_t* p, int size) {
 
 Ros1Bag::Ros1Bag(const std::string& path) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
+  try {
+    checkBagStructure(path);
+  } catch (const BagFormatError& e) {
+    throw InputError(cannotRead(path, e.reason));
+  }
   try {
     impl_->bag.open(path, rosbag::bagmode::Read);
   } catch (const std::exception& e) {
@@ -136,21 +421,19 @@ std::vector<BagTopicInfo> Ros1Bag::topics() const {
 std::vector<LaserScanMsg> Ros1Bag::readLaserScans(const std::string& topic) const {
   std::vector<LaserScanMsg> out;
   forEachMessage<sensor_msgs::LaserScan>(
-      impl_->path, impl_->bag, topic, "sensor_msgs/LaserScan",
-      [&](const sensor_msgs::LaserScan& m, std::size_t, TimeNs record_ns) {
+      impl_->path, impl_->bag, topic, "sensor_msgs/LaserScan", [&](Cursor& c, std::size_t, TimeNs record_ns) {
         LaserScanMsg s;
-        s.stamp_ns = toNs(m.header.stamp);
+        s.stamp_ns = c.header(s.frame_id);
         s.record_time_ns = record_ns;
-        s.frame_id = m.header.frame_id;
-        s.angle_min_rad = m.angle_min;
-        s.angle_max_rad = m.angle_max;
-        s.angle_increment_rad = m.angle_increment;
-        s.time_increment_s = m.time_increment;
-        s.scan_time_s = m.scan_time;
-        s.range_min_m = m.range_min;
-        s.range_max_m = m.range_max;
-        s.ranges_m.assign(m.ranges.begin(), m.ranges.end());
-        s.intensities.assign(m.intensities.begin(), m.intensities.end());
+        s.angle_min_rad = c.pod<float>();
+        s.angle_max_rad = c.pod<float>();
+        s.angle_increment_rad = c.pod<float>();
+        s.time_increment_s = c.pod<float>();
+        s.scan_time_s = c.pod<float>();
+        s.range_min_m = c.pod<float>();
+        s.range_max_m = c.pod<float>();
+        s.ranges_m = c.array<float>();
+        s.intensities = c.array<float>();
         out.push_back(std::move(s));
       });
   return out;
@@ -160,16 +443,31 @@ std::vector<PointCloudMsg> Ros1Bag::readPointClouds(const std::string& topic) co
   std::vector<PointCloudMsg> out;
   const std::string& path = impl_->path;
   forEachMessage<sensor_msgs::PointCloud2>(
-      path, impl_->bag, topic, "sensor_msgs/PointCloud2",
-      [&](const sensor_msgs::PointCloud2& m, std::size_t index, TimeNs record_ns) {
+      path, impl_->bag, topic, "sensor_msgs/PointCloud2", [&](Cursor& cur, std::size_t index, TimeNs record_ns) {
         const std::string where = path + ": topic " + topic + " message " + std::to_string(index) + ": ";
+        sensor_msgs::PointCloud2 m;  // layout fields only; data is kept in `data`
         PointCloudMsg c;
-        c.stamp_ns = toNs(m.header.stamp);
+        c.stamp_ns = cur.header(c.frame_id);
         c.record_time_ns = record_ns;
-        c.frame_id = m.header.frame_id;
+        m.height = cur.pod<std::uint32_t>();
+        m.width = cur.pod<std::uint32_t>();
+        const std::uint32_t num_fields = cur.pod<std::uint32_t>();
+        for (std::uint32_t f = 0; f < num_fields; ++f) {
+          sensor_msgs::PointField pf;
+          pf.name = cur.str();
+          pf.offset = cur.pod<std::uint32_t>();
+          pf.datatype = cur.pod<std::uint8_t>();
+          pf.count = cur.pod<std::uint32_t>();
+          m.fields.push_back(pf);
+        }
+        m.is_bigendian = cur.pod<std::uint8_t>();
+        m.point_step = cur.pod<std::uint32_t>();
+        m.row_step = cur.pod<std::uint32_t>();
+        const std::vector<std::uint8_t> data = cur.array<std::uint8_t>();
+        m.is_dense = cur.pod<std::uint8_t>();
         c.width = m.width;
         c.height = m.height;
-        c.is_dense = m.is_dense;
+        c.is_dense = m.is_dense != 0;
         std::pair<std::uint32_t, int> fx, fy, fz;
         try {
           fx = floatField(m, "x");
@@ -179,23 +477,24 @@ std::vector<PointCloudMsg> Ros1Bag::readPointClouds(const std::string& topic) co
           throw InputError(where + reason);
         }
         if (m.is_bigendian) throw InputError(where + "big-endian clouds are not supported");
-        const std::uint64_t need_point =
-            std::max({fx.first + fx.second, fy.first + fy.second, fz.first + fz.second});
+        const std::uint64_t need_point = std::max({std::uint64_t{fx.first} + fx.second,
+                                                   std::uint64_t{fy.first} + fy.second,
+                                                   std::uint64_t{fz.first} + fz.second});
         if (m.point_step < need_point)
           throw InputError(where + "point_step " + std::to_string(m.point_step) +
                            " is smaller than the x/y/z fields need (" + std::to_string(need_point) + ")");
         const std::uint64_t row_bytes = std::uint64_t{m.width} * m.point_step;
         if (m.row_step < row_bytes)
-          throw InputError(where + "row_step " + std::to_string(m.row_step) + " is smaller than width * point_step (" +
-                           std::to_string(row_bytes) + ")");
+          throw InputError(where + "row_step " + std::to_string(m.row_step) +
+                           " is smaller than width * point_step (" + std::to_string(row_bytes) + ")");
         const std::uint64_t need_data = std::uint64_t{m.height} * m.row_step;
-        if (m.data.size() < need_data)
-          throw InputError(where + "data has " + std::to_string(m.data.size()) + " bytes, height * row_step is " +
+        if (data.size() < need_data)
+          throw InputError(where + "data has " + std::to_string(data.size()) + " bytes, height * row_step is " +
                            std::to_string(need_data));
         c.points.reserve(std::uint64_t{m.width} * m.height);
         for (std::uint32_t r = 0; r < m.height; ++r)
           for (std::uint32_t k = 0; k < m.width; ++k) {
-            const std::uint8_t* p = m.data.data() + std::uint64_t{r} * m.row_step + std::uint64_t{k} * m.point_step;
+            const std::uint8_t* p = data.data() + std::uint64_t{r} * m.row_step + std::uint64_t{k} * m.point_step;
             c.points.push_back({readFloat(p + fx.first, fx.second), readFloat(p + fy.first, fy.second),
                                 readFloat(p + fz.first, fz.second)});
           }
@@ -207,21 +506,18 @@ std::vector<PointCloudMsg> Ros1Bag::readPointClouds(const std::string& topic) co
 std::vector<OdometryMsg> Ros1Bag::readOdometry(const std::string& topic) const {
   std::vector<OdometryMsg> out;
   forEachMessage<nav_msgs::Odometry>(
-      impl_->path, impl_->bag, topic, "nav_msgs/Odometry",
-      [&](const nav_msgs::Odometry& m, std::size_t, TimeNs record_ns) {
+      impl_->path, impl_->bag, topic, "nav_msgs/Odometry", [&](Cursor& c, std::size_t, TimeNs record_ns) {
         OdometryMsg o;
-        o.stamp_ns = toNs(m.header.stamp);
+        o.stamp_ns = c.header(o.frame_id);
         o.record_time_ns = record_ns;
-        o.frame_id = m.header.frame_id;
-        o.child_frame_id = m.child_frame_id;
-        const auto& p = m.pose.pose;
-        o.position_m = {p.position.x, p.position.y, p.position.z};
-        o.orientation_wxyz = {p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z};
-        const auto& t = m.twist.twist;
-        o.linear_mps = {t.linear.x, t.linear.y, t.linear.z};
-        o.angular_radps = {t.angular.x, t.angular.y, t.angular.z};
-        std::copy(m.pose.covariance.begin(), m.pose.covariance.end(), o.pose_covariance.begin());
-        std::copy(m.twist.covariance.begin(), m.twist.covariance.end(), o.twist_covariance.begin());
+        o.child_frame_id = c.str();
+        for (double& x : o.position_m) x = c.pod<double>();
+        const double qx = c.pod<double>(), qy = c.pod<double>(), qz = c.pod<double>(), qw = c.pod<double>();
+        o.orientation_wxyz = {qw, qx, qy, qz};
+        for (double& x : o.pose_covariance) x = c.pod<double>();
+        for (double& x : o.linear_mps) x = c.pod<double>();
+        for (double& x : o.angular_radps) x = c.pod<double>();
+        for (double& x : o.twist_covariance) x = c.pod<double>();
         out.push_back(std::move(o));
       });
   return out;

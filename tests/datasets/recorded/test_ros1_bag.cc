@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -137,6 +138,36 @@ TEST_F(Ros1BagTest, TruncatedCopiesAreInputErrorsNeverCrashes) {
   }
 }
 
+TEST_F(Ros1BagTest, CorruptedBytesGiveDataOrInputErrorNeverCrashes) {
+  requireRealBag();
+  // Unchecked, rosbag_storage follows corrupt offsets out of its buffers (segfaults were seen with a
+  // few flipped bytes of the index); the reader's structural check must turn those into InputError.
+  std::ifstream in(kBag, std::ios::binary);
+  const std::vector<char> original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Rng rng(11, "test_ros1_bag.corrupt");
+  const auto n = static_cast<std::int64_t>(original.size());
+  std::size_t errors = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<char> bytes = original;
+    // A third each: anywhere, the first 4 KiB (bag header, first records), the last 60 KB (index).
+    const std::int64_t lo = trial % 3 == 1 ? 13 : trial % 3 == 2 ? n - 60000 : 0;
+    const std::int64_t hi = trial % 3 == 1 ? 4095 : n - 1;
+    for (int k = 0; k < 8; ++k)
+      bytes[static_cast<std::size_t>(rng.uniformInt(lo, hi))] ^= static_cast<char>(rng.uniformInt(1, 255));
+    const std::string path = (dir_ / "corrupt.bag").string();
+    std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    try {
+      const Ros1Bag bag(path);
+      bag.topics();
+      bag.readLaserScans("/scan");
+    } catch (const InputError& e) {
+      ++errors;
+      EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_GT(errors, 0u);  // some of the damage must have been detected
+}
+
 TEST_F(Ros1BagTest, GarbageAndMissingFilesAreInputErrors) {
   Rng rng(7, "test_ros1_bag.garbage");
   std::vector<char> bytes(64 * 1024);
@@ -144,7 +175,7 @@ TEST_F(Ros1BagTest, GarbageAndMissingFilesAreInputErrors) {
   const std::string garbage = (dir_ / "garbage.bag").string();
   std::ofstream(garbage, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   EXPECT_EQ(inputErrorOf([&] { Ros1Bag bag(garbage); }),
-            garbage + ": cannot read ROS1 bag: Error reading version line");
+            garbage + ": cannot read ROS1 bag: not a ROS1 bag 2.0: the file does not start with '#ROSBAG V2.0'");
   // A valid version line followed by garbage.
   const std::string fake = (dir_ / "fake.bag").string();
   {
