@@ -3,7 +3,7 @@
 find_package(benchmark REQUIRED)
 set(LEASH_BENCH_SOURCES)
 set(LEASH_BENCH_DEPS)
-foreach(area aoa sim recorded)
+foreach(area aoa sim sim_world recorded)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_${area}.cc)
     list(APPEND LEASH_BENCH_SOURCES bench_${area}.cc)
   endif()

@@ -264,6 +264,24 @@ struct StaticItem {
   std::int32_t index;
 };
 
+/// Monotone stand-in for atan2 (the "diamond angle"): [0, 4) counter-clockwise from +x, no trig.
+inline double pseudoAngle(double x, double y) {
+  if (y >= 0) return x >= 0 ? y / (x + y) : 1.0 - x / (y - x);
+  return x < 0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
+}
+
+/// Number of azimuth bins of the per-origin candidate lists (~0.35 deg each).
+constexpr int kAzimuthBins = 1024;
+/// Batches from one origin at least this large use the azimuth bins instead of the BVH.
+constexpr std::size_t kBinnedBatchMin = 256;
+
+/// One object in an azimuth bin: its horizontal distance from the origin, height range, and which it is.
+struct BinEntry {
+  double d_min;          ///< smallest horizontal distance of the object's footprint from the origin [m]
+  double z_lo, z_hi;     ///< height range of the object [m]
+  std::int32_t item;     ///< >= 0: static item index; < 0: body -(item + 1)
+};
+
 }  // namespace
 
 struct RayCaster::Impl {
@@ -272,6 +290,15 @@ struct RayCaster::Impl {
   Bvh static_bvh;
   Bvh body_bvh;
   std::vector<Aabb> scratch_bounds;
+  // Per-origin azimuth bins (castFrom): entries of bin b are bin_entries[bin_start[b] .. bin_start[b+1]),
+  // sorted by d_min. Rebuilt per batch, memory reused.
+  std::vector<std::int32_t> bin_start;
+  std::vector<BinEntry> bin_entries;
+  struct Span {
+    BinEntry entry;
+    int first_bin, last_bin;  ///< inclusive, may wrap (first > last); first < 0: every bin
+  };
+  std::vector<Span> spans;
 
   explicit Impl(const World& w) : world(w) {
     std::vector<Aabb> bounds;
@@ -285,6 +312,7 @@ struct RayCaster::Impl {
       bounds.push_back(columnBounds(c.p_W.x(), c.p_W.y(), c.radius_m, c.z_min_m, c.z_max_m));
     }
     static_bvh.build(bounds);
+    bin_start.resize(kAzimuthBins + 1);
   }
 
   void refreshBodies() {
@@ -296,11 +324,31 @@ struct RayCaster::Impl {
     body_bvh.build(scratch_bounds);
   }
 
-  RayHit castOne(const PreparedRay& r, double max_range_m) const {
+  /// Exact test of one item (static >= 0, body < 0); lowers t_max and records the hit.
+  inline void testItem(std::int32_t item, const PreparedRay& r, double& t_max, int& best_id,
+                       SemanticClass& best_class) const {
+    if (item < 0) {
+      const Body& b = world.bodies()[static_cast<std::size_t>(-(item + 1))];
+      const double t = intersectBody(b, r, t_max);
+      if (t < t_max) t_max = t, best_id = b.id, best_class = b.semantic_class;
+      return;
+    }
+    const StaticItem& it = items[static_cast<std::size_t>(item)];
+    if (it.is_box) {
+      const Box& b = world.boxes()[static_cast<std::size_t>(it.index)];
+      const double t = intersectBox(b, r, t_max);
+      if (t < t_max) t_max = t, best_id = b.id, best_class = b.semantic_class;
+    } else {
+      const Cylinder& c = world.cylinders()[static_cast<std::size_t>(it.index)];
+      const double t = intersectCylinder(c.p_W.x(), c.p_W.y(), c.radius_m, c.z_min_m, c.z_max_m, r, t_max);
+      if (t < t_max) t_max = t, best_id = c.id, best_class = c.semantic_class;
+    }
+  }
+
+  /// Ground first (it bounds t_max cheaply); returns the search bound.
+  inline double groundTest(const PreparedRay& r, double max_range_m, int& best_id, SemanticClass& best_class) const {
     // Search slightly beyond max_range so that a hit exactly at max range is kept (t < t_max is strict).
     double t_max = std::nextafter(max_range_m, kInf);
-    int best_id = kNoHitId;
-    SemanticClass best_class = SemanticClass::kNone;
     if (world.hasGround() && std::abs(r.d[2]) >= kParallelEps) {
       const double t = -r.o[2] / r.d[2];
       if (t > 0.0 && t < t_max) {
@@ -309,38 +357,10 @@ struct RayCaster::Impl {
         best_class = SemanticClass::kGround;
       }
     }
-    const auto& boxes = world.boxes();
-    const auto& cylinders = world.cylinders();
-    static_bvh.traverse(r, t_max, [&](std::int32_t item, double& tm) {
-      const StaticItem& it = items[static_cast<std::size_t>(item)];
-      if (it.is_box) {
-        const Box& b = boxes[static_cast<std::size_t>(it.index)];
-        const double t = intersectBox(b, r, tm);
-        if (t < tm) {
-          tm = t;
-          best_id = b.id;
-          best_class = b.semantic_class;
-        }
-      } else {
-        const Cylinder& c = cylinders[static_cast<std::size_t>(it.index)];
-        const double t = intersectCylinder(c.p_W.x(), c.p_W.y(), c.radius_m, c.z_min_m, c.z_max_m, r, tm);
-        if (t < tm) {
-          tm = t;
-          best_id = c.id;
-          best_class = c.semantic_class;
-        }
-      }
-    });
-    const auto& bodies = world.bodies();
-    body_bvh.traverse(r, t_max, [&](std::int32_t item, double& tm) {
-      const Body& b = bodies[static_cast<std::size_t>(item)];
-      const double t = intersectBody(b, r, tm);
-      if (t < tm) {
-        tm = t;
-        best_id = b.id;
-        best_class = b.semantic_class;
-      }
-    });
+    return t_max;
+  }
+
+  static RayHit makeHit(double t_max, int best_id, SemanticClass best_class) {
     RayHit hit;
     if (best_id != kNoHitId) {
       hit.range_m = t_max;
@@ -348,6 +368,147 @@ struct RayCaster::Impl {
       hit.semantic_class = best_class;
     }
     return hit;
+  }
+
+  /// BVH path (any ray). Requires refreshBodies() for the current body positions.
+  RayHit castOne(const PreparedRay& r, double max_range_m) const {
+    int best_id = kNoHitId;
+    SemanticClass best_class = SemanticClass::kNone;
+    double t_max = groundTest(r, max_range_m, best_id, best_class);
+    static_bvh.traverse(r, t_max, [&](std::int32_t item, double& tm) { testItem(item, r, tm, best_id, best_class); });
+    body_bvh.traverse(r, t_max,
+                      [&](std::int32_t item, double& tm) { testItem(-(item + 1), r, tm, best_id, best_class); });
+    return makeHit(t_max, best_id, best_class);
+  }
+
+  /// Angular interval of a footprint seen from o, as bins; first_bin < 0 if o is inside (or on) it.
+  static void binsOf(double o_x, double o_y, double c_x, double c_y, double half_angle_or_neg, Span& span,
+                     const Eigen::Vector2d* corners, int num_corners) {
+    if (half_angle_or_neg < 0.0) {
+      span.first_bin = -1;
+      return;
+    }
+    const double phi_c = std::atan2(c_y - o_y, c_x - o_x);
+    double lo = -half_angle_or_neg, hi = half_angle_or_neg;
+    for (int k = 0; k < num_corners; ++k) {
+      double a = std::atan2(corners[k].y() - o_y, corners[k].x() - o_x) - phi_c;
+      if (a > kPi_) a -= 2 * kPi_;
+      if (a < -kPi_) a += 2 * kPi_;
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+    if (hi - lo >= kPi_) {  // a footprint this close covers a half plane: be conservative
+      span.first_bin = -1;
+      return;
+    }
+    const auto bin = [](double angle) {
+      const int b = static_cast<int>(pseudoAngle(std::cos(angle), std::sin(angle)) * (kAzimuthBins / 4.0));
+      return std::min(b, kAzimuthBins - 1);
+    };
+    // One bin of margin on each side absorbs rounding of the angles.
+    span.first_bin = (bin(phi_c + lo) + kAzimuthBins - 1) % kAzimuthBins;
+    span.last_bin = (bin(phi_c + hi) + 1) % kAzimuthBins;
+  }
+
+  static constexpr double kPi_ = 3.14159265358979323846;
+
+  /// Builds the azimuth bins of every object (static and dynamic) seen from origin o.
+  void buildBins(const Eigen::Vector3d& o) {
+    spans.clear();
+    const double ox = o.x(), oy = o.y();
+    const auto& boxes = world.boxes();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      Span s;
+      s.entry.item = static_cast<std::int32_t>(i);
+      if (items[i].is_box) {
+        const Box& b = boxes[static_cast<std::size_t>(items[i].index)];
+        // Origin in the box frame, clamped to the footprint: horizontal distance to the footprint.
+        const double dx = ox - b.center_W.x(), dy = oy - b.center_W.y();
+        const double lx = b.cos_yaw * dx + b.sin_yaw * dy, ly = -b.sin_yaw * dx + b.cos_yaw * dy;
+        const double ex = std::max(0.0, std::abs(lx) - b.half_size.x());
+        const double ey = std::max(0.0, std::abs(ly) - b.half_size.y());
+        s.entry.d_min = std::sqrt(ex * ex + ey * ey);
+        s.entry.z_lo = b.center_W.z() - b.half_size.z();
+        s.entry.z_hi = b.center_W.z() + b.half_size.z();
+        Eigen::Vector2d corners[4];
+        int k = 0;
+        for (const double sx : {-1.0, 1.0})
+          for (const double sy : {-1.0, 1.0}) {
+            const double cx = sx * b.half_size.x(), cy = sy * b.half_size.y();
+            corners[k++] = Eigen::Vector2d(b.center_W.x() + b.cos_yaw * cx - b.sin_yaw * cy,
+                                           b.center_W.y() + b.sin_yaw * cx + b.cos_yaw * cy);
+          }
+        binsOf(ox, oy, b.center_W.x(), b.center_W.y(), s.entry.d_min > 1e-6 ? 0.0 : -1.0, s, corners, 4);
+      } else {
+        const Cylinder& c = world.cylinders()[static_cast<std::size_t>(items[i].index)];
+        addColumn(ox, oy, c.p_W.x(), c.p_W.y(), c.radius_m, c.z_min_m, c.z_max_m, s);
+      }
+      spans.push_back(s);
+    }
+    const auto& bodies = world.bodies();
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      Span s;
+      s.entry.item = -static_cast<std::int32_t>(i) - 1;
+      addColumn(ox, oy, bodies[i].p_W.x(), bodies[i].p_W.y(), bodies[i].radius_m, 0.0, bodies[i].height_m, s);
+      spans.push_back(s);
+    }
+    std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.entry.d_min < b.entry.d_min; });
+    std::fill(bin_start.begin(), bin_start.end(), 0);
+    forEachBin([this](int b, const BinEntry&) { ++bin_start[static_cast<std::size_t>(b) + 1]; });
+    for (int b = 0; b < kAzimuthBins; ++b) bin_start[static_cast<std::size_t>(b) + 1] += bin_start[static_cast<std::size_t>(b)];
+    bin_entries.resize(static_cast<std::size_t>(bin_start.back()));
+    fill_.assign(bin_start.begin(), bin_start.end() - 1);
+    forEachBin([this](int b, const BinEntry& e) { bin_entries[static_cast<std::size_t>(fill_[static_cast<std::size_t>(b)]++)] = e; });
+  }
+
+  std::vector<std::int32_t> fill_;
+
+  template <class F>
+  void forEachBin(F&& f) const {
+    for (const Span& s : spans) {
+      if (s.first_bin < 0) {
+        for (int b = 0; b < kAzimuthBins; ++b) f(b, s.entry);
+      } else {
+        for (int b = s.first_bin;; b = (b + 1) % kAzimuthBins) {
+          f(b, s.entry);
+          if (b == s.last_bin) break;
+        }
+      }
+    }
+  }
+
+  static void addColumn(double ox, double oy, double cx, double cy, double rad, double z0, double z1, Span& s) {
+    const double dist = std::hypot(cx - ox, cy - oy);
+    s.entry.d_min = std::max(0.0, dist - rad);
+    s.entry.z_lo = z0;
+    s.entry.z_hi = z1;
+    // Exact half angle asin(r / d) of the circle; inside (or nearly): every bin.
+    binsOf(ox, oy, cx, cy, dist > rad * (1.0 + 1e-9) + 1e-9 ? std::asin(std::min(1.0, rad / dist)) : -1.0, s, nullptr, 0);
+  }
+
+  /// Binned path for rays from the origin the bins were built for.
+  RayHit castBinned(const PreparedRay& r, double max_range_m) const {
+    const double hx = r.d[0], hy = r.d[1];
+    const double h2 = hx * hx + hy * hy;
+    if (h2 < 1e-12) return castOne(r, max_range_m);  // (near) vertical: no azimuth
+    int best_id = kNoHitId;
+    SemanticClass best_class = SemanticClass::kNone;
+    double t_max = groundTest(r, max_range_m, best_id, best_class);
+    const double inv_h = 1.0 / std::sqrt(h2);
+    const double slope = r.d[2] * inv_h;  // height gained per metre of horizontal travel
+    int b = static_cast<int>(pseudoAngle(hx, hy) * (kAzimuthBins / 4.0));
+    b = std::min(b, kAzimuthBins - 1);
+    const BinEntry* e = bin_entries.data() + bin_start[static_cast<std::size_t>(b)];
+    const BinEntry* end = bin_entries.data() + bin_start[static_cast<std::size_t>(b) + 1];
+    for (; e != end; ++e) {
+      if (e->d_min * inv_h >= t_max) break;  // every later entry is farther away still
+      // Height of the ray where it first could reach the footprint: above an object while climbing,
+      // or below it while descending, it never meets it.
+      const double z = r.o[2] + e->d_min * slope;
+      if ((slope >= 0.0 && z > e->z_hi) || (slope <= 0.0 && z < e->z_lo)) continue;
+      testItem(e->item, r, t_max, best_id, best_class);
+    }
+    return makeHit(t_max, best_id, best_class);
   }
 };
 
@@ -357,7 +518,12 @@ RayCaster::~RayCaster() = default;
 void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* directions_W, std::size_t n,
                          double max_range_m, RayHit* hits) {
   impl_->refreshBodies();
-  for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castOne(prepare(origin_W, directions_W[i]), max_range_m);
+  if (n < kBinnedBatchMin) {
+    for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castOne(prepare(origin_W, directions_W[i]), max_range_m);
+    return;
+  }
+  impl_->buildBins(origin_W);
+  for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castBinned(prepare(origin_W, directions_W[i]), max_range_m);
 }
 
 void RayCaster::cast(const Ray* rays, std::size_t n, double max_range_m, RayHit* hits) {

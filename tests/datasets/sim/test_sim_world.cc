@@ -288,6 +288,58 @@ TEST(RayCaster, BvhMatchesBruteForce) {
   EXPECT_GT(object_hits, 300);  // the comparison exercised the objects, not only the ground
 }
 
+// castFrom (large batches use per-origin azimuth bins) must agree with the BVH path ray by ray,
+// also for origins inside an object's footprint (under a table) and with people close by.
+TEST(RayCaster, BinnedBatchMatchesSingleRays) {
+  Rng rng(kSeed, "test/binned");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 30; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(0.05, 3), rng.uniform(0.05, 3),
+                          rng.uniform(0.3, 3), rng.uniform(-180, 180)));
+    g.boxes.back().z_min_m = i % 3 == 0 ? 0.75 + 0.01 * i : 0.0;  // table tops (distinct heights: no tied faces)
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(0.01, 0.4),
+                                   rng.uniform(0.3, 2)));
+  }
+  World world(g);
+  for (int i = 0; i < 10; ++i) world.addBody(person(id++, rng.uniform(-6, 6), rng.uniform(-6, 6)));
+  RayCaster caster(world);
+  int object_hits = 0, trials_run = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Eigen::Vector3d o(rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(0.05, 0.7));
+    // A sensor inside an object sees its exit faces, where coincident faces make the id a tie: skip.
+    bool inside = false;
+    for (const Box& b : world.boxes()) {
+      const Eigen::Vector3d q = o - b.center_W;
+      const double lx = b.cos_yaw * q.x() + b.sin_yaw * q.y(), ly = -b.sin_yaw * q.x() + b.cos_yaw * q.y();
+      inside |= std::abs(lx) <= b.half_size.x() && std::abs(ly) <= b.half_size.y() && std::abs(q.z()) <= b.half_size.z();
+    }
+    for (const Cylinder& c : world.cylinders())
+      inside |= (o.head<2>() - c.p_W).norm() <= c.radius_m && o.z() <= c.z_max_m;
+    for (const Body& b : world.bodies()) inside |= (o.head<2>() - b.p_W).norm() <= b.radius_m;
+    if (inside) continue;
+    ++trials_run;
+    std::vector<Eigen::Vector3d> dirs(2000);
+    for (auto& d : dirs) d = Eigen::Vector3d(rng.normal(), rng.normal(), 0.4 * rng.normal()).normalized();
+    dirs[0] = Eigen::Vector3d(0, 0, 1);   // vertical rays have no azimuth bin
+    dirs[1] = Eigen::Vector3d(1, 0, 0);   // axis-aligned rays hit bin boundaries
+    dirs[2] = Eigen::Vector3d(0, -1, 0);
+    std::vector<RayHit> hits(dirs.size());
+    caster.castFrom(o, dirs.data(), dirs.size(), 30.0, hits.data());
+    for (std::size_t i = 0; i < dirs.size(); ++i) {
+      const RayHit single = caster.castRay(Ray{o, dirs[i]}, 30.0);
+      ASSERT_EQ(hits[i].id, single.id) << "trial " << trial << " ray " << i << " ranges " << hits[i].range_m << " "
+                                       << single.range_m << " o " << o.transpose() << " d " << dirs[i].transpose();
+      if (single.hit()) {
+        ASSERT_EQ(hits[i].range_m, single.range_m);
+      }
+      object_hits += single.id > 0;
+    }
+  }
+  EXPECT_GT(trials_run, 20);
+  EXPECT_GT(object_hits, 10000);
+}
+
 // ---------------------------------------------------------------- LiDAR
 
 TEST(Lidar, Vlp16Pattern) {
