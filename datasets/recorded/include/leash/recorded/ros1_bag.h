@@ -9,7 +9,11 @@
 /// values are in the message's own `frame_id` (an importer applies the extrinsics).
 /// Errors: every problem with the file (unreadable, not a bag, truncated, corrupt chunk or index, a
 /// message that does not deserialize), a missing topic and a topic of another type are InputError whose
-/// message starts with the bag's path; the bag library's own exceptions never escape.
+/// message starts with the bag's path; the bag library's own exceptions never escape. Because
+/// rosbag_storage trusts the offsets and lengths in the file (corrupt ones crash it), the constructor
+/// first walks every record of the file and checks lengths, index entries, chunk infos and connection
+/// ids; message payloads are then deserialized by this reader with every length checked (records in
+/// bz2/lz4 chunks are checked only as a whole before rosbag decompresses them).
 
 #include <array>
 #include <cstdint>
@@ -86,7 +90,9 @@ class Ros1Bag {
  public:
   /// Opens and indexes the bag.
   /// @throws InputError "PATH: cannot read ROS1 bag: REASON" for an unreadable, non-bag, truncated or
-  ///   corrupt file (REASON is the bag library's explanation).
+  ///   corrupt file, e.g. REASON "not a ROS1 bag 2.0: the file does not start with '#ROSBAG V2.0'",
+  ///   "truncated: wanted 4 bytes at byte N of a M-byte file", "record at byte N: data length L runs past
+  ///   the end of its file", or the bag library's own explanation.
   explicit Ros1Bag(const std::string& path);
   ~Ros1Bag();
   Ros1Bag(Ros1Bag&&) noexcept;
@@ -102,7 +108,9 @@ class Ros1Bag {
   /// All messages of `topic` in recording order.
   /// @throws InputError "PATH: no topic TOPIC in the bag (topics: A, B)" if absent;
   ///   "PATH: topic TOPIC has type T, not sensor_msgs/LaserScan" for another type;
-  ///   "PATH: cannot read ROS1 bag: REASON" if a message cannot be read or deserialized.
+  ///   "PATH: cannot read ROS1 bag: REASON" if a message cannot be read or deserialized (REASON e.g.
+  ///   "message 7 on /scan: message is shorter than its type") or the topic's md5sum differs from the
+  ///   message definition this reader knows.
   std::vector<LaserScanMsg> readLaserScans(const std::string& topic) const;
   /// As readLaserScans, for sensor_msgs/PointCloud2; additionally
   /// "PATH: topic TOPIC message N: REASON" when a cloud lacks float x/y/z fields, is big-endian, or its
