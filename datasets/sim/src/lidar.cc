@@ -35,25 +35,30 @@ void Lidar::scan(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, LidarScan& s
   scan.azimuth_steps = m.azimuthSteps();
   scan.points.resize(n);
   const double sigma = params_.range_noise_std_m;
+  const double min_range = m.min_range_m, max_range = m.max_range_m;
   const int rings = m.num_rings;
-  for (std::size_t i = 0; i < n; ++i) {
-    LidarPoint& pt = scan.points[i];
-    const RayHit& h = hits_[i];
-    pt.ring = static_cast<std::uint16_t>(static_cast<int>(i) % rings);
-    pt.azimuth_rad = azimuths_rad_[i / static_cast<std::size_t>(rings)];
-    pt.valid = h.hit() && h.range_m >= m.min_range_m && h.range_m <= m.max_range_m;
-    if (!pt.valid) {
-      pt.hit_id = kNoHitId;
-      pt.x = pt.y = pt.z = pt.range_m = 0.0f;
-      continue;
+  std::size_t i = 0;
+  for (int a = 0; a < scan.azimuth_steps; ++a) {
+    const float azimuth = azimuths_rad_[static_cast<std::size_t>(a)];
+    for (int r = 0; r < rings; ++r, ++i) {
+      LidarPoint& pt = scan.points[i];
+      const RayHit& h = hits_[i];
+      pt.ring = static_cast<std::uint16_t>(r);
+      pt.azimuth_rad = azimuth;
+      pt.valid = h.range_m >= min_range && h.range_m <= max_range;  // a miss has infinite range
+      if (!pt.valid) {
+        pt.hit_id = kNoHitId;
+        pt.x = pt.y = pt.z = pt.range_m = 0.0f;
+        continue;
+      }
+      pt.hit_id = h.id;
+      const double range = sigma > 0.0 ? h.range_m + sigma * rng_.normal() : h.range_m;
+      const Eigen::Vector3d& d = directions_L_[i];
+      pt.range_m = static_cast<float>(range);
+      pt.x = static_cast<float>(range * d.x());
+      pt.y = static_cast<float>(range * d.y());
+      pt.z = static_cast<float>(range * d.z());
     }
-    pt.hit_id = h.id;
-    const double range = sigma > 0.0 ? h.range_m + sigma * rng_.normal() : h.range_m;
-    const Eigen::Vector3d& d = directions_L_[i];
-    pt.range_m = static_cast<float>(range);
-    pt.x = static_cast<float>(range * d.x());
-    pt.y = static_cast<float>(range * d.y());
-    pt.z = static_cast<float>(range * d.z());
   }
 }
 

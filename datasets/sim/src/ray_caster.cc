@@ -346,9 +346,9 @@ struct RayCaster::Impl {
   }
 
   /// Ground first (it bounds t_max cheaply); returns the search bound.
-  inline double groundTest(const PreparedRay& r, double max_range_m, int& best_id, SemanticClass& best_class) const {
-    // Search slightly beyond max_range so that a hit exactly at max range is kept (t < t_max is strict).
-    double t_max = std::nextafter(max_range_m, kInf);
+  /// `t_limit` = searchLimit(max_range_m).
+  inline double groundTest(const PreparedRay& r, double t_limit, int& best_id, SemanticClass& best_class) const {
+    double t_max = t_limit;
     if (world.hasGround() && std::abs(r.d[2]) >= kParallelEps) {
       const double t = -r.o[2] / r.d[2];
       if (t > 0.0 && t < t_max) {
@@ -370,11 +370,14 @@ struct RayCaster::Impl {
     return hit;
   }
 
-  /// BVH path (any ray). Requires refreshBodies() for the current body positions.
-  RayHit castOne(const PreparedRay& r, double max_range_m) const {
+  /// Search slightly beyond max_range so that a hit exactly at max range is kept (t < t_max is strict).
+  static double searchLimit(double max_range_m) { return std::nextafter(max_range_m, kInf); }
+
+  /// BVH path (any ray; needs r.inv). Requires refreshBodies() for the current body positions.
+  RayHit castOne(const PreparedRay& r, double t_limit) const {
     int best_id = kNoHitId;
     SemanticClass best_class = SemanticClass::kNone;
-    double t_max = groundTest(r, max_range_m, best_id, best_class);
+    double t_max = groundTest(r, t_limit, best_id, best_class);
     static_bvh.traverse(r, t_max, [&](std::int32_t item, double& tm) { testItem(item, r, tm, best_id, best_class); });
     body_bvh.traverse(r, t_max,
                       [&](std::int32_t item, double& tm) { testItem(-(item + 1), r, tm, best_id, best_class); });
@@ -486,14 +489,16 @@ struct RayCaster::Impl {
     binsOf(ox, oy, cx, cy, dist > rad * (1.0 + 1e-9) + 1e-9 ? std::asin(std::min(1.0, rad / dist)) : -1.0, s, nullptr, 0);
   }
 
-  /// Binned path for rays from the origin the bins were built for.
-  RayHit castBinned(const PreparedRay& r, double max_range_m) const {
-    const double hx = r.d[0], hy = r.d[1];
+  /// Binned path for rays from the origin the bins were built for (r.inv is not needed).
+  RayHit castBinned(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_limit) const {
+    const double hx = d.x(), hy = d.y();
     const double h2 = hx * hx + hy * hy;
-    if (h2 < 1e-12) return castOne(r, max_range_m);  // (near) vertical: no azimuth
+    if (h2 < 1e-12) return castOne(prepare(o, d), t_limit);  // (near) vertical: no azimuth
+    PreparedRay r;
+    for (int k = 0; k < 3; ++k) r.o[k] = o[k], r.d[k] = d[k], r.inv[k] = 0.0;
     int best_id = kNoHitId;
     SemanticClass best_class = SemanticClass::kNone;
-    double t_max = groundTest(r, max_range_m, best_id, best_class);
+    double t_max = groundTest(r, t_limit, best_id, best_class);
     const double inv_h = 1.0 / std::sqrt(h2);
     const double slope = r.d[2] * inv_h;  // height gained per metre of horizontal travel
     int b = static_cast<int>(pseudoAngle(hx, hy) * (kAzimuthBins / 4.0));
@@ -518,18 +523,19 @@ RayCaster::~RayCaster() = default;
 void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* directions_W, std::size_t n,
                          double max_range_m, RayHit* hits) {
   impl_->refreshBodies();
+  const double t_limit = Impl::searchLimit(max_range_m);
   if (n < kBinnedBatchMin) {
-    for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castOne(prepare(origin_W, directions_W[i]), max_range_m);
+    for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castOne(prepare(origin_W, directions_W[i]), t_limit);
     return;
   }
   impl_->buildBins(origin_W);
-  for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castBinned(prepare(origin_W, directions_W[i]), max_range_m);
+  for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castBinned(origin_W, directions_W[i], t_limit);
 }
 
 void RayCaster::cast(const Ray* rays, std::size_t n, double max_range_m, RayHit* hits) {
   impl_->refreshBodies();
-  for (std::size_t i = 0; i < n; ++i)
-    hits[i] = impl_->castOne(prepare(rays[i].origin_W, rays[i].direction_W), max_range_m);
+  const double t_limit = Impl::searchLimit(max_range_m);
+  for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castOne(prepare(rays[i].origin_W, rays[i].direction_W), t_limit);
 }
 
 RayHit RayCaster::castRay(const Ray& ray, double max_range_m) {
