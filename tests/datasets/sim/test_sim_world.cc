@@ -1,6 +1,7 @@
 // Tests of the simulated world, the ray caster, the LiDAR and the depth cameras against analytic
 // geometry (fixed seeds, exact hit sets, noise statistics, exact error messages).
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <limits>
@@ -14,6 +15,7 @@
 #include "leash/core/error.h"
 #include "leash/core/pose.h"
 #include "leash/core/rng.h"
+#include "leash/experiments/params_io.h"
 #include "leash/sim/depth_camera.h"
 #include "leash/sim/lidar.h"
 #include "leash/sim/ray_caster.h"
@@ -775,6 +777,66 @@ TEST(DepthCamera, FourCameraRigSeesFourWalls) {
 }
 
 // ---------------------------------------------------------------- parameters
+
+// The scene geometry and the sensors read from YAML through their `visit` (the experiment layer's reader).
+TEST(SimWorldParams, ReadFromYaml) {
+  const YAML::Node doc = YAML::Load(R"(
+geometry:
+  ground: true
+  boxes:
+    - {id: 1, semantic_class: wall, x_m: 3.1, y_m: 0, size_x_m: 0.2, size_y_m: 6, size_z_m: 2.5}
+    - {id: 2, semantic_class: furniture, x_m: -1, y_m: 2, size_x_m: 1.2, size_y_m: 0.8, size_z_m: 0.75, yaw_deg: 30}
+  cylinders:
+    - {id: 3, x_m: 2, y_m: 0.5, radius_m: 0.0125, height_m: 0.45}
+lidar:
+  range_noise_std_m: 0.0
+  mount: {z_m: 0.55, yaw_deg: 90}
+  model: {max_range_m: 50}
+depth_cameras:
+  front: {depth_noise_per_m: 0.002, intrinsics: {width: 320, height: 240, fx: 176, fy: 176, cx: 159.5, cy: 119.5}}
+)");
+  const experiments::Origins origins("scene.yaml");
+  SceneGeometryParams g;
+  experiments::readParams(doc["geometry"], "geometry", origins, g);
+  ASSERT_EQ(g.boxes.size(), 2u);
+  EXPECT_EQ(g.boxes[1].semantic_class, SemanticClass::kFurniture);
+  EXPECT_EQ(g.boxes[1].yaw_deg, 30);
+  ASSERT_EQ(g.cylinders.size(), 1u);
+  EXPECT_EQ(g.cylinders[0].semantic_class, SemanticClass::kFurniture);  // the default
+  LidarParams l;
+  experiments::readParams(doc["lidar"], "lidar", origins, l);
+  EXPECT_EQ(l.mount.z_m, 0.55);
+  EXPECT_EQ(l.model.max_range_m, 50);
+  EXPECT_EQ(l.model.num_rings, 16);
+  DepthCameraRigParams rig;
+  experiments::readParams(doc["depth_cameras"], "depth_cameras", origins, rig);
+  EXPECT_EQ(rig.front.intrinsics.width, 320);
+  EXPECT_EQ(rig.back.intrinsics.width, 160);
+  EXPECT_EQ(rig.back.mount.yaw_deg, 180);  // untouched cameras keep their default mounts
+
+  // The world built from it. The sensor is mounted looking left (yaw 90 deg) and the robot faces
+  // world -y (yaw -90 deg), so the sensor's +x looks along world +x, at the wall face 3 m away.
+  World world(g);
+  RayCaster caster(world);
+  Lidar lidar(l, kSeed);
+  LidarScan scan;
+  lidar.scan(caster, Pose2{0, 0, -kPi / 2}.toPose3(), 0, scan);
+  const LidarPoint& ahead = scan.points[8];  // azimuth 0, ring 8 (+1 deg)
+  EXPECT_EQ(ahead.hit_id, 1);
+  EXPECT_NEAR(ahead.range_m, 3.0 / std::cos(deg2rad(1.0)), 1e-5);
+
+  const YAML::Node bad = YAML::Load("boxes:\n  - {id: 1, semantic_class: human}\n");
+  SceneGeometryParams b;
+  try {
+    experiments::readParams(bad, "geometry", origins, b);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "scene.yaml: geometry.boxes[0].semantic_class: expected one of "
+              "none|ground|wall|obstacle|furniture|person, got 'human'");
+  }
+}
+
 
 TEST(SimWorldParams, Errors) {
   LidarParams l;
