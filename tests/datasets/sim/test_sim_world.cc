@@ -755,7 +755,7 @@ TEST(DepthCamera, FourCameraRigSeesFourWalls) {
   DepthCameraRigParams rig;
   for (CameraPlacement pl : {CameraPlacement::kFront, CameraPlacement::kLeft, CameraPlacement::kRight,
                              CameraPlacement::kBack})
-    const_cast<DepthCameraParams&>(rig.at(pl)).depth_noise_per_m = 0.0;
+    rig.at(pl).depth_noise_per_m = 0.0;
   std::vector<DepthCamera> cams = makeDepthCameraRig(rig, kSeed);
   ASSERT_EQ(cams.size(), 4u);
   const Eigen::Vector3d normals[4] = {{1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {-1, 0, 0}};

@@ -120,6 +120,10 @@ struct DepthCameraRigParams {
 
   /// The camera at `placement`.
   const DepthCameraParams& at(CameraPlacement placement) const;
+  /// The camera at `placement`, for editing.
+  DepthCameraParams& at(CameraPlacement placement) {
+    return const_cast<DepthCameraParams&>(static_cast<const DepthCameraRigParams&>(*this).at(placement));
+  }
   /// Default camera parameters with the default mount at `placement`.
   static DepthCameraParams withMount(CameraPlacement placement);
 };
