@@ -31,6 +31,11 @@ namespace fs = std::filesystem;
 const std::string kBag =
     std::string(LEASH_SOURCE_DIR) + "/../shared/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
 
+// GTEST_SKIP only leaves the function it is written in, so the check must stand in each test body.
+#define LEASH_REQUIRE_REAL_BAG()                                                            \
+  if (!fs::exists(kBag)) GTEST_SKIP() << "ROS1 laser bag " << kBag << " is absent (a fresh clone " \
+                                      << "has no ../shared); real-bag checks skipped"
+
 class Ros1BagTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -42,9 +47,6 @@ class Ros1BagTest : public ::testing::Test {
   }
   void TearDown() override {
     if (!dir_.empty()) fs::remove_all(dir_);
-  }
-  void requireRealBag() {
-    if (!fs::exists(kBag)) GTEST_SKIP() << "ROS1 laser bag " << kBag << " is absent; real-bag checks skipped";
   }
   /// Copies the first `bytes` bytes of `from` to a new file in the temp dir.
   std::string truncatedCopy(const std::string& from, std::uintmax_t bytes, const std::string& name) {
@@ -68,7 +70,7 @@ class Ros1BagTest : public ::testing::Test {
 };
 
 TEST_F(Ros1BagTest, ListsTopicsOfTheRealBag) {
-  requireRealBag();
+  LEASH_REQUIRE_REAL_BAG();
   const Ros1Bag bag(kBag);
   const auto topics = bag.topics();
   ASSERT_EQ(topics.size(), 1u);
@@ -78,7 +80,7 @@ TEST_F(Ros1BagTest, ListsTopicsOfTheRealBag) {
 }
 
 TEST_F(Ros1BagTest, ReadsEveryScanOfTheRealBag) {
-  requireRealBag();
+  LEASH_REQUIRE_REAL_BAG();
   const Ros1Bag bag(kBag);
   const auto scans = bag.readLaserScans("/scan");
   ASSERT_EQ(scans.size(), 1265u);
@@ -113,7 +115,7 @@ TEST_F(Ros1BagTest, ReadsEveryScanOfTheRealBag) {
 }
 
 TEST_F(Ros1BagTest, MissingTopicAndWrongTypeAreInputErrors) {
-  requireRealBag();
+  LEASH_REQUIRE_REAL_BAG();
   const Ros1Bag bag(kBag);
   EXPECT_EQ(inputErrorOf([&] { bag.readLaserScans("/laser"); }),
             kBag + ": no topic /laser in the bag (topics: /scan)");
@@ -124,7 +126,7 @@ TEST_F(Ros1BagTest, MissingTopicAndWrongTypeAreInputErrors) {
 }
 
 TEST_F(Ros1BagTest, TruncatedCopiesAreInputErrorsNeverCrashes) {
-  requireRealBag();
+  LEASH_REQUIRE_REAL_BAG();
   const std::uintmax_t size = fs::file_size(kBag);
   const std::uintmax_t cuts[] = {0, 5, 13, 100, 4096, size / 3, size / 2, size - 1000, size - 1};
   for (std::uintmax_t cut : cuts) {
@@ -139,7 +141,7 @@ TEST_F(Ros1BagTest, TruncatedCopiesAreInputErrorsNeverCrashes) {
 }
 
 TEST_F(Ros1BagTest, CorruptedBytesGiveDataOrInputErrorNeverCrashes) {
-  requireRealBag();
+  LEASH_REQUIRE_REAL_BAG();
   // Unchecked, rosbag_storage follows corrupt offsets out of its buffers (segfaults were seen with a
   // few flipped bytes of the index); the reader's structural check must turn those into InputError.
   std::ifstream in(kBag, std::ios::binary);
