@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
+
 #include "leash/core/angles.h"
 #include "leash/metrics/aoa_metrics.h"
 
@@ -20,15 +22,7 @@ std::vector<double> rad(const std::vector<double>& deg) {
   return out;
 }
 
-template <class F>
-void expectInvalidArgument(F&& f, const std::string& message) {
-  try {
-    f();
-    FAIL() << "expected std::invalid_argument: " << message;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), message);
-  }
-}
+using test_util::expectInvalidArgument;
 
 TEST(AoaErrorSummary, ErrorsWrapAcrossPlusMinus180) {
   const AoaErrorSummary a = aoaErrorSummary(rad({179}), rad({-179}));

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
+
 #include "leash/core/angles.h"
 #include "leash/core/aoa_sensor.h"
 #include "leash/core/rng.h"
@@ -20,15 +22,7 @@ constexpr double kKr = 4.105;  // reference/aoa.md: r = 0.0817 m at 2.4 GHz
 double dbToLin(double db) { return std::pow(10.0, db / 10.0); }
 double sqrtDeg(double rad2) { return rad2deg(std::sqrt(rad2)); }
 
-template <class F>
-void expectInvalidArgument(F&& f, const std::string& message) {
-  try {
-    f();
-    FAIL() << "expected std::invalid_argument: " << message;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), message);
-  }
-}
+using test_util::expectInvalidArgument;
 
 TEST(Crb, ArrayConstantIs134p8) {
   // 1 / (T SNR CRB_det) = N (k r)^2 = 134.8 for the paper's array.

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
+
 #include "leash/metrics/aoa_metrics.h"
 #include "leash/metrics/registry.h"
 #include "leash/metrics/runtime_metrics.h"
@@ -14,15 +16,7 @@
 namespace leash::metrics {
 namespace {
 
-template <class F>
-void expectInvalidArgument(F&& f, const std::string& message) {
-  try {
-    f();
-    FAIL() << "expected std::invalid_argument: " << message;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), message);
-  }
-}
+using test_util::expectInvalidArgument;
 
 bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
+
 #include "leash/metrics/seed_stats.h"
 
 namespace leash::metrics {
@@ -13,15 +15,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-template <class F>
-void expectInvalidArgument(F&& f, const std::string& message) {
-  try {
-    f();
-    FAIL() << "expected std::invalid_argument: " << message;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), message);
-  }
-}
+using test_util::expectInvalidArgument;
 
 // Expected values are numpy.percentile(v, q) (method "linear"), worked out by hand:
 // h = (n - 1) q / 100, v[floor h] + frac(h) (v[floor h + 1] - v[floor h]).
