@@ -9,18 +9,23 @@ namespace {
 using leash::sim::RfScenarioParams;
 using leash::sim::RfSimulator;
 
-// One full TDM cycle (8 slots x 1024 samples x 2 channels) with the default scenario: noise, phase
-// noise, CFO, jitter, switch transient, ground, 8 scatterers, hardware errors; static beacon (cached gains).
-void BM_RfSimulateCycle(benchmark::State& state) {
-  RfSimulator sim(RfScenarioParams{}, 1);
+// Simulates one cycle per iteration for a static beacon (the gains are cached after the first).
+void simulateStaticBeacon(benchmark::State& state, RfSimulator& sim) {
   const Eigen::Vector3d p_AB = sim.beaconPosition(0.5);
   leash::TimeNs t = 0;
   for (auto _ : state) {
     leash::AoaCycle c = sim.simulateCycle(p_AB, t);
     benchmark::DoNotOptimize(c.ch0.data());
-    t += 8192000;
+    t += 8192000;  // one 8 x 1024-sample cycle at 1 MS/s
   }
   state.SetItemsProcessed(state.iterations() * 8192);
+}
+
+// One full TDM cycle (8 slots x 1024 samples x 2 channels) with the default scenario: noise, phase
+// noise, CFO, jitter, switch transient, ground, 8 scatterers, hardware errors; static beacon (cached gains).
+void BM_RfSimulateCycle(benchmark::State& state) {
+  RfSimulator sim(RfScenarioParams{}, 1);
+  simulateStaticBeacon(state, sim);
 }
 BENCHMARK(BM_RfSimulateCycle)->Unit(benchmark::kMicrosecond);
 
@@ -29,14 +34,7 @@ void BM_RfSimulateCycleInterferer(benchmark::State& state) {
   RfScenarioParams p;
   p.interferer.enabled = true;
   RfSimulator sim(p, 1);
-  const Eigen::Vector3d p_AB = sim.beaconPosition(0.5);
-  leash::TimeNs t = 0;
-  for (auto _ : state) {
-    leash::AoaCycle c = sim.simulateCycle(p_AB, t);
-    benchmark::DoNotOptimize(c.ch0.data());
-    t += 8192000;
-  }
-  state.SetItemsProcessed(state.iterations() * 8192);
+  simulateStaticBeacon(state, sim);
 }
 BENCHMARK(BM_RfSimulateCycleInterferer)->Unit(benchmark::kMicrosecond);
 

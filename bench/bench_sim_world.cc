@@ -19,51 +19,27 @@ namespace {
 using namespace leash;
 using namespace leash::sim;
 
-BoxParams makeBox(int id, SemanticClass cls, double x, double y, double sx, double sy, double sz, double yaw_deg) {
-  BoxParams b;
-  b.id = id;
-  b.semantic_class = cls;
-  b.x_m = x;
-  b.y_m = y;
-  b.size_x_m = sx;
-  b.size_y_m = sy;
-  b.size_z_m = sz;
-  b.yaw_deg = yaw_deg;
-  return b;
-}
-
-CylinderParams makeCylinder(int id, SemanticClass cls, double x, double y, double r, double h) {
-  CylinderParams c;
-  c.id = id;
-  c.semantic_class = cls;
-  c.x_m = x;
-  c.y_m = y;
-  c.radius_m = r;
-  c.height_m = h;
-  return c;
-}
-
 // A 16 m x 12 m room: 4 walls, 6 boxes (two yawed), 2 pillars, 2 chairs of 4 legs each (2.5 cm
 // legs) = 20 static obstacles; the robot near the middle.
 SceneGeometryParams roomWith20Obstacles() {
   SceneGeometryParams g;
   int id = 1;
-  g.boxes.push_back(makeBox(id++, SemanticClass::kWall, 8.1, 0, 0.2, 12.4, 2.5, 0));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kWall, -8.1, 0, 0.2, 12.4, 2.5, 0));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kWall, 0, 6.1, 16.4, 0.2, 2.5, 0));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kWall, 0, -6.1, 16.4, 0.2, 2.5, 0));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kObstacle, 4, 3, 1.2, 0.8, 0.9, 25));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kObstacle, -5, 2, 0.6, 0.6, 1.2, 0));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kFurniture, 3, -4, 2.0, 1.0, 0.75, 0));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kObstacle, -3, -3.5, 0.5, 2.5, 1.0, -40));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kObstacle, 6.5, -1, 0.4, 0.4, 2.0, 0));
-  g.boxes.push_back(makeBox(id++, SemanticClass::kFurniture, -6.5, -5, 1.5, 0.6, 0.8, 0));
-  g.cylinders.push_back(makeCylinder(id++, SemanticClass::kObstacle, 2, 1.5, 0.2, 2.5));
-  g.cylinders.push_back(makeCylinder(id++, SemanticClass::kObstacle, -2, 4, 0.2, 2.5));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kWall, 8.1, 0, 0.2, 12.4, 2.5, 0));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kWall, -8.1, 0, 0.2, 12.4, 2.5, 0));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kWall, 0, 6.1, 16.4, 0.2, 2.5, 0));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kWall, 0, -6.1, 16.4, 0.2, 2.5, 0));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kObstacle, 4, 3, 1.2, 0.8, 0.9, 25));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kObstacle, -5, 2, 0.6, 0.6, 1.2, 0));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kFurniture, 3, -4, 2.0, 1.0, 0.75, 0));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kObstacle, -3, -3.5, 0.5, 2.5, 1.0, -40));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kObstacle, 6.5, -1, 0.4, 0.4, 2.0, 0));
+  g.boxes.push_back(BoxParams::standing(id++, SemanticClass::kFurniture, -6.5, -5, 1.5, 0.6, 0.8, 0));
+  g.cylinders.push_back(CylinderParams::standing(id++, SemanticClass::kObstacle, 2, 1.5, 0.2, 2.5));
+  g.cylinders.push_back(CylinderParams::standing(id++, SemanticClass::kObstacle, -2, 4, 0.2, 2.5));
   for (const double cx : {3.0, -3.0})
     for (const double dx : {-0.2, 0.2})
       for (const double dy : {-0.2, 0.2})
-        g.cylinders.push_back(makeCylinder(id++, SemanticClass::kFurniture, cx + dx, 0.5 + dy, 0.0125, 0.45));
+        g.cylinders.push_back(CylinderParams::standing(id++, SemanticClass::kFurniture, cx + dx, 0.5 + dy, 0.0125, 0.45));
   return g;
 }
 

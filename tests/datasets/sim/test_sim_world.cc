@@ -28,27 +28,11 @@ constexpr std::uint64_t kSeed = 20240917;
 
 BoxParams box(int id, double x, double y, double sx, double sy, double sz, double yaw_deg = 0.0,
               SemanticClass cls = SemanticClass::kWall) {
-  BoxParams b;
-  b.id = id;
-  b.semantic_class = cls;
-  b.x_m = x;
-  b.y_m = y;
-  b.size_x_m = sx;
-  b.size_y_m = sy;
-  b.size_z_m = sz;
-  b.yaw_deg = yaw_deg;
-  return b;
+  return BoxParams::standing(id, cls, x, y, sx, sy, sz, yaw_deg);
 }
 
 CylinderParams cylinder(int id, double x, double y, double r, double h, SemanticClass cls = SemanticClass::kFurniture) {
-  CylinderParams c;
-  c.id = id;
-  c.semantic_class = cls;
-  c.x_m = x;
-  c.y_m = y;
-  c.radius_m = r;
-  c.height_m = h;
-  return c;
+  return CylinderParams::standing(id, cls, x, y, r, h);
 }
 
 Body person(int id, double x, double y, BodyShape shape = BodyShape::kCapsule, double r = 0.25, double h = 1.75) {

@@ -50,6 +50,22 @@ struct BoxParams {
   double size_z_m = 1.0;    ///< height [m]
   double yaw_deg = 0.0;     ///< rotation of the box's x axis from world x, counter-clockwise [deg]
 
+  /// A box standing on the ground (z_min_m = 0) with the given id, class, footprint centre [m],
+  /// extents [m] and yaw [deg]; not validated here (the World constructor validates).
+  static BoxParams standing(int id, SemanticClass cls, double x_m, double y_m, double size_x_m, double size_y_m,
+                            double size_z_m, double yaw_deg = 0.0) {
+    BoxParams b;
+    b.id = id;
+    b.semantic_class = cls;
+    b.x_m = x_m;
+    b.y_m = y_m;
+    b.size_x_m = size_x_m;
+    b.size_y_m = size_y_m;
+    b.size_z_m = size_z_m;
+    b.yaw_deg = yaw_deg;
+    return b;
+  }
+
   template <class V>
   void visit(V& v) {
     v.field("id", id, "unique object id (>= 1) reported by the sensors for hits on this box", params::atLeast(1));
@@ -78,6 +94,18 @@ struct CylinderParams {
   double radius_m = 0.0125;   ///< radius [m]
   double z_min_m = 0.0;       ///< height of the bottom cap [m]
   double height_m = 0.45;     ///< length along z [m]
+
+  /// A cylinder standing on the ground (z_min_m = 0): id, class, axis position [m], radius [m], height [m].
+  static CylinderParams standing(int id, SemanticClass cls, double x_m, double y_m, double radius_m, double height_m) {
+    CylinderParams c;
+    c.id = id;
+    c.semantic_class = cls;
+    c.x_m = x_m;
+    c.y_m = y_m;
+    c.radius_m = radius_m;
+    c.height_m = height_m;
+    return c;
+  }
 
   template <class V>
   void visit(V& v) {
