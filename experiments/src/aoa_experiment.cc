@@ -165,7 +165,7 @@ class AoaKind final : public ExperimentKind {
     aoa::SensorSetup s;
     s.geometry = info.geometry;
     s.schedule = info.schedule;
-    s.carrier_frequency_hz = info.captures.empty() ? 2.44e9 : info.captures.front().frequency_hz;
+    s.carrier_frequency_hz = info.captures.front().frequency_hz;  // the reader rejects files without captures
     return s;
   }
   static aoa::SensorSetup setupOf(const sim::RfSimulator& sim) {
