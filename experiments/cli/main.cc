@@ -65,8 +65,9 @@ int listCommand(const std::string& fields_of) {
   const auto reg = leash::metrics::defaultRegistry();
   std::printf("\nMetrics (name, unit, better, aggregation over seeds, meaning):\n");
   for (const auto& m : reg.all())
-    std::printf("  %-28s %-7s %-7s %-7s %s%s\n", m.name.c_str(), m.unit.c_str(), leash::metrics::toString(m.better).c_str(),
+    std::printf("  %-30s %-8s %-7s %-7s %s%s\n", m.name.c_str(), m.unit.c_str(), leash::metrics::toString(m.better).c_str(),
                 leash::metrics::toString(m.aggregation).c_str(), m.description.c_str(), m.runtime ? " [runtime]" : "");
+  std::printf("  %s\n", leash::metrics::componentRuntimePattern().c_str());
   return 0;
 }
 

@@ -369,8 +369,10 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
         auto it = f->run.metrics.find(name);
         values.push_back(it == f->run.metrics.end() ? std::nullopt : std::optional<double>(it->second));
       }
-      c["metrics"][name] = statsJson(metrics::summarizeSeeds(values));
-      if (const metrics::MetricInfo* mi = registry.find(name)) {
+      const std::optional<metrics::MetricInfo> mi = registry.find(name);
+      const metrics::Interval interval = mi ? metrics::intervalFor(*mi) : metrics::Interval::kStudentT;
+      c["metrics"][name] = statsJson(metrics::summarizeSeeds(values, interval));
+      if (mi) {
         info[name] = {{"unit", mi->unit}, {"better", metrics::toString(mi->better)},
                       {"aggregation", metrics::toString(mi->aggregation)}, {"description", mi->description},
                       {"runtime", mi->runtime}};

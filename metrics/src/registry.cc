@@ -1,5 +1,6 @@
 #include "leash/metrics/registry.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -18,18 +19,20 @@ void MetricRegistry::add(MetricInfo info) {
   if (!isSnakeCaseName(info.name)) {
     throw std::invalid_argument("metric name \"" + info.name + "\" is not snake_case (expected ^[a-z][a-z0-9_]*$)");
   }
-  if (find(info.name) != nullptr) {
+  if (std::any_of(metrics_.begin(), metrics_.end(), [&](const MetricInfo& m) { return m.name == info.name; })) {
     throw std::invalid_argument("metric \"" + info.name + "\" is already registered");
   }
   metrics_.push_back(std::move(info));
 }
 
-const MetricInfo* MetricRegistry::find(const std::string& name) const {
+std::optional<MetricInfo> MetricRegistry::find(const std::string& name) const {
   for (const MetricInfo& m : metrics_) {
-    if (m.name == name) return &m;
+    if (m.name == name) return m;
   }
-  return nullptr;
+  return componentRuntimeMetric(name);
 }
+
+bool MetricInfo::isFraction() const { return unit == kFractionUnit; }
 
 namespace {
 
@@ -71,15 +74,17 @@ void registerAoaMetrics(MetricRegistry& r) {
             "95th percentile (linear interpolation) of the absolute bearing error", B::kLower, A::kMean, 0.15, 0.05));
   r.add(aoa("aoa_rmse_deg", "deg", "root mean square of the wrapped bearing error over the valid estimates",
             B::kLower, A::kMean, 0.15, 0.05));
-  r.add(aoa("aoa_outlier_rate", "ratio", "share of valid estimates with absolute error above the outlier threshold (default 20 deg)",
+  r.add(aoa("aoa_outlier_rate", kFractionUnit, "share of valid estimates with absolute error above the outlier threshold (default 20 deg)",
             B::kLower, A::kMean, 0.25, 0.01));
-  r.add(aoa("aoa_valid_rate", "ratio", "share of estimates for which the estimator returned a bearing",
+  r.add(aoa("aoa_valid_rate", kFractionUnit, "share of estimates for which the estimator returned a bearing",
             B::kHigher, A::kMean, 0.02, 0.01));
   r.add(aoa("aoa_crb_deg", "deg",
-            "square root of the deterministic Cramer-Rao bound of one estimate for the configuration "
-            "(ideal coherent UCA, effective snapshots aoa_snapshots at aoa_snapshot_snr_db)",
+            "square root of the noise-only deterministic Cramer-Rao bound of one estimate (ideal coherent UCA, "
+            "in-plane source, no multipath; aoa_snapshots effective snapshots at aoa_snapshot_snr_db); reported only "
+            "for scenarios that model nothing else",
             B::kNone, A::kMean, 0, 0));
-  r.add(aoa("aoa_rmse_over_crb", "ratio", "aoa_rmse_deg divided by aoa_crb_deg (1 = efficient estimator)",
+  r.add(aoa("aoa_rmse_over_crb", "ratio",
+            "aoa_rmse_deg divided by aoa_crb_deg (1 = efficient estimator); only where aoa_crb_deg is reported",
             B::kLower, A::kMean, 0.15, 0));
   r.add(aoa("aoa_bias_floor_mean_deg", "deg",
             "mean absolute error of noise-free estimates over the full circle of true bearings", B::kLower,
@@ -96,7 +101,7 @@ void registerAoaMetrics(MetricRegistry& r) {
             B::kNone, A::kSum, 0, 0));
 }
 
-void registerComponentRuntimeMetrics(MetricRegistry& r, const std::string& component) {
+std::optional<MetricInfo> componentRuntimeMetric(const std::string& name) {
   // CPU time on a shared machine varies by tens of percent run to run: 50 % relative, and 0.05 ms
   // absolute below which timer resolution and cache effects dominate. The median over seeds is
   // the headline for percentiles (robust to one disturbed run); max is the max over seeds.
@@ -104,12 +109,20 @@ void registerComponentRuntimeMetrics(MetricRegistry& r, const std::string& compo
     const char* suffix;
     const char* what;
     Aggregation aggregation;
-  } stats[] = {{"p50", "median", Aggregation::kMedian},
-               {"p95", "95th percentile", Aggregation::kMedian},
-               {"max", "maximum", Aggregation::kMax}};
+  } stats[] = {{"_p50_ms", "median", Aggregation::kMedian},
+               {"_p95_ms", "95th percentile", Aggregation::kMedian},
+               {"_max_ms", "maximum", Aggregation::kMax}};
+  const std::string prefix = "runtime_";
+  if (name.compare(0, prefix.size(), prefix) != 0 || !isSnakeCaseName(name)) return std::nullopt;
   for (const auto& s : stats) {
+    const std::string suffix = s.suffix;
+    if (name.size() <= prefix.size() + suffix.size() ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string component = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    if (!isSnakeCaseName(component) || component.back() == '_') return std::nullopt;
     MetricInfo m;
-    m.name = "runtime_" + component + "_" + s.suffix + "_ms";
+    m.name = name;
     m.unit = "ms";
     m.description = std::string(s.what) + " thread CPU time per " + component + " call";
     m.family = "runtime";
@@ -118,12 +131,18 @@ void registerComponentRuntimeMetrics(MetricRegistry& r, const std::string& compo
     m.runtime = true;
     m.gate_tolerance = 0.5;
     m.gate_abs_tolerance = 0.05;
-    r.add(std::move(m));
+    return m;
   }
+  return std::nullopt;
+}
+
+std::string componentRuntimePattern() {
+  return "runtime_<component>_{p50,p95,max}_ms: median / 95th percentile / maximum thread CPU time per call of "
+         "one component (aoa, physics, lidar, depth, detector, rf, ...), lower is better; headline median over "
+         "seeds (max for _max_ms) [runtime]";
 }
 
 void registerRuntimeMetrics(MetricRegistry& r) {
-  registerComponentRuntimeMetrics(r, "aoa");
   MetricInfo m;
   m.name = "aoa_realtime_factor";
   m.unit = "x";
@@ -137,7 +156,6 @@ void registerRuntimeMetrics(MetricRegistry& r) {
 }
 
 void registerSimMetrics(MetricRegistry& r) {
-  for (const char* component : {"physics", "lidar", "depth", "detector", "rf"}) registerComponentRuntimeMetrics(r, component);
   auto add = [&r](const char* name, const char* unit, const char* description, const char* family, Better better,
                   Aggregation aggregation, bool runtime, double tolerance, double abs_tolerance) {
     MetricInfo m;
@@ -174,13 +192,13 @@ void registerSimMetrics(MetricRegistry& r) {
       false, 0, 0);
   add("sim_leader_distance_mean_m", "m", "mean horizontal distance from the robot to the leader", "sim",
       Better::kNone, Aggregation::kMean, false, 0, 0);
-  add("sim_lidar_valid_rate", "ratio", "fraction of LiDAR firings with a return within range", "sim", Better::kNone,
+  add("sim_lidar_valid_rate", kFractionUnit, "fraction of LiDAR firings with a return within range", "sim", Better::kNone,
       Aggregation::kMean, false, 0, 0);
   add("sim_detections_true_per_frame", "count", "person detections drawn from a real person, per camera image", "sim",
       Better::kNone, Aggregation::kMean, false, 0, 0);
   add("sim_detections_false_per_frame", "count", "false-positive person detections per camera image", "sim",
       Better::kNone, Aggregation::kMean, false, 0, 0);
-  add("sim_leader_detected_rate", "ratio",
+  add("sim_leader_detected_rate", kFractionUnit,
       "fraction of camera images whose detections include the leader, over the images the leader is inside the "
       "image and range of",
       "sim", Better::kNone, Aggregation::kMean, false, 0, 0);

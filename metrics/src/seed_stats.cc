@@ -33,7 +33,20 @@ double studentT975(int dof) {
   return boost::math::quantile(dist, 0.975);
 }
 
-SeedStats summarizeSeeds(const std::vector<std::optional<double>>& per_seed) {
+std::pair<double, double> wilsonInterval95(double p, int n) {
+  if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument("wilsonInterval95: p must be in [0, 1], got " + internal::str(p));
+  if (n < 1) throw std::invalid_argument("wilsonInterval95: n must be >= 1, got " + internal::str(n));
+  constexpr double z = 1.959963984540054;  // standard normal quantile at 0.975
+  const double nn = static_cast<double>(n);
+  const double denom = 1.0 + z * z / nn;
+  const double centre = (p + z * z / (2.0 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Interval intervalFor(const MetricInfo& info) { return info.isFraction() ? Interval::kWilson : Interval::kStudentT; }
+
+SeedStats summarizeSeeds(const std::vector<std::optional<double>>& per_seed, Interval interval) {
   SeedStats s;
   s.values.reserve(per_seed.size());
   std::vector<double> defined;
@@ -48,6 +61,10 @@ SeedStats summarizeSeeds(const std::vector<std::optional<double>>& per_seed) {
   }
   s.n = static_cast<int>(defined.size());
   if (s.n == 0) return s;
+  if (interval == Interval::kWilson)
+    for (double x : defined)
+      if (!(x >= 0.0 && x <= 1.0))
+        throw std::invalid_argument("summarizeSeeds: a rate must be in [0, 1], got " + internal::str(x));
 
   const double n = static_cast<double>(s.n);
   const double mean = std::accumulate(defined.begin(), defined.end(), 0.0) / n;
@@ -61,9 +78,17 @@ SeedStats summarizeSeeds(const std::vector<std::optional<double>>& per_seed) {
     for (double x : defined) ss += (x - mean) * (x - mean);
     const double sd = std::sqrt(ss / (n - 1.0));
     s.std = sd;
-    const double half = studentT975(s.n - 1) * sd / std::sqrt(n);
-    s.ci95_lo = mean - half;
-    s.ci95_hi = mean + half;
+    if (interval == Interval::kStudentT) {
+      const double half = studentT975(s.n - 1) * sd / std::sqrt(n);
+      s.ci95_lo = mean - half;
+      s.ci95_hi = mean + half;
+    }
+  }
+  if (interval == Interval::kWilson) {
+    // The mean of shares in [0, 1] lies in [0, 1] up to rounding.
+    const auto [lo, hi] = wilsonInterval95(std::clamp(mean, 0.0, 1.0), s.n);
+    s.ci95_lo = lo;
+    s.ci95_hi = hi;
   }
   return s;
 }

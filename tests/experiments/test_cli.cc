@@ -190,7 +190,7 @@ TEST(Cli, ShardsPartitionTheRuns) {
 TEST(Cli, ListPrintsRegistries) {
   const Result r = leash("list");
   EXPECT_EQ(r.code, 0);
-  for (const char* s : {"aoa ", "music", "plain_music", "aoa_abs_error_p95_deg", "runtime_aoa_p50_ms"})
+  for (const char* s : {"aoa ", "music", "plain_music", "aoa_abs_error_p95_deg", "runtime_<component>_{p50,p95,max}_ms"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
   const Result f = leash("list --fields aoa");
   EXPECT_EQ(f.code, 0);

@@ -25,7 +25,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 TEST(Registry, EveryNameIsSnakeCaseWithItsUnitLast) {
   const std::regex pattern("^[a-z][a-z0-9_]*$");
-  const std::set<std::string> units{"deg", "ratio", "ms", "count", "dB", "x", "m"};
+  const std::set<std::string> units{"deg", "ratio", kFractionUnit, "ms", "count", "dB", "x", "m"};
   const MetricRegistry r = defaultRegistry();
   ASSERT_FALSE(r.all().empty());
   for (const MetricInfo& m : r.all()) {
@@ -48,9 +48,12 @@ TEST(Registry, EveryNameIsSnakeCaseWithItsUnitLast) {
       EXPECT_TRUE(endsWith(m.name, "_db")) << m.name;
     }
     EXPECT_EQ(m.runtime, m.family == "runtime") << m.name;
-    EXPECT_EQ(r.find(m.name), &m);
+    // A rate is a fraction, and a fraction is a rate.
+    EXPECT_EQ(m.isFraction(), endsWith(m.name, "_rate")) << m.name << ": " << m.unit;
+    ASSERT_TRUE(r.find(m.name)) << m.name;
+    EXPECT_EQ(r.find(m.name)->description, m.description);
   }
-  EXPECT_EQ(r.find("no_such_metric"), nullptr);
+  EXPECT_FALSE(r.find("no_such_metric"));
 }
 
 TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
@@ -58,10 +61,7 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
       "aoa_error_mean_deg",      "aoa_error_std_deg",      "aoa_abs_error_mean_deg", "aoa_abs_error_median_deg",
       "aoa_abs_error_p95_deg",   "aoa_rmse_deg",           "aoa_outlier_rate",       "aoa_valid_rate",
       "aoa_crb_deg",             "aoa_rmse_over_crb",      "aoa_bias_floor_mean_deg", "aoa_bias_floor_max_deg",
-      "aoa_snapshots",           "aoa_snapshot_snr_db",    "aoa_estimates",          "runtime_aoa_p50_ms",
-      "runtime_aoa_p95_ms",      "runtime_aoa_max_ms",     "aoa_realtime_factor"};
-  for (const char* c : {"physics", "lidar", "depth", "detector", "rf"})
-    for (const char* s : {"p50", "p95", "max"}) expected.push_back(std::string("runtime_") + c + "_" + s + "_ms");
+      "aoa_snapshots",           "aoa_snapshot_snr_db",    "aoa_estimates",          "aoa_realtime_factor"};
   expected.push_back("realtime_factor");
   expected.push_back("runtime_sim_step_mean_ms");
   for (const auto& n : SceneStatistics::names()) expected.push_back(n);
@@ -76,10 +76,7 @@ TEST(Registry, NamedValuesCoverTheRegistry) {
   std::set<std::string> emitted;
   for (const auto& kv : toNamedValues(AoaErrorSummary{}, AoaBound{1.0, 1.0, 0.0})) emitted.insert(kv.first);
   for (const auto& kv : toNamedValues(AoaBiasFloor{})) emitted.insert(kv.first);
-  for (const auto& kv : toNamedValues(runtimeSummary({0.001}), "aoa")) emitted.insert(kv.first);
   emitted.insert("aoa_realtime_factor");  // a single value: realtimeFactor()
-  for (const char* c : {"physics", "lidar", "depth", "detector", "rf"})
-    for (const auto& kv : toNamedValues(runtimeSummary({0.001}), c)) emitted.insert(kv.first);
   emitted.insert("realtime_factor");           // single values computed by the scene kind
   emitted.insert("runtime_sim_step_mean_ms");
   for (const auto& n : SceneStatistics::names()) emitted.insert(n);
@@ -125,14 +122,25 @@ TEST(Registry, RejectsDuplicatesAndBadNames) {
   EXPECT_EQ(r.all().back().name, "planner_path_length_m");
 }
 
-TEST(Registry, ComponentRuntimeMetrics) {
-  MetricRegistry r;
-  registerComponentRuntimeMetrics(r, "planner");
-  ASSERT_EQ(r.all().size(), 3u);
-  EXPECT_NE(r.find("runtime_planner_p95_ms"), nullptr);
-  EXPECT_TRUE(r.find("runtime_planner_p95_ms")->runtime);
-  expectInvalidArgument([&] { registerComponentRuntimeMetrics(r, "Bad"); },
-                        "metric name \"runtime_Bad_p50_ms\" is not snake_case (expected ^[a-z][a-z0-9_]*$)");
+// Per-call runtimes of any component are known without registration, under the names the
+// runtime helpers build.
+TEST(Registry, ComponentRuntimeMetricsAreKnownByPattern) {
+  const MetricRegistry empty;
+  for (const std::string component : {"aoa", "planner", "lidar", "oracle_path", "rf2"})
+    for (const auto& [name, value] : toNamedValues(runtimeSummary({0.001, 0.002}), component)) {
+      const auto info = empty.find(name);
+      ASSERT_TRUE(info) << name;
+      EXPECT_TRUE(info->runtime);
+      EXPECT_EQ(info->unit, "ms");
+      EXPECT_EQ(info->family, "runtime");
+      EXPECT_EQ(info->better, Better::kLower);
+      EXPECT_NE(info->description.find("per " + component + " call"), std::string::npos) << info->description;
+    }
+  EXPECT_EQ(empty.find("runtime_aoa_max_ms")->aggregation, Aggregation::kMax);
+  EXPECT_EQ(empty.find("runtime_aoa_p95_ms")->aggregation, Aggregation::kMedian);
+  for (const char* not_one : {"runtime_Bad_p50_ms", "runtime__p50_ms", "runtime_p50_ms", "runtime_x_p99_ms",
+                              "runtime_x__p50_ms", "runtime_1x_p50_ms", "aoa_p50_ms", "runtime_x_p50_s"})
+    EXPECT_FALSE(empty.find(not_one)) << not_one;
 }
 
 }  // namespace

@@ -121,6 +121,51 @@ TEST(SummarizeSeeds, ConstantValuesGiveZeroWidthInterval) {
   EXPECT_EQ(*s.ci95_hi, 0.25);
 }
 
+// Wilson's score interval against published values: 5 of 10 gives [0.2366, 0.7634] (Newcombe 1998,
+// table I), 0 of 20 an upper limit of z^2 / (n + z^2) = 0.16113; the others from the closed form.
+TEST(Wilson, MatchesPublishedValues) {
+  auto expectInterval = [](double p, int n, double lo, double hi) {
+    const auto [l, h] = wilsonInterval95(p, n);
+    EXPECT_NEAR(l, lo, 1e-6) << p << " of " << n;
+    EXPECT_NEAR(h, hi, 1e-6) << p << " of " << n;
+  };
+  expectInterval(0.5, 10, 0.2365931, 0.7634069);
+  expectInterval(0.0, 20, 0.0, 0.1611252);
+  expectInterval(1.0, 1, 0.2065493, 1.0);
+  expectInterval(0.9, 20, 0.6989664, 0.9721335);
+  expectInvalidArgument([] { wilsonInterval95(1.5, 3); }, "wilsonInterval95: p must be in [0, 1], got 1.5");
+  expectInvalidArgument([] { wilsonInterval95(0.5, 0); }, "wilsonInterval95: n must be >= 1, got 0");
+}
+
+// The regression of the Student-t interval on rates: an outlier rate of 1.25 % over 20 seeds, mostly 0,
+// gave [-0.179, 2.68] %; Wilson's stays in [0, 1].
+TEST(SummarizeSeeds, RatesGetWilsonsIntervalInsideZeroOne) {
+  std::vector<std::optional<double>> rates(20, 0.0);
+  rates[3] = 0.15;
+  rates[7] = 0.10;
+  const SeedStats t = summarizeSeeds(rates);
+  ASSERT_TRUE(t.ci95_lo);
+  EXPECT_LT(*t.ci95_lo, 0.0);  // the normal model leaves [0, 1]
+  const SeedStats w = summarizeSeeds(rates, Interval::kWilson);
+  EXPECT_DOUBLE_EQ(*w.mean, 0.0125);
+  EXPECT_NEAR(*w.ci95_lo, 0.0007227, 1e-6);
+  EXPECT_NEAR(*w.ci95_hi, 0.1813744, 1e-6);
+  EXPECT_EQ(*w.std, *t.std);  // only the interval differs
+  const SeedStats one = summarizeSeeds({1.0}, Interval::kWilson);
+  EXPECT_NEAR(*one.ci95_lo, 0.2065493, 1e-6);  // defined with one seed, unlike Student t
+  expectInvalidArgument([] { summarizeSeeds({0.5, 1.2}, Interval::kWilson); },
+                        "summarizeSeeds: a rate must be in [0, 1], got 1.2");
+}
+
+TEST(SummarizeSeeds, IntervalForFollowsTheRegistryUnit) {
+  MetricInfo rate;
+  rate.unit = kFractionUnit;
+  MetricInfo ratio;
+  ratio.unit = "ratio";
+  EXPECT_EQ(intervalFor(rate), Interval::kWilson);
+  EXPECT_EQ(intervalFor(ratio), Interval::kStudentT);
+}
+
 TEST(Headline, EachAggregation) {
   const SeedStats s = summarizeSeeds({3.0, std::nullopt, 1.0, 8.0});
   EXPECT_DOUBLE_EQ(*headline(s, Aggregation::kMean), 4.0);

@@ -7,7 +7,17 @@
 /// Naming (DESIGN.md, "Results folder"): snake_case matching ^[a-z][a-z0-9_]*$, family prefix first,
 /// unit last (`aoa_abs_error_p95_deg`, `runtime_aoa_p95_ms`); dimensionless rates and ratios carry no
 /// unit suffix (`aoa_outlier_rate`, `aoa_rmse_over_crb`).
+///
+/// Rates (a share of events, in [0, 1]) have the unit kFractionUnit everywhere: in the registry, in
+/// summary.json's metrics_info and in the report's tables. Their 95 % interval over seeds is Wilson's
+/// (seed_stats.h), which stays inside [0, 1].
+///
+/// Per-call runtime metrics of a component are not registered one by one: every name
+/// `runtime_<component>_{p50,p95,max}_ms` (component snake_case) is known to find(), so a new
+/// pipeline or simulator component needs no registration; the component list lives where the
+/// timings are measured.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,7 +35,7 @@ enum class Aggregation { kMean, kMedian, kMax, kMin, kSum };
 /// One registered metric.
 struct MetricInfo {
   std::string name;         ///< snake_case, unit last, e.g. "aoa_abs_error_p95_deg"
-  std::string unit;         ///< "deg", "ratio", "ms", "count", "dB", "x"
+  std::string unit;         ///< "deg", "m", "s", "fraction" (rates), "ratio", "ms", "count", "dB", "x"
   std::string description;  ///< one sentence: what is measured, over what
   std::string family;       ///< "aoa", "runtime", ...
   Better better = Better::kLower;
@@ -38,7 +48,12 @@ struct MetricInfo {
   double gate_tolerance = 0;
   /// Absolute tolerance in the metric's unit, for metrics whose baseline may be 0 (rates); see above.
   double gate_abs_tolerance = 0;
+  /// True for a rate: a share in [0, 1] with unit kFractionUnit.
+  bool isFraction() const;
 };
+
+/// The unit of every rate metric (a share of events in [0, 1]).
+inline constexpr const char* kFractionUnit = "fraction";
 
 /// An ordered set of metrics with unique names. Registration order is kept (it is the order
 /// `leash list` prints and the report shows).
@@ -48,8 +63,9 @@ class MetricRegistry {
   /// `metric "NAME" is already registered` on a duplicate name, and
   /// `metric name "NAME" is not snake_case (expected ^[a-z][a-z0-9_]*$)` on a bad name.
   void add(MetricInfo info);
-  /// The metric called `name`, or nullptr if none is registered.
-  const MetricInfo* find(const std::string& name) const;
+  /// The metric called `name`: a registered one, or a per-component runtime metric
+  /// (componentRuntimeMetric); nullopt if neither.
+  std::optional<MetricInfo> find(const std::string& name) const;
   /// Every registered metric, in registration order.
   const std::vector<MetricInfo>& all() const { return metrics_; }
 
@@ -63,15 +79,16 @@ bool isSnakeCaseName(const std::string& name);
 /// Registers the AoA accuracy family (family "aoa"): the error statistics of aoa_metrics.h, the
 /// Cramer-Rao bound of the configuration and the estimator's noise-free bias floor.
 void registerAoaMetrics(MetricRegistry& registry);
-/// Registers the runtime family (family "runtime", all `runtime = true`): per-call CPU time of the
-/// AoA estimator and its real-time factor.
+/// Registers the runtime family's single values (family "runtime", all `runtime = true`): the AoA
+/// estimator's real-time factor. Per-call times come from componentRuntimeMetric.
 void registerRuntimeMetrics(MetricRegistry& registry);
-/// Registers `runtime_<component>_p50_ms`, `_p95_ms` and `_max_ms` for one pipeline component
-/// (per call, thread CPU time). registerRuntimeMetrics uses it with component "aoa".
-/// Throws std::invalid_argument as MetricRegistry::add does.
-void registerComponentRuntimeMetrics(MetricRegistry& registry, const std::string& component);
-/// Registers what the `scene` experiment kind measures: per-call CPU time of the simulated components
-/// (runtime_physics/lidar/depth/detector/rf_*), the simulator's realtime_factor, the footprint's
+/// The per-call runtime metric `name` if it is `runtime_<component>_{p50,p95,max}_ms` with a snake_case
+/// component (thread CPU time per call of that component; family "runtime"), else nullopt.
+std::optional<MetricInfo> componentRuntimeMetric(const std::string& name);
+/// What `leash list` prints for the per-component runtime pattern (one line).
+std::string componentRuntimePattern();
+/// Registers what the `scene` experiment kind measures besides per-call component times: the
+/// simulator's realtime_factor, the footprint's
 /// collisions and clearances (family "navigation", the names the navigation experiments use too),
 /// and descriptive scene statistics (family "sim", not ordered).
 void registerSimMetrics(MetricRegistry& registry);

@@ -22,7 +22,7 @@ struct RuntimeSummary {
 RuntimeSummary runtimeSummary(const std::vector<double>& per_call_seconds);
 
 /// runtime_<component>_p50_ms, runtime_<component>_p95_ms, runtime_<component>_max_ms (the names
-/// registerComponentRuntimeMetrics registers; "aoa" gives the registered AoA family).
+/// registry.h componentRuntimeMetric knows for any component).
 std::vector<std::pair<std::string, double>> toNamedValues(const RuntimeSummary& summary,
                                                           const std::string& component);
 
