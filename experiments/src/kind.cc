@@ -1,11 +1,18 @@
 #include "leash/experiments/kind.h"
 
+#include <cstdio>
+
 #include "leash/core/error.h"
 
 namespace leash::experiments {
 
 std::unique_ptr<ExperimentKind> makeAoaKind();
 std::unique_ptr<ExperimentKind> makeSceneKind();
+
+void RunRequest::warn(const std::string& message) const {
+  std::fprintf(stderr, "warning: %s\n", message.c_str());
+  if (warnings) warnings->push_back(message);
+}
 
 void ExperimentKind::record(const RunRequest&, const std::string&) const {
   throw InputError("kind " + name() + " cannot record (no source that writes a recording)");

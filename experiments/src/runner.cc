@@ -115,6 +115,7 @@ void injectFault(const Job& job) {
     ::close(fd);
   }
   nlohmann::json result;
+  std::vector<std::string> warnings;
   Stopwatch sw;
   try {
     injectFault(job);
@@ -126,6 +127,7 @@ void injectFault(const Job& job) {
     req.body = job.vc->resolved.body;
     req.origins = job.vc->resolved.origins;
     req.run_dir = job.run_dir;
+    req.warnings = &warnings;
     const MetricValues metrics = kind.run(req);
     result["status"] = "ok";
     result["metrics"] = nlohmann::json::object();
@@ -139,6 +141,7 @@ void injectFault(const Job& job) {
     result["status"] = "failed";
     result["error"] = "unknown exception";
   }
+  result["warnings"] = warnings;
   result["cpu_s"] = sw.elapsedCpuS();
   result["wall_s"] = sw.elapsedWallS();
   try {
@@ -182,6 +185,9 @@ StoredRun collect(const Job& job, int wait_status, const std::string& started_at
   run.error = j.value("error", "");
   run.cpu_s = j.value("cpu_s", 0.0);
   run.wall_s = j.value("wall_s", 0.0);
+  if (j.contains("warnings") && j["warnings"].is_array())
+    for (const auto& w : j["warnings"])
+      if (w.is_string()) run.warnings.push_back(w.get<std::string>());
   if (j.contains("metrics"))
     for (auto it = j["metrics"].begin(); it != j["metrics"].end(); ++it) run.metrics[it.key()] = it.value().get<double>();
   return run;
@@ -353,15 +359,18 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
     c["params"] = vc.resolved.params;
     c["seeds"] = static_cast<int>(runs.size());
     nlohmann::json seeds = nlohmann::json::array();
+    nlohmann::json warnings = nlohmann::json::array();
     int failed_runs = 0;
     std::set<std::string> names;
     for (const auto* f : runs) {
       seeds.push_back(f->job.seed);
       if (f->run.status != "ok") ++failed_runs;
+      for (const auto& w : f->run.warnings) warnings.push_back({{"seed", f->job.seed}, {"message", w}});
       for (const auto& [k, v] : f->run.metrics) names.insert(k);
     }
     c["seed_values"] = seeds;
     c["failed_runs"] = failed_runs;
+    if (!warnings.empty()) c["warnings"] = warnings;
     c["metrics"] = nlohmann::json::object();
     for (const auto& name : names) {
       std::vector<std::optional<double>> values;

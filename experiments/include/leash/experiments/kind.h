@@ -26,6 +26,13 @@ struct RunRequest {
   YAML::Node body;          ///< resolved kind sections
   Origins origins;          ///< where each field came from (for errors and relative paths)
   std::string run_dir;      ///< where the run writes its logs (exists)
+  /// Where warn() collects the run's warnings (the runner sets it; null: warnings go to the log only).
+  std::vector<std::string>* warnings = nullptr;
+
+  /// Records something the run skipped, could not score or had to assume, so that no result is
+  /// silently partial: one line "warning: MESSAGE" on stderr (the run's log.txt in a worker) and an
+  /// entry of run.json's and summary.json's `warnings`, which the report shows.
+  void warn(const std::string& message) const;
 };
 
 /// The named metric values of one run (metrics that are undefined for the run are absent).

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 struct sqlite3;
 
@@ -29,6 +30,7 @@ struct StoredRun {
   double wall_s = 0, cpu_s = 0;
   std::string started_at, run_dir;
   std::map<std::string, double> metrics;
+  std::vector<std::string> warnings;  ///< RunRequest::warn messages, in order (summary.json, not the database)
 };
 
 /// Writes a results database. Creates (replacing) the file; throws std::runtime_error on SQLite errors.
