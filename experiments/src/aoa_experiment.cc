@@ -56,31 +56,47 @@ std::vector<double> protocolBearingsDeg(const AoaProtocolParams& p) {
   return out;
 }
 
-/// Collects estimates, writes the CSV log, and turns them into metrics.
+/// What of the scenario the noise-only Cramer-Rao bound (metrics/aoa_metrics.h: an ideal coherent
+/// UCA, an in-plane source, white noise, nothing else) does not model; empty: the bound applies and
+/// aoa_rmse_over_crb means something.
+std::vector<std::string> outsideBoundModel(const sim::RfScenarioParams& s) {
+  std::vector<std::string> out;
+  if (s.beacon.height_m != s.array.height_m) out.push_back("the beacon is outside the array plane");
+  if (s.ground.enabled && s.ground.reflection_magnitude > 0) out.push_back("ground reflection");
+  if (!s.walls.empty()) out.push_back("walls");
+  if (s.scatterers.count > 0) out.push_back("diffuse scatterers");
+  if (s.interferer.enabled) out.push_back("an interferer");
+  if (s.hardware.gain_error_std_db != 0 || s.hardware.phase_error_std_deg != 0 || s.hardware.position_error_std_m != 0)
+    out.push_back("calibration errors");
+  if (s.hardware.coupling_db > -200 || s.hardware.reference_coupling_db > -200) out.push_back("mutual coupling");
+  if (s.receiver.switch_jitter_std_samples != 0) out.push_back("switch jitter");
+  if (s.receiver.phase_noise_linewidth_hz != 0) out.push_back("LO phase noise");
+  if (s.receiver.cfo_hz != 0 || s.receiver.cfo_std_hz != 0) out.push_back("a carrier frequency offset");
+  return out;
+}
+
+/// Scores the estimates of one run (metrics::AoaScore) and writes the per-estimate CSV log.
 class Scorer {
  public:
-  Scorer(const AoaProtocolParams& protocol, const std::string& run_dir) : protocol_(protocol) {
+  Scorer(const AoaProtocolParams& protocol, const std::string& run_dir)
+      : score_(protocol.outlier_threshold_deg) {
     if (protocol.write_estimates) {
       csv_.open(run_dir + "/aoa_estimates.csv");
       csv_ << "t_s,true_bearing_deg,estimate_deg,filtered_deg,error_deg,valid,runtime_ms\n";
     }
   }
-  /// One estimate; `truth_rad` NaN when unknown. Returns nothing; the median filter is the caller's.
-  void add(double t_s, double truth_rad, const aoa::Estimate& raw, double filtered_rad, bool have_filtered,
-           double runtime_s) {
-    ++calls_;
+  /// One estimate; `truth_rad` NaN when unknown; `filtered_rad` the median filter's output (ignored
+  /// when the estimate is invalid).
+  void add(double t_s, double truth_rad, const aoa::Estimate& raw, double filtered_rad, double runtime_s) {
     runtimes_.push_back(runtime_s);
-    if (raw.valid) ++valid_;
-    const bool scored = have_filtered && std::isfinite(truth_rad);
-    if (scored) {
-      filtered_.push_back(filtered_rad);
-      truth_.push_back(truth_rad);
-    }
+    score_.add(raw.valid, filtered_rad, truth_rad);
+    const bool scored = raw.valid && std::isfinite(truth_rad);
+    if (scored) squared_error_deg2_ += std::pow(rad2deg(angleDiff(filtered_rad, truth_rad)), 2);
     if (csv_.is_open()) {
       char line[256];
       std::snprintf(line, sizeof line, "%.3f,%s,%.4f,%s,%s,%d,%.4f\n", t_s,
                     std::isfinite(truth_rad) ? fmt(rad2deg(truth_rad)).c_str() : "",
-                    rad2deg(raw.bearing_rad), have_filtered ? fmt(rad2deg(filtered_rad)).c_str() : "",
+                    rad2deg(raw.bearing_rad), raw.valid ? fmt(rad2deg(filtered_rad)).c_str() : "",
                     scored ? fmt(rad2deg(angleDiff(filtered_rad, truth_rad))).c_str() : "", raw.valid ? 1 : 0,
                     runtime_s * 1e3);
       csv_ << line;
@@ -88,26 +104,13 @@ class Scorer {
   }
   MetricValues metrics() const {
     MetricValues m;
-    m["aoa_estimates"] = static_cast<double>(calls_);
-    m["aoa_valid_rate"] = calls_ ? static_cast<double>(valid_) / calls_ : 0.0;
-    if (!filtered_.empty()) {
-      const auto summary = metrics::aoaErrorSummary(filtered_, truth_, protocol_.outlier_threshold_deg);
-      for (const auto& [k, v] : metrics::toNamedValues(summary)) m[k] = v;
-    }
-    if (!runtimes_.empty()) {
-      const auto rt = metrics::runtimeSummary(runtimes_);
-      m["runtime_aoa_p50_ms"] = rt.p50_ms;
-      m["runtime_aoa_p95_ms"] = rt.p95_ms;
-      m["runtime_aoa_max_ms"] = rt.max_ms;
-    }
+    for (const auto& [k, v] : score_.toNamedValues()) m[k] = v;
+    if (!runtimes_.empty())
+      for (const auto& [k, v] : metrics::toNamedValues(metrics::runtimeSummary(runtimes_), "aoa")) m[k] = v;
     return m;
   }
-  double rmseDeg() const {
-    if (filtered_.empty()) return NAN;
-    double s = 0;
-    for (std::size_t i = 0; i < filtered_.size(); ++i) s += std::pow(rad2deg(angleDiff(filtered_[i], truth_[i])), 2);
-    return std::sqrt(s / filtered_.size());
-  }
+  int scored() const { return score_.scored(); }
+  double rmseDeg() const { return score_.scored() > 0 ? std::sqrt(squared_error_deg2_ / score_.scored()) : NAN; }
 
  private:
   static std::string fmt(double x) {
@@ -115,10 +118,10 @@ class Scorer {
     std::snprintf(b, sizeof b, "%.4f", x);
     return b;
   }
-  const AoaProtocolParams& protocol_;
+  metrics::AoaScore score_;
   std::ofstream csv_;
-  std::vector<double> filtered_, truth_, runtimes_;
-  std::size_t calls_ = 0, valid_ = 0;
+  std::vector<double> runtimes_;
+  double squared_error_deg2_ = 0;
 };
 
 class AoaKind final : public ExperimentKind {
@@ -201,23 +204,32 @@ MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req
       const double cpu = sw.elapsedCpuS();
       estimator_cpu_s += cpu;
       const double filtered = e.valid ? median.push(e.bearing_rad) : 0.0;
-      scorer.add(nsToSeconds(t), truth, e, filtered, e.valid, cpu);
+      scorer.add(nsToSeconds(t), truth, e, filtered, cpu);
     }
   }
   MetricValues m = scorer.metrics();
   if (estimator_cpu_s > 0) m["aoa_realtime_factor"] = nsToSeconds(t) / estimator_cpu_s;
 
-  // The bound of this configuration (direct-path SNR at the first position; the distance is the same for all).
+  // The bound of this configuration (direct-path SNR at the first position; the distance is the same for
+  // all). Its inputs are always reported; the bound itself only where its model holds.
   const double snr_db = sim.directPathSnrDb(sim.beaconPosition(deg2rad(bearings.front())));
   const auto bound = metrics::switchedArrayCrb(setup.geometry.ringElements(), setup.geometry.ringRadius(),
                                                setup.carrier_frequency_hz, snr_db, setup.schedule.usableSamples(),
                                                p.estimator.snapshots_per_slot, 1);
-  const double crb_deg = rad2deg(std::sqrt(bound.crb_rad2));
-  m["aoa_crb_deg"] = crb_deg;
   m["aoa_snapshots"] = bound.snapshots;
   m["aoa_snapshot_snr_db"] = bound.snapshot_snr_db;
-  const double rmse = scorer.rmseDeg();
-  if (std::isfinite(rmse) && crb_deg > 0) m["aoa_rmse_over_crb"] = rmse / crb_deg;
+  const std::vector<std::string> unmodelled = outsideBoundModel(p.scenario);
+  if (unmodelled.empty()) {
+    const double crb_deg = metrics::crbDeg(bound);
+    m["aoa_crb_deg"] = crb_deg;
+    const double rmse = scorer.rmseDeg();
+    if (std::isfinite(rmse) && crb_deg > 0) m["aoa_rmse_over_crb"] = rmse / crb_deg;
+  } else {
+    std::string what;
+    for (const auto& u : unmodelled) what += (what.empty() ? "" : ", ") + u;
+    std::printf("aoa_crb_deg and aoa_rmse_over_crb are not reported: the noise-only bound does not model %s\n",
+                what.c_str());
+  }
 
   // Noise-free bias floor over the full circle.
   if (p.protocol.bias_floor_step_deg > 0) {
@@ -226,19 +238,16 @@ MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req
       csv.open(req.run_dir + "/aoa_bias.csv");
       csv << "true_bearing_deg,error_deg\n";
     }
-    double sum = 0, worst = 0;
-    int n = 0;
+    std::vector<double> estimates, truths;
     for (double b = 0; b < 360.0 - 1e-9; b += p.protocol.bias_floor_step_deg) {
       const double truth = wrapToPi(deg2rad(b));
       const aoa::Estimate e = estimator->estimate(sim.simulateCycleNoiseFree(sim.beaconPosition(truth)));
-      const double err = e.valid ? rad2deg(angleDiff(e.bearing_rad, truth)) : 180.0;
-      if (csv.is_open()) csv << b << "," << err << "\n";
-      sum += std::fabs(err);
-      worst = std::max(worst, std::fabs(err));
-      ++n;
+      estimates.push_back(e.valid ? e.bearing_rad : NAN);
+      truths.push_back(truth);
+      if (csv.is_open()) csv << b << "," << (e.valid ? rad2deg(angleDiff(e.bearing_rad, truth)) : NAN) << "\n";
     }
-    m["aoa_bias_floor_mean_deg"] = sum / n;
-    m["aoa_bias_floor_max_deg"] = worst;
+    for (const auto& [k, v] : metrics::toNamedValues(metrics::aoaBiasFloor(estimates, truths)))
+      if (std::isfinite(v)) m[k] = v;
   }
   return m;
 }
@@ -252,6 +261,11 @@ MetricValues AoaKind::runRecorded(const AoaExperimentParams& p, const RunRequest
   Scorer scorer(p.protocol, req.run_dir);
   const double interval = info.effectiveCycleIntervalS();
   const auto stride = static_cast<std::size_t>(std::max(1.0, std::round(1.0 / (p.protocol.rate_hz * interval))));
+  if (stride > 1)
+    req.warn("the recording holds a cycle every " + params::formatNumber(interval * 1e3) + " ms; protocol.rate_hz " +
+             params::formatNumber(p.protocol.rate_hz) + " estimates every " + std::to_string(stride) +
+             "th cycle and skips the rest (set protocol.rate_hz to " + params::formatNumber(1.0 / interval) +
+             " to use every cycle)");
   AoaCycle cycle;
   int capture = -1;
   std::size_t in_capture = 0, used = 0;
@@ -269,9 +283,15 @@ MetricValues AoaKind::runRecorded(const AoaExperimentParams& p, const RunRequest
     const double cpu = sw.elapsedCpuS();
     const auto& truth = info.captures[ref.capture].bearing_rad;
     const double filtered = e.valid ? median.push(e.bearing_rad) : 0.0;
-    scorer.add(nsToSeconds(ref.t_ns), truth ? *truth : NAN, e, filtered, e.valid, cpu);
+    scorer.add(nsToSeconds(ref.t_ns), truth ? *truth : NAN, e, filtered, cpu);
     ++used;
   }
+  if (used > 0 && scorer.scored() == 0)
+    req.warn("no estimate could be scored: no capture of the recording carries spatial:emitter_bearing (the "
+             "truth); only aoa_estimates, aoa_valid_rate and the runtime are reported");
+  else if (used > 0 && scorer.scored() < static_cast<int>(used))
+    req.warn(std::to_string(used - static_cast<std::size_t>(scorer.scored())) + " of " + std::to_string(used) +
+             " estimates were not scored (invalid, or in captures without spatial:emitter_bearing)");
   MetricValues m = scorer.metrics();
   const double cpu = total.elapsedCpuS();
   if (used > 0 && cpu > 0) m["aoa_realtime_factor"] = static_cast<double>(used * stride) * interval / cpu;

@@ -167,14 +167,6 @@ std::unique_ptr<sim::SceneSimulator> makeSimulator(const SceneExperimentParams& 
   }
 }
 
-void addRuntime(MetricValues& m, const std::string& component, const std::vector<double>& samples) {
-  if (samples.empty()) return;
-  const auto rt = metrics::runtimeSummary(samples);
-  m["runtime_" + component + "_p50_ms"] = rt.p50_ms;
-  m["runtime_" + component + "_p95_ms"] = rt.p95_ms;
-  m["runtime_" + component + "_max_ms"] = rt.max_ms;
-}
-
 /// The static world as JSON (truth_world.json of a recorded episode; the picture draws it).
 nlohmann::json worldJson(const sim::World& world) {
   nlohmann::json j;
@@ -223,8 +215,7 @@ MetricValues SceneKind::run(const RunRequest& req) const {
   const SceneExperimentParams p = parseScene(req.body, req.origins);
   auto sim = makeSimulator(p, req.origins, req.seed);
   DriveController drive(p.drive);
-  // Keep one second of states: enough to look up the capture-time state of any delayed detection.
-  metrics::SceneStatistics stats(sim->sensors(), static_cast<std::size_t>(p.scene.physics_rate_hz) + 2);
+  metrics::SceneStatistics stats(sim->sensors(), metrics::SceneStatistics::historyStepsFor(sim->sensors(), sim->stepNs()));
   std::ofstream traj;
   if (p.output.write_trajectories) {
     traj.open(req.run_dir + "/trajectories.csv");
@@ -256,11 +247,10 @@ MetricValues SceneKind::run(const RunRequest& req) const {
   const auto& t = sim->timings();
   if (t.total_s > 0) m["realtime_factor"] = nsToSeconds(sim->now()) / t.total_s;
   if (k > 0) m["runtime_sim_step_mean_ms"] = t.total_s / static_cast<double>(k) * 1e3;
-  addRuntime(m, "physics", t.physics_s);
-  addRuntime(m, "lidar", t.lidar_s);
-  addRuntime(m, "depth", t.depth_s);
-  addRuntime(m, "detector", t.detector_s);
-  addRuntime(m, "rf", t.rf_s);
+  for (const auto& [component, samples] : t.perComponent())
+    if (!samples->empty())
+      for (const auto& [name, value] : metrics::toNamedValues(metrics::runtimeSummary(*samples), component))
+        m[name] = value;
   return m;
 }
 

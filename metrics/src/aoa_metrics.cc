@@ -105,6 +105,33 @@ std::vector<std::pair<std::string, double>> toNamedValues(const AoaErrorSummary&
           {"aoa_estimates", static_cast<double>(s.estimates)}};
 }
 
+AoaScore::AoaScore(double outlier_threshold_deg) : outlier_threshold_deg_(outlier_threshold_deg) {
+  (void)aoaErrorSummary({}, {}, outlier_threshold_deg);  // checks the threshold
+}
+
+void AoaScore::add(bool valid, double scored_rad, double truth_rad) {
+  ++calls_;
+  if (!valid) return;
+  ++valid_;
+  if (!std::isfinite(truth_rad) || !std::isfinite(scored_rad)) return;
+  scored_rad_.push_back(scored_rad);
+  truth_rad_.push_back(truth_rad);
+}
+
+AoaErrorSummary AoaScore::summary() const {
+  AoaErrorSummary s = aoaErrorSummary(scored_rad_, truth_rad_, outlier_threshold_deg_);
+  s.estimates = calls_;
+  s.valid_rate = calls_ > 0 ? static_cast<double>(valid_) / calls_ : kNaN;
+  return s;
+}
+
+std::vector<std::pair<std::string, double>> AoaScore::toNamedValues() const {
+  std::vector<std::pair<std::string, double>> out;
+  for (auto& kv : metrics::toNamedValues(summary()))
+    if (std::isfinite(kv.second)) out.push_back(std::move(kv));
+  return out;
+}
+
 AoaBiasFloor aoaBiasFloor(const std::vector<double>& estimate_rad, const std::vector<double>& truth_rad) {
   const std::vector<double> e = wrappedErrorsDeg("aoaBiasFloor", estimate_rad, truth_rad);
   AoaBiasFloor f;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace leash::metrics {
 
@@ -16,6 +18,16 @@ bool insideImage(const CameraInfo& cam, const Pose2& X_WR, const Eigen::Vector3d
 
 SceneStatistics::SceneStatistics(const SensorSuite& suite, std::size_t history_steps)
     : suite_(suite), history_steps_(std::max<std::size_t>(1, history_steps)) {}
+
+std::size_t SceneStatistics::historyStepsFor(const SensorSuite& suite, TimeNs step_ns) {
+  if (step_ns <= 0)
+    throw std::invalid_argument("SceneStatistics::historyStepsFor: step_ns must be > 0, got " + std::to_string(step_ns));
+  TimeNs latency = suite.odometry_latency_ns;
+  if (suite.has_lidar) latency = std::max(latency, suite.lidar.latency_ns);
+  if (suite.has_aoa) latency = std::max(latency, suite.aoa.latency_ns);
+  for (const auto& c : suite.cameras) latency = std::max({latency, c.latency_ns, c.has_detector ? c.detector_latency_ns : 0});
+  return static_cast<std::size_t>(latency / step_ns + (latency % step_ns != 0 ? 1 : 0)) + 2;
+}
 
 const GroundTruth* SceneStatistics::truthAt(TimeNs t) const {
   for (auto it = history_.rbegin(); it != history_.rend(); ++it)

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -112,6 +113,44 @@ TEST(AoaBiasFloor, MeanAndMaxOfAbsoluteErrorOverTheCircle) {
   EXPECT_EQ(named[0].first, "aoa_bias_floor_mean_deg");
   EXPECT_EQ(named[1].first, "aoa_bias_floor_max_deg");
   expectInvalidArgument([] { fullCircleBearingsRad(0); }, "fullCircleBearingsRad: count must be >= 1, got 0");
+}
+
+}  // namespace
+}  // namespace leash::metrics
+
+namespace leash::metrics {
+namespace {
+
+// The regression: the aoa kind used to score only the valid estimates and then report the scored
+// count as aoa_estimates and a valid rate of 1. Four calls, one invalid, one without truth.
+TEST(AoaScore, InvalidEstimatesLowerTheValidRateAndAreNotScored) {
+  AoaScore score(20.0);
+  score.add(true, deg2rad(12), deg2rad(10));       // error 2
+  score.add(false, deg2rad(100), deg2rad(10));     // invalid: its bearing is ignored
+  score.add(true, deg2rad(40), deg2rad(10));       // error 30, an outlier
+  score.add(true, deg2rad(10), kNaN);              // valid, truth unknown: not scored
+  EXPECT_EQ(score.calls(), 4);
+  EXPECT_EQ(score.scored(), 2);
+  const auto values = score.toNamedValues();
+  std::map<std::string, double> m(values.begin(), values.end());
+  EXPECT_EQ(m.at("aoa_estimates"), 4.0);
+  EXPECT_DOUBLE_EQ(m.at("aoa_valid_rate"), 0.75);
+  EXPECT_DOUBLE_EQ(m.at("aoa_error_mean_deg"), 16.0);
+  EXPECT_DOUBLE_EQ(m.at("aoa_outlier_rate"), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("aoa_abs_error_p95_deg"), 2.0 + 0.95 * 28.0);
+}
+
+TEST(AoaScore, WithoutTruthOnlyCountsAreReported) {
+  AoaScore score;
+  score.add(true, 0.1, kNaN);
+  score.add(false, 0.0, kNaN);
+  const auto values = score.toNamedValues();
+  std::map<std::string, double> m(values.begin(), values.end());
+  EXPECT_EQ(m.size(), 2u);
+  EXPECT_EQ(m.at("aoa_estimates"), 2.0);
+  EXPECT_DOUBLE_EQ(m.at("aoa_valid_rate"), 0.5);
+  EXPECT_EQ(AoaScore().toNamedValues().size(), 1u);  // no call: aoa_estimates 0 only
+  expectInvalidArgument([] { AoaScore bad(0.0); }, "aoaErrorSummary: outlier_threshold_deg must be in (0, 180], got 0");
 }
 
 }  // namespace

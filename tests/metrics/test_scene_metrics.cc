@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
 #include "leash/metrics/scene_metrics.h"
 
 namespace leash::metrics {
@@ -112,6 +113,35 @@ TEST(SceneStatistics, InsideImageFollowsThePinholeModel) {
   EXPECT_FALSE(insideImage(cam, X_WR, Eigen::Vector3d(3, 3 * std::tan(edge + 0.01), 0.5)));
   X_WR.yaw = M_PI;  // the robot turned around: the point behind is now in front
   EXPECT_TRUE(insideImage(cam, X_WR, Eigen::Vector3d(-3, 0, 0.5)));
+}
+
+}  // namespace
+}  // namespace leash::metrics
+
+namespace leash::metrics {
+namespace {
+
+// The history must reach back over the largest latency of the suite (the regression: one second of
+// states while a detector may take up to 10 s, so late detections were never scored).
+using test_util::expectInvalidArgument;
+
+TEST(SceneStatistics, HistoryCoversTheLargestLatency) {
+  SensorSuite suite;
+  suite.odometry_latency_ns = 10'000'000;
+  EXPECT_EQ(SceneStatistics::historyStepsFor(suite, 5'000'000), 4u);  // 2 steps + 2
+  CameraInfo cam;
+  cam.latency_ns = 30'000'000;
+  cam.has_detector = true;
+  cam.detector_latency_ns = 8'000'000'001;  // rounds up to 1601 steps
+  suite.cameras.push_back(cam);
+  EXPECT_EQ(SceneStatistics::historyStepsFor(suite, 5'000'000), 1603u);
+  suite.cameras[0].has_detector = false;  // a camera without a detector delivers no detections
+  EXPECT_EQ(SceneStatistics::historyStepsFor(suite, 5'000'000), 8u);
+  suite.has_aoa = true;
+  suite.aoa.latency_ns = 100'000'000;
+  EXPECT_EQ(SceneStatistics::historyStepsFor(suite, 5'000'000), 22u);
+  expectInvalidArgument([&] { SceneStatistics::historyStepsFor(suite, 0); },
+                        "SceneStatistics::historyStepsFor: step_ns must be > 0, got 0");
 }
 
 }  // namespace

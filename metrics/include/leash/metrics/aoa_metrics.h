@@ -46,6 +46,34 @@ AoaErrorSummary aoaErrorSummary(const std::vector<double>& estimate_rad, const s
 /// aoa_outlier_rate, aoa_valid_rate, aoa_estimates. Undefined values are NaN.
 std::vector<std::pair<std::string, double>> toNamedValues(const AoaErrorSummary& summary);
 
+/// The bearing estimates of one run as the experiment kinds score them, one estimator call at a time.
+/// Every call counts towards aoa_estimates and aoa_valid_rate (share of calls that returned a
+/// bearing), whether or not its truth is known; the error statistics (aoaErrorSummary) are over the
+/// valid calls whose truth is known, on the bearing the caller scores (after its median filter).
+class AoaScore {
+ public:
+  /// Throws as aoaErrorSummary for a bad `outlier_threshold_deg`.
+  explicit AoaScore(double outlier_threshold_deg = 20.0);
+  /// One estimator call: `valid` if it returned a bearing, `scored_rad` the bearing to score (ignored
+  /// when not valid), `truth_rad` the true bearing in the same frame (NaN: unknown, not scored).
+  void add(bool valid, double scored_rad, double truth_rad);
+  /// Estimator calls so far.
+  int calls() const { return calls_; }
+  /// Calls that were valid and had a known truth.
+  int scored() const { return static_cast<int>(scored_rad_.size()); }
+  /// The error statistics of the scored calls (aoaErrorSummary), with `estimates` and `valid_rate`
+  /// over all calls.
+  AoaErrorSummary summary() const;
+  /// toNamedValues(summary()) without the undefined values: aoa_estimates always, aoa_valid_rate once
+  /// a call was made, the error statistics once one call was scored.
+  std::vector<std::pair<std::string, double>> toNamedValues() const;
+
+ private:
+  double outlier_threshold_deg_;
+  int calls_ = 0, valid_ = 0;
+  std::vector<double> scored_rad_, truth_rad_;
+};
+
 /// The noise-free bias floor of an estimator: |error| statistics of noise-free estimates over the
 /// full circle of true bearings (e.g. at `fullCircleBearingsRad`). For phase-mode smoothing with
 /// M = 3 on the paper's array, about 0.9 deg mean and 1.4 deg max (reference/aoa.md).

@@ -29,6 +29,10 @@ class SceneStatistics {
   /// ground-truth states are kept to look up the state at a detection's capture time (at least the
   /// largest latency in steps, plus one).
   SceneStatistics(const SensorSuite& suite, std::size_t history_steps);
+  /// The history that scores every message of `suite`: its largest capture-to-delivery latency
+  /// (odometry, LiDAR, depth, detector, AoA) in steps of `step_ns`, rounded up, plus two. Throws
+  /// std::invalid_argument "SceneStatistics::historyStepsFor: step_ns must be > 0, got N".
+  static std::size_t historyStepsFor(const SensorSuite& suite, TimeNs step_ns);
   /// One step: its ground truth (the state at the step's end) and what was delivered in it. The
   /// truth must be added in time order; detections whose capture state is older than the history
   /// are counted as images but not scored against the leader.

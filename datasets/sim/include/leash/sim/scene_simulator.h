@@ -22,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "leash/core/messages.h"
@@ -46,6 +47,12 @@ struct SceneTimings {
   std::vector<double> detector_s;  ///< one detector call (one camera image)
   std::vector<double> rf_s;        ///< one AoA TDM cycle
   double total_s = 0.0;            ///< CPU time of all step() calls
+
+  /// Every per-call series above with its component name ("physics", "lidar", "depth", "detector",
+  /// "rf"): the one list of the simulator's timed components (runtime_<name>_{p50,p95,max}_ms).
+  std::vector<std::pair<std::string, const std::vector<double>*>> perComponent() const {
+    return {{"physics", &physics_s}, {"lidar", &lidar_s}, {"depth", &depth_s}, {"detector", &detector_s}, {"rf", &rf_s}};
+  }
 };
 
 /// The simulator (a leash::Source). Not thread-safe; one per run.
