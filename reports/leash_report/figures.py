@@ -248,14 +248,16 @@ class FigureMaker:
             for variant, (grid, stack) in curves.items():
                 colour = self.colours[variant]
                 mean = np.nanmean(stack, axis=0)
-                abs_mean = mean
+                # The metrics' definitions (aoa_bias_floor_mean_deg / _max_deg): per seed the mean and
+                # the max of |noise-free error| over the circle, then the mean and the max over seeds.
+                floor_mean = float(np.mean(np.nanmean(np.abs(stack), axis=1)))
+                floor_max = float(np.nanmax(np.abs(stack)))
                 if grid.size and grid[0] < 1e-9:  # close the circle: 360 deg is 0 deg
                     grid = np.append(grid, 360.0)
                     stack = np.hstack([stack, stack[:, :1]])
                     mean = np.append(mean, mean[0])
                 ax.plot(grid, mean, color=colour, lw=1.6, marker="o" if grid.size <= 40 else None, ms=4,
-                        label=f"{variant} (mean |bias| {np.nanmean(np.abs(abs_mean)):.2f}\u00b0, "
-                              f"max {np.nanmax(np.abs(abs_mean)):.2f}\u00b0)")
+                        label=f"{variant} (bias floor: mean {floor_mean:.2f}\u00b0, max {floor_max:.2f}\u00b0)")
                 if stack.shape[0] > 1 and np.nanmax(np.ptp(stack, axis=0)) > 1e-9:
                     any_spread = True
                     ax.fill_between(grid, np.nanmin(stack, axis=0), np.nanmax(stack, axis=0),
@@ -274,7 +276,10 @@ class FigureMaker:
                     if repeats else "")
             figures.append(Figure(name, f"{case}: bias floor",
                                   f"Deterministic estimator error with noise switched off, over the full circle "
-                                  f"of true bearings (aoa_bias.csv), mean over seeds per variant.{spread} "
+                                  f"of true bearings (aoa_bias.csv); the line is the signed error averaged over "
+                                  f"seeds per variant.{spread} The legend's bias floor is the tables': mean = "
+                                  f"aoa_bias_floor_mean_deg (each seed's mean |error| over the circle, averaged "
+                                  f"over seeds), max = aoa_bias_floor_max_deg (the largest |error| of any seed). "
                                   f"This is the floor no amount of averaging removes.{same}", case))
         return figures
 

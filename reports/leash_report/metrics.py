@@ -24,8 +24,8 @@ _FALLBACK_INFO = {
     "aoa_abs_error_median_deg": ("deg", "lower", "median absolute bearing error"),
     "aoa_abs_error_p95_deg": ("deg", "lower", "95th percentile of the absolute bearing error"),
     "aoa_rmse_deg": ("deg", "lower", "root mean square bearing error"),
-    "aoa_outlier_rate": ("ratio", "lower", "fraction of estimates with |error| > 20 deg"),
-    "aoa_valid_rate": ("ratio", "higher", "fraction of cycles that produced a valid estimate"),
+    "aoa_outlier_rate": ("fraction", "lower", "fraction of estimates with |error| > 20 deg"),
+    "aoa_valid_rate": ("fraction", "higher", "fraction of cycles that produced a valid estimate"),
     "aoa_crb_deg": ("deg", "none", "square root of the Cramer-Rao bound of the configuration"),
     "aoa_rmse_over_crb": ("ratio", "lower", "RMSE divided by sqrt(CRB) (1 = efficient)"),
     "aoa_bias_floor_mean_deg": ("deg", "lower", "mean |error| without noise over the full circle"),
@@ -59,20 +59,17 @@ class MetricInfo:
 
     @property
     def is_rate(self):
-        return self.name.endswith("_rate")
+        """A share of events in [0, 1]: the registry's unit "fraction" (shown as such, like everywhere)."""
+        return self.unit == "fraction"
 
     def unit_label(self):
-        """Unit as shown in a table; fractions are shown as percentages."""
-        if self.is_rate and self.unit in ("1", "", "fraction", "ratio"):
-            return "%"
+        """Unit as shown in a table: the registry's unit, none for counts."""
         return "" if self.unit in ("1", "count") else self.unit
 
     def fmt(self, value):
-        """Format a value in this metric's display unit (rates as percent)."""
+        """Format a value in this metric's unit."""
         if value is None:
             return "\u2014"
-        if self.is_rate and self.unit in ("1", "", "fraction", "ratio"):
-            return fmt_number(100.0 * value)
         return fmt_number(value)
 
 

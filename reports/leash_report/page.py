@@ -109,6 +109,14 @@ def banners(page, results):
                  "<p>Statistics below are over the runs that succeeded only (n in each cell).</p>"
                  "<table><tr><th>case</th><th>variant</th><th>seed</th><th>error (run.json)</th></tr>"
                  f"{rows}</table></div>")
+    warned = results.run_warnings()
+    if warned:
+        rows = "".join(f"<tr><td>{esc(c)}</td><td>{esc(v)}</td><td>{esc(_seed_list(seeds))}</td>"
+                       f"<td>{esc(m)}</td></tr>" for c, v, m, seeds in warned)
+        page.add('<div class="banner warn" id="run-warnings"><h2>Warnings from the runs</h2>'
+                 "<p>What runs skipped, could not score or had to assume (also in each run's log.txt).</p>"
+                 "<table><tr><th>case</th><th>variant</th><th>seeds</th><th>warning</th></tr>"
+                 f"{rows}</table></div>")
     if ctx.get("shard"):
         page.add('<div class="banner info"><h2>Partial results</h2>'
                  f"<p>This folder holds shard {esc(ctx['shard'])} of a sharded sweep only; merge the shards "
@@ -117,6 +125,23 @@ def banners(page, results):
         items = "".join(f"<li class=\"mono\">{esc(w)}</li>" for w in results.warnings)
         page.add(f'<div class="banner warn" id="load-warnings"><h2>Problems reading per-run files</h2>'
                  f"<ul>{items}</ul></div>")
+
+
+def _seed_list(seeds):
+    """Seeds as ranges: '1-3, 7' for [1, 2, 3, 7]."""
+    values = sorted(s for s in seeds if isinstance(s, int))
+    parts, start, prev = [], None, None
+    for v in values:
+        if start is None:
+            start = prev = v
+        elif v == prev + 1:
+            prev = v
+        else:
+            parts.append(f"{start}" if start == prev else f"{start}-{prev}")
+            start = prev = v
+    if start is not None:
+        parts.append(f"{start}" if start == prev else f"{start}-{prev}")
+    return ", ".join(parts)
 
 
 def statements_section(page, statements):
@@ -208,7 +233,9 @@ def metric_tables_section(page, results, tables):
              "interval of the mean and the number of seeds n. \u2193 lower is better, \u2191 higher is better; "
              "the better variant is <b>bold</b> on a green background (ties are not marked), compared on the "
              "metric's headline (the mean, or the median / max / sum over seeds where the metric registry "
-             "says so; that value is then shown too). Rates are shown in percent.</p>")
+             "says so; that value is then shown too). Rates are fractions in [0, 1] (unit <i>fraction</i>, as in the "
+             "metric registry); their interval is Wilson's score interval over the seeds, which stays in [0, 1]; "
+             "other intervals are Student-t intervals of the mean.</p>")
     page.add('<div id="metric-tables">')
     for t in tables:
         page.section(f"case-{t.case}", f"case {t.case}", level=3)

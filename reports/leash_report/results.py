@@ -35,6 +35,7 @@ class CaseResult:
     seed_values: list
     failed_runs: int
     metrics: dict  # NAME -> {mean, std, median, p95, min, max, n, values, ci95}
+    warnings: list = None  # [{"seed": S, "message": TEXT}]: what the runs skipped or could not score
 
     def stat(self, metric, key="mean"):
         """The statistic `key` of `metric`, or None when the metric or the value is missing."""
@@ -181,6 +182,9 @@ class Results:
                 if not isinstance(stats, dict):
                     raise InputError(f"{at}: metrics.{name} must be an object")
             failed = entry.get("failed_runs", 0)
+            warnings = entry.get("warnings", [])
+            warnings = [w for w in warnings if isinstance(w, dict) and isinstance(w.get("message"), str)] \
+                if isinstance(warnings, list) else []
             self.cases.append(CaseResult(
                 case=_require(entry, "case", at, str),
                 variant=_require(entry, "variant", at, str),
@@ -188,7 +192,8 @@ class Results:
                 seeds=_require(entry, "seeds", at, int),
                 seed_values=_require(entry, "seed_values", at, list),
                 failed_runs=failed if isinstance(failed, int) else 0,
-                metrics=metrics))
+                metrics=metrics,
+                warnings=warnings))
 
         self.case_names = _unique(c.case for c in self.cases)
         self.variant_names = _unique(c.variant for c in self.cases)
@@ -260,6 +265,17 @@ class Results:
                 failures.append((c.case, c.variant, None,
                                  f"{missing} failed run(s) counted in summary.json without a run.json"))
         return failures
+
+    def run_warnings(self):
+        """What the runs reported skipping or not scoring, as (case, variant, message, [seeds]): one
+        entry per distinct message of a (case, variant), with the seeds that reported it."""
+        out = []
+        for c in self.cases:
+            grouped = {}
+            for w in c.warnings or []:
+                grouped.setdefault(w["message"], []).append(w.get("seed"))
+            out += [(c.case, c.variant, message, seeds) for message, seeds in grouped.items()]
+        return out
 
     def load_csv(self, case, variant, filename):
         """Per-seed tables of `filename` for (case, variant): list of (seed, SeriesTable).

@@ -39,8 +39,8 @@ METRICS_INFO = {
     "aoa_abs_error_median_deg": {"unit": "deg", "better": "lower", "description": "median |error|", "runtime": False},
     "aoa_abs_error_p95_deg": {"unit": "deg", "better": "lower", "description": "p95 |error|", "runtime": False},
     "aoa_rmse_deg": {"unit": "deg", "better": "lower", "description": "RMSE", "runtime": False},
-    "aoa_outlier_rate": {"unit": "ratio", "better": "lower", "description": "fraction |error| > 20 deg", "runtime": False},
-    "aoa_valid_rate": {"unit": "ratio", "better": "higher", "description": "fraction of valid estimates", "runtime": False},
+    "aoa_outlier_rate": {"unit": "fraction", "better": "lower", "description": "fraction |error| > 20 deg", "runtime": False},
+    "aoa_valid_rate": {"unit": "fraction", "better": "higher", "description": "fraction of valid estimates", "runtime": False},
     "aoa_crb_deg": {"unit": "deg", "better": "none", "description": "sqrt(CRB)", "runtime": False},
     "aoa_rmse_over_crb": {"unit": "ratio", "better": "lower", "description": "RMSE / sqrt(CRB)", "runtime": False},
     "aoa_bias_floor_mean_deg": {"unit": "deg", "better": "lower", "description": "noise-free mean |error|", "runtime": False},
@@ -175,10 +175,14 @@ def make_aoa_paper(root):
             names = sorted({n for m in per_seed if m for n in m})
             params = dict(params_by_case[case])
             params["estimator.type"] = "phase_mode_music" if variant == "paper" else "plain_music"
-            cases.append({
+            entry = {
                 "case": case, "variant": variant, "params": params, "seeds": len(SEEDS),
                 "seed_values": list(SEEDS), "failed_runs": sum(m is None for m in per_seed),
-                "metrics": {n: aggregate([m.get(n) if m else None for m in per_seed]) for n in names}})
+                "metrics": {n: aggregate([m.get(n) if m else None for m in per_seed]) for n in names}}
+            if (case, variant) == ("wall", "plain_music"):  # what RunRequest::warn writes
+                entry["warnings"] = [{"seed": s, "message": "40 of 300 estimates were not scored"} for s in (1, 2)]
+                entry["warnings"].append({"seed": 3, "message": "the recording skips cycles"})
+            cases.append(entry)
     write_summary(root, {
         "schema_version": 1, "experiment": "aoa_paper",
         "spec": {"description": "Fixture: paper AoA conditions, phase-mode MUSIC (paper) vs plain MUSIC.",

@@ -176,6 +176,14 @@ class AoaPaperReport(unittest.TestCase):
         self.assertIn("Fixture: paper AoA conditions", text)
         self.assertIsNone(self.by_id("warn-build"))
 
+    def test_run_warnings_are_listed_per_message_with_their_seeds(self):
+        banner = self.by_id("run-warnings")
+        self.assertIsNotNone(banner, "no run-warnings banner")
+        rows = [[c.norm_text() for c in r.iter("td")] for r in banner.iter("tr")]
+        rows = [r for r in rows if r]
+        self.assertEqual(rows, [["wall", "plain_music", "1-2", "40 of 300 estimates were not scored"],
+                                ["wall", "plain_music", "3", "the recording skips cycles"]])
+
     def test_failed_run_is_listed_with_its_error(self):
         banner = self.by_id("failed-runs")
         self.assertIsNotNone(banner)
