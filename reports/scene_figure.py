@@ -87,14 +87,22 @@ def draw_world(ax, world):
                             zorder=3))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("episode")
-    ap.add_argument("--out", default=None, help="PNG path (default EPISODE/scene.png)")
-    ap.add_argument("--scan", type=int, default=-1, help="index of the LiDAR scan to draw (default: the middle one)")
-    ap.add_argument("--title", default=None)
-    args = ap.parse_args()
-    ep = args.episode
+def replayed_crowd(meta):
+    """The file name of the ETH/UCY recording the episode's people were replayed from (from the spec the
+    episode was recorded with), or None: labels that name data come from the data used."""
+    try:
+        spec = json.loads(meta["info"]["spec"])
+        replay = spec["scene"]["people"]["replay"]
+    except (KeyError, TypeError, ValueError):
+        return None
+    if not isinstance(replay, dict) or not replay.get("enabled") or not replay.get("path"):
+        return None
+    return os.path.basename(str(replay["path"]))
+
+
+def draw(ep, scan=-1, title=None):
+    """The figure of episode folder `ep` as (fig, ax); `scan` the LiDAR scan to draw (-1: the middle one).
+    Exits with code 2 and a message for a folder that is not an episode with ground truth."""
     meta_path = os.path.join(ep, "episode.json")
     if not os.path.isfile(meta_path):
         fail(f"{ep}: not a complete episode: episode.json is missing")
@@ -113,7 +121,7 @@ def main():
     step_ns = int(meta["info"]["step_ns"])
     start_ns = int(meta["info"]["start_ns"])
 
-    fig, ax = plt.subplots(figsize=(8.5, 7.5))
+    fig, ax = plt.subplots(figsize=(8.5, 7.0))
     draw_world(ax, world)
 
     # People: one line per id; the leader red and thick.
@@ -144,15 +152,22 @@ def main():
     for k in list(range(0, len(truth), every)) + [len(truth) - 1]:
         ax.add_patch(Polygon(rect_corners(xy[k, 0], xy[k, 1], fp["length_m"] / 2, fp["width_m"] / 2, yaw[k]),
                              closed=True, fill=False, edgecolor="black", linewidth=0.8, zorder=7))
-    collisions = [k for k, r in enumerate(truth) if r["collision_static"] == "1" or r["collision_people"] == "1"]
-    if collisions:
-        ax.plot(xy[collisions, 0], xy[collisions, 1], "x", color="#ff7f0e", markersize=6, zorder=9,
-                label=f"in collision ({len(collisions)} steps)")
+    # Collisions on top of everything else (the footprints and the scan's pose marker must not hide
+    # them), people and static obstacles apart, each with its number of contact episodes.
+    for column, colour, what in (("collision_people", "#e7298a", "a person"),
+                                 ("collision_static", "#ff7f0e", "a static obstacle")):
+        steps = [k for k, r in enumerate(truth) if r[column] == "1"]
+        if not steps:
+            continue
+        episodes = sum(1 for k in steps if k == 0 or truth[k - 1][column] != "1")
+        ax.plot(xy[steps, 0], xy[steps, 1], "x", color=colour, markersize=7, markeredgewidth=1.6, zorder=20,
+                label=f"in collision with {what} ({episodes} contact{'s' if episodes != 1 else ''}, "
+                      f"{len(steps) * step_ns / 1e9:.1f} s)")
 
     # One LiDAR scan in the world frame.
     scans = read_csv(os.path.join(ep, "lidar.csv")) if sensors.get("has_lidar") else []
     if scans:
-        k = args.scan if 0 <= args.scan < len(scans) else len(scans) // 2
+        k = scan if 0 <= scan < len(scans) else len(scans) // 2
         row = scans[k]
         pts = read_pcd(os.path.join(ep, row["file"]))
         pts = pts[pts["valid"] == 1]
@@ -169,7 +184,8 @@ def main():
         wx = xy[step, 0] + c * p_R[keep, 0] - s * p_R[keep, 1]
         wy = xy[step, 1] + s * p_R[keep, 0] + c * p_R[keep, 1]
         ax.scatter(wx, wy, s=1.0, color="#2ca02c", zorder=8, label=f"LiDAR scan {k} at t = {t / 1e9:.1f} s (above ground)")
-        ax.plot(xy[step, 0], xy[step, 1], "s", color="#2ca02c", markersize=7, zorder=9)
+        ax.plot(xy[step, 0], xy[step, 1], "s", color="#2ca02c", markersize=7, markerfacecolor="none",
+                markeredgewidth=1.5, zorder=9)
 
     # Frame the scene on what moved plus the static world.
     all_x = list(xy[:, 0])
@@ -189,12 +205,27 @@ def main():
     ax.set_xlabel("world x [m]")
     ax.set_ylabel("world y [m]")
     duration = len(truth) * step_ns / 1e9
-    ax.set_title(args.title or f"{meta['info'].get('name', ep)}: {duration:.0f} s, seed {meta['info'].get('seed')}")
-    ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+    default_title = f"{meta['info'].get('name', ep)}: {duration:.0f} s, seed {meta['info'].get('seed')}"
+    crowd = replayed_crowd(meta)
+    if crowd:
+        default_title += f"\npeople replayed from {crowd}"
+    ax.set_title(title or default_title)
+    # Beside the axes, so that it covers nothing of the scene.
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, framealpha=0.85, borderaxespad=0)
     ax.grid(True, alpha=0.3)
-    out = args.out or os.path.join(ep, "scene.png")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    return fig, ax
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("episode")
+    ap.add_argument("--out", default=None, help="PNG path (default EPISODE/scene.png)")
+    ap.add_argument("--scan", type=int, default=-1, help="index of the LiDAR scan to draw (default: the middle one)")
+    ap.add_argument("--title", default=None)
+    args = ap.parse_args()
+    fig, _ = draw(args.episode, args.scan, args.title)
+    out = args.out or os.path.join(args.episode, "scene.png")
+    fig.savefig(out, dpi=110, bbox_inches="tight")
     print(out)
 
 

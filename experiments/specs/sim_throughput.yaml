@@ -30,7 +30,7 @@ cases:
     description: furnished room, ten people
     set: {scene_file: scenes/indoor_passersby.yaml}
   crowd_ethucy:
-    description: replayed ETH/UCY crowd (zara01)
+    description: a replayed ETH/UCY crowd (scenes/crowd_ethucy.yaml; as shipped UCY zara01)
     set: {scene_file: scenes/crowd_ethucy.yaml}
 
 output:

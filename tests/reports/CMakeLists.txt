@@ -4,3 +4,8 @@ add_test(NAME reports.smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_report.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reports.smoke PROPERTIES TIMEOUT 300 LABELS "reports")
+# The top-down scene picture of `leash record` (reports/scene_figure.py) on a hand-made episode.
+add_test(NAME reports.scene_figure
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_scene_figure.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reports.scene_figure PROPERTIES TIMEOUT 120 LABELS "reports")

@@ -8,13 +8,14 @@
 experiment: crowd_ethucy
 kind: scene
 description: >-
-  The leader walks along a street while real pedestrians from ETH/UCY (zara01, file time 180-240 s)
-  pass; the robot is driven along behind the leader.
+  The leader walks along a street while real pedestrians replayed from an ETH/UCY recording pass
+  (scene.people.replay.path; as shipped UCY zara01, file time 180-240 s); the robot is driven along
+  behind the leader.
 seeds: {start: 1, count: 3}
 
 cases:
-  zara01:
-    description: UCY zara01, one minute of the busiest part
+  replay:
+    description: the recording at scene.people.replay.path (as shipped UCY zara01, its busiest minute)
 
 scene:
   duration_s: 40
