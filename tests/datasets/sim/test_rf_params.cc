@@ -1,6 +1,7 @@
-#include <gtest/gtest.h>
-
+#include <cstdio>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "leash/core/error.h"
 #include "leash/sim/rf_params.h"
@@ -30,6 +31,28 @@ TEST(RfParams, PaperGeometry) {
   RfScenarioParams q;
   q.beacon.frequency_hz = 2.4e9;
   EXPECT_NEAR(q.ringRadiusM(), 0.0817, 1e-4);
+}
+
+// The ring radius quoted in the field documentation (and so in docs/spec_fields_*.md) is the one the
+// code computes: one source, checked here.
+struct DocOf {
+  std::string name, doc;
+  template <class T>
+  void field(const char* n, const T&, const char* d, params::FieldOpts = {}) {
+    if (name == n) doc = d;
+  }
+  template <class E>
+  void choice(const char*, const E&, const params::Choices<E>&, const char*, params::FieldOpts = {}) {}
+};
+
+TEST(RfParams, DocumentedRingRadiusIsTheComputedOne) {
+  RfScenarioParams p;
+  DocOf doc{"spacing_wavelengths", ""};
+  p.array.visit(doc);
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "r = %.4f m with %d elements at %.2f GHz", p.ringRadiusM(),
+                p.array.ring_elements, p.beacon.frequency_hz / 1e9);
+  EXPECT_NE(doc.doc.find(expected), std::string::npos) << doc.doc << " lacks '" << expected << "'";
 }
 
 TEST(RfParams, NegativeDistance) {

@@ -4,8 +4,10 @@
 /// section of an AoA experiment spec; the YAML keys are the field names below).
 ///
 /// Frames (see datasets/sim/README.md):
-/// - Robot frame R: x forward, y left, z up, origin ON THE GROUND directly below the array centre,
-///   so every `height_m` below is a height above the ground plane z_R = 0.
+/// - Robot frame R: x forward, y left, z up, origin on the ground (core/messages.h: below the base
+///   centre). An RF scenario on its own (the `aoa` kind) has no base, and the array centre stands
+///   directly above R's origin; in a scene the array sits at its mount (rf_world.h `array_x_m`,
+///   `array_y_m`). Every `height_m` below is a height above the ground plane z_R = 0.
 /// - Array frame A (leash/core/aoa_sensor.h): origin at the centre (reference) element, i.e. R raised
 ///   by `array.height_m` and rotated about z by `array.yaw_offset_deg`.
 /// Horizontal distances (`distance_m`) are measured from the array centre, azimuths in the robot
@@ -68,7 +70,8 @@ struct RfArrayParams {
     v.field("ring_elements", ring_elements, "switched ring elements; the paper's array has 8 (plus the centre)",
             params::inRange(3, 64));
     v.field("spacing_wavelengths", spacing_wavelengths,
-            "adjacent ring spacing in carrier wavelengths; 0.5 gives r = 0.0817 m at 2.44 GHz (paper)",
+            "adjacent ring spacing in carrier wavelengths; 0.5 (the paper's lambda / 2) gives r = 0.0803 m with 8 "
+            "elements at 2.44 GHz",
             params::inRange(0.05, 4));
     v.field("height_m", height_m,
             "array plane above the ground [m]; 0.7 m for an array on top of ANYmal's body",
