@@ -15,3 +15,16 @@ bool SensorFrame::empty() const {
 }
 
 }  // namespace leash
+
+namespace leash {
+
+bool Source::currentTruth(GroundTruth&) { return false; }
+
+void scrubTruth(SensorFrame& frame) {
+  for (auto& scan : frame.lidar)
+    for (auto& point : scan.points) point.hit_id = -1;
+  for (auto& image : frame.detections)
+    for (auto& d : image.detections) d.truth_id = -1;
+}
+
+}  // namespace leash

@@ -96,6 +96,8 @@ SceneSimulator::SceneSimulator(const SceneParams& params, std::uint64_t seed)
   collision_ = std::make_unique<CollisionWorld>(*world_, robot_->footprint());
 
   suite_.footprint = robot_->footprint();
+  suite_.limits = {params_.robot.max_vx_mps, params_.robot.max_vy_mps, params_.robot.max_yaw_rate_radps,
+                   params_.robot.max_accel_mps2, params_.robot.max_yaw_accel_radps2};
   suite_.odometry_rate_hz = params_.robot.odometry.rate_hz;
   suite_.odometry_latency_ns = secondsToNsRounded(params_.robot.odometry.latency_s);
 
@@ -257,9 +259,15 @@ GroundTruth SceneSimulator::groundTruth() {
   return g;
 }
 
+bool SceneSimulator::currentTruth(GroundTruth& truth) {
+  fillTruth(truth);
+  return true;
+}
+
 void SceneSimulator::fillTruth(GroundTruth& g) {
   g.t_ns = now_ns_;
   g.X_WR = robot_->X_WR();
+  g.X_WO = robot_->X_WO();
   g.v_R = robot_->velocity();
   g.people.clear();
   g.leader_id = -1;

@@ -129,6 +129,16 @@ struct FootprintInfo {
   double height_m = 0.0;  ///< extent along z_R, from the ground [m]
 };
 
+/// The base's velocity and acceleration limits: what a planner may command and how fast the base can
+/// change its twist. Commands beyond the velocity limits are clamped by the base.
+struct BaseLimits {
+  double max_vx_mps = 0.0;            ///< |forward velocity| limit [m/s]
+  double max_vy_mps = 0.0;            ///< |leftward velocity| limit [m/s]; 0 = no sideways motion
+  double max_yaw_rate_radps = 0.0;    ///< |yaw rate| limit [rad/s]
+  double max_accel_mps2 = 0.0;        ///< limit of the planar acceleration's magnitude [m/s^2]
+  double max_yaw_accel_radps2 = 0.0;  ///< |yaw acceleration| limit [rad/s^2]
+};
+
 /// The static description of a source's robot and sensors.
 struct SensorSuite {
   double odometry_rate_hz = 0.0;      ///< odometry messages per second [Hz]; 0 = none
@@ -139,6 +149,7 @@ struct SensorSuite {
   bool has_aoa = false;               ///< an AoA sensor is present (`aoa` is meaningful)
   AoaSensorInfo aoa;                  ///< the AoA sensor
   FootprintInfo footprint;            ///< the base's collision box
+  BaseLimits limits;                  ///< the base's velocity and acceleration limits (all 0 if unknown)
 };
 
 /// Ground truth of one person at one instant (simulation, or annotated recordings).
@@ -155,6 +166,9 @@ struct PersonTruth {
 struct GroundTruth {
   TimeNs t_ns = 0;                                   ///< time of this state
   Pose2 X_WR;                                        ///< true base pose [m, rad]
+  /// Pose of the odometry frame O in W (where the odometry started): an estimate kept in O is scored
+  /// in W as X_WO * p_O. Constant over an episode.
+  Pose2 X_WO;
   VelocityCommand v_R;                               ///< true body-frame twist
   std::vector<PersonTruth> people;                   ///< every person present
   int leader_id = -1;                                ///< id of the leader, -1 if none
@@ -167,6 +181,20 @@ struct GroundTruth {
   bool collision_static = false;  ///< the footprint overlaps a static obstacle
   bool collision_people = false;  ///< the footprint overlaps a person
 };
+
+/// A component that reads ground truth: the only way truth reaches an algorithm-side component, and
+/// only components registered under an `oracle_*` name may implement it (the pipeline checks). The
+/// pipeline calls setTruth with the state at the end of each source step, before the component runs.
+class TruthInput {
+ public:
+  virtual ~TruthInput() = default;
+  /// The true state at the end of the latest source step.
+  virtual void setTruth(const GroundTruth& truth) = 0;
+};
+
+/// Sets every truth-only field of `frame` to "unknown" (Detection2D::truth_id = -1,
+/// LidarPoint::hit_id = -1): what a frame looks like to an algorithm.
+void scrubTruth(SensorFrame& frame);
 
 /// A source of sensor data: the closed-loop simulator or an open-loop recorded episode. It advances
 /// in fixed steps of simulated time; each step applies the command (closed loop only) and returns
@@ -190,6 +218,10 @@ class Source {
   /// the messages delivered in (old now, new now] and, if `truth` is non-null and ground truth
   /// exists, the state at the new now. Throws std::logic_error if done().
   virtual void step(const VelocityCommand& command, SensorFrame& frame, GroundTruth* truth) = 0;
+  /// Fills `truth` with the state now (before the next step) and returns true if the source knows it
+  /// (the simulator); false otherwise (the default, e.g. a recording before its first step). Lets the
+  /// oracles of a closed loop see the initial state before the first command.
+  virtual bool currentTruth(GroundTruth& truth);
 };
 
 }  // namespace leash

@@ -77,6 +77,8 @@ class SceneSimulator final : public Source {
 
   /// Ground truth of the current state (what step() fills), e.g. for the initial state.
   GroundTruth groundTruth();
+  /// Source::currentTruth: always the current state.
+  bool currentTruth(GroundTruth& truth) override;
   /// The validated parameters.
   const SceneParams& params() const { return params_; }
   /// The world (static geometry and people bodies at their current positions).
