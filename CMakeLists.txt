@@ -37,7 +37,9 @@ execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOU
                 OUTPUT_VARIABLE LEASH_CONFIGURE_GIT_SHA OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 
 # Areas in dependency order (core <- algorithms <- baselines; datasets, metrics <- core; experiments wires all).
-foreach(area algorithms/core algorithms/aoa baselines/aoa datasets/recorded datasets/sim metrics experiments
+foreach(area algorithms/core algorithms/aoa algorithms/tracking algorithms/navigation algorithms/pipeline baselines/aoa
+             baselines/tracking baselines/navigation
+             datasets/recorded datasets/sim metrics experiments
              experiments/cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})

@@ -1,0 +1,146 @@
+#pragma once
+/// @file oracles.h
+/// Oracle components: stand-ins that read ground truth (core/messages.h TruthInput), used where an
+/// experiment isolates one part of the pipeline (tracking with a perfect follower, navigation with the
+/// true leader) or just moves the sensors through a scene. They are registered under `oracle_*` names
+/// only, named in the spec and recorded in the run's params: never a shortcut inside an algorithm.
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "leash/core/messages.h"
+#include "leash/core/params.h"
+#include "leash/core/rng.h"
+#include "leash/navigation/local_planner.h"
+#include "leash/tracking/leader_tracker.h"
+
+namespace leash::pipeline {
+
+/// `tracker: {type: oracle_leader, oracle_leader: {...}}`: the true leader.
+struct OracleLeaderParams {
+  double position_noise_std_m = 0.0;  ///< std of white Gaussian noise on each position coordinate [m]
+  double latency_s = 0.0;             ///< the estimate shows the leader as it was this long ago [s]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("position_noise_std_m", position_noise_std_m,
+            "standard deviation of independent Gaussian noise added to each coordinate of the position at every "
+            "update [m] (stream oracle_leader/noise); 0 = exact",
+            params::inRange(0, 10));
+    v.field("latency_s", latency_s,
+            "age of the truth the estimate reports [s]: the leader as it was this long before the update", params::inRange(0, 10));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// The true leader as a perfect relative sensor would place it in O: the true position relative to the
+/// base, p_RL = X_WR^-1 p_WL, put into O with the base's odometry pose X_OR (the latest odometry
+/// message), so the planner, which also knows only the odometry, sees the true relative geometry.
+/// Velocity likewise (rotated by the odometry's yaw error). State: searching until a truth sample at
+/// least latency_s old exists, then locked (on the last known leader if it leaves the scene).
+/// Covariance: position_noise_std_m^2 on each position coordinate.
+class OracleLeaderTracker final : public tracking::LeaderTracker, public TruthInput {
+ public:
+  /// Throws ParamError for invalid params; noise from Rng(seed, "oracle_leader/noise").
+  OracleLeaderTracker(const OracleLeaderParams& params, std::uint64_t seed);
+  void setTruth(const GroundTruth& truth) override;
+  tracking::LeaderEstimate update(const SensorFrame& messages) override;
+
+ private:
+  struct Sample {
+    TimeNs t_ns;
+    Eigen::Vector2d p_RL, v_RL;  // leader relative to the true base [m, m/s]
+  };
+  OracleLeaderParams p_;
+  Rng noise_;
+  std::deque<Sample> history_;  // truth samples, oldest first, covering latency_s
+  Pose2 X_OR_;                  // latest odometry
+};
+
+/// A point of a path, world frame [m].
+struct PathPointParams {
+  double x_m = 0.0;  ///< world x [m]
+  double y_m = 0.0;  ///< world y [m]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("x_m", x_m, "world x [m]", params::inRange(-1e4, 1e4));
+    v.field("y_m", y_m, "world y [m]", params::inRange(-1e4, 1e4));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// `planner: {type: oracle_path, ...}` and the scene kind's `drive:` section: a scripted pure-pursuit
+/// drive along fixed world waypoints that reads the TRUE base pose. A test driver that moves the sensors
+/// through a scene repeatably (recordings, the simulator's throughput), not a navigation algorithm.
+struct OraclePathParams {
+  enum class Type { kStand, kPath };
+  Type type = Type::kPath;                 ///< stand still, or follow `waypoints`
+  std::vector<PathPointParams> waypoints;  ///< the path, from the robot's start (world frame)
+  double speed_mps = 0.6;                  ///< cruise speed along the path [m/s]
+  double lookahead_m = 0.6;                ///< pure-pursuit look-ahead distance [m]
+  double yaw_gain_per_s = 2.0;             ///< yaw rate per radian of heading error [1/s]
+  bool face_motion = true;                 ///< turn the body towards the direction of travel
+  double goal_tolerance_m = 0.1;           ///< stop when this close to the last waypoint [m]
+  double start_s = 0.0;                    ///< the robot stands still until this time [s]
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("type", type, {{Type::kStand, "stand"}, {Type::kPath, "path"}},
+             "stand: zero command throughout; path: pure pursuit along `waypoints` at `speed_mps`");
+    v.field("waypoints", waypoints, "path corners in the world frame, visited in order (type path)");
+    v.field("speed_mps", speed_mps, "cruise speed along the path [m/s]; slows down within 1 m of the end",
+            params::inHalfOpenRange(0, 3));
+    v.field("lookahead_m", lookahead_m, "pure-pursuit look-ahead distance along the path [m]",
+            params::inHalfOpenRange(0, 10));
+    v.field("yaw_gain_per_s", yaw_gain_per_s, "yaw-rate command per radian of heading error [1/s]",
+            params::inRange(0, 50));
+    v.field("face_motion", face_motion, "turn the body to face the direction of travel (false: keep the yaw)");
+    v.field("goal_tolerance_m", goal_tolerance_m, "the drive stops within this distance of the last waypoint [m]",
+            params::inHalfOpenRange(0, 10));
+    v.field("start_s", start_s, "the robot stands still until this simulated time [s] (e.g. while the leader waits)",
+            params::inRange(0, 1e5));
+  }
+  /// Field bounds, then a path needs at least one waypoint.
+  void validate() const;
+};
+
+/// The pure pursuit of OraclePathParams on the true pose: holonomic, it commands vx and vy towards the
+/// look-ahead point and turns the body with a proportional yaw-rate law; zero before start_s and after
+/// the goal. The path starts where the robot is at its first moving call.
+class PathDrive {
+ public:
+  /// Throws ParamError for invalid params.
+  explicit PathDrive(const OraclePathParams& params);
+  /// The body-frame command for the robot at true pose X_WR at time t_ns.
+  VelocityCommand command(const Pose2& X_WR, TimeNs t_ns);
+  /// True once the last waypoint is within goal_tolerance_m (always for type stand).
+  bool finished() const { return finished_; }
+
+ private:
+  OraclePathParams p_;
+  std::size_t segment_ = 0;  // index of the path segment the robot is on (monotone)
+  bool finished_ = false;
+  bool started_ = false;
+  Eigen::Vector2d start_W_ = Eigen::Vector2d::Zero();
+};
+
+/// PathDrive as a planner: it ignores the goal and the messages and drives on the truth it gets.
+/// Before any truth it commands zero.
+class OraclePathPlanner final : public navigation::LocalPlanner, public TruthInput {
+ public:
+  /// Throws ParamError for invalid params.
+  explicit OraclePathPlanner(const OraclePathParams& params) : drive_(params) {}
+  void setTruth(const GroundTruth& truth) override;
+  VelocityCommand plan(const navigation::PlannerInput& input) override;
+
+ private:
+  PathDrive drive_;
+  bool have_truth_ = false;
+  Pose2 X_WR_;
+};
+
+}  // namespace leash::pipeline
