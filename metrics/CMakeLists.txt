@@ -8,6 +8,7 @@ endif()
 leash_add_library(metrics
   SOURCES
     src/aoa_metrics.cc
+    src/follow_metrics.cc
     src/registry.cc
     src/runtime_metrics.cc
     src/scene_metrics.cc

@@ -171,7 +171,9 @@ void registerSimMetrics(MetricRegistry& r) {
     r.add(std::move(m));
   };
   add("realtime_factor", "x",
-      "simulated seconds per CPU second of the whole simulator (physics, people, every sensor) on one core", "runtime",
+      "simulated seconds per CPU second of the closed loop on one core: the whole simulator (physics, people, every "
+      "sensor) and, in follow runs, the pipeline",
+      "runtime",
       Better::kHigher, Aggregation::kMedian, true, 0.5, 0);
   add("runtime_sim_step_mean_ms", "ms", "mean thread CPU time per physics step of the whole simulator", "runtime",
       Better::kLower, Aggregation::kMedian, true, 0.5, 0.01);
@@ -204,11 +206,51 @@ void registerSimMetrics(MetricRegistry& r) {
       "sim", Better::kNone, Aggregation::kMean, false, 0, 0);
 }
 
+void registerFollowMetrics(MetricRegistry& r) {
+  auto add = [&r](const char* name, const char* unit, const char* description, const char* family, Better better,
+                  Aggregation aggregation, bool runtime, double tolerance, double abs_tolerance) {
+    MetricInfo m;
+    m.name = name;
+    m.unit = unit;
+    m.description = description;
+    m.family = family;
+    m.better = better;
+    m.aggregation = aggregation;
+    m.runtime = runtime;
+    m.gate_tolerance = tolerance;
+    m.gate_abs_tolerance = abs_tolerance;
+    r.add(std::move(m));
+  };
+  add("follow_distance_error_mean_m", "m",
+      "mean over the episode of | |robot - leader| - set distance | (true positions, horizontal)", "following",
+      Better::kLower, Aggregation::kMean, false, 0.1, 0.05);
+  add("follow_bearing_error_mean_deg", "deg",
+      "mean over the episode of the angle between the leader-to-robot direction and the set-point's direction "
+      "(set angle from the leader's true heading)",
+      "following", Better::kLower, Aggregation::kMean, false, 0.1, 2.0);
+  add("leader_out_of_range_time_s", "s", "time the leader was further from the robot than the out-of-range distance",
+      "following", Better::kLower, Aggregation::kMean, false, 0.1, 0.5);
+  add("follow_goal_distance_final_m", "m", "distance of the robot from the true set point at the end of the episode",
+      "following", Better::kLower, Aggregation::kMean, false, 0.1, 0.1);
+  add("success", kFractionUnit,
+      "1 if the robot touched nothing and ended within the success radius (3 m) of the true set point, else 0; "
+      "the mean over seeds is the success rate",
+      "following", Better::kHigher, Aggregation::kMean, false, 0, 0.05);
+  add("aoa_in_gate_rate", kFractionUnit,
+      "share of the AoA cycles the pipeline used whose bearing lies within the fusion gate (20 deg) of the beacon's "
+      "true bearing in the array frame",
+      "aoa", Better::kHigher, Aggregation::kMean, false, 0, 0.02);
+  add("runtime_pipeline_cores", "cores",
+      "CPU seconds of the whole pipeline (tracker, set-point, planner, message handling) per simulated second",
+      "runtime", Better::kLower, Aggregation::kMedian, true, 0.5, 0.005);
+}
+
 MetricRegistry defaultRegistry() {
   MetricRegistry r;
   registerAoaMetrics(r);
   registerRuntimeMetrics(r);
   registerSimMetrics(r);
+  registerFollowMetrics(r);
   return r;
 }
 

@@ -16,8 +16,25 @@ bool insideImage(const CameraInfo& cam, const Pose2& X_WR, const Eigen::Vector3d
   return u >= -0.5 && v >= -0.5 && u <= cam.intrinsics.width - 0.5 && v <= cam.intrinsics.height - 0.5;
 }
 
+void TruthHistory::add(const GroundTruth& truth) {
+  states_.push_back(truth);
+  if (states_.size() > steps_) states_.pop_front();
+}
+
+const GroundTruth* TruthHistory::at(TimeNs t) const {
+  for (auto it = states_.rbegin(); it != states_.rend(); ++it)
+    if (it->t_ns == t) return &*it;
+  return nullptr;
+}
+
+std::optional<double> beaconBearingA(const GroundTruth& truth, const Pose3& X_RA) {
+  if (truth.leader_id < 0) return std::nullopt;
+  const Eigen::Vector3d p_A = (truth.X_WR.toPose3() * X_RA).inverse() * truth.p_W_beacon;
+  return std::atan2(p_A.y(), p_A.x());
+}
+
 SceneStatistics::SceneStatistics(const SensorSuite& suite, std::size_t history_steps)
-    : suite_(suite), history_steps_(std::max<std::size_t>(1, history_steps)) {}
+    : suite_(suite), history_(history_steps) {}
 
 std::size_t SceneStatistics::historyStepsFor(const SensorSuite& suite, TimeNs step_ns) {
   if (step_ns <= 0)
@@ -29,15 +46,8 @@ std::size_t SceneStatistics::historyStepsFor(const SensorSuite& suite, TimeNs st
   return static_cast<std::size_t>(latency / step_ns + (latency % step_ns != 0 ? 1 : 0)) + 2;
 }
 
-const GroundTruth* SceneStatistics::truthAt(TimeNs t) const {
-  for (auto it = history_.rbegin(); it != history_.rend(); ++it)
-    if (it->t_ns == t) return &*it;
-  return nullptr;
-}
-
 void SceneStatistics::addStep(const GroundTruth& g, const SensorFrame& f) {
-  history_.push_back(g);
-  if (history_.size() > history_steps_) history_.pop_front();
+  history_.add(g);
   if (have_prev_) path_m_ += std::hypot(g.X_WR.x - prev_.x, g.X_WR.y - prev_.y);
   prev_ = g.X_WR;
   have_prev_ = true;
@@ -60,7 +70,7 @@ void SceneStatistics::addStep(const GroundTruth& g, const SensorFrame& f) {
   }
   for (const auto& det : f.detections) {
     ++images_;
-    const GroundTruth* at = truthAt(det.t_ns);
+    const GroundTruth* at = history_.at(det.t_ns);
     bool leader_seen = false;
     for (const auto& d : det.detections) {
       if (d.truth_id < 0) ++false_;

@@ -10,6 +10,7 @@
 #include "expect_error.h"
 
 #include "leash/metrics/aoa_metrics.h"
+#include "leash/metrics/follow_metrics.h"
 #include "leash/metrics/registry.h"
 #include "leash/metrics/scene_metrics.h"
 #include "leash/metrics/runtime_metrics.h"
@@ -25,7 +26,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 TEST(Registry, EveryNameIsSnakeCaseWithItsUnitLast) {
   const std::regex pattern("^[a-z][a-z0-9_]*$");
-  const std::set<std::string> units{"deg", "ratio", kFractionUnit, "ms", "count", "dB", "x", "m"};
+  const std::set<std::string> units{"deg", "ratio", kFractionUnit, "ms", "count", "dB", "x", "m", "s", "cores"};
   const MetricRegistry r = defaultRegistry();
   ASSERT_FALSE(r.all().empty());
   for (const MetricInfo& m : r.all()) {
@@ -48,8 +49,13 @@ TEST(Registry, EveryNameIsSnakeCaseWithItsUnitLast) {
       EXPECT_TRUE(endsWith(m.name, "_db")) << m.name;
     }
     EXPECT_EQ(m.runtime, m.family == "runtime") << m.name;
-    // A rate is a fraction, and a fraction is a rate.
-    EXPECT_EQ(m.isFraction(), endsWith(m.name, "_rate")) << m.name << ": " << m.unit;
+    // Every rate is a fraction (a share in [0, 1]); so is `success`, a per-seed 0/1 outcome.
+    if (endsWith(m.name, "_rate")) {
+      EXPECT_TRUE(m.isFraction()) << m.name << ": " << m.unit;
+    }
+    if (m.unit == "s") {
+      EXPECT_TRUE(endsWith(m.name, "_s")) << m.name;
+    }
     ASSERT_TRUE(r.find(m.name)) << m.name;
     EXPECT_EQ(r.find(m.name)->description, m.description);
   }
@@ -65,6 +71,9 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
   expected.push_back("realtime_factor");
   expected.push_back("runtime_sim_step_mean_ms");
   for (const auto& n : SceneStatistics::names()) expected.push_back(n);
+  for (const auto& n : FollowStatistics::names())
+    if (std::find(expected.begin(), expected.end(), n) == expected.end()) expected.push_back(n);
+  expected.push_back("runtime_pipeline_cores");
   const MetricRegistry r = defaultRegistry();
   std::vector<std::string> names;
   for (const MetricInfo& m : r.all()) names.push_back(m.name);
@@ -80,6 +89,8 @@ TEST(Registry, NamedValuesCoverTheRegistry) {
   emitted.insert("realtime_factor");           // single values computed by the scene kind
   emitted.insert("runtime_sim_step_mean_ms");
   for (const auto& n : SceneStatistics::names()) emitted.insert(n);
+  for (const auto& n : FollowStatistics::names()) emitted.insert(n);
+  emitted.insert("runtime_pipeline_cores");  // a single value computed by the follow kind
   const MetricRegistry r = defaultRegistry();
   std::set<std::string> registered;
   for (const MetricInfo& m : r.all()) registered.insert(m.name);

@@ -35,7 +35,7 @@ enum class Aggregation { kMean, kMedian, kMax, kMin, kSum };
 /// One registered metric.
 struct MetricInfo {
   std::string name;         ///< snake_case, unit last, e.g. "aoa_abs_error_p95_deg"
-  std::string unit;         ///< "deg", "m", "s", "fraction" (rates), "ratio", "ms", "count", "dB", "x"
+  std::string unit;         ///< "deg", "m", "s", "fraction" (rates), "ratio", "ms", "count", "dB", "x", "cores"
   std::string description;  ///< one sentence: what is measured, over what
   std::string family;       ///< "aoa", "runtime", ...
   Better better = Better::kLower;
@@ -92,6 +92,10 @@ std::string componentRuntimePattern();
 /// collisions and clearances (family "navigation", the names the navigation experiments use too),
 /// and descriptive scene statistics (family "sim", not ordered).
 void registerSimMetrics(MetricRegistry& registry);
+/// Registers what the `follow` experiment kind measures besides the sim and AoA families
+/// (follow_metrics.h): set-point distance and bearing errors, time out of range, success, the share of
+/// AoA cycles within the fusion gate, and the pipeline's CPU use (runtime_pipeline_cores).
+void registerFollowMetrics(MetricRegistry& registry);
 /// A registry holding every family above.
 MetricRegistry defaultRegistry();
 

@@ -7,9 +7,11 @@
 /// what the sensors delivered (LiDAR return rate, detections per image, how often the leader was
 /// detected while inside a camera's image).
 
+#include <algorithm>
 #include <cstddef>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +23,25 @@ namespace leash::metrics {
 /// True if the world point p_W [m] projects inside camera `camera`'s image (pixel centres' outer
 /// edges), in front of it and not beyond its max_range_m, with the robot at X_WR.
 bool insideImage(const CameraInfo& camera, const Pose2& X_WR, const Eigen::Vector3d& p_W);
+
+/// The most recent ground-truth states of an episode, to look up the state at a message's capture time.
+class TruthHistory {
+ public:
+  /// Keeps the last `steps` states (at least one).
+  explicit TruthHistory(std::size_t steps) : steps_(std::max<std::size_t>(1, steps)) {}
+  /// Adds the newest state (states must come in time order).
+  void add(const GroundTruth& truth);
+  /// The state at exactly t_ns, or nullptr if it is older than the history or was never added.
+  const GroundTruth* at(TimeNs t_ns) const;
+
+ private:
+  std::size_t steps_;
+  std::deque<GroundTruth> states_;
+};
+
+/// The true bearing of the beacon in the array frame A (mounted at X_RA on the base) in state `truth`
+/// [rad, CCW from +x_A], or nullopt without a leader.
+std::optional<double> beaconBearingA(const GroundTruth& truth, const Pose3& X_RA);
 
 /// Accumulates the statistics of one episode, step by step.
 class SceneStatistics {
@@ -44,11 +65,8 @@ class SceneStatistics {
   static std::vector<std::string> names();
 
  private:
-  const GroundTruth* truthAt(TimeNs t_ns) const;
-
   SensorSuite suite_;
-  std::size_t history_steps_;
-  std::deque<GroundTruth> history_;
+  TruthHistory history_;
   Pose2 prev_;
   bool have_prev_ = false, in_static_ = false, in_people_ = false;
   int collisions_static_ = 0, collisions_people_ = 0, people_max_ = 0;
