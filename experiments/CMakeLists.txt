@@ -4,14 +4,17 @@ leash_add_library(experiments
   SOURCES
     src/aoa_experiment.cc
     src/context.cc
+    src/episode_loop.cc
     src/kind.cc
+    src/observers.cc
     src/params_io.cc
     src/results_store.cc
     src/runner.cc
     src/scene_experiment.cc
     src/spec.cc
-  PUBLIC_DEPS leash::core leash::aoa leash::sim yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE_DEPS leash::baselines_aoa leash::recorded leash::metrics SQLite::SQLite3)
+  PUBLIC_DEPS leash::core leash::aoa leash::sim leash::pipeline leash::metrics leash::recorded yaml-cpp
+              nlohmann_json::nlohmann_json
+  PRIVATE_DEPS leash::baselines_aoa leash::baselines_tracking leash::baselines_navigation SQLite::SQLite3)
 target_compile_definitions(leash_experiments PRIVATE
   LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LEASH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"

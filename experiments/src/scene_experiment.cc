@@ -15,87 +15,18 @@
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
 #include "leash/core/stopwatch.h"
+#include "leash/experiments/episode_loop.h"
 #include "leash/experiments/kind.h"
+#include "leash/experiments/observers.h"
 #include "leash/experiments/spec.h"
 #include "leash/metrics/runtime_metrics.h"
 #include "leash/metrics/scene_metrics.h"
+#include "leash/pipeline/oracles.h"
+#include "leash/pipeline/pipeline.h"
 #include "leash/recorded/episode.h"
 #include "leash/sim/scene_simulator.h"
 
 namespace leash::experiments {
-
-void SceneDriveParams::validate() const {
-  params::checkFields(*this);
-  if (type == Type::kPath && waypoints.empty())
-    throw ParamError("waypoints", "a path drive needs at least one waypoint (or type: stand)");
-}
-
-DriveController::DriveController(const SceneDriveParams& drive) : p_(drive) {
-  finished_ = p_.type == SceneDriveParams::Type::kStand;
-}
-
-VelocityCommand DriveController::command(const Pose2& X_WR, TimeNs t_ns) {
-  VelocityCommand cmd;
-  if (finished_ || nsToSeconds(t_ns) < p_.start_s) return cmd;
-  const Eigen::Vector2d p(X_WR.x, X_WR.y);
-  if (!started_) {
-    start_W_ = p;
-    started_ = true;
-  }
-  // Path: start, waypoint 0, waypoint 1, ...; segment i goes from corner i to corner i + 1.
-  auto corner = [this](std::size_t i) {
-    if (i == 0) return start_W_;
-    return Eigen::Vector2d(p_.waypoints[i - 1].x_m, p_.waypoints[i - 1].y_m);
-  };
-  const std::size_t n_corners = p_.waypoints.size() + 1;
-  const Eigen::Vector2d goal = corner(n_corners - 1);
-  // Advance the segment index while the robot has passed the segment's end (projection beyond it, or
-  // within the look-ahead of it); never move back.
-  while (segment_ + 2 < n_corners) {
-    const Eigen::Vector2d a = corner(segment_), b = corner(segment_ + 1);
-    const Eigen::Vector2d ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const double s = len2 > 0 ? (p - a).dot(ab) / len2 : 1.0;
-    if (s < 1.0 && (b - p).norm() > p_.lookahead_m) break;
-    ++segment_;
-  }
-  const bool last_segment = segment_ + 2 >= n_corners;
-  if (last_segment && (goal - p).norm() < p_.goal_tolerance_m) {
-    finished_ = true;
-    return cmd;
-  }
-  // Projection onto the current segment, and the path length left from there.
-  Eigen::Vector2d a = corner(segment_), b = corner(segment_ + 1);
-  Eigen::Vector2d ab = b - a;
-  double s = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 1.0;
-  Eigen::Vector2d q = a + s * ab;
-  double remaining_m = (b - q).norm();
-  for (std::size_t i = segment_ + 1; i + 1 < n_corners; ++i) remaining_m += (corner(i + 1) - corner(i)).norm();
-  if (last_segment) remaining_m = (goal - p).norm();
-  // Look-ahead point: walk lookahead_m along the path from the projection.
-  double ahead = p_.lookahead_m;
-  std::size_t seg = segment_;
-  while (true) {
-    const double left = (corner(seg + 1) - q).norm();
-    if (left >= ahead || seg + 2 >= n_corners) {
-      const Eigen::Vector2d dir = corner(seg + 1) - q;
-      q = left > 0 ? Eigen::Vector2d(q + dir * std::min(1.0, ahead / left)) : q;
-      break;
-    }
-    ahead -= left;
-    q = corner(++seg);
-  }
-  Eigen::Vector2d d = q - p;
-  if (d.norm() < 1e-9) d = goal - p;
-  // Slow down over the last metre of the path (1 m/s per metre left, at least 0.1 m/s).
-  const double speed = std::min(p_.speed_mps, std::max(0.1, remaining_m));
-  const Eigen::Vector2d v_W = d.normalized() * speed;
-  const double c = std::cos(X_WR.yaw), sn = std::sin(X_WR.yaw);
-  cmd.vx_mps = c * v_W.x() + sn * v_W.y();
-  cmd.vy_mps = -sn * v_W.x() + c * v_W.y();
-  if (p_.face_motion) cmd.yaw_rate_radps = p_.yaw_gain_per_s * wrapToPi(std::atan2(d.y(), d.x()) - X_WR.yaw);
-  return cmd;
-}
 
 namespace {
 
@@ -156,6 +87,14 @@ SceneExperimentParams parseScene(const YAML::Node& body, const Origins& origins)
   return p;
 }
 
+/// The scene kind's pipeline: only the scripted drive, as the planner `oracle_path`, called at every
+/// physics step (rate 1 / step), so it commands from the true state before each step.
+pipeline::Pipeline drivePipeline(const pipeline::OraclePathParams& drive, TimeNs step_ns) {
+  pipeline::PipelineRates rates;
+  rates.planner_hz = 1e9 / static_cast<double>(step_ns);
+  return pipeline::Pipeline(nullptr, nullptr, std::make_unique<pipeline::OraclePathPlanner>(drive), rates);
+}
+
 /// Builds the simulator, turning a ParamError into an InputError at the offending field.
 std::unique_ptr<sim::SceneSimulator> makeSimulator(const SceneExperimentParams& p, const Origins& origins,
                                                    std::int64_t seed) {
@@ -214,36 +153,19 @@ MetricValues SceneKind::run(const RunRequest& req) const {
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   const SceneExperimentParams p = parseScene(req.body, req.origins);
   auto sim = makeSimulator(p, req.origins, req.seed);
-  DriveController drive(p.drive);
-  metrics::SceneStatistics stats(sim->sensors(), metrics::SceneStatistics::historyStepsFor(sim->sensors(), sim->stepNs()));
-  std::ofstream traj;
+  pipeline::Pipeline drive = drivePipeline(p.drive, sim->stepNs());
+  SceneStatisticsObserver stats(sim->sensors(), sim->stepNs());
+  std::vector<StepObserver*> observers{&stats};
+  std::unique_ptr<TrajectoryLog> traj;
   if (p.output.write_trajectories) {
-    traj.open(req.run_dir + "/trajectories.csv");
-    traj << "t_s,robot_x_m,robot_y_m,robot_yaw_rad,leader_x_m,leader_y_m,clearance_static_m,clearance_people_m\n";
+    traj = std::make_unique<TrajectoryLog>(
+        req.run_dir + "/trajectories.csv",
+        std::max<std::int64_t>(1, std::llround(p.scene.physics_rate_hz / p.output.trajectory_rate_hz)));
+    observers.push_back(traj.get());
   }
-  const std::int64_t log_every =
-      std::max<std::int64_t>(1, std::llround(p.scene.physics_rate_hz / p.output.trajectory_rate_hz));
-  SensorFrame frame;
-  GroundTruth truth;
-  std::int64_t k = 0;
-  while (!sim->done()) {
-    const VelocityCommand cmd = drive.command(sim->robot().X_WR(), sim->now());
-    sim->step(cmd, frame, &truth);
-    stats.addStep(truth, frame);
-    if (traj.is_open() && k % log_every == 0) {
-      char line[256];
-      double lx = NAN, ly = NAN;
-      for (const auto& person : truth.people)
-        if (person.is_leader) lx = person.p_W.x(), ly = person.p_W.y();
-      std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", nsToSeconds(truth.t_ns),
-                    truth.X_WR.x, truth.X_WR.y, truth.X_WR.yaw, lx, ly, truth.clearance_static_m,
-                    truth.clearance_people_m);
-      traj << line;
-    }
-    ++k;
-  }
+  const std::int64_t k = runEpisode(*sim, drive, observers);
   MetricValues m;
-  for (const auto& [name, value] : stats.toNamedValues()) m[name] = value;
+  for (const auto& [name, value] : stats.statistics().toNamedValues()) m[name] = value;
   const auto& t = sim->timings();
   if (t.total_s > 0) m["realtime_factor"] = nsToSeconds(sim->now()) / t.total_s;
   if (k > 0) m["runtime_sim_step_mean_ms"] = t.total_s / static_cast<double>(k) * 1e3;
@@ -257,7 +179,7 @@ MetricValues SceneKind::run(const RunRequest& req) const {
 void SceneKind::record(const RunRequest& req, const std::string& out_dir) const {
   const SceneExperimentParams p = parseScene(req.body, req.origins);
   auto sim = makeSimulator(p, req.origins, req.seed);
-  DriveController drive(p.drive);
+  pipeline::Pipeline drive = drivePipeline(p.drive, sim->stepNs());
   const std::string dir = out_dir + "/" + req.case_name;
   recorded::EpisodeInfo info;
   info.name = req.experiment + "/" + req.case_name;
@@ -266,16 +188,9 @@ void SceneKind::record(const RunRequest& req, const std::string& out_dir) const 
   info.step_ns = sim->stepNs();
   info.start_ns = sim->now();
   info.spec = toJson(p).dump(2);
-  recorded::EpisodeWriter writer(dir, sim->sensors(), info);
-  SensorFrame frame;
-  GroundTruth truth;
-  while (!sim->done()) {
-    const VelocityCommand cmd = drive.command(sim->robot().X_WR(), sim->now());
-    sim->step(cmd, frame, &truth);
-    if (!p.output.record_depth) frame.depth.clear();
-    writer.write(cmd, frame, &truth);
-  }
-  writer.finish();
+  EpisodeRecorder recorder(dir, sim->sensors(), info, p.output.record_depth);
+  runEpisode(*sim, drive, {&recorder});
+  recorder.finish();
   {
     std::ofstream w(dir + "/truth_world.json");
     w << worldJson(sim->world()).dump(1) << "\n";

@@ -1,0 +1,95 @@
+#pragma once
+/// @file observers.h
+/// The step observers the kinds share (episode_loop.h): scene statistics, the follow metrics, the
+/// trajectory log, the estimate and command log, and the episode writer.
+///
+/// Logs (CSV, one header line, '.' decimals, empty field = unknown):
+/// - trajectories.csv: t_s, robot_x_m, robot_y_m, robot_yaw_rad, leader_x_m, leader_y_m,
+///   clearance_static_m, clearance_people_m (true world frame W, every 1 / rate_hz);
+/// - estimates.csv: one row per step in which the tracker or the planner ran: t_s, state,
+///   has_position, est_x_m, est_y_m (the estimate in W: X_WO * p_OL, empty without truth), est_vx_mps,
+///   est_vy_mps (in O), true_x_m, true_y_m (the true leader in W), goal_valid, goal_x_m, goal_y_m (W),
+///   cmd_vx_mps, cmd_vy_mps, cmd_yaw_rate_radps (the command now in force);
+/// - aoa_bearings.csv: one row per AoA cycle the tracker used: t_s (capture), valid, raw_deg, used_deg
+///   (frame A), true_deg (the beacon's true bearing in A, empty when unknown), error_deg (used - true).
+
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "leash/experiments/episode_loop.h"
+#include "leash/metrics/follow_metrics.h"
+#include "leash/metrics/scene_metrics.h"
+#include "leash/recorded/episode.h"
+
+namespace leash::experiments {
+
+/// Feeds metrics::SceneStatistics (collisions, clearances, what the sensors delivered).
+class SceneStatisticsObserver final : public StepObserver {
+ public:
+  SceneStatisticsObserver(const SensorSuite& suite, TimeNs step_ns)
+      : stats_(suite, metrics::SceneStatistics::historyStepsFor(suite, step_ns)) {}
+  void onStep(const StepRecord& step) override {
+    if (step.truth) stats_.addStep(*step.truth, step.frame);
+  }
+  const metrics::SceneStatistics& statistics() const { return stats_; }
+
+ private:
+  metrics::SceneStatistics stats_;
+};
+
+/// Feeds metrics::FollowStatistics: the true state every step, the AoA bearings whenever the tracker
+/// computed some.
+class FollowStatisticsObserver final : public StepObserver {
+ public:
+  FollowStatisticsObserver(const SensorSuite& suite, TimeNs step_ns, const metrics::FollowScoring& scoring)
+      : stats_(suite, metrics::SceneStatistics::historyStepsFor(suite, step_ns), scoring) {}
+  void onStep(const StepRecord& step) override;
+  const metrics::FollowStatistics& statistics() const { return stats_; }
+
+ private:
+  metrics::FollowStatistics stats_;
+};
+
+/// Writes trajectories.csv into a run folder.
+class TrajectoryLog final : public StepObserver {
+ public:
+  /// One row every `every_steps` steps. Throws InputError if the file cannot be created.
+  TrajectoryLog(const std::string& path, std::int64_t every_steps);
+  void onStep(const StepRecord& step) override;
+
+ private:
+  std::ofstream out_;
+  std::int64_t every_;
+};
+
+/// Writes estimates.csv and aoa_bearings.csv into a run folder.
+class EstimateLog final : public StepObserver {
+ public:
+  /// `suite` gives the array mount for the AoA truth. Throws InputError if a file cannot be created.
+  EstimateLog(const std::string& dir, const SensorSuite& suite, TimeNs step_ns);
+  void onStep(const StepRecord& step) override;
+
+ private:
+  std::ofstream estimates_, bearings_;
+  Pose3 X_RA_;
+  metrics::TruthHistory history_;
+};
+
+/// Records the episode (recorded/episode.h): the command, the frame (without depth images when
+/// `keep_depth` is false) and the truth of every step. finish() writes episode.json.
+class EpisodeRecorder final : public StepObserver {
+ public:
+  EpisodeRecorder(const std::string& dir, const SensorSuite& suite, const recorded::EpisodeInfo& info, bool keep_depth)
+      : writer_(dir, suite, info), keep_depth_(keep_depth) {}
+  void onStep(const StepRecord& step) override;
+  void finish() { writer_.finish(); }
+
+ private:
+  recorded::EpisodeWriter writer_;
+  bool keep_depth_;
+  SensorFrame without_depth_;
+};
+
+}  // namespace leash::experiments

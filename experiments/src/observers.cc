@@ -1,0 +1,105 @@
+#include "leash/experiments/observers.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "leash/core/angles.h"
+#include "leash/core/error.h"
+
+namespace leash::experiments {
+namespace {
+
+std::ofstream openCsv(const std::string& path, const char* header) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot create the file");
+  out << header << "\n";
+  return out;
+}
+
+// "%.4f", or empty for a missing value.
+std::string num(double x, bool present = true) {
+  if (!present || !std::isfinite(x)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4f", x);
+  return b;
+}
+
+const PersonTruth* leaderOf(const GroundTruth* truth) {
+  if (!truth) return nullptr;
+  for (const auto& p : truth->people)
+    if (p.is_leader) return &p;
+  return nullptr;
+}
+
+}  // namespace
+
+void FollowStatisticsObserver::onStep(const StepRecord& step) {
+  if (step.truth) stats_.addStep(*step.truth, step.step_s);
+  for (const auto& b : step.pipeline.bearings()) stats_.addBearing(b.t_ns, b.valid, b.used_A_rad);
+}
+
+TrajectoryLog::TrajectoryLog(const std::string& path, std::int64_t every_steps)
+    : out_(openCsv(path, "t_s,robot_x_m,robot_y_m,robot_yaw_rad,leader_x_m,leader_y_m,clearance_static_m,"
+                         "clearance_people_m")),
+      every_(std::max<std::int64_t>(1, every_steps)) {}
+
+void TrajectoryLog::onStep(const StepRecord& step) {
+  if (!step.truth || step.index % every_ != 0) return;
+  const GroundTruth& g = *step.truth;
+  const PersonTruth* leader = leaderOf(step.truth);
+  char line[256];
+  std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", nsToSeconds(g.t_ns), g.X_WR.x, g.X_WR.y,
+                g.X_WR.yaw, leader ? leader->p_W.x() : NAN, leader ? leader->p_W.y() : NAN, g.clearance_static_m,
+                g.clearance_people_m);
+  out_ << line;
+}
+
+EstimateLog::EstimateLog(const std::string& dir, const SensorSuite& suite, TimeNs step_ns)
+    : estimates_(openCsv(dir + "/estimates.csv",
+                         "t_s,state,has_position,est_x_m,est_y_m,est_vx_mps,est_vy_mps,true_x_m,true_y_m,goal_valid,"
+                         "goal_x_m,goal_y_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps")),
+      bearings_(openCsv(dir + "/aoa_bearings.csv", "t_s,valid,raw_deg,used_deg,true_deg,error_deg")),
+      X_RA_(suite.aoa.X_RA),
+      history_(metrics::SceneStatistics::historyStepsFor(suite, step_ns)) {}
+
+void EstimateLog::onStep(const StepRecord& step) {
+  if (step.truth) history_.add(*step.truth);
+  const pipeline::Pipeline& p = step.pipeline;
+  for (const auto& b : p.bearings()) {
+    double true_rad = NAN;
+    if (const GroundTruth* at = history_.at(b.t_ns))
+      if (const auto bearing = metrics::beaconBearingA(*at, X_RA_)) true_rad = *bearing;
+    const bool scored = std::isfinite(true_rad) && b.valid;
+    bearings_ << num(nsToSeconds(b.t_ns)) << "," << (b.valid ? 1 : 0) << "," << num(rad2deg(b.raw_A_rad), b.valid) << ","
+              << num(rad2deg(b.used_A_rad), b.valid) << "," << num(rad2deg(true_rad)) << ","
+              << num(scored ? rad2deg(angleDiff(b.used_A_rad, true_rad)) : NAN) << "\n";
+  }
+  if (!p.trackerRan() && !p.plannerRan()) return;
+  const auto& e = p.estimate();
+  const auto& goal = p.goal();
+  const auto& cmd = p.command();
+  const PersonTruth* leader = leaderOf(step.truth);
+  Eigen::Vector2d est_W(NAN, NAN), goal_W(NAN, NAN);
+  if (step.truth) {
+    if (e.has_position) est_W = step.truth->X_WO * e.p_OL;
+    if (goal.valid) goal_W = step.truth->X_WO * goal.p_OG;
+  }
+  estimates_ << num(nsToSeconds(step.frame.t_ns)) << "," << tracking::toString(e.state) << ","
+             << (e.has_position ? 1 : 0) << "," << num(est_W.x()) << "," << num(est_W.y()) << ","
+             << num(e.v_OL.x(), e.has_position) << "," << num(e.v_OL.y(), e.has_position) << ","
+             << num(leader ? leader->p_W.x() : NAN) << "," << num(leader ? leader->p_W.y() : NAN) << ","
+             << (goal.valid ? 1 : 0) << "," << num(goal_W.x()) << "," << num(goal_W.y()) << "," << num(cmd.vx_mps)
+             << "," << num(cmd.vy_mps) << "," << num(cmd.yaw_rate_radps) << "\n";
+}
+
+void EpisodeRecorder::onStep(const StepRecord& step) {
+  if (keep_depth_ || step.frame.depth.empty()) {
+    writer_.write(step.command, step.frame, step.truth);
+    return;
+  }
+  without_depth_ = step.frame;
+  without_depth_.depth.clear();
+  writer_.write(step.command, without_depth_, step.truth);
+}
+
+}  // namespace leash::experiments
