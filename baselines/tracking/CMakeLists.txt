@@ -1,0 +1,5 @@
+# leash_baselines_tracking: leader trackers the paper is compared against (beacon-only, as the related work).
+leash_add_library(baselines_tracking
+  SOURCES
+    src/beacon_only.cc
+  PUBLIC_DEPS leash::tracking leash::aoa)

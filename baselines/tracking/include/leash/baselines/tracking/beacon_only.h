@@ -1,0 +1,103 @@
+#pragma once
+/// @file beacon_only.h
+/// The beacon-only leader tracker, the related work's method (Fang et al. 2010: RF bearing plus a
+/// range sensor): no vision, no identity, no track of a body. Each AoA cycle gives a bearing (an AoA
+/// estimator chosen by name, then the circular median filter); the range is that of the nearest solid
+/// group of LiDAR returns in a narrow sector around the bearing, or the last range when the sector is
+/// empty. The leader is placed at that bearing and range from the array and kept in the odometry frame O.
+///
+/// Frames: the bearing is measured in the array frame A and turned into the base frame R through the
+/// array mount X_RA; LiDAR returns go from L to R through X_RL; R to O through the latest odometry
+/// pose (the time between a scan or a cycle and the update is not compensated: at 1 m/s and 50 ms of
+/// latency that is 5 cm).
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "leash/aoa/estimator.h"
+#include "leash/aoa/median_filter.h"
+#include "leash/core/params.h"
+#include "leash/tracking/leader_tracker.h"
+
+namespace leash::baselines::tracking {
+
+/// `tracker: {type: beacon_only, beacon_only: {...}}` (the estimator is chosen by its own section,
+/// `estimator:`, read by the component registry).
+struct BeaconOnlyParams {
+  int median_window = 3;                 ///< circular median filter on the bearing (paper: 3)
+  double sector_half_width_deg = 4.0;    ///< LiDAR returns within this of the bearing give the range [deg]
+  double min_height_m = 0.3;             ///< returns below this height (ground) are ignored [m]
+  double max_height_m = 2.0;             ///< returns above this height are ignored [m]
+  double min_range_m = 0.3;              ///< returns nearer than this to the array are ignored [m]
+  double max_range_m = 12.0;             ///< returns farther than this are ignored [m]
+  int min_returns = 3;                   ///< returns a group needs to count as a body
+  double group_depth_m = 0.3;            ///< depth of the range window that groups returns [m]
+  double surface_to_centre_m = 0.15;     ///< added to the group's range: returns hit the body's surface [m]
+  double lost_after_s = 2.0;             ///< no valid bearing for this long: state lost [s]
+  double velocity_time_constant_s = 0.5; ///< low-pass of the finite-difference velocity [s]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("median_window", median_window, "circular median filter length on the bearing (paper: 3; 1 = off)",
+            params::inRange(1, 99));
+    v.field("sector_half_width_deg", sector_half_width_deg,
+            "LiDAR returns within this angle of the bearing (seen from the array) give the range [deg]",
+            params::inHalfOpenRange(0, 90));
+    v.field("min_height_m", min_height_m, "returns lower than this above the ground are ignored (the floor) [m]",
+            params::inRange(-1, 5));
+    v.field("max_height_m", max_height_m, "returns higher than this above the ground are ignored [m]",
+            params::inRange(0, 10));
+    v.field("min_range_m", min_range_m, "returns nearer than this to the array are ignored [m]", params::inRange(0, 100));
+    v.field("max_range_m", max_range_m, "returns farther than this from the array are ignored [m]",
+            params::inHalfOpenRange(0, 200));
+    v.field("min_returns", min_returns, "returns within group_depth_m of each other that count as a body",
+            params::inRange(1, 1000));
+    v.field("group_depth_m", group_depth_m,
+            "the range is the nearest r with at least min_returns returns in [r, r + group_depth_m] [m]",
+            params::inHalfOpenRange(0, 5));
+    v.field("surface_to_centre_m", surface_to_centre_m,
+            "added to the group's median range to reach the body's centre, since returns hit its front surface [m]",
+            params::inRange(0, 2));
+    v.field("lost_after_s", lost_after_s, "without a valid bearing for this long the track is lost [s]",
+            params::inHalfOpenRange(0, 1e4));
+    v.field("velocity_time_constant_s", velocity_time_constant_s,
+            "time constant of the low-pass on the position's finite differences that gives the velocity [s]",
+            params::inHalfOpenRange(0, 100));
+  }
+  /// Field bounds, then min_height_m < max_height_m and min_range_m < max_range_m.
+  void validate() const;
+};
+
+/// The tracker. State: searching before the first bearing; tentative with a bearing but no range yet;
+/// locked with both (a missing range keeps the last one); lost once no valid bearing came for
+/// lost_after_s (the position stays the last one).
+class BeaconOnlyTracker final : public leash::tracking::LeaderTracker {
+ public:
+  /// `estimator` turns each cycle into a bearing in A. Throws ParamError for invalid params and
+  /// std::invalid_argument for a null estimator or a suite without AoA sensor.
+  BeaconOnlyTracker(const BeaconOnlyParams& params, const SensorSuite& suite, std::unique_ptr<aoa::Estimator> estimator);
+  leash::tracking::LeaderEstimate update(const SensorFrame& messages) override;
+  const std::vector<leash::tracking::AoaBearing>& lastBearings() const override { return bearings_; }
+
+  /// The range [m] from the array to the nearest group of returns of `scan` within the sector around
+  /// `bearing_R` (base frame, seen from the array), or nullopt if the sector holds none.
+  std::optional<double> sectorRange(const LidarScan& scan, double bearing_R) const;
+
+ private:
+  BeaconOnlyParams p_;
+  SensorSuite suite_;
+  std::unique_ptr<aoa::Estimator> estimator_;
+  aoa::CircularMedianFilter median_;
+  std::vector<leash::tracking::AoaBearing> bearings_;
+  std::optional<double> bearing_R_;  // latest filtered bearing in R [rad]
+  TimeNs bearing_t_ns_ = 0;
+  std::optional<double> range_m_;    // latest range from the array [m]
+  Pose2 X_OR_;
+  leash::tracking::LeaderEstimate estimate_;
+  std::optional<Eigen::Vector2d> last_p_OL_;
+  TimeNs last_p_t_ns_ = 0;
+};
+
+}  // namespace leash::baselines::tracking

@@ -1,0 +1,104 @@
+#include "leash/baselines/tracking/beacon_only.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "leash/core/angles.h"
+#include "leash/core/error.h"
+
+namespace leash::baselines::tracking {
+
+using leash::tracking::AoaBearing;
+using leash::tracking::LeaderEstimate;
+using leash::tracking::TrackState;
+
+void BeaconOnlyParams::validate() const {
+  params::checkFields(*this);
+  if (!(min_height_m < max_height_m))
+    throw ParamError("max_height_m", "expected a number > min_height_m = " + params::formatNumber(min_height_m) +
+                                         ", got " + params::formatNumber(max_height_m));
+  if (!(min_range_m < max_range_m))
+    throw ParamError("max_range_m", "expected a number > min_range_m = " + params::formatNumber(min_range_m) +
+                                        ", got " + params::formatNumber(max_range_m));
+}
+
+BeaconOnlyTracker::BeaconOnlyTracker(const BeaconOnlyParams& params, const SensorSuite& suite,
+                                     std::unique_ptr<aoa::Estimator> estimator)
+    : p_(params), suite_(suite), estimator_(std::move(estimator)), median_(params.median_window) {
+  p_.validate();
+  if (!estimator_) throw std::invalid_argument("BeaconOnlyTracker: no AoA estimator");
+  if (!suite_.has_aoa) throw std::invalid_argument("BeaconOnlyTracker: the sensor suite has no AoA sensor");
+}
+
+std::optional<double> BeaconOnlyTracker::sectorRange(const LidarScan& scan, double bearing_R) const {
+  const Pose3& X_RL = suite_.lidar.X_RL;
+  const Eigen::Vector2d p_RA = suite_.aoa.X_RA.p.head<2>();
+  const double half_width = deg2rad(p_.sector_half_width_deg);
+  std::vector<double> ranges;
+  for (const LidarPoint& pt : scan.points) {
+    if (!pt.valid) continue;
+    const Eigen::Vector3d p_R = X_RL * Eigen::Vector3d(pt.x, pt.y, pt.z);
+    if (p_R.z() < p_.min_height_m || p_R.z() > p_.max_height_m) continue;
+    const Eigen::Vector2d d = p_R.head<2>() - p_RA;
+    const double r = d.norm();
+    if (r < p_.min_range_m || r > p_.max_range_m) continue;
+    if (std::abs(angleDiff(std::atan2(d.y(), d.x()), bearing_R)) > half_width) continue;
+    ranges.push_back(r);
+  }
+  std::sort(ranges.begin(), ranges.end());
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    std::size_t j = i;
+    while (j < ranges.size() && ranges[j] <= ranges[i] + p_.group_depth_m) ++j;
+    if (j - i >= static_cast<std::size_t>(p_.min_returns)) return ranges[i + (j - i) / 2] + p_.surface_to_centre_m;
+  }
+  return std::nullopt;
+}
+
+LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
+  if (!messages.odometry.empty()) X_OR_ = messages.odometry.back().X_OR;
+  bearings_.clear();
+  const Eigen::Matrix3d& R_RA = suite_.aoa.X_RA.R;
+  const double yaw_RA = std::atan2(R_RA(1, 0), R_RA(0, 0));
+  for (const AoaCycle& cycle : messages.aoa) {
+    const aoa::Estimate e = estimator_->estimate(cycle);
+    AoaBearing b;
+    b.t_ns = cycle.t_ns;
+    b.valid = e.valid;
+    if (e.valid) {
+      b.raw_A_rad = e.bearing_rad;
+      b.used_A_rad = median_.push(e.bearing_rad);
+      bearing_R_ = wrapToPi(b.used_A_rad + yaw_RA);
+      bearing_t_ns_ = messages.t_ns;
+    }
+    bearings_.push_back(b);
+  }
+  if (bearing_R_ && suite_.has_lidar && !messages.lidar.empty())
+    if (const auto r = sectorRange(messages.lidar.back(), *bearing_R_)) range_m_ = r;
+
+  LeaderEstimate& e = estimate_;
+  e.t_ns = messages.t_ns;
+  if (!bearing_R_) return e;  // searching
+  if (!range_m_) {
+    e.state = TrackState::kTentative;
+    return e;
+  }
+  const bool stale = nsToSeconds(messages.t_ns - bearing_t_ns_) > p_.lost_after_s;
+  e.state = stale ? TrackState::kLost : TrackState::kLocked;
+  if (stale) return e;  // keep the last position
+  const Eigen::Vector2d p_R = suite_.aoa.X_RA.p.head<2>() + *range_m_ * Eigen::Vector2d(std::cos(*bearing_R_), std::sin(*bearing_R_));
+  const Eigen::Vector2d p_O = X_OR_ * p_R;
+  if (last_p_OL_ && messages.t_ns > last_p_t_ns_) {
+    const double dt = nsToSeconds(messages.t_ns - last_p_t_ns_);
+    const Eigen::Vector2d measured = (p_O - *last_p_OL_) / dt;
+    const double alpha = 1.0 - std::exp(-dt / p_.velocity_time_constant_s);
+    e.v_OL += alpha * (measured - e.v_OL);
+  }
+  last_p_OL_ = p_O;
+  last_p_t_ns_ = messages.t_ns;
+  e.p_OL = p_O;
+  e.has_position = true;
+  return e;
+}
+
+}  // namespace leash::baselines::tracking
