@@ -60,12 +60,10 @@ AoaCycle syntheticCycle(const SensorSetup& s) {
 }
 
 std::unique_ptr<Estimator> makeEstimator(const std::string& type) {
-  EstimatorRegistry r;
-  registerEstimators(r);
-  baselines::aoa::registerBaselineEstimators(r);
-  EstimatorParams p;
-  p.type = type;
-  return r.make(p, paperSetup());
+  if (type == "music") return std::make_unique<MusicEstimator>(MusicParams{}, paperSetup());
+  if (type == "plain_music") return baselines::aoa::makePlainMusic({}, paperSetup());
+  if (type == "bartlett") return baselines::aoa::makeBartlett({}, paperSetup());
+  return baselines::aoa::makeMvdr({}, paperSetup());
 }
 
 void runEstimator(benchmark::State& state, const std::string& type) {
@@ -90,7 +88,7 @@ BENCHMARK(BM_AoaMvdrEstimate);
 void BM_AoaPaperConstruct(benchmark::State& state) {  // includes the 720-entry bias table
   const SensorSetup s = paperSetup();
   for (auto _ : state) {
-    MusicEstimator est(EstimatorParams{}, s);
+    MusicEstimator est(MusicParams{}, s);
     benchmark::DoNotOptimize(est.biasTable());
   }
 }
@@ -98,7 +96,7 @@ BENCHMARK(BM_AoaPaperConstruct)->Unit(benchmark::kMillisecond);
 
 void BM_AoaToneOffset(benchmark::State& state) {
   const AoaCycle cycle = syntheticCycle(paperSetup());
-  ToneOffsetEstimator tone(static_cast<int>(cycle.ch1.size()), EstimatorParams{}.tone_fft_samples);
+  ToneOffsetEstimator tone(static_cast<int>(cycle.ch1.size()), MusicParams{}.tone_fft_samples);
   for (auto _ : state) benchmark::DoNotOptimize(tone.estimateCyclesPerSample(cycle.ch1, 0.0, 0.45));
 }
 BENCHMARK(BM_AoaToneOffset);

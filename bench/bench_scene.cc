@@ -23,7 +23,7 @@ void runScene(benchmark::State& state, const std::string& scene) {
     return;
   }
   leash::sim::SceneSimulator sim(p.scene, 1);
-  leash::experiments::DriveController drive(p.drive);
+  leash::pipeline::PathDrive drive(p.drive);
   leash::SensorFrame frame;
   leash::GroundTruth truth;
   const std::int64_t steps_per_second = static_cast<std::int64_t>(p.scene.physics_rate_hz);

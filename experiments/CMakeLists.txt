@@ -3,6 +3,8 @@
 leash_add_library(experiments
   SOURCES
     src/aoa_experiment.cc
+    src/components.cc
+    src/components_aoa.cc
     src/context.cc
     src/episode_loop.cc
     src/kind.cc

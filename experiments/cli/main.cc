@@ -13,9 +13,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "leash/aoa/estimator.h"
-#include "leash/baselines/aoa/classic_estimators.h"
 #include "leash/core/error.h"
+#include "leash/experiments/components.h"
 #include "leash/experiments/context.h"
 #include "leash/experiments/kind.h"
 #include "leash/experiments/runner.h"
@@ -54,11 +53,14 @@ int listCommand(const std::string& fields_of) {
   }
   std::printf("Experiment kinds (spec `kind:`; `leash list --fields KIND` lists every field):\n");
   for (const auto* k : kinds.all()) std::printf("  %-20s %s\n", k->name().c_str(), k->description().c_str());
-  leash::aoa::EstimatorRegistry est;
-  leash::aoa::registerEstimators(est);
-  leash::baselines::aoa::registerBaselineEstimators(est);
-  std::printf("\nAoA estimators (spec `estimator.type:`):\n");
-  for (const auto& n : est.names()) std::printf("  %-20s %s\n", n.c_str(), est.description(n).c_str());
+  std::string role;
+  for (const auto& c : ex::listComponents()) {
+    if (c.role != role) {
+      role = c.role;
+      std::printf("\nComponents: %s (spec `%s`):\n", role.c_str(), c.spec_key.c_str());
+    }
+    std::printf("  %-20s %s%s\n", c.name.c_str(), c.description.c_str(), c.reads_truth ? " [reads ground truth]" : "");
+  }
   std::printf("\nScenarios: the RF scene of `kind: aoa` is the `scenario:` section (see --fields aoa).\n");
   std::printf("Scenes (`kind: scene`, reusable with `scene_file:`): experiments/specs/scenes/obstacle_course.yaml, "
               "door.yaml, leader_selection.yaml, indoor_passersby.yaml, crowd_ethucy.yaml (see --fields scene).\n");

@@ -17,10 +17,10 @@ seeds: {start: 1, count: 20}
 variants:
   paper:
     description: the paper's method (tone + cyclic + phase_mode_fb), no bias correction (as in the paper)
-    set: {estimator.type: music, estimator.bias_correction: false}
+    set: {estimator.type: music, estimator.music.bias_correction: false}
   paper_debiased:
     description: the paper's method with the tabulated mode-aliasing bias removed (leash's addition)
-    set: {estimator.type: music, estimator.bias_correction: true}
+    set: {estimator.type: music, estimator.music.bias_correction: true}
   plain_music:
     description: element-space MUSIC on the reference product (eq. 1), sample covariance
     set: {estimator.type: plain_music}

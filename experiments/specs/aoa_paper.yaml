@@ -43,7 +43,7 @@ variants:
       the paper's method: tone-filtered dual-channel front end, cyclic (lag) correlation, phase-mode
       transform with forward-backward smoothing over three sub-arrays, MUSIC; no bias correction (the
       paper has none)
-    set: {estimator.type: music, estimator.bias_correction: false}
+    set: {estimator.type: music, estimator.music.bias_correction: false}
   plain_music:
     description: the paper's baseline, element-space MUSIC on the reference product X_i * conj(X_r) (eq. 1)
     set: {estimator.type: plain_music}

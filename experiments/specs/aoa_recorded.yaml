@@ -18,7 +18,7 @@ seeds: {start: 1, count: 1}
 variants:
   paper:
     description: the paper's method (tone + cyclic + phase_mode_fb, no bias correction)
-    set: {estimator.type: music, estimator.bias_correction: false}
+    set: {estimator.type: music, estimator.music.bias_correction: false}
   plain_music:
     description: element-space MUSIC on the reference product (eq. 1)
     set: {estimator.type: plain_music}

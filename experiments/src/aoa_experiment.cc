@@ -7,10 +7,10 @@
 #include <memory>
 
 #include "leash/aoa/estimator.h"
-#include "leash/baselines/aoa/classic_estimators.h"
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
 #include "leash/core/stopwatch.h"
+#include "leash/experiments/components.h"
 #include "leash/experiments/kind.h"
 #include "leash/metrics/aoa_metrics.h"
 #include "leash/metrics/runtime_metrics.h"
@@ -39,11 +39,15 @@ void AoaProtocolParams::validate() const {
 
 namespace {
 
-aoa::EstimatorRegistry estimatorRegistry() {
-  aoa::EstimatorRegistry r;
-  aoa::registerEstimators(r);
-  baselines::aoa::registerBaselineEstimators(r);
-  return r;
+/// The estimator of `p` for the sensor `setup` describes (ParamError / std::invalid_argument if its
+/// params do not fit the sensor).
+std::unique_ptr<aoa::Estimator> makeEstimator(const AoaExperimentParams& p, const aoa::SensorSetup& setup) {
+  ComponentContext context;
+  context.suite.has_aoa = true;
+  context.suite.aoa.geometry = setup.geometry;
+  context.suite.aoa.schedule = setup.schedule;
+  context.suite.aoa.carrier_frequency_hz = setup.carrier_frequency_hz;
+  return registry<aoa::Estimator>().make(p.estimator, context);
 }
 
 std::vector<double> protocolBearingsDeg(const AoaProtocolParams& p) {
@@ -143,9 +147,9 @@ class AoaKind final : public ExperimentKind {
       setup = setupOf(reader.info());
     }
     try {
-      (void)estimatorRegistry().make(p.estimator, setup);
+      (void)makeEstimator(p, setup);
     } catch (const ParamError& e) {
-      const ParamError full = e.prefixed("estimator");
+      const ParamError full = e.prefixed("estimator." + p.estimator.type);
       throw InputError(formatError(origins.locate(full.field()), full.field(), full.message()));
     }
     return toJson(p);
@@ -185,7 +189,7 @@ class AoaKind final : public ExperimentKind {
 MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req) const {
   sim::RfSimulator sim(p.scenario, static_cast<std::uint64_t>(req.seed));
   const aoa::SensorSetup setup = setupOf(sim);
-  auto estimator = estimatorRegistry().make(p.estimator, setup);
+  auto estimator = makeEstimator(p, setup);
   aoa::CircularMedianFilter median(p.protocol.median_window);
   Scorer scorer(p.protocol, req.run_dir);
   const auto frames = static_cast<long>(std::floor(p.protocol.duration_s * p.protocol.rate_hz + 1e-9));
@@ -215,7 +219,7 @@ MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req
   const double snr_db = sim.directPathSnrDb(sim.beaconPosition(deg2rad(bearings.front())));
   const auto bound = metrics::switchedArrayCrb(setup.geometry.ringElements(), setup.geometry.ringRadius(),
                                                setup.carrier_frequency_hz, snr_db, setup.schedule.usableSamples(),
-                                               p.estimator.snapshots_per_slot, 1);
+                                               estimator->snapshotsPerSlot(), 1);
   m["aoa_snapshots"] = bound.snapshots;
   m["aoa_snapshot_snr_db"] = bound.snapshot_snr_db;
   const std::vector<std::string> unmodelled = outsideBoundModel(p.scenario);
@@ -256,7 +260,7 @@ MetricValues AoaKind::runRecorded(const AoaExperimentParams& p, const RunRequest
   Stopwatch total;
   const recorded::SigmfAoaReader reader(resolveSpecPath(req.origins, "source.path", p.source.path));
   const auto& info = reader.info();
-  auto estimator = estimatorRegistry().make(p.estimator, setupOf(info));
+  auto estimator = makeEstimator(p, setupOf(info));
   aoa::CircularMedianFilter median(p.protocol.median_window);
   Scorer scorer(p.protocol, req.run_dir);
   const double interval = info.effectiveCycleIntervalS();

@@ -78,9 +78,9 @@ TEST(Cli, BadInputExitsTwoWithTheMessage) {
   Result r = leash("validate " + fixture("tiny_aoa.yaml") + " --set scenario.noise.snr=5");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: --set scenario.noise.snr: unknown field; did you mean scenario.noise.snr_db? (case free, variant paper)\n");
-  r = leash("validate " + fixture("tiny_aoa.yaml") + " --set estimator.num_modes=4");
+  r = leash("validate " + fixture("tiny_aoa.yaml") + " --set estimator.music.num_modes=4");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("--set estimator.num_modes: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--set estimator.music.num_modes: "), std::string::npos) << r.out;
   r = leash("validate /nonexistent.yaml");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: /nonexistent.yaml: cannot read the spec file\n");

@@ -20,7 +20,7 @@ const params::Choices<Smoothing>& smoothingChoices() {
   return c;
 }
 
-void EstimatorParams::validate() const {
+void MusicParams::validate() const {
   params::checkFields(*this);
   if (!(tone_search_min_hz < tone_search_max_hz))
     throw ParamError("tone_search_max_hz", "expected a number > tone_search_min_hz = " +
@@ -34,41 +34,12 @@ void EstimatorParams::validate() const {
 
 Estimator::~Estimator() = default;
 
-void EstimatorRegistry::add(std::string name, std::string description, EstimatorFactory f) {
-  if (name.empty()) throw std::invalid_argument("EstimatorRegistry: empty estimator name");
-  if (entries_.count(name)) throw std::invalid_argument("EstimatorRegistry: estimator '" + name + "' is already registered");
-  entries_.emplace(std::move(name), Entry{std::move(description), std::move(f)});
-}
-
-std::unique_ptr<Estimator> EstimatorRegistry::make(const EstimatorParams& p, const SensorSetup& s) const {
-  const auto it = entries_.find(p.type);
-  if (it == entries_.end()) {
-    std::string known;
-    for (const auto& [name, entry] : entries_) known += (known.empty() ? "" : ", ") + name;
-    throw ParamError("type", "unknown estimator '" + p.type + "'; known: " + known);
-  }
-  return it->second.factory(p, s);
-}
-
-std::vector<std::string> EstimatorRegistry::names() const {
-  std::vector<std::string> out;
-  for (const auto& [name, entry] : entries_) out.push_back(name);
-  return out;
-}
-
-std::string EstimatorRegistry::description(const std::string& name) const {
-  const auto it = entries_.find(name);
-  if (it == entries_.end()) throw std::invalid_argument("EstimatorRegistry: unknown estimator '" + name + "'");
-  return it->second.description;
-}
-
-void registerEstimators(EstimatorRegistry& r) {
-  r.add("music",
-        "MUSIC pipeline chosen by front_end / correlation / smoothing; defaults = the paper's method "
-        "(tone front end, dual-channel cyclic correlation, phase-mode forward-backward smoothing)",
-        [](const EstimatorParams& p, const SensorSetup& s) -> std::unique_ptr<Estimator> {
-          return std::make_unique<MusicEstimator>(p, s, "music");
-        });
+SensorSetup setupOf(const AoaSensorInfo& info) {
+  SensorSetup s;
+  s.geometry = info.geometry;
+  s.schedule = info.schedule;
+  s.carrier_frequency_hz = info.carrier_frequency_hz;
+  return s;
 }
 
 }  // namespace leash::aoa

@@ -16,7 +16,7 @@ namespace {
 // Golden-section tolerance of the peak refinement [rad] (~6e-6 deg).
 constexpr double kRefineTolRad = 1e-7;
 
-const EstimatorParams& validated(const EstimatorParams& p) {
+const MusicParams& validated(const MusicParams& p) {
   p.validate();
   return p;
 }
@@ -29,7 +29,7 @@ const SensorSetup& checkedSetup(const SensorSetup& s) {
 
 }  // namespace
 
-MusicEstimator::MusicEstimator(const EstimatorParams& params, const SensorSetup& setup, std::string name)
+MusicEstimator::MusicEstimator(const MusicParams& params, const SensorSetup& setup, std::string name)
     : params_(validated(params)),
       name_(std::move(name)),
       layout_(checkedSetup(setup).geometry, setup.schedule, params.snapshots_per_slot),

@@ -16,7 +16,6 @@ namespace leash::baselines::aoa {
 namespace {
 
 using leash::aoa::Estimate;
-using leash::aoa::EstimatorParams;
 using leash::aoa::SensorSetup;
 
 // Golden-section tolerance of the peak refinement [rad].
@@ -27,7 +26,7 @@ class BeamformerEstimator : public leash::aoa::Estimator {
  public:
   enum class Kind { kBartlett, kMvdr };
 
-  BeamformerEstimator(const EstimatorParams& params, const SensorSetup& setup, Kind kind)
+  BeamformerEstimator(const MvdrParams& params, const SensorSetup& setup, Kind kind)
       : params_((params.validate(), params)),
         kind_(kind),
         layout_(setup.geometry, setup.schedule, params.snapshots_per_slot),
@@ -94,6 +93,7 @@ class BeamformerEstimator : public leash::aoa::Estimator {
   const std::vector<double>& lastSpectrumDb() const override { return spectrum_db_; }
   std::vector<double> spectrumGridRad() const override { return grid_.anglesRad(); }
   std::string name() const override { return kind_ == Kind::kBartlett ? "bartlett" : "mvdr"; }
+  int snapshotsPerSlot() const override { return params_.snapshots_per_slot; }
 
  private:
   // Spectrum at the steering vector in a_ (linear power), with m_ set by estimate().
@@ -104,7 +104,7 @@ class BeamformerEstimator : public leash::aoa::Estimator {
     return kind_ == Kind::kBartlett ? q / norm2 : norm2 / std::max(q, 1e-300);
   }
 
-  EstimatorParams params_;
+  MvdrParams params_;
   Kind kind_;
   leash::aoa::SnapshotLayout layout_;
   leash::aoa::BearingGrid grid_;
@@ -117,26 +117,29 @@ class BeamformerEstimator : public leash::aoa::Estimator {
 
 }  // namespace
 
-void registerBaselineEstimators(leash::aoa::EstimatorRegistry& r) {
-  r.add("plain_music",
-        "the paper's baseline: element-space MUSIC, product front end (eq. 1), sample covariance "
-        "(front_end / correlation / smoothing are ignored)",
-        [](const EstimatorParams& p, const SensorSetup& s) -> std::unique_ptr<leash::aoa::Estimator> {
-          EstimatorParams q = p;
-          q.front_end = leash::aoa::FrontEnd::kProduct;
-          q.correlation = leash::aoa::Correlation::kSample;
-          q.smoothing = leash::aoa::Smoothing::kNone;
-          q.bias_correction = false;
-          return std::make_unique<leash::aoa::MusicEstimator>(q, s, "plain_music");
-        });
-  r.add("bartlett", "delay-and-sum (Bartlett) beamformer on the product-front-end sample covariance",
-        [](const EstimatorParams& p, const SensorSetup& s) -> std::unique_ptr<leash::aoa::Estimator> {
-          return std::make_unique<BeamformerEstimator>(p, s, BeamformerEstimator::Kind::kBartlett);
-        });
-  r.add("mvdr", "Capon / MVDR beamformer (diagonally loaded) on the product-front-end sample covariance",
-        [](const EstimatorParams& p, const SensorSetup& s) -> std::unique_ptr<leash::aoa::Estimator> {
-          return std::make_unique<BeamformerEstimator>(p, s, BeamformerEstimator::Kind::kMvdr);
-        });
+std::unique_ptr<leash::aoa::Estimator> makePlainMusic(const PlainMusicParams& params, const SensorSetup& setup) {
+  params.validate();
+  leash::aoa::MusicParams music;
+  music.front_end = leash::aoa::FrontEnd::kProduct;
+  music.correlation = leash::aoa::Correlation::kSample;
+  music.smoothing = leash::aoa::Smoothing::kNone;
+  music.bias_correction = false;
+  music.snapshots_per_slot = params.snapshots_per_slot;
+  music.num_sources = params.num_sources;
+  music.grid_step_deg = params.grid_step_deg;
+  return std::make_unique<leash::aoa::MusicEstimator>(music, setup, "plain_music");
+}
+
+std::unique_ptr<leash::aoa::Estimator> makeBartlett(const BartlettParams& params, const SensorSetup& setup) {
+  params.validate();
+  MvdrParams shared;
+  shared.snapshots_per_slot = params.snapshots_per_slot;
+  shared.grid_step_deg = params.grid_step_deg;
+  return std::make_unique<BeamformerEstimator>(shared, setup, BeamformerEstimator::Kind::kBartlett);
+}
+
+std::unique_ptr<leash::aoa::Estimator> makeMvdr(const MvdrParams& params, const SensorSetup& setup) {
+  return std::make_unique<BeamformerEstimator>(params, setup, BeamformerEstimator::Kind::kMvdr);
 }
 
 }  // namespace leash::baselines::aoa

@@ -13,8 +13,8 @@
 namespace leash::aoa {
 namespace {
 
-EstimatorParams baselineParams() {
-  EstimatorParams p;
+MusicParams baselineParams() {
+  MusicParams p;
   p.front_end = FrontEnd::kProduct;
   p.correlation = Correlation::kSample;
   p.smoothing = Smoothing::kNone;
@@ -28,7 +28,7 @@ struct BiasStats {
 };
 
 // Noise-free error of `p` over every integer bearing, through the whole estimate() pipeline.
-BiasStats noiseFreeErrors(const EstimatorParams& p) {
+BiasStats noiseFreeErrors(const MusicParams& p) {
   test::SynthConfig c = test::paperConfig();
   c.slot_phase_jitter_rad = 0.8;
   MusicEstimator est(p, test::setupOf(c));
@@ -50,7 +50,7 @@ BiasStats noiseFreeErrors(const EstimatorParams& p) {
 TEST(MusicEstimator, NoiseFreeEveryIntegerBearingPaperAndBaseline) {
   // Documented in estimator.h: with bias correction (default) and for element-space MUSIC the
   // noise-free error is below 1e-4 deg (the refinement tolerance is 6e-6 deg): no mirror, no 180 deg flip.
-  const BiasStats paper = noiseFreeErrors(EstimatorParams{});
+  const BiasStats paper = noiseFreeErrors(MusicParams{});
   EXPECT_LT(paper.max_deg, 1e-4);
   const BiasStats baseline = noiseFreeErrors(baselineParams());
   EXPECT_LT(baseline.max_deg, 1e-4);
@@ -59,7 +59,7 @@ TEST(MusicEstimator, NoiseFreeEveryIntegerBearingPaperAndBaseline) {
 TEST(MusicEstimator, PhaseModeAliasingBiasWithoutCorrectionIsTheDocumentedOne) {
   // reference/aoa.md: ~0.9 deg mean, 1.4 deg max for M = 3, noise-free; estimator.h documents
   // 1.387 / 0.882 deg (1.370 / 0.873 deg whitened).
-  EstimatorParams p;
+  MusicParams p;
   p.bias_correction = false;
   const BiasStats raw = noiseFreeErrors(p);
   EXPECT_NEAR(raw.max_deg, 1.387, 0.01);
@@ -71,7 +71,7 @@ TEST(MusicEstimator, PhaseModeAliasingBiasWithoutCorrectionIsTheDocumentedOne) {
   p.bias_correction = true;
   EXPECT_LT(noiseFreeErrors(p).max_deg, 1e-4);
   // The bias repeats every 360 / N = 45 deg on the ideal ring.
-  MusicEstimator est(EstimatorParams{}, test::setupOf(test::paperConfig()));
+  MusicEstimator est(MusicParams{}, test::setupOf(test::paperConfig()));
   ASSERT_NE(est.biasTable(), nullptr);
   for (double deg = 0; deg < 45; deg += 3.7)
     EXPECT_NEAR(est.biasTable()->biasAt(deg2rad(deg)), est.biasTable()->biasAt(deg2rad(deg + 45 * 3)), 1e-7);  // refinement tolerance
@@ -79,7 +79,7 @@ TEST(MusicEstimator, PhaseModeAliasingBiasWithoutCorrectionIsTheDocumentedOne) {
 }
 
 TEST(MusicEstimator, RefinesFarBelowACoarseGrid) {
-  EstimatorParams p;
+  MusicParams p;
   p.grid_step_deg = 5.0;
   test::SynthConfig c = test::paperConfig();
   MusicEstimator est(p, test::setupOf(c));
@@ -100,7 +100,7 @@ TEST(MusicEstimator, RefinesFarBelowACoarseGrid) {
 
 // RMSE of `p` at a per-sample, per-channel SNR over random bearings; the CRB of the configuration
 // is 1 / (T N (k r)^2 SNR_snap) with T = snapshots_per_slot and SNR_snap the per-snapshot SNR.
-double rmseDeg(const EstimatorParams& p, double snr_db, int trials) {
+double rmseDeg(const MusicParams& p, double snr_db, int trials) {
   test::SynthConfig c = test::paperConfig();
   c.snr_db = snr_db;
   c.slot_phase_jitter_rad = 0.5;
@@ -133,7 +133,7 @@ TEST(MusicEstimator, ElementSpaceMusicRmseIsNearTheCrb) {
     EXPECT_GT(r_product / crb_product, 0.8) << snr_db;
     EXPECT_LT(r_product / crb_product, 1.25) << snr_db;
     // Tone front end with one reference value per sub-block: SNR_snap = (B SNR)^2 / (2 B SNR + 1).
-    EstimatorParams tone = baselineParams();
+    MusicParams tone = baselineParams();
     tone.front_end = FrontEnd::kTone;
     tone.tone_slot_reference = false;
     const double crb_tone = crbDeg(b * b * snr * snr / (2 * b * snr + 1), 8);
@@ -146,7 +146,7 @@ TEST(MusicEstimator, ElementSpaceMusicRmseIsNearTheCrb) {
 TEST(MusicEstimator, PaperMethodPaysForSmoothingInFreeSpace) {
   // reference/aoa.md: elsewhere than in strong multipath plain MUSIC is more accurate; the beamspace
   // amplifies the noise of modes +-1 (|J_1(k r)| = 0.105). Measured: ~1.0 deg vs ~0.27 deg at 0 dB per sample.
-  const double r_paper = rmseDeg(EstimatorParams{}, 0.0, 200);
+  const double r_paper = rmseDeg(MusicParams{}, 0.0, 200);
   const double r_plain = rmseDeg(baselineParams(), 0.0, 200);
   EXPECT_GT(r_paper, 2.0 * r_plain);
   EXPECT_LT(r_paper, 1.5);
@@ -171,7 +171,7 @@ ErrorSummary summarize(std::vector<double> abs_err_deg) {
 
 // A wall 0.3 m from the array (the plane y = -0.3 m), beacon 2-5 m away on the array's side, image
 // source with the reflection coefficient times the spreading ratio d_direct / d_image; 15 dB SNR.
-std::vector<ErrorSummary> wallErrors(double reflection, const std::vector<EstimatorParams>& variants) {
+std::vector<ErrorSummary> wallErrors(double reflection, const std::vector<MusicParams>& variants) {
   test::SynthConfig c = test::paperConfig();
   c.snr_db = 15;
   std::vector<std::unique_ptr<MusicEstimator>> est;
@@ -197,7 +197,7 @@ TEST(MusicEstimator, ForwardBackwardSmoothingBeatsPlainMusicOnAStrongCoherentRef
   // reference/aoa.md, wall 0.3 m, reflection 0.8: plain MUSIC 36 deg std / 139 deg p95 (6 % outliers),
   // phase-mode FB smoothing 8.3 / 18.5 deg. Measured here: plain 37.9 rms / 137.8 p95 / 7.3 %,
   // paper 8.8 rms / 18.2 p95 / 0 %.
-  const auto s = wallErrors(0.8, {baselineParams(), EstimatorParams{}});
+  const auto s = wallErrors(0.8, {baselineParams(), MusicParams{}});
   const ErrorSummary& plain = s[0];
   const ErrorSummary& paper = s[1];
   EXPECT_GT(plain.outlier_rate, 0.03);
@@ -207,7 +207,7 @@ TEST(MusicEstimator, ForwardBackwardSmoothingBeatsPlainMusicOnAStrongCoherentRef
   EXPECT_LT(paper.rms_deg, 0.5 * plain.rms_deg);
   // With a weaker reflection (0.6) plain MUSIC is the more accurate one. reference/aoa.md: plain
   // 2.6 std / 5.2 p95, FB 6.3 / 13.3 deg; measured here: plain 3.1 rms / 6.8 p95, paper 5.6 / 11.1.
-  const auto w = wallErrors(0.6, {baselineParams(), EstimatorParams{}});
+  const auto w = wallErrors(0.6, {baselineParams(), MusicParams{}});
   EXPECT_LT(w[0].p95_deg, w[1].p95_deg);
 }
 
@@ -216,10 +216,10 @@ TEST(MusicEstimator, ToneFrontEndRejectsAWidebandInterfererTheProductFrontEndDoe
   // tone 0.05 / 0.15 deg mean abs error at 0 / +10 dB interferer vs beacon power.
   test::SynthConfig c = test::paperConfig();
   c.snr_db = 10;
-  EstimatorParams tone_element = baselineParams();
+  MusicParams tone_element = baselineParams();
   tone_element.front_end = FrontEnd::kTone;
   tone_element.correlation = Correlation::kCyclic;
-  const std::vector<EstimatorParams> variants{baselineParams(), tone_element, EstimatorParams{}};
+  const std::vector<MusicParams> variants{baselineParams(), tone_element, MusicParams{}};
   std::vector<std::unique_ptr<MusicEstimator>> est;
   for (const auto& p : variants) est.push_back(std::make_unique<MusicEstimator>(p, test::setupOf(c)));
   for (double inr_db : {0.0, 10.0}) {
@@ -254,7 +254,7 @@ TEST(MusicEstimator, ToneFrontEndRejectsAWidebandInterfererTheProductFrontEndDoe
 
 TEST(MusicEstimator, WrongSizesThrowAndSilenceIsInvalid) {
   const test::SynthConfig c = test::paperConfig();
-  MusicEstimator est(EstimatorParams{}, test::setupOf(c));
+  MusicEstimator est(MusicParams{}, test::setupOf(c));
   AoaCycle cyc;
   cyc.ch0.assign(8192, {});
   cyc.ch1.assign(8191, {});
@@ -271,7 +271,7 @@ TEST(MusicEstimator, PaperEstimateDoesNotAllocate) {
   c.snr_db = 5;
   Rng rng(8, "alloc");
   const AoaCycle cyc = test::synthesize(c, rng);
-  MusicEstimator est(EstimatorParams{}, test::setupOf(c));
+  MusicEstimator est(MusicParams{}, test::setupOf(c));
   est.estimate(cyc);
   const long before = test::allocationCount();
   const Estimate e = est.estimate(cyc);

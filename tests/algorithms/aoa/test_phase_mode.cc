@@ -84,13 +84,13 @@ TEST(PhaseModeTransform, RejectsACarrierThatPutsJ1OnItsZero) {
   SensorSetup setup = test::setupOf(kPaper);
   setup.carrier_frequency_hz *= 0.94;
   try {
-    MusicEstimator est(EstimatorParams{}, setup);
+    MusicEstimator est(MusicParams{}, setup);
     FAIL() << "expected ParamError";
   } catch (const ParamError& e) {
     EXPECT_EQ(e.field(), "num_modes");
   }
   // The element-space baseline has no such constraint.
-  EstimatorParams plain;
+  MusicParams plain;
   plain.smoothing = Smoothing::kNone;
   EXPECT_NO_THROW(MusicEstimator(plain, setup));
   // The nominal carrier is accepted.
@@ -99,7 +99,7 @@ TEST(PhaseModeTransform, RejectsACarrierThatPutsJ1OnItsZero) {
 
 TEST(PhaseModeTransform, EstimatorRejectsTooFewModesAndTooManySources) {
   const SensorSetup setup = test::setupOf(kPaper);
-  EstimatorParams p;
+  MusicParams p;
   p.num_modes = 1;
   try {
     MusicEstimator est(p, setup);
@@ -108,7 +108,7 @@ TEST(PhaseModeTransform, EstimatorRejectsTooFewModesAndTooManySources) {
     EXPECT_STREQ(e.what(),
                  "num_modes: phase_mode_fb needs num_modes >= 2 (three sub-arrays of 2 num_modes - 1 modes), got 1");
   }
-  p = EstimatorParams();
+  p = MusicParams();
   p.num_sources = 5;
   try {
     MusicEstimator est(p, setup);

@@ -16,52 +16,29 @@ namespace {
 
 using leash::aoa::Correlation;
 using leash::aoa::Estimate;
-using leash::aoa::EstimatorParams;
-using leash::aoa::EstimatorRegistry;
 using leash::aoa::FrontEnd;
 using leash::aoa::Smoothing;
 namespace test = leash::aoa::test;
 
-EstimatorRegistry fullRegistry() {
-  EstimatorRegistry r;
-  leash::aoa::registerEstimators(r);
-  registerBaselineEstimators(r);
-  return r;
-}
-
-std::unique_ptr<leash::aoa::Estimator> make(const std::string& type, EstimatorParams p = {}) {
-  p.type = type;
-  return fullRegistry().make(p, test::setupOf(test::paperConfig()));
+std::unique_ptr<leash::aoa::Estimator> make(const std::string& type) {
+  const leash::aoa::SensorSetup setup = test::setupOf(test::paperConfig());
+  if (type == "plain_music") return makePlainMusic({}, setup);
+  if (type == "bartlett") return makeBartlett({}, setup);
+  return makeMvdr({}, setup);
 }
 
 double absErrDeg(const Estimate& e, double truth_rad) { return std::abs(rad2deg(angleDiff(e.bearing_rad, truth_rad))); }
 
-TEST(BaselineRegistry, RegistersPlainMusicBartlettMvdr) {
-  const EstimatorRegistry r = fullRegistry();
-  EXPECT_EQ(r.names(), (std::vector<std::string>{"bartlett", "music", "mvdr", "plain_music"}));
-  for (const auto& n : r.names()) EXPECT_EQ(make(n)->name(), n);
-  EstimatorParams p;
-  p.type = "capon";
-  try {
-    r.make(p, test::setupOf(test::paperConfig()));
-    FAIL();
-  } catch (const ParamError& e) {
-    EXPECT_STREQ(e.what(), "type: unknown estimator 'capon'; known: bartlett, music, mvdr, plain_music");
+TEST(ClassicEstimators, NameAndSnapshotsPerSlot) {
+  for (const std::string n : {"plain_music", "bartlett", "mvdr"}) {
+    EXPECT_EQ(make(n)->name(), n);
+    EXPECT_EQ(make(n)->snapshotsPerSlot(), 8);
   }
-  EstimatorRegistry again;
-  registerBaselineEstimators(again);
-  EXPECT_THROW(registerBaselineEstimators(again), std::invalid_argument);
 }
 
-TEST(PlainMusic, IgnoresTheFrontEndCorrelationAndSmoothingFields) {
-  // num_modes = 4 would be rejected by phase_mode_fb on this array; plain_music never uses it.
-  EstimatorParams odd;
-  odd.num_modes = 4;
-  odd.front_end = FrontEnd::kTone;
-  odd.correlation = Correlation::kCyclic;
-  odd.smoothing = Smoothing::kPhaseModeFb;
-  const auto plain = make("plain_music", odd);
-  EstimatorParams base;
+TEST(PlainMusic, IsTheMusicPipelineWithTheProductFrontEndAndNoSmoothing) {
+  const auto plain = make("plain_music");
+  leash::aoa::MusicParams base;
   base.front_end = FrontEnd::kProduct;
   base.correlation = Correlation::kSample;
   base.smoothing = Smoothing::kNone;
@@ -75,11 +52,14 @@ TEST(PlainMusic, IgnoresTheFrontEndCorrelationAndSmoothingFields) {
   EXPECT_EQ(a.bearing_rad, b.bearing_rad);
   EXPECT_EQ(a.peak_db, b.peak_db);
   EXPECT_EQ(a.tone_offset_hz, 0.0);
-  // Params are still validated.
-  EstimatorParams bad;
+  // Params are validated.
+  const leash::aoa::SensorSetup setup = test::setupOf(test::paperConfig());
+  PlainMusicParams bad;
   bad.snapshots_per_slot = 0;
-  EXPECT_THROW(make("plain_music", bad), ParamError);
-  EXPECT_THROW(make("bartlett", bad), ParamError);
+  EXPECT_THROW(makePlainMusic(bad, setup), ParamError);
+  BartlettParams bad_bartlett;
+  bad_bartlett.grid_step_deg = 0;
+  EXPECT_THROW(makeBartlett(bad_bartlett, setup), ParamError);
 }
 
 TEST(ClassicEstimators, NoiseFreeEveryIntegerBearing) {

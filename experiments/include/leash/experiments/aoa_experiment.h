@@ -11,6 +11,7 @@
 #include <string>
 
 #include "leash/aoa/estimator.h"
+#include "leash/core/component_choice.h"
 #include "leash/core/params.h"
 #include "leash/sim/rf_params.h"
 
@@ -77,14 +78,14 @@ struct AoaProtocolParams {
 struct AoaExperimentParams {
   AoaSourceParams source;
   sim::RfScenarioParams scenario;
-  aoa::EstimatorParams estimator;
+  ComponentChoice<aoa::Estimator> estimator{"music"};  ///< `estimator: {type: NAME, NAME: {...}}`
   AoaProtocolParams protocol;
 
   template <class V>
   void visit(V& v) {
     v.field("source", source, "where the IQ comes from");
     v.field("scenario", scenario, "the simulated RF scene (source type sim)");
-    v.field("estimator", estimator, "the AoA estimator and its parameters");
+    v.field("estimator", estimator, "the AoA estimator, chosen by name, with its own parameters");
     v.field("protocol", protocol, "beacon positions, durations, rates and scoring");
   }
   void validate() const { params::checkFields(*this); }

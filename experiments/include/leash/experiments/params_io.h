@@ -17,10 +17,18 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "leash/core/component_choice.h"
 #include "leash/core/error.h"
 #include "leash/core/params.h"
 
 namespace leash::experiments {
+
+// The component registries (components.h, included at the end of this file) read, write and document
+// ComponentChoice fields.
+template <class I>
+class ComponentRegistry;
+template <class I>
+ComponentRegistry<I>& registry();
 
 /// Where each part of a resolved spec came from, so errors can point at the right file and line.
 class Origins {
@@ -121,6 +129,10 @@ class YamlReader {
     }
     v = std::move(out);
   }
+  template <class I>
+  void read(const YAML::Node& n, const std::string& path, ComponentChoice<I>& v) {
+    v = registry<I>().read(n, path, origins_, v.type);
+  }
   template <class T, class = std::enable_if_t<params::IsParams<T>::value>>
   void read(const YAML::Node& n, const std::string& path, T& v) {
     if (!n.IsMap()) fail(path, n, "expected a map of fields, got " + describeNode(n));
@@ -190,7 +202,9 @@ class JsonWriter {
  private:
   template <class T>
   static nlohmann::json toJson(T& v) {
-    if constexpr (params::IsParams<T>::value) {
+    if constexpr (IsComponentChoice<T>::value) {
+      return registry<typename T::interface_type>().toJson(v);
+    } else if constexpr (params::IsParams<T>::value) {
       nlohmann::json j;
       JsonWriter w(j);
       v.visit(w);
@@ -239,7 +253,9 @@ class DocWriter {
   std::string join(const std::string& n) const { return prefix_.empty() ? n : prefix_ + "." + n; }
   template <class T>
   void add(const std::string& path, T& value, const char* doc, const params::FieldOpts& opts) {
-    if constexpr (params::IsParams<T>::value) {
+    if constexpr (IsComponentChoice<T>::value) {
+      for (auto& row : registry<typename T::interface_type>().fields(path, value.type, doc)) out_.push_back(std::move(row));
+    } else if constexpr (params::IsParams<T>::value) {
       out_.push_back({path, "map", "", "", doc});
       DocWriter sub(out_, path);
       value.visit(sub);
@@ -298,3 +314,5 @@ std::vector<FieldDoc> describeFields(const std::string& prefix) {
 }
 
 }  // namespace leash::experiments
+
+#include "leash/experiments/components.h"

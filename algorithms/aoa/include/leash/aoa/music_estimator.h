@@ -19,8 +19,95 @@
 #include "leash/aoa/phase_mode.h"
 #include "leash/aoa/snapshots.h"
 #include "leash/aoa/tone.h"
+#include "leash/core/params.h"
 
 namespace leash::aoa {
+
+/// Parameters of the MUSIC pipeline (`estimator: {type: music, music: {...}}`; the keys are the field names).
+///
+/// Defaults of whiten and bias_correction, from the noise-free bias of the paper method over every
+/// integer bearing 0..359 deg on the paper's array (8 + 1 UCA, lambda / 2 spacing, 2.4 GHz,
+/// k r = 4.105, M = 3, phase_mode_fb), max / mean abs error:
+///   whiten off, bias_correction off: 1.387 / 0.882 deg (the mode-aliasing bias, period 45 deg)
+///   whiten on,  bias_correction off: 1.370 / 0.873 deg
+///   bias_correction on (either whiten): < 1e-4 deg (the table is exact for the nominal model)
+/// Whitening here is applied after smoothing (see MusicEstimator); on this array every smoothed
+/// sub-array position averages over one of the modes +-1, so the smoothed beamspace noise is already
+/// nearly white and whitening changed neither the bias (above) nor the RMSE in white noise by more
+/// than 1 % (0.966 vs 0.973 deg at 0 dB per-sample SNR, 0.305 vs 0.307 deg at 10 dB, 300 trials).
+/// Hence whiten = false (two fewer products, one less thing to explain) and bias_correction = true
+/// (removes the ~1 deg bias for ~25 ms once at construction: 720 noise-free estimates). Element-space MUSIC
+/// (`smoothing: none`) has no model bias; both flags are ignored there.
+struct MusicParams {
+  FrontEnd front_end = FrontEnd::kTone;
+  Correlation correlation = Correlation::kCyclic;
+  Smoothing smoothing = Smoothing::kPhaseModeFb;
+  int snapshots_per_slot = 8;
+  int num_sources = 1;
+  int num_modes = 3;
+  bool whiten = false;
+  bool bias_correction = true;
+  double grid_step_deg = 1.0;
+  double tone_search_min_hz = 0.0;
+  double tone_search_max_hz = 450e3;
+  int cyclic_lag = 1;
+  bool tone_slot_reference = true;
+  int tone_fft_samples = 2048;
+  double min_bessel_magnitude = 0.05;
+  double bias_table_step_deg = 0.5;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("front_end", front_end, frontEndChoices(),
+             "snapshot front end: product (mean of ch0 * conj(ch1), paper eq. 1) or tone (mix down by the "
+             "beacon tone estimated on the reference channel, then z_A * conj(z_B))");
+    v.choice("correlation", correlation, correlationChoices(),
+             "sample (Hermitian covariance, eigen-decomposition) or cyclic (lag correlation of adjacent "
+             "sub-blocks whose noise terms have zero mean, SVD): dual-channel cyclic MUSIC");
+    v.choice("smoothing", smoothing, smoothingChoices(),
+             "none (element-space MUSIC, UCA manifold) or phase_mode_fb (beamspace transform, "
+             "forward-backward averaging over 3 sub-arrays of 2 num_modes - 1 modes)");
+    v.field("snapshots_per_slot", snapshots_per_slot,
+            "sub-blocks each slot's usable samples are split into = snapshots per element per cycle",
+            params::atLeast(1));
+    v.field("num_sources", num_sources, "signal subspace dimension K (coherent paths count as one)",
+            params::atLeast(1));
+    v.field("num_modes", num_modes, "phase modes -M..M of the beamspace transform (phase_mode_fb only)",
+            params::atLeast(1));
+    v.field("whiten", whiten,
+            "whiten the smoothed beamspace matrix with the smoothed (T T^H)^-1/2 (phase_mode_fb only)");
+    v.field("bias_correction", bias_correction,
+            "invert the noise-free mode-aliasing bias, tabulated at construction (phase_mode_fb only)");
+    v.field("grid_step_deg", grid_step_deg,
+            "coarse spectrum grid over 0..360 deg (rounded to divide 360); the peak is refined below 1e-5 deg",
+            params::inRange(0.01, 10));
+    v.field("tone_search_min_hz", tone_search_min_hz,
+            "lower end of the |offset from the LO| band searched for the beacon tone (tone front end) [Hz]",
+            params::atLeast(0));
+    v.field("tone_search_max_hz", tone_search_max_hz,
+            "upper end of the |offset| band searched for the beacon tone, clipped to Nyquist [Hz]",
+            params::greaterThan(0));
+    v.field("tone_slot_reference", tone_slot_reference,
+            "tone front end: one reference value per slot (mean over its usable samples) instead of one per "
+            "sub-block; cuts the interferer term common to both channels and the reference noise by "
+            "snapshots_per_slot");
+    v.field("tone_fft_samples", tone_fft_samples,
+            "tone front end: reference samples (from the cycle start; rounded down to a power of two, at most "
+            "the cycle) whose FFT locates the tone; 2048 gives ~0.5 kHz bins at 1 MS/s, refined far below",
+            params::atLeast(16));
+    v.field("cyclic_lag", cyclic_lag, "lag of the cyclic correlation in sub-blocks (cyclic only)",
+            params::atLeast(1));
+    v.field("min_bessel_magnitude", min_bessel_magnitude,
+            "smallest |J_m(k r)|, |m| <= num_modes, accepted (1 / it = the mode's noise gain; "
+            "0.05 rejects the carrier 6 % below nominal where J_1 vanishes)",
+            params::inHalfOpenRange(0, 1));
+    v.field("bias_table_step_deg", bias_table_step_deg, "bearing step of the bias_correction table [deg]",
+            params::inRange(0.01, 5));
+  }
+  /// Field bounds, then: tone_search_min_hz < tone_search_max_hz; cyclic needs
+  /// snapshots_per_slot > cyclic_lag. Throws ParamError naming the field.
+  void validate() const;
+};
 
 /// MUSIC on the TDM snapshots of one cycle. All buffers are allocated in the constructor.
 ///
@@ -38,12 +125,13 @@ class MusicEstimator : public Estimator {
   /// Validates `params` and `setup` (ParamError naming the field, e.g. num_modes for a bad phase-mode
   /// configuration, num_sources >= the subspace dimension; std::invalid_argument for an inconsistent
   /// geometry / schedule / carrier). `name` is what name() reports.
-  MusicEstimator(const EstimatorParams& params, const SensorSetup& setup, std::string name = "music");
+  MusicEstimator(const MusicParams& params, const SensorSetup& setup, std::string name = "music");
 
   Estimate estimate(const AoaCycle& cycle) override;
   const std::vector<double>& lastSpectrumDb() const override { return spectrum_db_; }
   std::vector<double> spectrumGridRad() const override { return grid_.anglesRad(); }
   std::string name() const override { return name_; }
+  int snapshotsPerSlot() const override { return params_.snapshots_per_slot; }
 
   /// The front end and correlation of one cycle: writes the N x N element-space correlation matrix
   /// (sample or cyclic, as configured) into `r` (resized if needed) and returns the tone offset [Hz]
@@ -57,7 +145,7 @@ class MusicEstimator : public Estimator {
   /// The N x T snapshot matrix of the last estimate() call.
   const Eigen::MatrixXcd& lastSnapshots() const { return y_; }
   /// The params as validated.
-  const EstimatorParams& params() const { return params_; }
+  const MusicParams& params() const { return params_; }
   /// The bias table, or nullptr when bias correction is off or not applicable (smoothing none).
   const BearingBiasTable* biasTable() const { return bias_ ? &*bias_ : nullptr; }
   /// The phase-mode transform, or nullptr for smoothing none.
@@ -68,7 +156,7 @@ class MusicEstimator : public Estimator {
   double frontEnd(const AoaCycle& cycle);  // fills y_ and r_, returns the tone offset [Hz] (NaN: none)
   void steer(double phi, Eigen::VectorXcd& a);
 
-  EstimatorParams params_;
+  MusicParams params_;
   std::string name_;
   SnapshotLayout layout_;
   BearingGrid grid_;

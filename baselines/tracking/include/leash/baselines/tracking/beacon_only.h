@@ -18,14 +18,17 @@
 
 #include "leash/aoa/estimator.h"
 #include "leash/aoa/median_filter.h"
+#include "leash/core/component_choice.h"
 #include "leash/core/params.h"
 #include "leash/tracking/leader_tracker.h"
 
 namespace leash::baselines::tracking {
 
-/// `tracker: {type: beacon_only, beacon_only: {...}}` (the estimator is chosen by its own section,
-/// `estimator:`, read by the component registry).
+/// `tracker: {type: beacon_only, beacon_only: {...}}`.
 struct BeaconOnlyParams {
+  /// The AoA estimator, chosen by name with its own section (`estimator: {type: plain_music}`); the
+  /// component registry builds it and hands it to the tracker.
+  ComponentChoice<aoa::Estimator> estimator{"plain_music"};
   int median_window = 3;                 ///< circular median filter on the bearing (paper: 3)
   double sector_half_width_deg = 4.0;    ///< LiDAR returns within this of the bearing give the range [deg]
   double min_height_m = 0.3;             ///< returns below this height (ground) are ignored [m]
@@ -40,6 +43,8 @@ struct BeaconOnlyParams {
 
   template <class V>
   void visit(V& v) {
+    v.field("estimator", estimator,
+            "the AoA estimator that turns each TDM cycle into a bearing, with its own parameters");
     v.field("median_window", median_window, "circular median filter length on the bearing (paper: 3; 1 = off)",
             params::inRange(1, 99));
     v.field("sector_half_width_deg", sector_half_width_deg,

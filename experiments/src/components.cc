@@ -1,0 +1,89 @@
+// The built-in leader trackers, follow set-points and local planners (components.h). One line per
+// component: its name, what it is, and how to build it from its own Params.
+#include "leash/experiments/components.h"
+
+#include "leash/aoa/estimator.h"
+
+#include "leash/baselines/navigation/beacon_follower.h"
+#include "leash/baselines/tracking/beacon_only.h"
+#include "leash/navigation/set_point.h"
+#include "leash/pipeline/oracles.h"
+
+namespace leash::experiments {
+
+using navigation::LocalPlanner;
+using navigation::SetPoint;
+using tracking::LeaderTracker;
+
+ComponentRegistry<LeaderTracker>& registryOf(const LeaderTracker*) {
+  static ComponentRegistry<LeaderTracker> r = [] {
+    ComponentRegistry<LeaderTracker> reg("tracker");
+    reg.add<baselines::tracking::BeaconOnlyParams>(
+        "beacon_only",
+        "the related work's tracker: AoA bearing (estimator chosen by name, median filter) and the LiDAR range in a "
+        "narrow sector around it; no vision, no identity",
+        [](const baselines::tracking::BeaconOnlyParams& p, const ComponentContext& c) {
+          return std::make_unique<baselines::tracking::BeaconOnlyTracker>(p, c.suite,
+                                                                          registry<aoa::Estimator>().make(p.estimator, c));
+        });
+    reg.add<pipeline::OracleLeaderParams>(
+        "oracle_leader", "the true leader (ground truth), with optional position noise and latency",
+        [](const pipeline::OracleLeaderParams& p, const ComponentContext& c) {
+          return std::make_unique<pipeline::OracleLeaderTracker>(p, c.seed);
+        });
+    return reg;
+  }();
+  return r;
+}
+
+ComponentRegistry<SetPoint>& registryOf(const SetPoint*) {
+  static ComponentRegistry<SetPoint> r = [] {
+    ComponentRegistry<SetPoint> reg("follow set-point");
+    reg.add<navigation::FollowSetPointParams>(
+        "paper", "the paper's set point: a set distance and angle from the leader, relative to its heading",
+        [](const navigation::FollowSetPointParams& p, const ComponentContext&) {
+          return std::make_unique<navigation::FollowSetPoint>(p);
+        });
+    return reg;
+  }();
+  return r;
+}
+
+ComponentRegistry<LocalPlanner>& registryOf(const LocalPlanner*) {
+  static ComponentRegistry<LocalPlanner> r = [] {
+    ComponentRegistry<LocalPlanner> reg("planner");
+    reg.add<baselines::navigation::BeaconFollowerParams>(
+        "beacon_only", "the related work's follower: turn to the leader and hold the set distance, no avoidance",
+        [](const baselines::navigation::BeaconFollowerParams& p, const ComponentContext& c) {
+          return std::make_unique<baselines::navigation::BeaconFollower>(p, c.suite.limits);
+        });
+    reg.add<pipeline::OraclePathParams>(
+        "oracle_path", "a scripted pure-pursuit drive along fixed world waypoints on the true pose (a test driver)",
+        [](const pipeline::OraclePathParams& p, const ComponentContext&) {
+          return std::make_unique<pipeline::OraclePathPlanner>(p);
+        });
+    return reg;
+  }();
+  return r;
+}
+
+namespace {
+
+template <class I>
+void listInto(std::vector<ComponentListing>& out, const std::string& spec_key) {
+  const ComponentRegistry<I>& r = registry<I>();
+  for (const auto& name : r.names()) out.push_back({r.role(), spec_key, name, r.description(name), r.readsTruth(name)});
+}
+
+}  // namespace
+
+std::vector<ComponentListing> listComponents() {
+  std::vector<ComponentListing> out;
+  listInto<aoa::Estimator>(out, "estimator: {type: NAME, NAME: {...}}");
+  listInto<LeaderTracker>(out, "pipeline.tracker: {type: NAME, NAME: {...}}");
+  listInto<SetPoint>(out, "pipeline.follow: {type: NAME, NAME: {...}}");
+  listInto<LocalPlanner>(out, "pipeline.planner: {type: NAME, NAME: {...}}");
+  return out;
+}
+
+}  // namespace leash::experiments
