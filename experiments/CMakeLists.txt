@@ -7,6 +7,7 @@ leash_add_library(experiments
     src/components_aoa.cc
     src/context.cc
     src/episode_loop.cc
+    src/follow_experiment.cc
     src/kind.cc
     src/observers.cc
     src/params_io.cc

@@ -8,6 +8,7 @@ namespace leash::experiments {
 
 std::unique_ptr<ExperimentKind> makeAoaKind();
 std::unique_ptr<ExperimentKind> makeSceneKind();
+std::unique_ptr<ExperimentKind> makeFollowKind();
 
 void RunRequest::warn(const std::string& message) const {
   std::fprintf(stderr, "warning: %s\n", message.c_str());
@@ -22,6 +23,7 @@ KindRegistry KindRegistry::builtin() {
   KindRegistry r;
   r.add(makeAoaKind());
   r.add(makeSceneKind());
+  r.add(makeFollowKind());
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "leash/experiments/observers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -33,6 +34,12 @@ const PersonTruth* leaderOf(const GroundTruth* truth) {
 
 }  // namespace
 
+std::size_t pipelineHistorySteps(const SensorSuite& suite, TimeNs step_ns, const pipeline::PipelineRates& rates) {
+  const double slowest_hz = std::min(rates.tracker_hz, rates.planner_hz);
+  const auto period_steps = static_cast<std::size_t>(std::ceil(1e9 / slowest_hz / static_cast<double>(step_ns)));
+  return metrics::SceneStatistics::historyStepsFor(suite, step_ns) + period_steps;
+}
+
 void FollowStatisticsObserver::onStep(const StepRecord& step) {
   if (step.truth) stats_.addStep(*step.truth, step.step_s);
   for (const auto& b : step.pipeline.bearings()) stats_.addBearing(b.t_ns, b.valid, b.used_A_rad);
@@ -54,13 +61,13 @@ void TrajectoryLog::onStep(const StepRecord& step) {
   out_ << line;
 }
 
-EstimateLog::EstimateLog(const std::string& dir, const SensorSuite& suite, TimeNs step_ns)
+EstimateLog::EstimateLog(const std::string& dir, const SensorSuite& suite, std::size_t history_steps)
     : estimates_(openCsv(dir + "/estimates.csv",
                          "t_s,state,has_position,est_x_m,est_y_m,est_vx_mps,est_vy_mps,true_x_m,true_y_m,goal_valid,"
                          "goal_x_m,goal_y_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps")),
       bearings_(openCsv(dir + "/aoa_bearings.csv", "t_s,valid,raw_deg,used_deg,true_deg,error_deg")),
       X_RA_(suite.aoa.X_RA),
-      history_(metrics::SceneStatistics::historyStepsFor(suite, step_ns)) {}
+      history_(history_steps) {}
 
 void EstimateLog::onStep(const StepRecord& step) {
   if (step.truth) history_.add(*step.truth);

@@ -47,44 +47,73 @@ std::string dirOf(const std::string& file) {
   return slash == std::string::npos ? "." : file.substr(0, slash);
 }
 
-/// The spec's parameters with `scene_file` applied and relative data paths resolved.
-SceneExperimentParams parseScene(const YAML::Node& body, const Origins& origins) {
+}  // namespace
+
+YAML::Node mergeSceneFile(const YAML::Node& body, const Origins& origins, const std::vector<std::string>& sections) {
   YAML::Node merged = YAML::Clone(body);
   std::string file;
   if (body["scene_file"] && body["scene_file"].IsScalar()) file = body["scene_file"].as<std::string>();
-  if (!file.empty()) {
-    const std::string path = resolveSpecPath(origins, "scene_file", file);
-    Spec base;
-    try {
-      base = loadSpec(path, {});
-    } catch (const InputError& e) {
-      throw InputError(formatError(origins.locate("scene_file"), "scene_file", e.what()));
-    }
-    if (base.kind != "scene")
-      throw InputError(formatError(origins.locate("scene_file"), "scene_file",
-                                   path + " is a spec of kind '" + base.kind + "', expected kind 'scene'"));
-    if (base.body["scene_file"] && base.body["scene_file"].IsScalar() &&
-        !base.body["scene_file"].as<std::string>().empty())
-      throw InputError(formatError(origins.locate("scene_file"), "scene_file",
-                                   path + " has a scene_file itself; only one level is supported"));
-    // The base on its own first, so its errors point into its own file.
-    SceneExperimentParams alone;
-    readParams(base.body, "", base.origins, alone);
-    YAML::Node base_body = YAML::Clone(base.body);
-    const std::string& replay = alone.scene.people.replay.path;
-    if (!replay.empty() && replay[0] != '/')
-      base_body["scene"]["people"]["replay"]["path"] = dirOf(path) + "/" + replay;
-    merged["scene"] = mergeNodes(base_body["scene"], body["scene"]);
-    merged["drive"] = mergeNodes(base_body["drive"], body["drive"]);
+  if (file.empty()) return merged;
+  const std::string path = resolveSpecPath(origins, "scene_file", file);
+  Spec base;
+  try {
+    base = loadSpec(path, {});
+  } catch (const InputError& e) {
+    throw InputError(formatError(origins.locate("scene_file"), "scene_file", e.what()));
   }
-  SceneExperimentParams p;
-  readParams(merged, "", origins, p);
-  std::string& replay = p.scene.people.replay.path;
-  const bool from_base = !file.empty() && !(body["scene"] && body["scene"]["people"] &&
-                                            body["scene"]["people"]["replay"] &&
-                                            body["scene"]["people"]["replay"]["path"]);
+  if (base.kind != "scene")
+    throw InputError(formatError(origins.locate("scene_file"), "scene_file",
+                                 path + " is a spec of kind '" + base.kind + "', expected kind 'scene'"));
+  if (base.body["scene_file"] && base.body["scene_file"].IsScalar() &&
+      !base.body["scene_file"].as<std::string>().empty())
+    throw InputError(formatError(origins.locate("scene_file"), "scene_file",
+                                 path + " has a scene_file itself; only one level is supported"));
+  // The base (with its case's overrides when scene_case names one) on its own first, so its errors point
+  // into its own file.
+  YAML::Node base_body = YAML::Clone(base.body);
+  Origins base_origins = base.origins;
+  std::string scene_case;
+  if (body["scene_case"] && body["scene_case"].IsScalar()) scene_case = body["scene_case"].Scalar();
+  if (!scene_case.empty()) {
+    std::vector<std::string> names;
+    bool found = false;
+    for (const ResolvedCase& c : resolveCases(base)) {
+      if (std::find(names.begin(), names.end(), c.case_name) == names.end()) names.push_back(c.case_name);
+      if (!found && c.case_name == scene_case) {
+        base_body = YAML::Clone(c.body);
+        base_origins = c.origins;
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      std::string msg = "no case '" + scene_case + "' in " + path;
+      const std::string near = closestMatch(scene_case, names);
+      if (!near.empty()) msg += "; did you mean " + near + "?";
+      throw InputError(formatError(origins.locate("scene_case"), "scene_case", msg + " (cases: " + list + ")"));
+    }
+  }
+  SceneExperimentParams alone;
+  readParams(base_body, "", base_origins, alone);
+  const std::string& replay = alone.scene.people.replay.path;
+  if (!replay.empty() && replay[0] != '/') base_body["scene"]["people"]["replay"]["path"] = dirOf(path) + "/" + replay;
+  for (const std::string& section : sections) merged[section] = mergeNodes(base_body[section], body[section]);
+  return merged;
+}
+
+void resolveReplayPath(sim::SceneParams& scene, const YAML::Node& body, const Origins& origins) {
+  std::string& replay = scene.people.replay.path;
+  const bool has_base = body["scene_file"] && body["scene_file"].IsScalar() && !body["scene_file"].Scalar().empty();
+  const bool from_base = has_base && !(body["scene"] && body["scene"]["people"] && body["scene"]["people"]["replay"] &&
+                                       body["scene"]["people"]["replay"]["path"]);
   if (!replay.empty() && !from_base) replay = resolveSpecPath(origins, "scene.people.replay.path", replay);
-  return p;
+}
+
+namespace {
+
+SceneExperimentParams parseScene(const YAML::Node& body, const Origins& origins) {
+  return readSceneBased<SceneExperimentParams>(body, origins, {"scene", "drive"});
 }
 
 /// The scene kind's pipeline: only the scripted drive, as the planner `oracle_path`, called at every
@@ -191,12 +220,18 @@ void SceneKind::record(const RunRequest& req, const std::string& out_dir) const 
   EpisodeRecorder recorder(dir, sim->sensors(), info, p.output.record_depth);
   runEpisode(*sim, drive, {&recorder});
   recorder.finish();
+  finishSceneRecording(*sim, dir, p.output.picture);
+}
+
+}  // namespace
+
+void finishSceneRecording(const sim::SceneSimulator& sim, const std::string& dir, bool picture) {
   {
     std::ofstream w(dir + "/truth_world.json");
-    w << worldJson(sim->world()).dump(1) << "\n";
+    w << worldJson(sim.world()).dump(1) << "\n";
     if (!w) throw InputError(dir + "/truth_world.json: cannot write");
   }
-  if (p.output.picture) {
+  if (picture) {
     const std::string script = std::string(LEASH_SOURCE_DIR) + "/reports/scene_figure.py";
     const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "' --out '" + dir + "/scene.png'";
     const int rc = std::system(cmd.c_str());
@@ -204,8 +239,6 @@ void SceneKind::record(const RunRequest& req, const std::string& out_dir) const 
       std::fprintf(stderr, "leash: warning: the scene picture was not drawn (%s exited with %d)\n", script.c_str(), rc);
   }
 }
-
-}  // namespace
 
 SceneExperimentParams readSceneSpec(const std::string& spec_file, const std::string& case_name,
                                     const std::vector<std::string>& sets) {

@@ -91,7 +91,7 @@ TEST(Cli, BadInputExitsTwoWithTheMessage) {
   const std::string kind = writeSpec("kind.yaml", "experiment: x\nkind: aao\n");
   r = leash("validate " + kind);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.out, "leash: " + kind + ":2: kind: unknown experiment kind 'aao'; did you mean aoa? (known: aoa, scene)\n");
+  EXPECT_EQ(r.out, "leash: " + kind + ":2: kind: unknown experiment kind 'aao'; did you mean aoa? (known: aoa, scene, follow)\n");
   r = leash("run " + fixture("tiny_aoa.yaml") + " --shard 3/2");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: --shard 3/2: expected K/N with 1 <= K <= N\n");

@@ -24,6 +24,7 @@ REDUCE = {
     "aoa": ["--seeds", "2", "--set", "protocol.duration_s=1", "--set", "protocol.bias_floor_step_deg=90",
             "--no-progress"],
     "scene": ["--seeds", "2", "--set", "scene.duration_s=2", "--no-progress"],
+    "follow": ["--seeds", "2", "--set", "scene.duration_s=2", "--no-progress"],
 }
 ETHUCY = os.path.join(SRC, "..", "shared", "datasets", "ethucy")
 

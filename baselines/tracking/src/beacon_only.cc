@@ -34,7 +34,7 @@ BeaconOnlyTracker::BeaconOnlyTracker(const BeaconOnlyParams& params, const Senso
 std::optional<double> BeaconOnlyTracker::sectorRange(const LidarScan& scan, double bearing_R) const {
   const Pose3& X_RL = suite_.lidar.X_RL;
   const Eigen::Vector2d p_RA = suite_.aoa.X_RA.p.head<2>();
-  const double half_width = deg2rad(p_.sector_half_width_deg);
+  const Eigen::Vector2d ray(std::cos(bearing_R), std::sin(bearing_R));
   std::vector<double> ranges;
   for (const LidarPoint& pt : scan.points) {
     if (!pt.valid) continue;
@@ -43,7 +43,8 @@ std::optional<double> BeaconOnlyTracker::sectorRange(const LidarScan& scan, doub
     const Eigen::Vector2d d = p_R.head<2>() - p_RA;
     const double r = d.norm();
     if (r < p_.min_range_m || r > p_.max_range_m) continue;
-    if (std::abs(angleDiff(std::atan2(d.y(), d.x()), bearing_R)) > half_width) continue;
+    const double along = d.dot(ray);
+    if (along <= 0 || std::abs(ray.x() * d.y() - ray.y() * d.x()) > p_.corridor_half_width_m) continue;
     ranges.push_back(r);
   }
   std::sort(ranges.begin(), ranges.end());
@@ -73,8 +74,14 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
     }
     bearings_.push_back(b);
   }
-  if (bearing_R_ && suite_.has_lidar && !messages.lidar.empty())
-    if (const auto r = sectorRange(messages.lidar.back(), *bearing_R_)) range_m_ = r;
+  if (bearing_R_ && suite_.has_lidar && !messages.lidar.empty()) {
+    if (const auto r = sectorRange(messages.lidar.back(), *bearing_R_)) {
+      range_m_ = r;
+    } else if (last_p_OL_) {
+      // Nothing along the bearing: the leader is where it was last, as far as the range goes.
+      range_m_ = (X_OR_.inverse() * *last_p_OL_ - suite_.aoa.X_RA.p.head<2>()).norm();
+    }
+  }
 
   LeaderEstimate& e = estimate_;
   e.t_ns = messages.t_ns;

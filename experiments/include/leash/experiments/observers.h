@@ -39,12 +39,17 @@ class SceneStatisticsObserver final : public StepObserver {
   metrics::SceneStatistics stats_;
 };
 
+/// How many truth states an observer of the pipeline's outputs keeps: enough for the suite's largest
+/// latency plus the slowest component's period (a cycle reaches the tracker up to one period after
+/// its delivery).
+std::size_t pipelineHistorySteps(const SensorSuite& suite, TimeNs step_ns, const pipeline::PipelineRates& rates);
+
 /// Feeds metrics::FollowStatistics: the true state every step, the AoA bearings whenever the tracker
-/// computed some.
+/// computed some. `history_steps`: pipelineHistorySteps.
 class FollowStatisticsObserver final : public StepObserver {
  public:
-  FollowStatisticsObserver(const SensorSuite& suite, TimeNs step_ns, const metrics::FollowScoring& scoring)
-      : stats_(suite, metrics::SceneStatistics::historyStepsFor(suite, step_ns), scoring) {}
+  FollowStatisticsObserver(const SensorSuite& suite, std::size_t history_steps, const metrics::FollowScoring& scoring)
+      : stats_(suite, history_steps, scoring) {}
   void onStep(const StepRecord& step) override;
   const metrics::FollowStatistics& statistics() const { return stats_; }
 
@@ -67,8 +72,9 @@ class TrajectoryLog final : public StepObserver {
 /// Writes estimates.csv and aoa_bearings.csv into a run folder.
 class EstimateLog final : public StepObserver {
  public:
-  /// `suite` gives the array mount for the AoA truth. Throws InputError if a file cannot be created.
-  EstimateLog(const std::string& dir, const SensorSuite& suite, TimeNs step_ns);
+  /// `suite` gives the array mount for the AoA truth; `history_steps`: pipelineHistorySteps. Throws
+  /// InputError if a file cannot be created.
+  EstimateLog(const std::string& dir, const SensorSuite& suite, std::size_t history_steps);
   void onStep(const StepRecord& step) override;
 
  private:

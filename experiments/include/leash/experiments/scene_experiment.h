@@ -14,8 +14,10 @@
 #include "leash/core/params.h"
 #include "leash/core/pose.h"
 #include "leash/core/time.h"
+#include "leash/experiments/params_io.h"
 #include "leash/pipeline/oracles.h"
 #include "leash/sim/scene.h"
+#include "leash/sim/scene_simulator.h"
 
 namespace leash::experiments {
 
@@ -43,6 +45,7 @@ struct SceneOutputParams {
 /// All sections of a `scene` spec.
 struct SceneExperimentParams {
   std::string scene_file;       ///< optional base scene spec whose `scene:` and `drive:` this spec overrides
+  std::string scene_case;       ///< a case of scene_file whose overrides the base takes too
   sim::SceneParams scene;       ///< the scene
   pipeline::OraclePathParams drive;  ///< how the robot moves (the planner oracle_path)
   SceneOutputParams output;     ///< logs and pictures
@@ -52,6 +55,9 @@ struct SceneExperimentParams {
     v.field("scene_file", scene_file,
             "another scene spec (relative to this spec's folder) whose `scene:` and `drive:` sections are the base; "
             "fields given here under scene:/drive: override it; empty = this spec defines the scene");
+    v.field("scene_case", scene_case,
+            "a case of scene_file whose overrides the base takes before this spec's (e.g. obstacle_course.yaml's "
+            "`blocked`); empty = the base spec's sections as written");
     v.field("scene", scene, "the simulated world, people, robot and sensors");
     v.field("drive", drive,
             "the scripted drive that moves the robot through the scene (the oracle planner oracle_path: it reads the "
@@ -60,6 +66,32 @@ struct SceneExperimentParams {
   }
   void validate() const { params::checkFields(*this); }
 };
+
+/// The kind sections `body` with the `scene_file:` base (if any) merged in: for each of `sections`
+/// (e.g. "scene", "drive") the base's section under this spec's overrides; a relative replay path of the
+/// base is made relative to the base's folder. Throws InputError for an unreadable base, a base of
+/// another kind or one with a scene_file itself (errors of the base name the base's file).
+YAML::Node mergeSceneFile(const YAML::Node& body, const Origins& origins, const std::vector<std::string>& sections);
+
+/// Resolves a relative `scene.people.replay.path` that this spec (not its base) gives against the
+/// spec's folder, or the current folder when it came from --set.
+void resolveReplayPath(sim::SceneParams& scene, const YAML::Node& body, const Origins& origins);
+
+/// Reads the Params `P` of a kind built on a scene (members `scene_file` and `scene`) from `body`,
+/// with mergeSceneFile(body, origins, base_sections) applied and the replay path resolved. Throws
+/// InputError.
+template <class P>
+P readSceneBased(const YAML::Node& body, const Origins& origins, const std::vector<std::string>& base_sections) {
+  P p;
+  readParams(mergeSceneFile(body, origins, base_sections), "", origins, p);
+  resolveReplayPath(p.scene, body, origins);
+  return p;
+}
+
+/// Completes an episode folder `dir` recorded from `sim`: writes truth_world.json (the static world,
+/// for pictures) and, if `picture`, draws dir/scene.png with reports/scene_figure.py (a failure to draw
+/// is a warning, not an error). Throws InputError if truth_world.json cannot be written.
+void finishSceneRecording(const sim::SceneSimulator& sim, const std::string& dir, bool picture);
 
 /// The parameters of case `case_name` (first variant; empty = the spec's first case) of the scene spec
 /// `spec_file`, with `sets` ("dotted.path=value") applied and `scene_file` merged, as `leash run`

@@ -30,12 +30,21 @@ struct FollowGoal {
   tracking::TrackState state = tracking::TrackState::kSearching;  ///< the tracker's state
 };
 
+/// Where a set-point wants the robot relative to the leader: what the following metrics score.
+struct SetPointGeometry {
+  double distance_m = 1.5;    ///< distance from the leader [m]
+  double angle_deg = 180.0;   ///< direction from the leader, CCW from its heading [deg]
+  double moving_speed_mps = 0.3;  ///< the leader counts as moving above this speed [m/s]
+};
+
 /// A follow set-point. Stateful (it remembers the last heading); one per run.
 class SetPoint {
  public:
   virtual ~SetPoint();
   /// The goal for the leader estimate `leader`, with the base at X_OR (odometry).
   virtual FollowGoal goal(const tracking::LeaderEstimate& leader, const Pose2& X_OR) = 0;
+  /// The set distance and angle the goal keeps.
+  virtual SetPointGeometry geometry() const = 0;
 };
 
 /// Parameters of the paper's set-point (`follow: {type: paper, paper: {...}}`).
@@ -76,6 +85,7 @@ class FollowSetPoint final : public SetPoint {
   /// Throws ParamError for invalid params.
   explicit FollowSetPoint(const FollowSetPointParams& params);
   FollowGoal goal(const tracking::LeaderEstimate& leader, const Pose2& X_OR) override;
+  SetPointGeometry geometry() const override { return {p_.distance_m, p_.angle_deg, p_.moving_speed_mps}; }
 
  private:
   /// Places the set point of `g` around its leader position for leader heading `heading` [rad].

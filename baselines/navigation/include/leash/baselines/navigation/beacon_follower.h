@@ -14,7 +14,7 @@ namespace leash::baselines::navigation {
 struct BeaconFollowerParams {
   double distance_gain_per_s = 1.0;  ///< forward speed per metre of distance error [1/s]
   double yaw_gain_per_s = 2.0;       ///< yaw rate per radian of bearing error [1/s]
-  double max_reverse_mps = 0.3;      ///< fastest backing away when the leader is too close [m/s]
+  double max_reverse_mps = 1.0;      ///< fastest backing away when the leader is too close [m/s]
   double turn_first_deg = 60.0;      ///< above this bearing error the base only turns [deg]
 
   template <class V>

@@ -3,8 +3,10 @@
 /// The beacon-only leader tracker, the related work's method (Fang et al. 2010: RF bearing plus a
 /// range sensor): no vision, no identity, no track of a body. Each AoA cycle gives a bearing (an AoA
 /// estimator chosen by name, then the circular median filter); the range is that of the nearest solid
-/// group of LiDAR returns in a narrow sector around the bearing, or the last range when the sector is
-/// empty. The leader is placed at that bearing and range from the array and kept in the odometry frame O.
+/// group of LiDAR returns in a narrow corridor along the bearing (a sector whose width is set in metres,
+/// since the beacon is held at arm's length beside the body: 0.3 m is 7 deg at 2.5 m but 17 deg at 1 m),
+/// or, when the corridor is empty, the distance to the last known position. The leader is placed at that
+/// bearing and range from the array and kept in the odometry frame O.
 ///
 /// Frames: the bearing is measured in the array frame A and turned into the base frame R through the
 /// array mount X_RA; LiDAR returns go from L to R through X_RL; R to O through the latest odometry
@@ -30,7 +32,7 @@ struct BeaconOnlyParams {
   /// component registry builds it and hands it to the tracker.
   ComponentChoice<aoa::Estimator> estimator{"plain_music"};
   int median_window = 3;                 ///< circular median filter on the bearing (paper: 3)
-  double sector_half_width_deg = 4.0;    ///< LiDAR returns within this of the bearing give the range [deg]
+  double corridor_half_width_m = 0.35;   ///< returns within this lateral distance of the bearing ray give the range [m]
   double min_height_m = 0.3;             ///< returns below this height (ground) are ignored [m]
   double max_height_m = 2.0;             ///< returns above this height are ignored [m]
   double min_range_m = 0.3;              ///< returns nearer than this to the array are ignored [m]
@@ -47,9 +49,11 @@ struct BeaconOnlyParams {
             "the AoA estimator that turns each TDM cycle into a bearing, with its own parameters");
     v.field("median_window", median_window, "circular median filter length on the bearing (paper: 3; 1 = off)",
             params::inRange(1, 99));
-    v.field("sector_half_width_deg", sector_half_width_deg,
-            "LiDAR returns within this angle of the bearing (seen from the array) give the range [deg]",
-            params::inHalfOpenRange(0, 90));
+    v.field("corridor_half_width_m", corridor_half_width_m,
+            "LiDAR returns ahead along the bearing ray (seen from the array) within this lateral distance of it give "
+            "the range [m]; 0.35 m reaches the body of a leader holding the beacon at arm's length (0.3 m) beside it "
+            "(radius 0.25 m) without reaching much further",
+            params::inHalfOpenRange(0, 5));
     v.field("min_height_m", min_height_m, "returns lower than this above the ground are ignored (the floor) [m]",
             params::inRange(-1, 5));
     v.field("max_height_m", max_height_m, "returns higher than this above the ground are ignored [m]",
@@ -86,8 +90,8 @@ class BeaconOnlyTracker final : public leash::tracking::LeaderTracker {
   leash::tracking::LeaderEstimate update(const SensorFrame& messages) override;
   const std::vector<leash::tracking::AoaBearing>& lastBearings() const override { return bearings_; }
 
-  /// The range [m] from the array to the nearest group of returns of `scan` within the sector around
-  /// `bearing_R` (base frame, seen from the array), or nullopt if the sector holds none.
+  /// The range [m] from the array to the nearest group of returns of `scan` within the corridor along
+  /// `bearing_R` (base frame, seen from the array), or nullopt if the corridor holds none.
   std::optional<double> sectorRange(const LidarScan& scan, double bearing_R) const;
 
  private:

@@ -1,0 +1,130 @@
+#pragma once
+/// @file follow_experiment.h
+/// The `follow` experiment kind: the leader-following pipeline (tracker -> follow set-point -> local
+/// planner, pipeline/pipeline.h) in closed loop with the simulated scene, or open loop on a recorded
+/// episode, scored from the ground truth (metrics/follow_metrics.h, metrics/scene_metrics.h).
+///
+/// Sections: `scene_file` / `scene` (as the scene kind: the base scene's `scene:` under this spec's
+/// overrides), `pipeline` (the components, each chosen by name with its own section, and their rates),
+/// `source` (the simulator, or a recorded episode folder: then commands are ignored and only the
+/// metrics its truth allows are computed), `scoring` (thresholds of the metrics), `output` (logs).
+/// `leash record` writes the closed-loop run as an episode (datasets/recorded/EPISODE_FORMAT.md) that
+/// replays frame for frame.
+
+#include <string>
+
+#include "leash/core/component_choice.h"
+#include "leash/core/params.h"
+#include "leash/navigation/local_planner.h"
+#include "leash/navigation/set_point.h"
+#include "leash/pipeline/pipeline.h"
+#include "leash/sim/scene.h"
+#include "leash/tracking/leader_tracker.h"
+
+namespace leash::experiments {
+
+/// The pipeline's components and rates (YAML `pipeline:`).
+struct FollowPipelineParams {
+  ComponentChoice<tracking::LeaderTracker> tracker{"beacon_only"};  ///< the leader tracker
+  ComponentChoice<navigation::SetPoint> follow{"paper"};            ///< the follow set-point
+  ComponentChoice<navigation::LocalPlanner> planner{"beacon_only"}; ///< the local planner
+  pipeline::PipelineRates rates;                                     ///< the components' rates
+
+  template <class V>
+  void visit(V& v) {
+    v.field("tracker", tracker, "the leader tracker (sensor fusion + tracking), chosen by name");
+    v.field("follow", follow, "the follow set-point: where the base should be relative to the leader");
+    v.field("planner", planner, "the local planner that turns the goal into velocity commands");
+    v.field("rates", rates, "the components' rates on the simulated clock");
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// Where the frames come from (YAML `source:`).
+struct FollowSourceParams {
+  enum class Type { kSim, kRecorded };
+  Type type = Type::kSim;  ///< the simulated scene, or a recorded episode
+  std::string path;        ///< the episode folder (type recorded)
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("type", type, {{Type::kSim, "sim"}, {Type::kRecorded, "recorded"}},
+             "sim: the scene (`scene`, closed loop); recorded: the episode folder at `path` (open loop, commands "
+             "ignored, scored from its truth if it has any)");
+    v.field("path", path,
+            "episode folder (type recorded: from `leash record` or `leash import-ros1`); relative paths resolve "
+            "against the spec's folder, or the current folder when given with --set");
+  }
+  /// Field bounds, then a recorded source needs a path.
+  void validate() const;
+};
+
+/// Thresholds of the following metrics (YAML `scoring:`); the set distance and angle come from the
+/// follow set-point (navigation::SetPoint::geometry).
+struct FollowScoringParams {
+  double out_of_range_m = 5.0;    ///< leader_out_of_range_time_s counts beyond this distance [m]
+  double success_radius_m = 3.0;  ///< `success` needs the final distance to the set point within this [m]
+  double aoa_gate_deg = 20.0;     ///< aoa_in_gate_rate: the fusion gate (paper: 20 deg) [deg]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("out_of_range_m", out_of_range_m, "leader_out_of_range_time_s counts the time the leader is further [m]",
+            params::inHalfOpenRange(0, 1e3));
+    v.field("success_radius_m", success_radius_m,
+            "success: no collision and the robot within this distance of the true set point at the end [m]",
+            params::inHalfOpenRange(0, 1e3));
+    v.field("aoa_gate_deg", aoa_gate_deg,
+            "aoa_in_gate_rate counts the AoA cycles within this angle of the true bearing (paper's gate: 20) [deg]",
+            params::inHalfOpenRange(0, 180));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// What a follow run writes besides its metrics (YAML `output:`).
+struct FollowOutputParams {
+  bool write_logs = true;          ///< trajectories.csv, estimates.csv, aoa_bearings.csv per run
+  double trajectory_rate_hz = 10;  ///< rows per second of trajectories.csv [Hz]
+  bool picture = true;             ///< `leash record` draws EPISODE/scene.png
+  bool record_depth = true;        ///< `leash record` keeps the depth images
+
+  template <class V>
+  void visit(V& v) {
+    v.field("write_logs", write_logs,
+            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv and aoa_bearings.csv (observers.h)");
+    v.field("trajectory_rate_hz", trajectory_rate_hz, "rows per second of trajectories.csv [Hz]",
+            params::inHalfOpenRange(0, 1000));
+    v.field("picture", picture, "`leash record` draws a top-down picture EPISODE/scene.png");
+    v.field("record_depth", record_depth,
+            "`leash record` writes the depth images (most of an episode's size); false = none, all else unchanged");
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// All sections of a `follow` spec.
+struct FollowExperimentParams {
+  std::string scene_file;  ///< optional base scene spec whose `scene:` this spec overrides
+  std::string scene_case;  ///< a case of scene_file whose overrides the base takes too
+  sim::SceneParams scene;  ///< the simulated world (source sim)
+  FollowPipelineParams pipeline;
+  FollowSourceParams source;
+  FollowScoringParams scoring;
+  FollowOutputParams output;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("scene_file", scene_file,
+            "a scene spec (relative to this spec's folder) whose `scene:` is the base; fields under scene: override "
+            "it; empty = this spec defines the scene");
+    v.field("scene_case", scene_case,
+            "a case of scene_file whose overrides the base takes before this spec's (e.g. obstacle_course.yaml's "
+            "`blocked`); empty = the base spec's sections as written");
+    v.field("scene", scene, "the simulated world, people, robot and sensors (source sim)");
+    v.field("pipeline", pipeline, "the leader-following pipeline: tracker, follow set-point, planner, rates");
+    v.field("source", source, "the simulator (closed loop) or a recorded episode (open loop)");
+    v.field("scoring", scoring, "thresholds of the following metrics");
+    v.field("output", output, "per-run logs and the recording's picture");
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+}  // namespace leash::experiments
