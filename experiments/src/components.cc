@@ -2,8 +2,9 @@
 // component: its name, what it is, and how to build it from its own Params.
 #include "leash/experiments/components.h"
 
-#include "leash/aoa/estimator.h"
+#include <stdexcept>
 
+#include "leash/aoa/estimator.h"
 #include "leash/baselines/navigation/beacon_follower.h"
 #include "leash/baselines/tracking/beacon_only.h"
 #include "leash/navigation/set_point.h"
@@ -23,6 +24,8 @@ ComponentRegistry<LeaderTracker>& registryOf(const LeaderTracker*) {
         "the related work's tracker: AoA bearing (estimator chosen by name, median filter) and the LiDAR range in a "
         "narrow sector around it; no vision, no identity",
         [](const baselines::tracking::BeaconOnlyParams& p, const ComponentContext& c) {
+          if (!c.suite.has_aoa)
+            throw std::invalid_argument("the beacon-only tracker needs an AoA sensor, and the robot has none");
           return std::make_unique<baselines::tracking::BeaconOnlyTracker>(p, c.suite,
                                                                           registry<aoa::Estimator>().make(p.estimator, c));
         });

@@ -1,0 +1,256 @@
+// The follow kind and the pipeline's contracts: a run of the beacon-only follower is scored, a planner
+// registered from this file alone runs from a spec by name, no non-oracle component reads the truth
+// fields of a frame, and the per-type errors of a follow spec.
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "leash/core/error.h"
+#include "leash/core/rng.h"
+#include "leash/experiments/components.h"
+#include "leash/experiments/kind.h"
+#include "leash/experiments/scene_experiment.h"
+#include "leash/experiments/spec.h"
+#include "leash/navigation/local_planner.h"
+#include "leash/pipeline/pipeline.h"
+#include "leash/sim/scene_simulator.h"
+#include "leash/tracking/leader_tracker.h"
+
+namespace fs = std::filesystem;
+
+namespace leash::experiments {
+namespace {
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("leash_follow_" + std::to_string(getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string specFile(const std::string& name) { return std::string(LEASH_SOURCE_DIR) + "/experiments/specs/" + name; }
+
+/// Runs case `case_name`, variant `variant` of `spec` with `sets`, first seed, in this process.
+MetricValues runCase(const std::string& spec_path, const std::string& case_name, const std::string& variant,
+                     const std::vector<std::string>& sets, const fs::path& dir, std::vector<std::string>* warnings = nullptr) {
+  const Spec spec = loadSpec(spec_path, sets);
+  for (const ResolvedCase& c : resolveCases(spec)) {
+    if (c.case_name != case_name || c.variant != variant) continue;
+    RunRequest req;
+    req.experiment = spec.experiment;
+    req.case_name = c.case_name;
+    req.variant = c.variant;
+    req.seed = spec.seeds.start;
+    req.body = c.body;
+    req.origins = c.origins;
+    req.run_dir = dir.string();
+    req.warnings = warnings;
+    return KindRegistry::builtin().get(spec.kind, "test").run(req);
+  }
+  ADD_FAILURE() << "no case " << case_name << "/" << variant;
+  return {};
+}
+
+TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
+  const fs::path dir = tempDir("beacon");
+  const MetricValues m = runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only", {"scene.duration_s=20"}, dir);
+  for (const char* name : {"follow_distance_error_mean_m", "follow_bearing_error_mean_deg", "leader_out_of_range_time_s",
+                           "success", "collisions_static", "collisions_people", "min_clearance_people_m",
+                           "aoa_in_gate_rate", "aoa_abs_error_median_deg", "aoa_abs_error_p95_deg",
+                           "runtime_pipeline_cores", "realtime_factor", "runtime_tracker_p50_ms", "runtime_planner_p95_ms",
+                           "runtime_follow_max_ms", "runtime_depth_p50_ms"})
+    EXPECT_EQ(m.count(name), 1u) << name;
+  EXPECT_LT(m.at("follow_distance_error_mean_m"), 1.0);
+  EXPECT_GT(m.at("aoa_in_gate_rate"), 0.9);
+  for (const char* log : {"trajectories.csv", "estimates.csv", "aoa_bearings.csv"}) EXPECT_TRUE(fs::exists(dir / log)) << log;
+}
+
+/// A planner that only turns, registered from this file alone: one struct of params, one class, one line.
+struct SpinParams {
+  double yaw_rate_radps = 0.5;
+  template <class V>
+  void visit(V& v) {
+    v.field("yaw_rate_radps", yaw_rate_radps, "the yaw rate it commands [rad/s]", params::inRange(-1, 1));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+class SpinPlanner final : public navigation::LocalPlanner {
+ public:
+  explicit SpinPlanner(const SpinParams& p) : p_(p) {}
+  VelocityCommand plan(const navigation::PlannerInput&) override { return {0.0, 0.0, p_.yaw_rate_radps}; }
+
+ private:
+  SpinParams p_;
+};
+const bool kSpinRegistered = [] {
+  registry<navigation::LocalPlanner>().add<SpinParams>(
+      "test_spin", "turns in place (registered by a test)",
+      [](const SpinParams& p, const ComponentContext&) { return std::make_unique<SpinPlanner>(p); });
+  return true;
+}();
+
+TEST(FollowKind, APlannerRegisteredFromATestFileRunsFromASpecByName) {
+  ASSERT_TRUE(kSpinRegistered);
+  const fs::path dir = tempDir("spin");
+  const MetricValues m =
+      runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only",
+              {"scene.duration_s=6", "pipeline.planner.type=test_spin", "pipeline.planner.test_spin.yaw_rate_radps=0.4"},
+              dir);
+  EXPECT_EQ(m.at("sim_path_length_m"), 0.0);  // it never drove
+  // The last pose: the base turned at 0.4 rad/s (after its lag) for most of the 6 s.
+  std::ifstream in(dir / "trajectories.csv");
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  const double yaw = std::stod(last.substr(last.find(',', last.find(',', last.find(',') + 1) + 1) + 1));
+  EXPECT_NEAR(std::remainder(yaw - 0.4 * 5.8, 2 * M_PI), 0.0, 0.15) << last;
+}
+
+/// Frames of a short simulation of the open field, each also with its truth-only fields scrambled.
+struct RecordedFrames {
+  SensorSuite suite;
+  std::vector<SensorFrame> frames, scrambled;
+};
+
+const RecordedFrames& recordedFrames() {
+  static const RecordedFrames recorded = [] {
+    RecordedFrames r;
+    const SceneExperimentParams p =
+        readSceneSpec(specFile("scenes/open_field.yaml"), "", {"scene.duration_s=4"});
+    sim::SceneSimulator sim(p.scene, 3);
+    r.suite = sim.sensors();
+    Rng rng(7, "scramble");
+    SensorFrame frame;
+    GroundTruth truth;
+    const VelocityCommand forward{0.4, 0.0, 0.1};
+    while (!sim.done()) {
+      sim.step(forward, frame, &truth);
+      r.frames.push_back(frame);
+      SensorFrame s = frame;
+      for (auto& scan : s.lidar)
+        for (auto& pt : scan.points) pt.hit_id = static_cast<std::int32_t>(rng.uniformInt(-5, 5000));
+      for (auto& image : s.detections)
+        for (auto& d : image.detections) d.truth_id = static_cast<int>(rng.uniformInt(-5, 5000));
+      r.scrambled.push_back(std::move(s));
+    }
+    return r;
+  }();
+  return recorded;
+}
+
+bool sameEstimate(const tracking::LeaderEstimate& a, const tracking::LeaderEstimate& b) {
+  return a.t_ns == b.t_ns && a.state == b.state && a.has_position == b.has_position && a.p_OL == b.p_OL &&
+         a.v_OL == b.v_OL && a.P == b.P;
+}
+
+// Every non-oracle tracker and planner gives the same output on frames whose truth-only fields were
+// scrambled (not scrubbed: this checks the components themselves, the pipeline scrubs on top).
+TEST(TruthScrub, NoNonOracleComponentReadsTruthFields) {
+  const RecordedFrames& rec = recordedFrames();
+  ASSERT_GT(rec.frames.size(), 100u);
+  ComponentContext context;
+  context.suite = rec.suite;
+  context.seed = 5;
+  int checked = 0;
+  auto& trackers = registry<tracking::LeaderTracker>();
+  for (const std::string& name : trackers.names()) {
+    if (trackers.readsTruth(name)) continue;
+    auto a = trackers.make(ComponentChoice<tracking::LeaderTracker>(name), context);
+    auto b = trackers.make(ComponentChoice<tracking::LeaderTracker>(name), context);
+    SensorFrame in_a, in_b;
+    for (std::size_t k = 0; k < rec.frames.size(); ++k) {
+      pipeline::appendScrubbed(rec.frames[k], in_a);
+      in_b.odometry.insert(in_b.odometry.end(), rec.scrambled[k].odometry.begin(), rec.scrambled[k].odometry.end());
+      in_b.lidar.insert(in_b.lidar.end(), rec.scrambled[k].lidar.begin(), rec.scrambled[k].lidar.end());
+      in_b.detections.insert(in_b.detections.end(), rec.scrambled[k].detections.begin(), rec.scrambled[k].detections.end());
+      in_b.depth.insert(in_b.depth.end(), rec.scrambled[k].depth.begin(), rec.scrambled[k].depth.end());
+      in_b.aoa.insert(in_b.aoa.end(), rec.scrambled[k].aoa.begin(), rec.scrambled[k].aoa.end());
+      if (k % 20 != 19) continue;
+      in_a.t_ns = in_b.t_ns = rec.frames[k].t_ns;
+      ASSERT_TRUE(sameEstimate(a->update(in_a), b->update(in_b))) << name << " at step " << k;
+      in_a.clear();
+      in_b.clear();
+    }
+    ++checked;
+  }
+  auto& planners = registry<navigation::LocalPlanner>();
+  tracking::LeaderEstimate leader;
+  leader.has_position = true;
+  leader.state = tracking::TrackState::kLocked;
+  leader.p_OL = {3.0, 0.5};
+  navigation::FollowGoal goal;
+  goal.valid = true;
+  goal.p_OL = leader.p_OL;
+  goal.p_OG = {1.5, 0.5};
+  goal.distance_m = 1.5;
+  for (const std::string& name : planners.names()) {
+    if (planners.readsTruth(name)) continue;
+    auto a = planners.make(ComponentChoice<navigation::LocalPlanner>(name), context);
+    auto b = planners.make(ComponentChoice<navigation::LocalPlanner>(name), context);
+    for (std::size_t k = 0; k < rec.frames.size(); k += 4) {
+      const navigation::PlannerInput ia{rec.frames[k].t_ns, Pose2{}, VelocityCommand{}, goal, leader, rec.frames[k]};
+      const navigation::PlannerInput ib{rec.frames[k].t_ns, Pose2{}, VelocityCommand{}, goal, leader, rec.scrambled[k]};
+      const VelocityCommand ca = a->plan(ia), cb = b->plan(ib);
+      ASSERT_TRUE(ca.vx_mps == cb.vx_mps && ca.vy_mps == cb.vy_mps && ca.yaw_rate_radps == cb.yaw_rate_radps)
+          << name << " at step " << k;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 2);  // beacon_only tracker and planner at least
+}
+
+// The pipeline scrubs what it hands on, whatever the source delivered.
+TEST(TruthScrub, ThePipelineHandsOnScrubbedMessages) {
+  const RecordedFrames& rec = recordedFrames();
+  SensorFrame inbox;
+  for (const auto& f : rec.scrambled) pipeline::appendScrubbed(f, inbox);
+  std::size_t points = 0, boxes = 0;
+  for (const auto& scan : inbox.lidar)
+    for (const auto& pt : scan.points) {
+      EXPECT_EQ(pt.hit_id, -1);
+      ++points;
+    }
+  for (const auto& image : inbox.detections)
+    for (const auto& d : image.detections) {
+      EXPECT_EQ(d.truth_id, -1);
+      ++boxes;
+    }
+  EXPECT_GT(points, 0u);
+  EXPECT_GT(boxes, 0u);
+}
+
+std::string validateError(const std::vector<std::string>& sets) {
+  try {
+    const Spec spec = loadSpec(specFile("follow_beacon.yaml"), sets);
+    for (const ResolvedCase& c : resolveCases(spec)) KindRegistry::builtin().get("follow", "test").validate(c.body, c.origins);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FollowSpec, PerTypeErrorsNameTheField) {
+  EXPECT_EQ(validateError({"pipeline.planner.type=beacon"}),
+            "--set pipeline.planner.type: unknown planner 'beacon'; did you mean beacon_only? (known: beacon_only, "
+            "oracle_path, test_spin)");
+  EXPECT_EQ(validateError({"pipeline.planner.oracle_path.speed_mps=1"}),
+            "--set pipeline.planner.oracle_path: a section for planner type oracle_path, but pipeline.planner.type is "
+            "beacon_only (remove it, or set pipeline.planner.type: oracle_path)");
+  EXPECT_EQ(validateError({"pipeline.tracker.beacon_only.median_windw=3"}),
+            "--set pipeline.tracker.beacon_only.median_windw: unknown field; did you mean "
+            "pipeline.tracker.beacon_only.median_window?");
+  EXPECT_EQ(validateError({"pipeline.rates.tracker_hz=0"}),
+            "--set pipeline.rates.tracker_hz: expected a number in (0, 2000], got 0");
+  EXPECT_EQ(validateError({"scene.aoa.enabled=false"}),
+            specFile("follow_beacon.yaml") +
+                ":47: pipeline.tracker: the beacon-only tracker needs an AoA sensor, and the robot has none");
+}
+
+}  // namespace
+}  // namespace leash::experiments
