@@ -1,1 +1,1 @@
-leash_add_test(test_pipeline SOURCES test_oracles.cc DEPS leash::pipeline)
+leash_add_test(test_pipeline SOURCES test_oracles.cc test_pipeline.cc DEPS leash::pipeline)

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "leash/core/angles.h"
+#include "leash/core/error.h"
 #include "leash/pipeline/oracles.h"
 
 namespace leash::pipeline {
@@ -45,6 +46,83 @@ TEST(PathDrive, FollowsALoopPathToItsEnd) {
   EXPECT_GT(t, 20.0);
   EXPECT_LT(t, 25.0);
   EXPECT_NEAR(std::remainder(X_WR.yaw - std::atan2(-2.8, 0.5), 2 * M_PI), 0.0, 0.3);  // facing along the last leg
+}
+
+GroundTruth leaderAt(TimeNs t, double x, double y, double vx, const Pose2& X_WR) {
+  GroundTruth g;
+  g.t_ns = t;
+  g.X_WR = X_WR;
+  PersonTruth p;
+  p.id = 1;
+  p.is_leader = true;
+  p.p_W = {x, y};
+  p.v_W = {vx, 0.0};
+  g.people.push_back(p);
+  g.leader_id = 1;
+  return g;
+}
+
+SensorFrame messagesAt(TimeNs t, const Pose2& X_OR) {
+  SensorFrame f;
+  f.t_ns = t;
+  Odometry odo;
+  odo.X_OR = X_OR;
+  f.odometry.push_back(odo);
+  return f;
+}
+
+// The true leader relative to the true base, put into O with the odometry pose: a drifted odometry
+// moves the estimate with it, so the relative geometry the planner sees is exact.
+TEST(OracleLeader, TheTrueRelativePositionThroughTheOdometry) {
+  OracleLeaderTracker oracle(OracleLeaderParams{}, 1);
+  EXPECT_FALSE(oracle.update(messagesAt(0, Pose2{})).has_position);  // no truth yet: searching
+  const Pose2 X_WR{1.0, 2.0, kPi / 2};  // facing +y
+  oracle.setTruth(leaderAt(0, 1.0, 4.0, 0.5, X_WR));  // 2 m ahead, walking +x_W = to the robot's right
+  const Pose2 X_OR{10.0, 0.0, 0.0};  // the odometry thinks it is elsewhere, facing +x_O
+  const tracking::LeaderEstimate e = oracle.update(messagesAt(0, X_OR));
+  EXPECT_EQ(e.state, tracking::TrackState::kLocked);
+  EXPECT_NEAR(e.p_OL.x(), 12.0, 1e-12);
+  EXPECT_NEAR(e.p_OL.y(), 0.0, 1e-12);
+  EXPECT_NEAR(e.v_OL.x(), 0.0, 1e-12);
+  EXPECT_NEAR(e.v_OL.y(), -0.5, 1e-12);
+}
+
+TEST(OracleLeader, LatencyShowsTheLeaderAsItWasAndNoiseIsSeeded) {
+  OracleLeaderParams p;
+  p.latency_s = 0.1;
+  OracleLeaderTracker late(p, 1);
+  for (int k = 0; k <= 30; ++k) late.setTruth(leaderAt(k * 10'000'000LL, 0.01 * k, 0.0, 1.0, Pose2{}));
+  const tracking::LeaderEstimate e = late.update(messagesAt(300'000'000, Pose2{}));
+  EXPECT_NEAR(e.p_OL.x(), 0.2, 1e-12);  // the truth of 200 ms
+  OracleLeaderParams noisy;
+  noisy.position_noise_std_m = 0.1;
+  OracleLeaderTracker a(noisy, 9), b(noisy, 9), c(noisy, 10);
+  for (auto* o : {&a, &b, &c}) o->setTruth(leaderAt(0, 3.0, 0.0, 0.0, Pose2{}));
+  const auto ea = a.update(messagesAt(0, Pose2{})), eb = b.update(messagesAt(0, Pose2{})), ec = c.update(messagesAt(0, Pose2{}));
+  EXPECT_EQ(ea.p_OL, eb.p_OL);
+  EXPECT_NE(ea.p_OL, ec.p_OL);
+  EXPECT_NE(ea.p_OL.x(), 3.0);
+  EXPECT_NEAR(ea.P(0, 0), 0.01, 1e-15);
+  p.latency_s = -1;
+  EXPECT_THROW(OracleLeaderTracker(p, 1), ParamError);
+}
+
+TEST(OraclePath, CommandsFromTheTruthItGets) {
+  OraclePathParams p;
+  PathPointParams w;
+  w.x_m = 5;
+  p.waypoints = {w};
+  OraclePathPlanner planner(p);
+  const tracking::LeaderEstimate leader;
+  const navigation::FollowGoal goal;
+  const SensorFrame none;
+  const navigation::PlannerInput in{0, Pose2{}, VelocityCommand{}, goal, leader, none};
+  EXPECT_EQ(planner.plan(in).vx_mps, 0.0);  // no truth yet
+  GroundTruth g;
+  planner.setTruth(g);
+  EXPECT_NEAR(planner.plan(in).vx_mps, 0.6, 1e-12);  // cruise speed towards +x
+  OraclePathParams empty;
+  EXPECT_THROW(OraclePathPlanner{empty}, ParamError);
 }
 
 }  // namespace

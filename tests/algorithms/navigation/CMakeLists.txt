@@ -1,0 +1,1 @@
+leash_add_test(test_navigation SOURCES test_set_point.cc DEPS leash::navigation)

@@ -1,0 +1,146 @@
+// The beacon-only tracker: the range in the corridor along the bearing, the placement through the
+// mounts and the odometry, the median filter, and its states.
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "leash/baselines/tracking/beacon_only.h"
+#include "leash/core/angles.h"
+#include "leash/core/error.h"
+
+namespace leash::baselines::tracking {
+namespace {
+
+using leash::tracking::TrackState;
+
+/// Returns the bearings it is given, one per call (the last one repeats); `valid` false after `invalid_from`.
+class ScriptedEstimator final : public aoa::Estimator {
+ public:
+  std::vector<double> bearings;
+  std::size_t next = 0, invalid_from = 1000;
+  aoa::Estimate estimate(const AoaCycle&) override {
+    aoa::Estimate e;
+    e.valid = next < invalid_from;
+    e.bearing_rad = bearings[std::min(next, bearings.size() - 1)];
+    ++next;
+    return e;
+  }
+  const std::vector<double>& lastSpectrumDb() const override { return none_; }
+  std::vector<double> spectrumGridRad() const override { return {}; }
+  std::string name() const override { return "scripted"; }
+  int snapshotsPerSlot() const override { return 1; }
+
+ private:
+  std::vector<double> none_;
+};
+
+SensorSuite suite() {
+  SensorSuite s;
+  s.has_lidar = true;
+  s.lidar.X_RL = Pose3::fromXyzRpy(0.0, 0.0, 0.5, 0, 0, 0);
+  s.has_aoa = true;
+  s.aoa.X_RA = Pose3::fromXyzRpy(0.2, 0.0, 0.7, 0, 0, deg2rad(90));  // array turned 90 deg left
+  return s;
+}
+
+LidarPoint at(double x_R, double y_R, double height) {
+  LidarPoint p;
+  p.valid = true;
+  p.x = static_cast<float>(x_R);
+  p.y = static_cast<float>(y_R);
+  p.z = static_cast<float>(height - 0.5);
+  return p;
+}
+
+// A body 3 m ahead of the array (4 returns spread over 10 cm of depth), two stray returns nearer but
+// apart from each other, the ground, a return behind, a wall further on the ray and a post beside it.
+LidarScan scene() {
+  LidarScan s;
+  for (double dx : {0.0, 0.03, 0.06, 0.1}) s.points.push_back(at(3.2 + dx, 0.1, 1.0));
+  s.points.push_back(at(1.0, 0.0, 1.0));
+  s.points.push_back(at(1.6, 0.0, 1.0));
+  for (int k = 0; k < 5; ++k) s.points.push_back(at(2.0 + 0.02 * k, 0.0, 0.05));  // ground
+  for (int k = 0; k < 5; ++k) s.points.push_back(at(-2.0 - 0.02 * k, 0.0, 1.0));  // behind
+  for (int k = 0; k < 5; ++k) s.points.push_back(at(6.0 + 0.02 * k, 0.0, 1.0));   // wall
+  for (int k = 0; k < 5; ++k) s.points.push_back(at(2.0 + 0.02 * k, 0.6, 1.0));   // post beside the corridor
+  return s;
+}
+
+std::unique_ptr<BeaconOnlyTracker> tracker(ScriptedEstimator** out, BeaconOnlyParams p = {}) {
+  auto est = std::make_unique<ScriptedEstimator>();
+  *out = est.get();
+  return std::make_unique<BeaconOnlyTracker>(p, suite(), std::move(est));
+}
+
+TEST(BeaconOnly, TheRangeOfTheNearestBodyInTheCorridor) {
+  ScriptedEstimator* est = nullptr;
+  auto t = tracker(&est);
+  const auto r = t->sectorRange(scene(), 0.0);
+  ASSERT_TRUE(r);
+  // Group {3.0, 3.03, 3.06, 3.1} from the array (x - 0.2, y 0.1): median element index 2, plus 0.15.
+  EXPECT_NEAR(*r, std::hypot(3.06, 0.1) + 0.15, 1e-6);
+  EXPECT_FALSE(t->sectorRange(scene(), kPi / 2));  // nothing to the left
+  BeaconOnlyParams wide;
+  wide.corridor_half_width_m = 0.7;
+  auto w = tracker(&est, wide);
+  EXPECT_NEAR(*w->sectorRange(scene(), 0.0), std::hypot(1.84, 0.6) + 0.15, 1e-6);  // now the post is nearest
+}
+
+TEST(BeaconOnly, PlacesTheLeaderThroughTheMountsAndTheOdometryAndGoesThroughItsStates) {
+  ScriptedEstimator* est = nullptr;
+  BeaconOnlyParams p;
+  p.median_window = 1;
+  p.lost_after_s = 1.0;
+  auto t = tracker(&est, p);
+  est->bearings = {deg2rad(-90)};  // -90 deg in A = straight ahead of the base
+  SensorFrame f;
+  f.t_ns = 0;
+  EXPECT_EQ(t->update(f).state, TrackState::kSearching);
+  f.aoa.resize(1);
+  f.t_ns = 100'000'000;
+  EXPECT_EQ(t->update(f).state, TrackState::kTentative);  // a bearing, no range yet
+  ASSERT_EQ(t->lastBearings().size(), 1u);
+  EXPECT_NEAR(t->lastBearings()[0].used_A_rad, deg2rad(-90), 1e-12);
+  f.lidar = {scene()};
+  Odometry odo;
+  odo.X_OR = {10.0, 0.0, kPi / 2};  // the base at (10, 0) in O, facing +y_O
+  f.odometry = {odo};
+  f.t_ns = 200'000'000;
+  const auto e = t->update(f);
+  EXPECT_EQ(e.state, TrackState::kLocked);
+  ASSERT_TRUE(e.has_position);
+  const double r = std::hypot(3.06, 0.1) + 0.15;
+  EXPECT_NEAR(e.p_OL.x(), 10.0, 1e-6);
+  EXPECT_NEAR(e.p_OL.y(), 0.2 + r, 1e-6);
+  // No valid bearing for longer than lost_after_s: lost, at the last position.
+  est->invalid_from = 0;
+  f.lidar.clear();
+  f.t_ns = 1'300'000'000;
+  const auto lost = t->update(f);
+  EXPECT_EQ(lost.state, TrackState::kLost);
+  EXPECT_NEAR(lost.p_OL.y(), 0.2 + r, 1e-6);
+  EXPECT_FALSE(t->lastBearings()[0].valid);
+}
+
+TEST(BeaconOnly, TheMedianFilterAndBadSetups) {
+  ScriptedEstimator* est = nullptr;
+  auto t = tracker(&est);  // median of 3
+  est->bearings = {0.10, 0.12, 2.5};
+  SensorFrame f;
+  f.aoa.resize(3);
+  t->update(f);
+  ASSERT_EQ(t->lastBearings().size(), 3u);
+  EXPECT_NEAR(t->lastBearings()[2].raw_A_rad, 2.5, 1e-12);
+  EXPECT_NEAR(t->lastBearings()[2].used_A_rad, 0.12, 1e-12);  // the outlier is filtered
+  SensorSuite none;
+  EXPECT_THROW(BeaconOnlyTracker(BeaconOnlyParams{}, none, std::make_unique<ScriptedEstimator>()), std::invalid_argument);
+  EXPECT_THROW(BeaconOnlyTracker(BeaconOnlyParams{}, suite(), nullptr), std::invalid_argument);
+  BeaconOnlyParams bad;
+  bad.min_height_m = 3.0;
+  EXPECT_THROW(BeaconOnlyTracker(bad, suite(), std::make_unique<ScriptedEstimator>()), ParamError);
+}
+
+}  // namespace
+}  // namespace leash::baselines::tracking
