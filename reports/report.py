@@ -35,7 +35,8 @@ _writable_config_dir()
 
 from leash_report import page as html_page  # noqa: E402
 from leash_report.figures import FigureMaker  # noqa: E402
-from leash_report.results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV, InputError, Results  # noqa: E402
+from leash_report.results import (AOA_BIAS_CSV, AOA_ESTIMATES_CSV, TRAJECTORIES_CSV, InputError,  # noqa: E402
+                                  Results)
 from leash_report.tables import (default_paper_values_path, honest_statements, load_paper_values,  # noqa: E402
                                  metric_tables, paper_comparison)
 
@@ -64,6 +65,8 @@ def build_report(results_dir, out_dir=None, paper_values_path=None):
         figures += maker.error_vs_bearing()
     if results.has_csv(AOA_BIAS_CSV):
         figures += maker.bias_floor()
+    if results.has_csv(TRAJECTORIES_CSV):
+        figures += maker.follow_paths()
     figures += maker.snr_sweep()
     figures += maker.realtime_factor()
     figures += maker.runtime()

@@ -3,6 +3,8 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -95,6 +97,21 @@ void addRuntimes(MetricValues& m, const std::vector<std::pair<std::string, const
       for (const auto& [name, value] : metrics::toNamedValues(metrics::runtimeSummary(*samples), component)) m[name] = value;
 }
 
+/// world.json of a run (the static world, for the report's path figures): the simulator's world, or
+/// the episode's truth_world.json when it has one.
+void writeWorld(const Source& source, const FollowExperimentParams& p, const RunRequest& req) {
+  const std::string out = req.run_dir + "/world.json";
+  if (const auto* sim = dynamic_cast<const sim::SceneSimulator*>(&source)) {
+    std::ofstream w(out);
+    w << worldJson(sim->world()).dump(1) << "\n";
+    if (!w) throw InputError(out + ": cannot write");
+    return;
+  }
+  const std::string recorded = resolveSpecPath(req.origins, "source.path", p.source.path) + "/truth_world.json";
+  std::error_code ec;
+  if (std::filesystem::exists(recorded)) std::filesystem::copy_file(recorded, out, ec);
+}
+
 class FollowKind final : public ExperimentKind {
  public:
   std::string name() const override { return "follow"; }
@@ -135,6 +152,7 @@ MetricValues FollowKind::run(const RunRequest& req) const {
     observers.push_back(trajectories.get());
     observers.push_back(estimates.get());
   }
+  if (p.output.write_logs) writeWorld(*source, p, req);
   const TimeNs start = source->now();
   runEpisode(*source, *built.pipeline, observers);
   const double simulated_s = nsToSeconds(source->now() - start);

@@ -135,28 +135,6 @@ std::unique_ptr<sim::SceneSimulator> makeSimulator(const SceneExperimentParams& 
   }
 }
 
-/// The static world as JSON (truth_world.json of a recorded episode; the picture draws it).
-nlohmann::json worldJson(const sim::World& world) {
-  nlohmann::json j;
-  j["ground"] = world.hasGround();
-  j["boxes"] = nlohmann::json::array();
-  for (const auto& b : world.boxes())
-    j["boxes"].push_back({{"id", b.id},
-                          {"class", sim::semanticClassName(b.semantic_class)},
-                          {"center_m", {b.center_W.x(), b.center_W.y(), b.center_W.z()}},
-                          {"half_size_m", {b.half_size.x(), b.half_size.y(), b.half_size.z()}},
-                          {"yaw_rad", std::atan2(b.sin_yaw, b.cos_yaw)}});
-  j["cylinders"] = nlohmann::json::array();
-  for (const auto& c : world.cylinders())
-    j["cylinders"].push_back({{"id", c.id},
-                              {"class", sim::semanticClassName(c.semantic_class)},
-                              {"center_m", {c.p_W.x(), c.p_W.y()}},
-                              {"radius_m", c.radius_m},
-                              {"z_min_m", c.z_min_m},
-                              {"z_max_m", c.z_max_m}});
-  return j;
-}
-
 class SceneKind final : public ExperimentKind {
  public:
   std::string name() const override { return "scene"; }
@@ -224,6 +202,27 @@ void SceneKind::record(const RunRequest& req, const std::string& out_dir) const 
 }
 
 }  // namespace
+
+nlohmann::json worldJson(const sim::World& world) {
+  nlohmann::json j;
+  j["ground"] = world.hasGround();
+  j["boxes"] = nlohmann::json::array();
+  for (const auto& b : world.boxes())
+    j["boxes"].push_back({{"id", b.id},
+                          {"class", sim::semanticClassName(b.semantic_class)},
+                          {"center_m", {b.center_W.x(), b.center_W.y(), b.center_W.z()}},
+                          {"half_size_m", {b.half_size.x(), b.half_size.y(), b.half_size.z()}},
+                          {"yaw_rad", std::atan2(b.sin_yaw, b.cos_yaw)}});
+  j["cylinders"] = nlohmann::json::array();
+  for (const auto& c : world.cylinders())
+    j["cylinders"].push_back({{"id", c.id},
+                              {"class", sim::semanticClassName(c.semantic_class)},
+                              {"center_m", {c.p_W.x(), c.p_W.y()}},
+                              {"radius_m", c.radius_m},
+                              {"z_min_m", c.z_min_m},
+                              {"z_max_m", c.z_max_m}});
+  return j;
+}
 
 void finishSceneRecording(const sim::SceneSimulator& sim, const std::string& dir, bool picture) {
   {

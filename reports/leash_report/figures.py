@@ -13,11 +13,11 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
-from matplotlib.patches import Patch  # noqa: E402
+from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .metrics import metric_info  # noqa: E402
-from .results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV  # noqa: E402
+from .results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV, TRAJECTORIES_CSV, WORLD_JSON  # noqa: E402
 
 OUTLIER_DEG = 20.0  # |error| above this counts as an outlier (matches aoa_outlier_rate)
 DPI = 110
@@ -38,6 +38,22 @@ class Figure:
     title: str
     caption: str
     case: str = None  # the case it belongs to, None for experiment-wide figures
+
+
+def _draw_world(ax, world):
+    """Static boxes and cylinders of a world.json (scene_experiment.h worldJson) onto `ax`."""
+    for b in world.get("boxes", []):
+        cx, cy, cz = b["center_m"]
+        hx, hy, hz = b["half_size_m"]
+        c, s = math.cos(b["yaw_rad"]), math.sin(b["yaw_rad"])
+        corners = [(cx + c * x - s * y, cy + s * x + c * y) for x, y in ((hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy))]
+        raised = cz - hz > 0.05
+        ax.add_patch(Polygon(corners, closed=True, facecolor="#8c564b", edgecolor="black", linewidth=0.5,
+                             alpha=0.25 if raised else 0.75, zorder=1 if raised else 2))
+    for cyl in world.get("cylinders", []):
+        x, y = cyl["center_m"]
+        ax.add_patch(Circle((x, y), max(cyl["radius_m"], 0.04), facecolor="#d08c3c", edgecolor="black",
+                            linewidth=0.5, zorder=3))
 
 
 def slug(text):
@@ -281,6 +297,68 @@ class FigureMaker:
                                   f"aoa_bias_floor_mean_deg (each seed's mean |error| over the circle, averaged "
                                   f"over seeds), max = aoa_bias_floor_max_deg (the largest |error| of any seed). "
                                   f"This is the floor no amount of averaging removes.{same}", case))
+        return figures
+
+    def follow_paths(self):
+        """Per case, the robot's path of every seed and the leader's (first seed) seen from above, one
+        panel per variant, over the static world (world.json); contacts marked."""
+        figures = []
+        for case in self.results.case_names:
+            variants = [v for v in self.results.variants_of(case)
+                        if self.results.load_csv(case, v, TRAJECTORIES_CSV)]
+            if not variants:
+                continue
+            n = len(variants)
+            fig, axes = plt.subplots(1, n, figsize=(min(16.0, 5.2 * n), 5.0), squeeze=False)
+            bounds = []
+            for ax, variant in zip(axes[0], variants):
+                _draw_world(ax, self.results.load_json(case, variant, WORLD_JSON) or {})
+                tables = self.results.load_csv(case, variant, TRAJECTORIES_CSV)
+                contacts = 0
+                for i, (seed, t) in enumerate(tables):
+                    x, y = t.get("robot_x_m"), t.get("robot_y_m")
+                    if x is None or y is None or not x.size:
+                        continue
+                    first = i == 0
+                    ax.plot(x, y, color=self.colours[variant], lw=1.8 if first else 0.7, alpha=1.0 if first else 0.35,
+                            label=f"robot, {len(tables)} seeds (seed {seed} bold)" if first else None, zorder=4)
+                    bounds.append((np.nanmin(x), np.nanmax(x), np.nanmin(y), np.nanmax(y)))
+                    touching = np.zeros(x.size, dtype=bool)
+                    for col in ("clearance_static_m", "clearance_people_m"):
+                        c = t.get(col)
+                        if c is not None:
+                            touching |= np.nan_to_num(c, nan=1.0) <= 0.0
+                    if touching.any():
+                        contacts += 1
+                        ax.plot(x[touching], y[touching], "x", color="#e7298a", ms=5, mew=1.4, zorder=8,
+                                label="in contact" if contacts == 1 else None)
+                    if first:
+                        lx, ly = t.get("leader_x_m"), t.get("leader_y_m")
+                        if lx is not None and ly is not None and np.isfinite(lx).any():
+                            ax.plot(lx, ly, color="#333333", lw=1.6, ls="--", label="leader (seed " + str(seed) + ")",
+                                    zorder=5)
+                            ax.plot(lx[np.isfinite(lx)][0], ly[np.isfinite(ly)][0], "o", color="#333333", zorder=6)
+                            bounds.append((np.nanmin(lx), np.nanmax(lx), np.nanmin(ly), np.nanmax(ly)))
+                        ax.plot(x[0], y[0], "s", color="black", ms=5, zorder=6, label="robot start")
+                ax.set_title(f"{variant}: {contacts} of {len(tables)} seeds touch something")
+                ax.set_xlabel("world x [m]")
+                ax.set_ylabel("world y [m]")
+                ax.legend(loc="best", fontsize=8, framealpha=0.85)
+            if bounds:
+                b = np.array(bounds)
+                pad = 1.0
+                for ax in axes[0]:
+                    ax.set_xlim(np.nanmin(b[:, 0]) - pad, np.nanmax(b[:, 1]) + pad)
+                    ax.set_ylim(np.nanmin(b[:, 2]) - pad, np.nanmax(b[:, 3]) + pad)
+                    ax.set_aspect("equal", adjustable="datalim")
+            fig.suptitle(f"{case}: paths seen from above")
+            fig.tight_layout()
+            name = self._save(fig, f"follow_paths_{slug(case)}.png")
+            figures.append(Figure(name, f"{case}: robot and leader paths",
+                                  "True paths in the world frame (trajectories.csv): the robot of every seed (the "
+                                  "first bold), the leader of the first seed (dashed), the static world (world.json; "
+                                  "raised boxes such as a lintel light), and every step in which the footprint "
+                                  "touched an obstacle or a person (x).", case))
         return figures
 
     # -- experiment-wide figures ------------------------------------------------------------

@@ -17,6 +17,8 @@ STAT_KEYS = ("mean", "std", "median", "p95", "min", "max", "n", "values")
 
 AOA_ESTIMATES_CSV = "aoa_estimates.csv"
 AOA_BIAS_CSV = "aoa_bias.csv"
+TRAJECTORIES_CSV = "trajectories.csv"
+WORLD_JSON = "world.json"
 RUN_JSON = "run.json"
 
 
@@ -276,6 +278,20 @@ class Results:
                 grouped.setdefault(w["message"], []).append(w.get("seed"))
             out += [(c.case, c.variant, message, seeds) for message, seeds in grouped.items()]
         return out
+
+    def load_json(self, case, variant, filename):
+        """The first seed's `filename` (JSON) for (case, variant), or None; unreadable files are skipped
+        and recorded in `warnings`."""
+        for _, path in self.seed_dirs(case, variant):
+            file = os.path.join(path, filename)
+            if not os.path.isfile(file):
+                continue
+            try:
+                with open(file) as handle:
+                    return json.load(handle)
+            except (OSError, json.JSONDecodeError) as err:
+                self.warnings.append(f"{file}: unreadable ({err}); file skipped")
+        return None
 
     def load_csv(self, case, variant, filename):
         """Per-seed tables of `filename` for (case, variant): list of (seed, SeriesTable).

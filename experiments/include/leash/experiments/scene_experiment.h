@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "leash/core/messages.h"
 #include "leash/core/params.h"
 #include "leash/core/pose.h"
@@ -87,6 +89,11 @@ P readSceneBased(const YAML::Node& body, const Origins& origins, const std::vect
   resolveReplayPath(p.scene, body, origins);
   return p;
 }
+
+/// The static world as JSON: {ground, boxes [{id, class, center_m, half_size_m, yaw_rad}], cylinders
+/// [{id, class, center_m, radius_m, z_min_m, z_max_m}]} (truth_world.json of an episode, world.json of a
+/// follow run; the pictures draw it).
+nlohmann::json worldJson(const sim::World& world);
 
 /// Completes an episode folder `dir` recorded from `sim`: writes truth_world.json (the static world,
 /// for pictures) and, if `picture`, draws dir/scene.png with reports/scene_figure.py (a failure to draw
