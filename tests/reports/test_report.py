@@ -304,6 +304,72 @@ def stats(values):
     return make_fixture.aggregate(values)
 
 
+class FollowPaths(unittest.TestCase):
+    """A follow experiment's logs: one path figure per case, a panel per variant, contacts counted from
+    the clearance columns of trajectories.csv, the world drawn from world.json."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="leash-report-follow-")
+        cls.root = os.path.join(cls.tmp, "follow")
+        os.makedirs(cls.root)
+        cases = [{"case": "corner", "variant": v, "params": {}, "seeds": 2, "seed_values": [1, 2],
+                  "metrics": {"collisions_static": stats([0.0, 0.0] if v == "careful" else [1.0, 0.0])}}
+                 for v in ("careful", "straight")]
+        with open(os.path.join(cls.root, "summary.json"), "w") as handle:
+            json.dump({"schema_version": 1, "experiment": "follow_fixture", "spec": {},
+                       "context": make_fixture.context("Release"), "cases": cases}, handle)
+        world = {"ground": True, "cylinders": [],
+                 "boxes": [{"id": 1, "class": "obstacle", "center_m": [3, 0, 1], "half_size_m": [0.5, 0.5, 1],
+                            "yaw_rad": 0}]}
+        for variant in ("careful", "straight"):
+            for seed in (1, 2):
+                run_dir = os.path.join(cls.root, "runs", "corner", variant, str(seed))
+                os.makedirs(run_dir)
+                with open(os.path.join(run_dir, "world.json"), "w") as handle:
+                    json.dump(world, handle)
+                with open(os.path.join(run_dir, "trajectories.csv"), "w") as handle:
+                    handle.write("t_s,robot_x_m,robot_y_m,robot_yaw_rad,leader_x_m,leader_y_m,clearance_static_m,"
+                                 "clearance_people_m\n")
+                    for i in range(50):
+                        x = 0.1 * i
+                        touching = variant == "straight" and seed == 1 and 24 <= i <= 26
+                        handle.write(f"{0.1 * i:.1f},{x:.2f},{0.05 * seed:.2f},0,{x + 1.5:.2f},0,"
+                                     f"{0.0 if touching else 0.5},nan\n")
+        cls.proc = run_report(cls.root)
+        cls.index = os.path.join(cls.root, "report", "index.html")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_one_path_figure_per_case(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        png = os.path.join(self.root, "report", "follow_paths_corner.png")
+        self.assertTrue(os.path.isfile(png) and os.path.getsize(png) > 5000)
+        with open(self.index, encoding="utf-8") as handle:
+            html = handle.read()
+        self.assertIn("corner: robot and leader paths", html)
+
+    def test_contacts_are_counted_per_variant(self):
+        sys.path.insert(0, os.path.join(SOURCE, "reports"))
+        from leash_report.figures import FigureMaker
+        from leash_report.results import Results
+        import matplotlib.pyplot as plt
+        titles = []
+        original = plt.Figure.savefig
+
+        def keep_titles(fig, *args, **kwargs):
+            titles.extend(ax.get_title() for ax in fig.axes)
+            return original(fig, *args, **kwargs)
+        plt.Figure.savefig = keep_titles
+        try:
+            FigureMaker(Results.load(self.root), tempfile.mkdtemp(dir=self.tmp)).follow_paths()
+        finally:
+            plt.Figure.savefig = original
+        self.assertEqual(titles, ["careful: 0 of 2 seeds touch something", "straight: 1 of 2 seeds touch something"])
+
+
 class SparseResults(unittest.TestCase):
     """Three variants, a single-variant case, null statistics, no metrics_info, an experiment without
     paper values, and a moving beacon (continuous true bearings) in the CSVs."""
