@@ -6,6 +6,7 @@ leash_add_library(experiments
     src/context.cc
     src/kind.cc
     src/params_io.cc
+    src/process.cc
     src/results_store.cc
     src/runner.cc
     src/scene_experiment.cc

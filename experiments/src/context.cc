@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <thread>
+#include <vector>
+
+#include "leash/experiments/process.h"
 
 #ifndef LEASH_SOURCE_DIR
 #define LEASH_SOURCE_DIR "."
@@ -24,13 +26,17 @@
 namespace leash::experiments {
 namespace {
 
-std::string runCommand(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  std::array<char, 256> buf{};
-  while (fgets(buf.data(), static_cast<int>(buf.size()), p)) out += buf.data();
-  pclose(p);
+/// stdout of git with `args` in the source tree, without the trailing newline; empty if git is missing
+/// or fails (a source tree that is not a checkout).
+std::string git(const std::vector<std::string>& args) {
+  std::vector<std::string> argv{"git", "-C", sourceDir()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ProcessOptions options;
+  options.capture_stdout = true;
+  options.discard_stderr = true;
+  const ProcessResult r = runProcess(argv, options);
+  if (!r.ok()) return "";
+  std::string out = r.output;
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
@@ -69,11 +75,10 @@ std::string sourceDir() { return LEASH_SOURCE_DIR; }
 
 RunContext currentContext(const std::string& command_line, const std::string& shard) {
   RunContext c;
-  const std::string git = "git -C '" + sourceDir() + "' ";
-  c.git_sha = runCommand(git + "rev-parse HEAD 2>/dev/null");
+  c.git_sha = git({"rev-parse", "HEAD"});
   if (c.git_sha.empty()) {
     c.git_sha = LEASH_CONFIGURE_GIT_SHA;
-  } else if (!runCommand(git + "status --porcelain --untracked-files=no 2>/dev/null").empty()) {
+  } else if (!git({"status", "--porcelain", "--untracked-files=no"}).empty()) {
     c.git_sha += "-dirty";
   }
   c.build_type = LEASH_BUILD_TYPE;
