@@ -1,4 +1,6 @@
 // YAML -> Params reading: every bad-input message, exactly.
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "leash/experiments/params_io.h"
@@ -123,6 +125,20 @@ TEST(ParamsIo, OutOfRangeNamesLineFieldAndValue) {
             "spec.yaml:5: scenario.walls[1].distance_m: expected a number > 0, got -2");
   EXPECT_EQ(readError("scenario:\n  path: x\n  walls: [{}, {}, {}, {}]\n"),
             "spec.yaml:3: scenario.walls: at most 3 walls, got 4");
+}
+
+// No field takes an infinity, bounded above or not (it would overflow whatever multiplies it).
+TEST(ParamsIo, InfinitiesAreOutOfRange) {
+  EXPECT_EQ(readError("scenario:\n  path: x\n  walls:\n    - distance_m: .inf\n"),
+            "spec.yaml:4: scenario.walls[0].distance_m: expected a number > 0, got inf");
+  EXPECT_EQ(readError(kGood, {"scenario.walls[0].distance_m=+.inf"}),
+            "--set scenario.walls[0].distance_m: expected a number > 0, got inf");
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(params::any().admits(inf));
+  EXPECT_FALSE(params::any().admits(-inf));
+  EXPECT_FALSE(params::atMost(5).admits(-inf));
+  EXPECT_TRUE(params::any().admits(1e300));
+  EXPECT_EQ(params::any().describe(false), "a finite number");
 }
 
 TEST(ParamsIo, MissingRequiredField) {

@@ -7,7 +7,7 @@
 namespace leash::params {
 
 bool FieldOpts::admits(double x) const {
-  if (std::isnan(x)) return false;
+  if (!std::isfinite(x)) return false;
   if (min_inclusive ? x < min : x <= min) return false;
   if (max_inclusive ? x > max : x >= max) return false;
   return true;

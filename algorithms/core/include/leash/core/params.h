@@ -49,7 +49,7 @@ struct FieldOpts {
     o.required = true;
     return o;
   }
-  /// True if `x` satisfies the numeric bounds.
+  /// True if `x` is finite and satisfies the numeric bounds (no field takes NaN or an infinity).
   bool admits(double x) const;
   /// The bounds in words, e.g. "a number in [0, 1]", "an integer > 0"; `integral` picks the noun.
   std::string describe(bool integral) const;
