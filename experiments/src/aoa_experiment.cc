@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 
 #include "leash/aoa/estimator.h"
 #include "leash/baselines/aoa/classic_estimators.h"
@@ -139,11 +140,17 @@ class AoaKind final : public ExperimentKind {
       const recorded::SigmfAoaReader reader(resolveSpecPath(origins, "source.path", p.source.path));
       setup = setupOf(reader.info());
     }
-    try {
-      (void)estimatorRegistry().make(p.estimator, setup);
-    } catch (const ParamError& e) {
-      const ParamError full = e.prefixed("estimator");
-      throw InputError(formatError(origins.locate(full.field()), full.field(), full.message()));
+    // Building the estimator (its bias table) takes tens of ms, and a sweep has the same estimator on
+    // the same sensor in most cases: each distinct pair is built once per kind object.
+    const std::string checked = toJson(p.estimator).dump() + setupKey(setup);
+    if (checked_estimators_.count(checked) == 0) {
+      try {
+        (void)estimatorRegistry().make(p.estimator, setup);
+      } catch (const ParamError& e) {
+        const ParamError full = e.prefixed("estimator");
+        throw InputError(formatError(origins.locate(full.field()), full.field(), full.message()));
+      }
+      checked_estimators_.insert(checked);
     }
     return toJson(p);
   }
@@ -175,8 +182,24 @@ class AoaKind final : public ExperimentKind {
     s.carrier_frequency_hz = sim.carrierFrequencyHz();
     return s;
   }
+  /// Everything of `s` the estimator's construction depends on, as text.
+  static std::string setupKey(const aoa::SensorSetup& s) {
+    nlohmann::json elements = nlohmann::json::array();
+    for (const auto& e : s.geometry.p_AE) elements.push_back({e.x(), e.y(), e.z()});
+    return nlohmann::json{{"p_AE", elements},
+                          {"reference_element", s.geometry.reference_element},
+                          {"slot_samples", s.schedule.slot_samples},
+                          {"settle_samples", s.schedule.settle_samples},
+                          {"sequence", s.schedule.sequence},
+                          {"schedule_reference", s.schedule.reference_element},
+                          {"first_slot_start", s.schedule.first_slot_start},
+                          {"carrier_frequency_hz", s.carrier_frequency_hz}}
+        .dump();
+  }
   MetricValues runSim(const AoaExperimentParams& p, const RunRequest& req) const;
   MetricValues runRecorded(const AoaExperimentParams& p, const RunRequest& req) const;
+  /// (estimator params, setupKey) pairs whose estimator validate() has built without an error.
+  mutable std::set<std::string> checked_estimators_;
 };
 
 MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req) const {

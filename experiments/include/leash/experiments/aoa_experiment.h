@@ -8,6 +8,7 @@
 /// circular median filter (reset at each new position) and are pooled over all bearings. With a
 /// recording, each capture segment is one position and `spatial:emitter_bearing` is the truth.
 
+#include <cmath>
 #include <string>
 
 #include "leash/aoa/estimator.h"
@@ -73,6 +74,14 @@ struct AoaProtocolParams {
   void validate() const;
 };
 
+/// Most AoA cycles one run simulates: beacon positions x floor(duration_s x rate_hz). A run of 1e7
+/// cycles takes about an hour; beyond it a spec is a typo (duration_s: 1e300), not an experiment.
+inline constexpr double kMaxAoaCyclesPerRun = 1e7;
+/// Most beacon positions of a protocol (bearing_step_deg down to 0.01 deg over the full circle).
+inline constexpr double kMaxAoaPositions = 36000;
+/// Most points of the noise-free bias-floor sweep (bias_floor_step_deg down to 0.001 deg).
+inline constexpr double kMaxAoaBiasFloorPoints = 360000;
+
 /// All sections of an `aoa` spec.
 struct AoaExperimentParams {
   AoaSourceParams source;
@@ -87,7 +96,28 @@ struct AoaExperimentParams {
     v.field("estimator", estimator, "the AoA estimator and its parameters");
     v.field("protocol", protocol, "beacon positions, durations, rates and scoring");
   }
-  void validate() const { params::checkFields(*this); }
+  /// Field bounds, then the size of a run: at most kMaxAoaPositions positions, kMaxAoaCyclesPerRun
+  /// cycles and kMaxAoaBiasFloorPoints bias-floor points (ParamError on the protocol field).
+  void validate() const {
+    params::checkFields(*this);
+    const AoaProtocolParams& q = protocol;
+    const double positions = std::ceil((q.bearing_stop_deg - 1e-9 - q.bearing_start_deg) / q.bearing_step_deg);
+    if (positions > kMaxAoaPositions)
+      throw ParamError("protocol.bearing_step_deg",
+                       "expected at most " + params::formatNumber(kMaxAoaPositions) + " beacon positions, got " +
+                           params::formatNumber(positions) + " (bearing_step_deg " +
+                           params::formatNumber(q.bearing_step_deg) + ")");
+    const double per_position = std::floor(q.duration_s * q.rate_hz + 1e-9);
+    if (positions * per_position > kMaxAoaCyclesPerRun)
+      throw ParamError("protocol.duration_s",
+                       params::formatNumber(positions) + " positions x " + params::formatNumber(per_position) +
+                           " cycles each (duration_s x rate_hz) is more than " +
+                           params::formatNumber(kMaxAoaCyclesPerRun) + " AoA cycles, the limit for one run");
+    if (q.bias_floor_step_deg > 0 && 360.0 / q.bias_floor_step_deg > kMaxAoaBiasFloorPoints)
+      throw ParamError("protocol.bias_floor_step_deg",
+                       "expected 0 (off) or a step of at least " + params::formatNumber(360.0 / kMaxAoaBiasFloorPoints) +
+                           " deg, got " + params::formatNumber(q.bias_floor_step_deg));
+  }
 };
 
 }  // namespace leash::experiments
