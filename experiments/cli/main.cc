@@ -1,11 +1,11 @@
-// The `leash` command line: run, validate, list, report, record, import-ros1 (DESIGN.md "Command line").
-// Exit codes: 0 success, 1 some runs failed (results still written), 2 bad input or usage.
+// The `leash` command line: run, validate, list, report, record, import-ros1 (README "Command line").
+// Exit codes (README "Exit codes"): 0 success; 1 done, but part of it failed (runs of a sweep, the scene
+// picture of a recording); 2 bad input or usage; 3 internal error.
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -18,6 +18,7 @@
 #include "leash/core/error.h"
 #include "leash/experiments/context.h"
 #include "leash/experiments/kind.h"
+#include "leash/experiments/process.h"
 #include "leash/experiments/runner.h"
 #include "leash/experiments/spec.h"
 #include "leash/metrics/registry.h"
@@ -25,8 +26,33 @@
 #include "leash/recorded/ros1_import.h"
 
 namespace ex = leash::experiments;
+namespace fs = std::filesystem;
 
 namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitPartlyFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternalError = 3;
+
+/// Names of the shipped scenes (experiments/specs/scenes/*.yaml of the source tree), sorted.
+std::vector<std::string> shippedScenes() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(ex::sourceDir() + "/experiments/specs/scenes", ec), end; !ec && it != end;
+       it.increment(ec))
+    if (it->path().extension() == ".yaml") out.push_back(it->path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string joinNames(const std::vector<std::string>& names, std::size_t at_most = 0) {
+  std::string s;
+  const std::size_t n = at_most == 0 ? names.size() : std::min(at_most, names.size());
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + names[i];
+  if (n < names.size()) s += ", ... (" + std::to_string(names.size() - n) + " more)";
+  return s;
+}
 
 std::string joinArgs(int argc, char** argv) {
   std::string s;
@@ -60,8 +86,8 @@ int listCommand(const std::string& fields_of) {
   std::printf("\nAoA estimators (spec `estimator.type:`):\n");
   for (const auto& n : est.names()) std::printf("  %-20s %s\n", n.c_str(), est.description(n).c_str());
   std::printf("\nScenarios: the RF scene of `kind: aoa` is the `scenario:` section (see --fields aoa).\n");
-  std::printf("Scenes (`kind: scene`, reusable with `scene_file:`): experiments/specs/scenes/obstacle_course.yaml, "
-              "door.yaml, leader_selection.yaml, indoor_passersby.yaml, crowd_ethucy.yaml (see --fields scene).\n");
+  std::printf("Scenes (`kind: scene`, reusable with `scene_file:`) in experiments/specs/scenes/: %s (see --fields scene).\n",
+              joinNames(shippedScenes()).c_str());
   const auto reg = leash::metrics::defaultRegistry();
   std::printf("\nMetrics (name, unit, better, aggregation over seeds, meaning):\n");
   for (const auto& m : reg.all())
@@ -70,50 +96,67 @@ int listCommand(const std::string& fields_of) {
   return 0;
 }
 
+/// `leash report DIR`: runs reports/report.py on DIR. Its exit code 2 (bad input, its message printed)
+/// is leash's 2; any other failure of the script is an internal error.
 int reportCommand(const std::string& dir) {
-  if (!std::filesystem::exists(dir + "/summary.json"))
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw leash::InputError(dir + ": not a results folder (no such folder)");
+  if (!fs::exists(fs::path(dir) / "summary.json", ec))
     throw leash::InputError(dir + ": not a complete results folder (no summary.json)");
-  const char* py_env = std::getenv("LEASH_PYTHON");
-  const std::string python = py_env ? py_env : "/usr/bin/python3";
   const std::string script = ex::sourceDir() + "/reports/report.py";
-  if (!std::filesystem::exists(script)) throw leash::InputError(script + ": report script not found");
-  const std::string cmd = "'" + python + "' '" + script + "' '" + dir + "'";
+  if (!fs::exists(script, ec)) throw std::runtime_error(script + ": report script not found");
   std::fflush(stdout);
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    std::fprintf(stderr, "leash: report generation failed (%s exited with %d)\n", script.c_str(), rc);
-    return 1;
-  }
-  return 0;
+  const ex::ProcessResult r = ex::runProcess({ex::pythonInterpreter(), script, "--", dir});
+  if (!r.started)
+    throw leash::InputError("cannot run the report: " + ex::pythonInterpreter() + " " + r.describe() +
+                            " (set LEASH_PYTHON to a Python 3 with numpy and matplotlib)");
+  if (r.ok()) return kExitOk;
+  if (r.signal == 0 && r.exit_code == kExitBadInput) return kExitBadInput;
+  throw std::runtime_error(ex::pythonInterpreter() + " " + script + " " + r.describe());
 }
 
+/// `leash record`: every case of the spec (or only `only_case`), with its first variant and first seed.
 int recordCommand(const std::string& spec_file, const std::vector<std::string>& sets, const std::string& out_dir,
                   const std::string& only_case) {
   const ex::KindRegistry kinds = ex::KindRegistry::builtin();
   const ex::Spec spec = ex::loadSpec(spec_file, sets);
   const auto cases = ex::validateSpec(spec, kinds);
   const ex::ExperimentKind& kind = kinds.get(spec.kind, spec.origins.locate("kind"));
-  int written = 0;
-  std::vector<std::string> done;
+  if (!only_case.empty() &&
+      std::none_of(cases.begin(), cases.end(), [&](const ex::ValidatedCase& vc) { return vc.case_name == only_case; })) {
+    std::vector<std::string> names;
+    for (const auto& c : spec.cases) names.push_back(c.name);
+    const std::string near = ex::closestMatch(only_case, names);
+    throw leash::InputError("--case " + only_case + ": no such case in " + spec_file +
+                            (near.empty() ? "" : "; did you mean " + near + "?") + " (cases: " + joinNames(names, 20) +
+                            ")");
+  }
+  ex::prepareWritableFolder(out_dir, "--out");
+  int code = kExitOk;
+  std::size_t last_case = spec.cases.size();
   for (const auto& vc : cases) {
-    if (!only_case.empty() && vc.resolved.case_name != only_case) continue;
-    if (std::find(done.begin(), done.end(), vc.resolved.case_name) != done.end()) continue;  // first variant only
-    done.push_back(vc.resolved.case_name);
+    if (!only_case.empty() && vc.case_name != only_case) continue;
+    if (vc.case_index == last_case) continue;  // the first variant only
+    last_case = vc.case_index;
+    const ex::ResolvedCase rc = ex::resolveCase(spec, vc.case_index, vc.variant);
     ex::RunRequest req;
     req.experiment = spec.experiment;
-    req.case_name = vc.resolved.case_name;
-    req.variant = vc.resolved.variant;
+    req.case_name = rc.case_name;
+    req.variant = rc.variant;
     req.seed = spec.seeds.start;
-    req.body = vc.resolved.body;
-    req.origins = vc.resolved.origins;
+    req.body = rc.body;
+    req.origins = rc.origins;
     req.run_dir = out_dir;
-    kind.record(req, out_dir);
+    try {
+      kind.record(req, out_dir);
+    } catch (const ex::IncompleteOutput& e) {
+      std::fprintf(stderr, "leash: %s\n", e.what());
+      code = kExitPartlyFailed;
+    }
     std::printf("leash: recorded case %s (seed %lld) into %s\n", req.case_name.c_str(),
                 static_cast<long long>(req.seed), out_dir.c_str());
-    ++written;
   }
-  if (written == 0) throw leash::InputError("--case " + only_case + ": no such case in " + spec_file);
-  return 0;
+  return code;
 }
 
 /// `leash import-ros1 BAG --out DIR [--set option=value]...`: the options are Ros1ImportOptions' fields,
@@ -143,9 +186,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "leash " LEASH_VERSION);
 
-  std::string spec_file, out_dir, seeds, shard, report_dir, fields_of, only_case;
+  std::string spec_file, out_dir, seeds, shard, report_dir, fields_of, only_case, jobs;
   std::vector<std::string> sets;
-  int jobs = 0;
   bool no_progress = false;
 
   CLI::App* run = app.add_subcommand("run", "run a spec's sweep and write a results folder");
@@ -153,7 +195,8 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "results folder (default results/<experiment>)");
   run->add_option("--set", sets, "override a spec field: dotted.path=value (repeatable)");
   run->add_option("--seeds", seeds, "N seeds, or START:COUNT");
-  run->add_option("--jobs", jobs, "worker processes at once (default: all cores)")->check(CLI::NonNegativeNumber);
+  run->add_option("--jobs", jobs, "worker processes at once, 1 to " + std::to_string(ex::kMaxJobs) +
+                                      " (default: one per online core)");
   run->add_option("--shard", shard, "run only shard K of N: K/N");
   run->add_flag("--no-progress", no_progress, "no progress bar even on a terminal");
 
@@ -183,18 +226,33 @@ int main(int argc, char** argv) {
                           "import option: laser_scan_topic=, point_cloud_topic=, odometry_topic= (topic, empty = auto, "
                           "none = skip), step_ns=, lidar_mount.z_m=..., name= (repeatable)");
 
+  // A first argument that is no option and no command: name the commands (CLI11 would only say that
+  // a subcommand is required).
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) commands.push_back(sub->get_name());
+  if (argc < 2 || (argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end())) {
+    if (argc < 2) {
+      std::fprintf(stderr, "leash: a command is required: %s (leash --help)\n", joinNames(commands).c_str());
+    } else {
+      const std::string near = ex::closestMatch(argv[1], commands);
+      std::fprintf(stderr, "leash: unknown command '%s'%s; the commands are %s (leash --help)\n", argv[1],
+                   near.empty() ? "" : ("; did you mean " + near + "?").c_str(), joinNames(commands).c_str());
+    }
+    return kExitBadInput;
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    return rc == 0 ? kExitOk : kExitBadInput;
   }
 
   try {
     if (*run) {
       ex::RunOptions opt;
       opt.out_dir = out_dir;
-      opt.jobs = jobs;
+      if (!jobs.empty()) opt.jobs = ex::parseJobs(jobs);
       opt.command_line = joinArgs(argc, argv);
       opt.progress = no_progress ? 0 : -1;
       if (!shard.empty()) ex::parseShard(shard, opt.shard_index, opt.shard_count);
@@ -204,9 +262,9 @@ int main(int argc, char** argv) {
     if (*validate) {
       const ex::Spec spec = ex::loadSpec(spec_file, sets);
       const auto cases = ex::validateSpec(spec, ex::KindRegistry::builtin());
-      std::printf("%s: valid (%zu cases x variants, %d seeds from %lld)\n", spec_file.c_str(), cases.size(),
-                  spec.seeds.count, static_cast<long long>(spec.seeds.start));
-      return 0;
+      std::printf("%s: valid (%zu cases x variants, %lld seeds from %lld)\n", spec_file.c_str(), cases.size(),
+                  static_cast<long long>(spec.seeds.count), static_cast<long long>(spec.seeds.start));
+      return kExitOk;
     }
     if (*list) return listCommand(fields_of);
     if (*report) return reportCommand(report_dir);
@@ -214,10 +272,10 @@ int main(int argc, char** argv) {
     if (*import_ros1) return importRos1Command(bag_path, import_sets, out_dir);
   } catch (const leash::InputError& e) {
     std::fprintf(stderr, "leash: %s\n", e.what());
-    return 2;
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "leash: internal error: %s\n", e.what());
-    return 3;
+    return kExitInternalError;
   }
-  return 0;
+  return kExitOk;
 }

@@ -42,16 +42,18 @@ void indexNode(const YAML::Node& node, const std::string& path, std::map<std::st
 }  // namespace
 
 void Origins::indexLines(const YAML::Node& root) {
-  lines_.clear();
-  indexNode(root, "", lines_);
+  auto lines = std::make_shared<std::map<std::string, int>>();
+  indexNode(root, "", *lines);
+  lines_ = std::move(lines);
 }
 
 std::string Origins::locate(const std::string& dotted_path) const {
   if (const std::string* label = longestPrefix(labels_, dotted_path)) return *label;
+  if (!lines_) return file_;
   std::string key = dotted_path;
   while (!key.empty()) {
-    auto it = lines_.find(key);
-    if (it != lines_.end()) return file_ + ":" + std::to_string(it->second);
+    auto it = lines_->find(key);
+    if (it != lines_->end()) return file_ + ":" + std::to_string(it->second);
     const auto cut = key.find_last_of(".[");
     if (cut == std::string::npos) break;
     key = key.substr(0, cut);
@@ -83,18 +85,23 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }
 
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+  // Beyond this length a name is no typo of a field name (and the edit distance would cost |a| x |b|).
+  constexpr std::size_t kMaxWord = 64;
+  if (word.size() > kMaxWord) return "";
+  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
   std::string best;
   std::size_t best_d = std::numeric_limits<std::size_t>::max();
   for (const auto& c : candidates) {
-    std::size_t d = editDistance(word, c);
+    std::size_t d = 0;
     // a prefix ("snr" of "snr_db") is a plausible typo even when the edit distance is large
-    if (c.rfind(word, 0) == 0 || word.rfind(c, 0) == 0) d = std::min<std::size_t>(d, 1);
+    if (c.rfind(word, 0) == 0 || word.rfind(c, 0) == 0) d = c == word ? 0 : 1;
+    else if (std::max(c.size(), word.size()) - std::min(c.size(), word.size()) > limit) continue;
+    else d = editDistance(word, c);
     if (d < best_d) {
       best_d = d;
       best = c;
     }
   }
-  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
   return best_d <= limit ? best : "";
 }
 

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,10 +35,18 @@ namespace {
 constexpr int kSchemaVersion = 1;
 
 struct Job {
-  std::size_t index = 0;
+  std::size_t index = 0;  ///< position in the unsharded sweep (pair * seeds + seed offset)
+  std::size_t pair = 0;   ///< index into the validated cases
   const ValidatedCase* vc = nullptr;
   std::int64_t seed = 0;
   std::string run_dir;
+};
+
+/// A job being executed: when it started and its typed configuration (for results.sqlite).
+struct Running {
+  Job job;
+  std::string started_at;
+  std::string params_json;
 };
 
 struct Finished {
@@ -99,14 +109,14 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
 void injectFault(const Job& job) {
   const char* spec = std::getenv("LEASH_FAULT_INJECT");
   if (!spec) return;
-  const std::string id = job.vc->resolved.case_name + "/" + job.vc->resolved.variant + "/" + std::to_string(job.seed);
+  const std::string id = job.vc->case_name + "/" + job.vc->variant + "/" + std::to_string(job.seed);
   const std::string s = spec;
   if (s == id) throw std::runtime_error("fault injected by LEASH_FAULT_INJECT=" + s);
   if (s == id + ":crash") std::abort();
 }
 
 // Executes one job in the current (child) process and writes run.json; never returns.
-[[noreturn]] void workerMain(const Job& job, const Spec& spec, const ExperimentKind& kind) {
+[[noreturn]] void workerMain(const Job& job, const Spec& spec, const ExperimentKind& kind, const ResolvedCase& rc) {
   const std::string log = job.run_dir + "/log.txt";
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd >= 0) {
@@ -120,11 +130,11 @@ void injectFault(const Job& job) {
     injectFault(job);
     RunRequest req;
     req.experiment = spec.experiment;
-    req.case_name = job.vc->resolved.case_name;
-    req.variant = job.vc->resolved.variant;
+    req.case_name = rc.case_name;
+    req.variant = rc.variant;
     req.seed = job.seed;
-    req.body = job.vc->resolved.body;
-    req.origins = job.vc->resolved.origins;
+    req.body = rc.body;
+    req.origins = rc.origins;
     req.run_dir = job.run_dir;
     const MetricValues metrics = kind.run(req);
     result["status"] = "ok";
@@ -151,13 +161,14 @@ void injectFault(const Job& job) {
   _exit(0);
 }
 
-StoredRun collect(const Job& job, int wait_status, const std::string& started_at) {
+StoredRun collect(const Running& r, int wait_status) {
+  const Job& job = r.job;
   StoredRun run;
-  run.case_name = job.vc->resolved.case_name;
-  run.variant = job.vc->resolved.variant;
+  run.case_name = job.vc->case_name;
+  run.variant = job.vc->variant;
   run.seed = job.seed;
-  run.params_json = job.vc->typed_params.dump();
-  run.started_at = started_at;
+  run.params_json = r.params_json;
+  run.started_at = r.started_at;
   run.run_dir = job.run_dir;
   std::ifstream in(job.run_dir + "/run.json");
   nlohmann::json j;
@@ -199,19 +210,71 @@ nlohmann::json statsJson(const metrics::SeedStats& s) {
 }
 
 void prepareOutDir(const std::string& dir) {
-  if (fs::exists(dir)) {
-    if (!fs::is_directory(dir)) throw InputError(dir + ": output path exists and is not a folder");
-    const bool looks_like_results = fs::exists(fs::path(dir) / "summary.json") ||
-                                    fs::exists(fs::path(dir) / "results.sqlite") || fs::exists(fs::path(dir) / "runs");
-    if (!looks_like_results && !fs::is_empty(dir))
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": exists and is not a folder");
+    const bool looks_like_results = fs::exists(fs::path(dir) / "summary.json", ec) ||
+                                    fs::exists(fs::path(dir) / "results.sqlite", ec) ||
+                                    fs::exists(fs::path(dir) / "runs", ec);
+    if (!looks_like_results && !fs::is_empty(dir, ec))
       throw InputError(dir + ": output folder is not empty and holds no leash results; choose another --out");
     // summary.json goes first, so an interrupted re-run never looks complete.
-    for (const char* name : {"summary.json", "results.sqlite", "results.sqlite-wal", "results.sqlite-shm"})
-      fs::remove(fs::path(dir) / name);
-    fs::remove_all(fs::path(dir) / "runs");
-    fs::remove_all(fs::path(dir) / "report");
+    for (const char* name : {"summary.json", "results.sqlite", "results.sqlite-wal", "results.sqlite-shm", "runs", "report"}) {
+      fs::remove_all(fs::path(dir) / name, ec);
+      if (ec) throw InputError("--out " + dir + ": cannot remove the old " + name + ": " + ec.message());
+    }
   }
-  fs::create_directories(dir);
+  prepareWritableFolder(dir, "--out");
+}
+
+/// Top-level names of the kind's sections (its fields without a '.' or '[').
+std::vector<std::string> kindSections(const ExperimentKind& kind) {
+  std::vector<std::string> out;
+  for (const auto& f : kind.fields())
+    if (f.path.find_first_of(".[") == std::string::npos) out.push_back(f.path);
+  return out;
+}
+
+/// An unknown top-level field of the spec, or of an override, suggests the closest framework key or
+/// kind section (`seed` -> `seeds`); a case or variant cannot set a framework key.
+void checkTopLevelFields(const Spec& spec, const ExperimentKind& kind) {
+  const std::vector<std::string> sections = kindSections(kind);
+  std::vector<std::string> all = frameworkKeys();
+  all.insert(all.end(), sections.begin(), sections.end());
+  auto has = [](const std::vector<std::string>& v, const std::string& x) {
+    return std::find(v.begin(), v.end(), x) != v.end();
+  };
+  auto check = [&](const std::string& key, const std::string& location, bool override) {
+    if (has(sections, key)) return;
+    std::string list;
+    for (const auto& a : (override ? sections : all)) list += (list.empty() ? "" : ", ") + a;
+    if (override && has(frameworkKeys(), key))
+      throw InputError(formatError(location, key, "a case or variant sets only the kind's sections (" + list + ")"));
+    std::string msg = "unknown field";
+    const std::string near = closestMatch(key, all);
+    msg += near.empty() ? "; valid fields here: " + list : "; did you mean " + near + "?";
+    throw InputError(formatError(location, key, msg));
+  };
+  for (const auto& kv : spec.body) check(kv.first.Scalar(), spec.origins.locate(kv.first.Scalar()), false);
+  auto topOf = [](const Override& o) { return o.path.substr(0, o.path.find_first_of(".[")); };
+  for (const auto& o : spec.cli_sets) check(topOf(o), o.origin, false);
+  for (const auto& v : spec.variants)
+    for (const auto& o : v.set) check(topOf(o), o.origin, true);
+  for (const auto& c : spec.cases)
+    for (const auto& o : c.set) check(topOf(o), o.origin, true);
+}
+
+std::string caseSuffix(const Spec& spec, const std::string& case_name, const std::string& variant) {
+  const bool implicit = spec.cases.size() == 1 && case_name == "default" && variant == "default";
+  return implicit ? "" : " (case " + case_name + ", variant " + variant + ")";
+}
+
+/// The resolved case of `vc` and its typed configuration as compact JSON.
+std::pair<ResolvedCase, std::string> resolveValidated(const Spec& spec, const ExperimentKind& kind,
+                                                      const ValidatedCase& vc) {
+  ResolvedCase rc = resolveCase(spec, vc.case_index, vc.variant);
+  std::string params = kind.validate(rc.body, rc.origins).dump();
+  return {std::move(rc), std::move(params)};
 }
 
 }  // namespace
@@ -220,7 +283,35 @@ std::string safeName(const std::string& s) {
   std::string out = s;
   for (char& c : out)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
-  return out.empty() ? "_" : out;
+  if (out.empty() || out == "." || out == "..") out = "_" + out;
+  return out;
+}
+
+void prepareWritableFolder(const std::string& dir, const std::string& option) {
+  const std::string what = option.empty() ? dir : option + " " + dir;
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) throw InputError(what + ": exists and is not a folder");
+  } else {
+    fs::create_directories(dir, ec);
+    if (ec) throw InputError(what + ": cannot create the folder: " + ec.message());
+  }
+  std::string probe = (fs::path(dir) / ".leash_write_check_XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) throw InputError(what + ": cannot write into the folder: " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+int parseJobs(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 4 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const int jobs = digits ? std::stoi(text) : 0;
+  if (jobs < 1 || jobs > kMaxJobs)
+    throw InputError("--jobs " + text + ": expected an integer in [1, " + std::to_string(kMaxJobs) +
+                     "] (worker processes at once; without --jobs: one per online core)");
+  return jobs;
 }
 
 void parseShard(const std::string& text, int& index, int& count) {
@@ -241,18 +332,19 @@ void parseShard(const std::string& text, int& index, int& count) {
 
 std::vector<ValidatedCase> validateSpec(const Spec& spec, const KindRegistry& kinds) {
   const ExperimentKind& kind = kinds.get(spec.kind, spec.origins.locate("kind"));
+  checkTopLevelFields(spec, kind);
   std::vector<ValidatedCase> out;
-  for (auto& rc : resolveCases(spec)) {
-    ValidatedCase vc;
-    try {
-      vc.typed_params = kind.validate(rc.body, rc.origins);
-    } catch (const InputError& e) {
-      const bool implicit = rc.case_name == "default" && rc.variant == "default";
-      throw InputError(std::string(e.what()) +
-                       (implicit ? "" : " (case " + rc.case_name + ", variant " + rc.variant + ")"));
+  out.reserve(spec.casePairs());
+  for (std::size_t i = 0; i < spec.cases.size(); ++i) {
+    for (const auto& variant : spec.cases[i].variants) {
+      try {
+        ResolvedCase rc = resolveCase(spec, i, variant);
+        (void)kind.validate(rc.body, rc.origins);
+        out.push_back({i, rc.case_name, rc.variant, std::move(rc.params)});
+      } catch (const InputError& e) {
+        throw InputError(std::string(e.what()) + caseSuffix(spec, spec.cases[i].name, variant));
+      }
     }
-    vc.resolved = std::move(rc);
-    out.push_back(std::move(vc));
   }
   return out;
 }
@@ -271,24 +363,24 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
   // Expand and shard.
   std::vector<Job> jobs;
   std::size_t index = 0;
-  for (const auto& vc : cases) {
-    for (int s = 0; s < spec.seeds.count; ++s, ++index) {
-      if (static_cast<int>(index % options.shard_count) != options.shard_index - 1) continue;
+  for (std::size_t pair = 0; pair < cases.size(); ++pair) {
+    const ValidatedCase& vc = cases[pair];
+    for (std::int64_t s = 0; s < spec.seeds.count; ++s, ++index) {
+      if (index % static_cast<std::size_t>(options.shard_count) != static_cast<std::size_t>(options.shard_index - 1))
+        continue;
       Job j;
       j.index = index;
+      j.pair = pair;
       j.vc = &vc;
       j.seed = spec.seeds.start + s;
-      j.run_dir = dir + "/runs/" + safeName(vc.resolved.case_name) + "/" + safeName(vc.resolved.variant) + "/" +
-                  std::to_string(j.seed);
+      j.run_dir = dir + "/runs/" + safeName(vc.case_name) + "/" + safeName(vc.variant) + "/" + std::to_string(j.seed);
       jobs.push_back(j);
     }
   }
 
   prepareOutDir(dir);
   const nlohmann::json resolved_spec = yamlToJson(spec.root);
-  {
-    std::ofstream(dir + "/spec.resolved.json") << resolved_spec.dump(2) << "\n";
-  }
+  writeFileAtomic(dir + "/spec.resolved.json", resolved_spec.dump(2) + "\n");
   ResultsStore store(dir + "/results.sqlite");
   std::map<std::string, std::string> ctx;
   const nlohmann::json cj = context.toJson();
@@ -298,37 +390,53 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
   ctx["schema_version"] = std::to_string(kSchemaVersion);
   store.setContext(ctx);
 
-  const int max_jobs = options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const int max_jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const bool bar = options.progress == 1 || (options.progress == -1 && isatty(STDERR_FILENO));
   Progress progress(jobs.size(), bar);
-  std::map<pid_t, std::pair<Job, std::string>> running;
+  std::map<pid_t, Running> running;
   std::vector<Finished> finished;
+  finished.reserve(jobs.size());
   std::size_t next = 0, failed = 0;
-  std::fflush(stdout);
-  std::fflush(stderr);
-  progress.update(0, 0, 0);
-  while (next < jobs.size() || !running.empty()) {
+  // The case being started: resolved once for all its seeds (jobs are in case order).
+  const ValidatedCase* current = nullptr;
+  std::pair<ResolvedCase, std::string> resolved;
+  auto launch = [&] {
     while (next < jobs.size() && static_cast<int>(running.size()) < max_jobs) {
       const Job& job = jobs[next++];
+      if (job.vc != current) {
+        resolved = resolveValidated(spec, kind, *job.vc);
+        current = job.vc;
+      }
       fs::create_directories(job.run_dir);
-      const std::string started = isoTimeNow();
+      Running r{job, isoTimeNow(), resolved.second};
       std::fflush(stdout);
       std::fflush(stderr);
       const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("fork failed");
-      if (pid == 0) workerMain(job, spec, kind);
-      running.emplace(pid, std::make_pair(job, started));
+      if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+      if (pid == 0) workerMain(job, spec, kind, resolved.first);
+      running.emplace(pid, std::move(r));
     }
+  };
+  std::fflush(stdout);
+  std::fflush(stderr);
+  launch();
+  progress.update(0, 0, running.size());
+  while (!running.empty()) {
     int status = 0;
     const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) break;
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("waitpid failed: ") + std::strerror(errno));
+    }
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    Finished f{it->second.first, collect(it->second.first, status, it->second.second)};
+    Finished f{it->second.job, collect(it->second, status)};
     running.erase(it);
     if (f.run.status != "ok") ++failed;
     store.addRun(f.run);
+    f.run.params_json = std::string();  // stored; the summary needs only the metrics
     finished.push_back(std::move(f));
+    launch();  // before the update, so that it counts the workers that run from now on
     progress.update(finished.size(), failed, running.size());
   }
 
@@ -342,15 +450,16 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
   summary["cases"] = nlohmann::json::array();
   nlohmann::json info = nlohmann::json::object();
   std::set<std::string> unregistered;
-  for (const auto& vc : cases) {
-    std::vector<const Finished*> runs;
-    for (const auto& f : finished)
-      if (f.job.vc == &vc) runs.push_back(&f);
+  std::vector<std::vector<const Finished*>> runs_of(cases.size());
+  for (const auto& f : finished) runs_of[f.job.pair].push_back(&f);
+  for (std::size_t pair = 0; pair < cases.size(); ++pair) {
+    const ValidatedCase& vc = cases[pair];
+    const std::vector<const Finished*>& runs = runs_of[pair];
     if (runs.empty()) continue;  // not in this shard
     nlohmann::json c;
-    c["case"] = vc.resolved.case_name;
-    c["variant"] = vc.resolved.variant;
-    c["params"] = vc.resolved.params;
+    c["case"] = vc.case_name;
+    c["variant"] = vc.variant;
+    c["params"] = vc.params;
     c["seeds"] = static_cast<int>(runs.size());
     nlohmann::json seeds = nlohmann::json::array();
     int failed_runs = 0;

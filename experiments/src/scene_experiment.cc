@@ -293,10 +293,10 @@ void SceneKind::record(const RunRequest& req, const std::string& out_dir) const 
   }
   if (p.output.picture) {
     const std::string script = std::string(LEASH_SOURCE_DIR) + "/reports/scene_figure.py";
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "' --out '" + dir + "/scene.png'";
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0)
-      std::fprintf(stderr, "leash: warning: the scene picture was not drawn (%s exited with %d)\n", script.c_str(), rc);
+    const ProcessResult r = runProcess({pythonInterpreter(), script, "--out", dir + "/scene.png", "--", dir});
+    if (!r.ok())
+      throw IncompleteOutput(dir + ": the episode is written but the scene picture was not drawn (" +
+                             pythonInterpreter() + " " + script + " " + r.describe() + ")");
   }
 }
 

@@ -1,5 +1,5 @@
 leash_add_test(test_experiments
-  SOURCES test_params_io.cc test_spec.cc test_cli.cc test_scene.cc test_process.cc
+  SOURCES test_params_io.cc test_spec.cc test_cli.cc test_scene.cc test_process.cc test_runner.cc
   DEPS leash::experiments leash::sim leash::recorded)
 add_dependencies(test_experiments leash)
 target_compile_definitions(test_experiments PRIVATE LEASH_EXE="$<TARGET_FILE:leash>")

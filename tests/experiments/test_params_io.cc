@@ -1,5 +1,7 @@
 // YAML -> Params reading: every bad-input message, exactly.
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -177,11 +179,36 @@ TEST(ParamsIo, SetArgumentSyntax) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "--set scenario.path.x: cannot set a field inside 'scenario.path', which is not a map");
   }
+  // Malformed paths: each part is a name with at most one index [i], i a non-negative integer.
+  for (const auto& [arg, msg] : std::vector<std::pair<std::string, std::string>>{
+           {"scenario.walls[x]=1", "--set scenario.walls[x]: 'walls[x]': a list index is a non-negative integer in brackets, e.g. walls[0]"},
+           {"scenario.walls[-1]=1", "--set scenario.walls[-1]: 'walls[-1]': a list index is a non-negative integer in brackets, e.g. walls[0]"},
+           {"scenario.walls[]=1", "--set scenario.walls[]: 'walls[]': a list index is a non-negative integer in brackets, e.g. walls[0]"},
+           {"scenario.walls[0=1", "--set scenario.walls[0: 'walls[0': a list index is a non-negative integer in brackets, e.g. walls[0]"},
+           {"scenario.walls[0][1]=1", "--set scenario.walls[0][1]: 'walls[0][1]': a list index is a non-negative integer in brackets, e.g. walls[0]"},
+           {"scenario.walls[99999999999]=1", "--set scenario.walls[99999999999]: 'walls[99999999999]': a list index is a non-negative integer in brackets, e.g. walls[0]"},
+           {"scenario..noise=1", "--set scenario..noise: expected field names joined by '.', each with at most one list index, e.g. scenario.walls[0].distance_m"},
+           {"scenario.=1", "--set scenario.: expected field names joined by '.', each with at most one list index, e.g. scenario.walls[0].distance_m"},
+           {"[0]=1", "--set [0]: expected field names joined by '.', each with at most one list index, e.g. scenario.walls[0].distance_m"},
+       }) {
+    try {
+      parseSetArgument(arg);
+      ADD_FAILURE() << arg;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.what(), msg);
+    }
+  }
+  try {
+    applyOverride(doc, parseSetArgument("scenario.noise[0]=1"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "--set scenario.noise[0]: 'scenario.noise' has no element 0 (it is not a list)");
+  }
   try {
     applyOverride(doc, parseSetArgument("scenario.walls[3].distance_m=1"));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "--set scenario.walls[3].distance_m: 'scenario.walls' has no element 3");
+    EXPECT_STREQ(e.what(), "--set scenario.walls[3].distance_m: 'scenario.walls' has no element 3 (it has 1)");
   }
 }
 

@@ -1,10 +1,6 @@
 // The `scene` kind end to end: `leash record` writes an episode that RecordedEpisode replays frame
 // for frame identical to the simulation, the same seed gives the same episode, `scene_file` merging,
 // and the exact messages of a scene spec's errors.
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "leash/core/error.h"
+#include "leash/experiments/process.h"
 #include "leash/experiments/scene_experiment.h"
 #include "leash/recorded/episode.h"
 #include "leash/sim/scene_simulator.h"
@@ -30,15 +27,16 @@ struct Result {
   std::string out;
 };
 
+// Runs the leash executable with `args` split at spaces (the arguments here hold none).
 Result leashCli(const std::string& args) {
-  const std::string cmd = std::string(LEASH_EXE) + " " + args + " 2>&1";
-  Result r{0, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  std::vector<std::string> argv{LEASH_EXE};
+  std::istringstream in(args);
+  for (std::string a; in >> a;) argv.push_back(a);
+  ProcessOptions o;
+  o.capture_stdout = true;
+  o.merge_stderr = true;
+  const ProcessResult r = runProcess(argv, o);
+  return {r.started && r.signal == 0 ? r.exit_code : -1, r.output};
 }
 
 fs::path tempDir(const std::string& name) {

@@ -1,4 +1,5 @@
 // Spec loading: framework keys, variants, cases, sweeps, seeds, and their error messages.
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,6 +30,14 @@ class SpecTest : public ::testing::Test {
       const auto pos = msg.find(path_);
       if (pos == 0) msg.replace(0, path_.size(), "SPEC");
       return msg;
+    }
+    return "";
+  }
+  std::string parseError(const std::string& text) {
+    try {
+      parseSpec(text, "SPEC", {});
+    } catch (const InputError& e) {
+      return e.what();
     }
     return "";
   }
@@ -83,7 +92,7 @@ TEST_F(SpecTest, SeedsOverride) {
 TEST_F(SpecTest, FrameworkErrors) {
   EXPECT_EQ(loadError("kind: aoa\n"), "SPEC: experiment: required field missing");
   EXPECT_EQ(loadError("experiment: x\nkind: aoa\nseeds: {start: 1, count: 0}\n"),
-            "SPEC:3: seeds.count: expected an integer >= 1, got 0");
+            "SPEC:3: seeds.count: expected an integer in [1, 1000000], got 0");
   EXPECT_EQ(loadError("experiment: x\nkind: aoa\nseeds: {start: 1, cont: 2}\n"),
             "SPEC:3: seeds.cont: unknown field; did you mean seeds.count?");
   EXPECT_EQ(loadError("experiment: x\nkind: aoa\nvariants:\n  a: {}\ncases:\n  c: {variants: [aa]}\n"),
@@ -96,6 +105,96 @@ TEST_F(SpecTest, FrameworkErrors) {
   EXPECT_EQ(loadError("- a\n- b\n"), "SPEC: expected a YAML map at the top level (experiment:, kind:, ...)");
   EXPECT_EQ(loadError(kSpec, {"cases.one.set.x=1"}),
             "--set cases.one.set.x: variants and cases cannot be overridden from the command line");
+}
+
+TEST_F(SpecTest, SeedsStayInRange) {
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nseeds: {start: 1, count: 1000000000000}\n"),
+            "SPEC:3: seeds.count: expected an integer in [1, 1000000], got 1000000000000");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nseeds: {start: 1, count: 99999999999999999999}\n"),
+            "SPEC:3: seeds.count: expected an integer in [1, 1000000], got 99999999999999999999");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nseeds: {start: -1, count: 2}\n"),
+            "SPEC:3: seeds.start: expected an integer >= 0, got -1");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nseeds: {start: 9223372036854775807, count: 2}\n"),
+            "SPEC:3: seeds: the last seed, start + count - 1, must be <= 9223372036854775807");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nseeds: {start: 1.5, count: 2}\n"),
+            "SPEC:3: seeds.start: expected an integer, got '1.5'");
+  const Spec last = loadSpec(write("experiment: x\nkind: aoa\nseeds: {start: 9223372036854775806, count: 2}\n"), {});
+  EXPECT_EQ(last.seeds.start + (last.seeds.count - 1), INT64_MAX);
+  EXPECT_EQ(loadError(kSpec, {}, "9223372036854775807:2"),
+            "--seeds 9223372036854775807:2: the last seed, START + COUNT - 1, must be <= 9223372036854775807");
+  EXPECT_EQ(loadError(kSpec, {}, "2000000"), "--seeds 2000000: at most 1000000 seeds, got 2000000");
+  EXPECT_EQ(loadError(kSpec, {}, "-3:2"), "--seeds -3:2: expected N or START:COUNT (integers, COUNT >= 1)");
+  EXPECT_EQ(loadError(kSpec, {}, "99999999999999999999"),
+            "--seeds 99999999999999999999: expected N or START:COUNT (integers, COUNT >= 1)");
+  // 5 (case, variant) pairs x 200001 seeds
+  EXPECT_EQ(loadError(kSpec, {}, "200001"), "SPEC: 5 (case, variant) pairs x 200001 seeds is more than 1000000 runs, the limit for a spec");
+}
+
+// Case names (and their folder names under runs/) are unique: two cases would write the same runs.
+TEST_F(SpecTest, CaseAndVariantNamesAreDistinct) {
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\ncases:\n  s: {sweep: {path: a.b, values: [1, 2, 1]}}\n"),
+            "SPEC:4: cases.s.sweep.values[2]: case name 's_1' is already used by cases.s.sweep.values[0] (line 4); "
+            "case names must be distinct");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\ncases:\n  a b: {}\n  a_b: {}\n"),
+            "SPEC:5: cases.a_b: case name 'a_b' gives the results folder name 'a_b', as 'a b' of cases.a b (line 4) "
+            "does; case names must differ after characters outside [A-Za-z0-9._-] become '_'");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\ncases:\n  s_2: {}\n  s: {sweep: {path: a.b, values: [1, 2]}}\n"),
+            "SPEC:5: cases.s.sweep.values[1]: case name 's_2' is already used by cases.s_2 (line 4); case names must be "
+            "distinct");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nvariants:\n  v: {}\n  v: {}\n"),
+            "SPEC:5: variants.v: variant name 'v' is already used by variants.v (line 4); variant names must be distinct");
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nvariants:\n  v: {}\ncases:\n  c: {variants: [v, v]}\n"),
+            "SPEC:6: cases.c.variants: variant 'v' is listed twice");
+  // List and map values are named by their index.
+  const Spec s = loadSpec(write("experiment: x\nkind: aoa\ncases:\n  w: {sweep: {path: a, values: [[1], {b: 2}, 3]}}\n"), {});
+  ASSERT_EQ(s.cases.size(), 3u);
+  EXPECT_EQ(s.cases[0].name, "w_v0");
+  EXPECT_EQ(s.cases[1].name, "w_v1");
+  EXPECT_EQ(s.cases[2].name, "w_3");
+}
+
+// Limits: file size, nodes with aliases expanded, (case, variant) pairs, resolved nodes. Each is
+// found before anything is expanded.
+TEST_F(SpecTest, LimitsOfTheSpecLayer) {
+  // 9 x 9 x ... aliases: 9^7 = 4.8 million nodes once expanded, from 500 bytes
+  std::string bomb = "experiment: x\nkind: aoa\nl0: &l0 [a, a, a, a, a, a, a, a, a]\n";
+  for (int i = 1; i < 7; ++i) {
+    const std::string p = "*l" + std::to_string(i - 1);
+    bomb += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [" + p;
+    for (int k = 1; k < 9; ++k) bomb += ", " + p;
+    bomb += "]\n";
+  }
+  EXPECT_EQ(loadError(bomb), "SPEC: more than 500000 YAML nodes with its aliases expanded, the limit for a spec");
+  EXPECT_EQ(loadError(kSpec, {"scenario.x=[&a [1, 1, 1, 1, 1, 1, 1, 1], &b [*a, *a, *a, *a, *a, *a, *a, *a], "
+                              "&c [*b, *b, *b, *b, *b, *b, *b, *b], &d [*c, *c, *c, *c, *c, *c, *c, *c], "
+                              "&e [*d, *d, *d, *d, *d, *d, *d, *d], &f [*e, *e, *e, *e, *e, *e, *e, *e], "
+                              "&g [*f, *f, *f, *f, *f, *f, *f, *f]]"}),
+            "--set scenario.x: more than 500000 YAML nodes with its aliases expanded, the limit for a spec");
+  EXPECT_EQ(parseError(std::string(kMaxSpecBytes + 1, '#')),
+            "SPEC: larger than 1048576 bytes, the limit for a spec file");
+  std::string sweep = "experiment: x\nkind: aoa\ncases:\n  s:\n    sweep:\n      path: a\n      values: [0";
+  for (int i = 1; i <= 100000; ++i) sweep += "," + std::to_string(i);
+  EXPECT_EQ(loadError(sweep + "]\n"),
+            "SPEC:7: cases.s.sweep.values: more than 100000 (case, variant) pairs, the limit for a spec (split the "
+            "sweep into several specs)");
+  // 50000 cases x (a 400-node body + the swept value)
+  std::string wide = "experiment: x\nkind: aoa\nscenario: {walls: [0";
+  for (int i = 1; i < 400; ++i) wide += ",0";
+  wide += "]}\ncases:\n  s:\n    sweep:\n      path: a\n      values: [0";
+  for (int i = 1; i < 50000; ++i) wide += "," + std::to_string(i);
+  EXPECT_EQ(loadError(wide + "]\n"),
+            "SPEC: resolving every case takes more than 20000000 YAML nodes (50000 (case, variant) pairs x about 406 "
+            "nodes of the kind's sections and overrides each), the limit for a spec");
+}
+
+TEST_F(SpecTest, AFolderIsNotASpec) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  try {
+    loadSpec(dir, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory, not a spec file (YAML)");
+  }
 }
 
 TEST_F(SpecTest, YamlSyntaxErrorHasLineAndColumn) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,16 @@
 #include <yaml-cpp/yaml.h>
 
 #include "leash/experiments/params_io.h"
+#include "leash/experiments/process.h"
 
 namespace leash::experiments {
+
+/// Thrown by ExperimentKind::record when the recording is written but an optional part of the output
+/// (e.g. the scene picture) is not; `leash record` reports it and exits with code 1.
+class IncompleteOutput : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Everything one run needs.
 struct RunRequest {
@@ -31,7 +40,8 @@ struct RunRequest {
 /// The named metric values of one run (metrics that are undefined for the run are absent).
 using MetricValues = std::map<std::string, double>;
 
-/// One experiment kind. Implementations are stateless; `run` executes in a worker process.
+/// One experiment kind. Implementations keep no state that changes a result (validate() may remember
+/// which expensive checks passed); `run` executes in a worker process.
 class ExperimentKind {
  public:
   virtual ~ExperimentKind() = default;
@@ -45,7 +55,8 @@ class ExperimentKind {
   /// Executes one run and returns its metrics. Any exception marks the run failed.
   virtual MetricValues run(const RunRequest& request) const = 0;
   /// Writes what the run's sources produce in the recorded formats into `out_dir` (`leash record`).
-  /// The default throws InputError ("kind X cannot record").
+  /// Throws IncompleteOutput if the recording is written but an optional extra is not. The default
+  /// throws InputError ("kind X cannot record").
   virtual void record(const RunRequest& request, const std::string& out_dir) const;
   /// Every field of the kind's sections, for `leash list --fields KIND` and docs.
   virtual std::vector<FieldDoc> fields() const = 0;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@ class Origins {
   void assign(const std::string& dotted_path, const std::string& label);
   /// Records the line of every node of `root` (the spec document as parsed from `file`), keyed by
   /// dotted path; cloned or overridden nodes lose their YAML marks, so locations come from here.
+  /// Copies of this Origins share the index (resolving a case copies the labels only). The caller
+  /// bounds `root` (every node is visited as often as aliases reach it).
   void indexLines(const YAML::Node& root);
   /// The location to report for `dotted_path`: the override label of the longest matching prefix if
   /// any, otherwise `file:line` of the longest prefix present in the parsed file, otherwise the file.
@@ -44,7 +47,7 @@ class Origins {
  private:
   std::string file_;
   std::map<std::string, std::string> labels_;
-  std::map<std::string, int> lines_;
+  std::shared_ptr<const std::map<std::string, int>> lines_;
 };
 
 /// Formats an error at `location` for `field`: "loc: field: message", or "--set field: message".

@@ -8,8 +8,12 @@
 /// runs and a crashing run cannot take the sweep down; it is recorded as failed with its error. The
 /// same spec and seeds give identical metrics whatever `jobs` is (runtime metrics aside).
 
+#include <cstddef>
 #include <iosfwd>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "leash/experiments/kind.h"
 #include "leash/experiments/spec.h"
@@ -19,30 +23,49 @@ namespace leash::experiments {
 /// Options of `leash run`.
 struct RunOptions {
   std::string out_dir;        ///< results folder; empty: results/<experiment>
-  int jobs = 0;               ///< worker processes at once; 0: all online cores
+  int jobs = 0;               ///< worker processes at once, in [1, kMaxJobs]; 0: one per online core
   int shard_index = 1;        ///< K of --shard K/N (1-based)
   int shard_count = 1;        ///< N of --shard K/N
   std::string command_line;   ///< for the context
   int progress = -1;          ///< 1: progress bar, 0: none, -1: when stderr is a terminal
 };
 
+/// Most worker processes `leash run --jobs` starts at once.
+inline constexpr int kMaxJobs = 1024;
+
 /// Parses "K/N" (1 <= K <= N); throws InputError("--shard X: expected K/N with 1 <= K <= N").
 void parseShard(const std::string& text, int& index, int& count);
 
-/// Validates every (case, variant) of `spec` with its kind; returns the resolved cases with their
-/// typed params (JSON). Throws InputError on the first invalid one.
+/// Parses the value of --jobs: an integer in [1, kMaxJobs]; throws InputError naming the option.
+int parseJobs(const std::string& text);
+
+/// One validated (case, variant) of a spec. Its body is not kept (a sweep of many cases would hold
+/// every body at once): resolveCase(spec, case_index, variant) gives it again.
 struct ValidatedCase {
-  ResolvedCase resolved;
-  nlohmann::json typed_params;
+  std::size_t case_index = 0;  ///< into Spec::cases
+  std::string case_name;
+  std::string variant;
+  nlohmann::json params;       ///< the dotted paths the case, the variant and --set set (ResolvedCase::params)
 };
+
+/// Validates every (case, variant) of `spec` with its kind, one at a time (time and memory linear in
+/// the number of cases): unknown top-level fields first (with the closest framework key or kind
+/// section), then each resolved body. Throws InputError on the first invalid one, naming the case and
+/// variant unless the spec has neither.
 std::vector<ValidatedCase> validateSpec(const Spec& spec, const KindRegistry& kinds);
+
+/// Checks that `dir` is, or can be created as, a folder this process can write into, creating it.
+/// Throws InputError "OPTION DIR: ..." (e.g. `--out x: exists and is not a folder`, `...: cannot create
+/// the folder: Permission denied`, `...: cannot write into the folder: Read-only file system`).
+void prepareWritableFolder(const std::string& dir, const std::string& option);
 
 /// Runs the sweep. Prints progress to stderr and the summary path to `out`. Returns the exit code:
 /// 0 all runs succeeded, 1 some failed (all recorded). Throws InputError for bad input (before any
-/// results folder is created).
+/// results folder is created, or for an output folder that cannot be written).
 int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& options, std::ostream& out);
 
-/// The folder name of a case / variant / seed inside runs/ (characters outside [A-Za-z0-9._-] -> '_').
+/// The folder name of a case / variant / seed inside runs/: characters outside [A-Za-z0-9._-] become
+/// '_', and "", "." and ".." become "_", "_." and "_.." (a name never leaves its parent folder).
 std::string safeName(const std::string& s);
 
 }  // namespace leash::experiments
