@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -545,6 +546,27 @@ TEST(Cli, ReportExitCodes) {
   r = leash({"report", (results / "nothing").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: " + (results / "nothing").string() + ": not a results folder (no such folder)\n");
+}
+
+// The README's exit-code table lists exactly the codes main returns and the tests above check:
+// 0 (ValidateAcceptsTheFixture), 1 (FailedAndCrashedRuns..., LeashPython...), 2, 3 (ReportExitCodes).
+TEST(Cli, ReadmeHasOneTableOfTheExitCodes) {
+  std::istringstream readme(readText(source("README.md")));
+  std::vector<std::string> codes;
+  int tables = 0;
+  bool in_table = false;
+  for (std::string line; std::getline(readme, line);) {
+    if (line == "| exit code | meaning |") {
+      ++tables;
+      in_table = true;
+    } else if (in_table && line.rfind("| ", 0) == 0 && line.rfind("|---", 0) != 0) {
+      codes.push_back(line.substr(2, line.find(" |", 2) - 2));
+    } else if (line.rfind("|---", 0) != 0) {
+      in_table = false;
+    }
+  }
+  EXPECT_EQ(tables, 1);
+  EXPECT_EQ(codes, (std::vector<std::string>{"0", "1", "2", "3"}));
 }
 
 }  // namespace
