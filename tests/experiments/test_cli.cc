@@ -279,11 +279,11 @@ TEST(Cli, OutputFoldersThatCannotBeWritten) {
 TEST(Cli, OutputFolderWithoutPermissionOrOnAReadOnlyFileSystem) {
   const fs::path dir = tempDir("readonly");
   fs::create_directories(dir);
-  fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                           fs::perms::others_read | fs::perms::others_exec);
+  const auto rx = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                  fs::perms::others_exec;
   const std::string out = (dir / "out").string();
   const std::string spec = writeSpec("ro.yaml", readText(kTiny));
-  fs::permissions(fs::path(spec).parent_path(), fs::perms::all);
+  for (const fs::path& p : {dir, dir.parent_path(), fs::path(spec).parent_path()}) fs::permissions(p, rx);
   fs::permissions(spec, fs::perms::owner_read | fs::perms::owner_write | fs::perms::others_read);
   bool tested = false;
   if (geteuid() == 0 && fs::exists("/usr/bin/setpriv")) {
