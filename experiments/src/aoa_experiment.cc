@@ -142,7 +142,8 @@ class AoaKind final : public ExperimentKind {
     }
     // Building the estimator (its bias table) takes tens of ms, and a sweep has the same estimator on
     // the same sensor in most cases: each distinct pair is built once per kind object.
-    const std::string checked = toJson(p.estimator).dump() + setupKey(setup);
+    const std::string checked =
+        toJson(p.estimator).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + setupKey(setup);
     if (checked_estimators_.count(checked) == 0) {
       try {
         (void)estimatorRegistry().make(p.estimator, setup);

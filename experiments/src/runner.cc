@@ -54,6 +54,12 @@ struct Finished {
   StoredRun run;
 };
 
+/// `j` as text. Paths and messages are bytes, not always UTF-8 (a folder named "x\xff"): invalid
+/// UTF-8 becomes U+FFFD instead of an exception.
+std::string dumpJson(const nlohmann::json& j, int indent = -1) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 std::string fmtDuration(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
   const long t = std::lround(s);
@@ -152,7 +158,7 @@ void injectFault(const Job& job) {
   result["cpu_s"] = sw.elapsedCpuS();
   result["wall_s"] = sw.elapsedWallS();
   try {
-    writeFileAtomic(job.run_dir + "/run.json", result.dump(2));
+    writeFileAtomic(job.run_dir + "/run.json", dumpJson(result, 2));
   } catch (...) {
     _exit(3);
   }
@@ -273,7 +279,7 @@ std::string caseSuffix(const Spec& spec, const std::string& case_name, const std
 std::pair<ResolvedCase, std::string> resolveValidated(const Spec& spec, const ExperimentKind& kind,
                                                       const ValidatedCase& vc) {
   ResolvedCase rc = resolveCase(spec, vc.case_index, vc.variant);
-  std::string params = kind.validate(rc.body, rc.origins).dump();
+  std::string params = dumpJson(kind.validate(rc.body, rc.origins));
   return {std::move(rc), std::move(params)};
 }
 
@@ -380,13 +386,13 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
 
   prepareOutDir(dir);
   const nlohmann::json resolved_spec = yamlToJson(spec.root);
-  writeFileAtomic(dir + "/spec.resolved.json", resolved_spec.dump(2) + "\n");
+  writeFileAtomic(dir + "/spec.resolved.json", dumpJson(resolved_spec, 2) + "\n");
   ResultsStore store(dir + "/results.sqlite");
   std::map<std::string, std::string> ctx;
   const nlohmann::json cj = context.toJson();
-  for (auto it = cj.begin(); it != cj.end(); ++it) ctx[it.key()] = it->is_string() ? it->get<std::string>() : it->dump();
+  for (auto it = cj.begin(); it != cj.end(); ++it) ctx[it.key()] = it->is_string() ? it->get<std::string>() : dumpJson(*it);
   ctx["experiment"] = spec.experiment;
-  ctx["spec_json"] = resolved_spec.dump();
+  ctx["spec_json"] = dumpJson(resolved_spec);
   ctx["schema_version"] = std::to_string(kSchemaVersion);
   store.setContext(ctx);
 
@@ -494,7 +500,7 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
                         (*it)["runtime"].get<bool>());
   summary["metrics_info"] = info;
   for (const auto& name : unregistered) std::fprintf(stderr, "leash: warning: metric %s is not registered\n", name.c_str());
-  writeFileAtomic(dir + "/summary.json", summary.dump(2) + "\n");
+  writeFileAtomic(dir + "/summary.json", dumpJson(summary, 2) + "\n");
 
   out << "leash: " << finished.size() << " runs, " << failed << " failed; summary: " << dir << "/summary.json\n";
   if (failed > 0) {

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,33 @@ std::string formatSweepName(const std::string& pattern, const YAML::Node& value,
   if (pos == std::string::npos) return out + "_" + text;
   out.replace(pos, 7, text);
   return out;
+}
+
+/// Offset of the first byte of `s` that is not part of well-formed UTF-8 (no overlong forms,
+/// surrogates or code points above U+10FFFF), or npos.
+std::size_t firstInvalidUtf8(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    std::size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // range of the second byte
+    if (b < 0x80) len = 1;
+    else if (b >= 0xC2 && b <= 0xDF) len = 2;
+    else if (b == 0xE0) len = 3, lo = 0xA0;
+    else if (b == 0xED) len = 3, hi = 0x9F;
+    else if (b >= 0xE1 && b <= 0xEF) len = 3;
+    else if (b == 0xF0) len = 4, lo = 0x90;
+    else if (b >= 0xF1 && b <= 0xF3) len = 4;
+    else if (b == 0xF4) len = 4, hi = 0x8F;
+    else return i;
+    if (i + len > s.size()) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (c < lo || c > hi) : (c < 0x80 || c > 0xBF)) return i;
+    }
+    i += len;
+  }
+  return std::string::npos;
 }
 
 /// A decimal integer without sign, spaces or overflow.
@@ -225,6 +253,8 @@ Override parseSetArgument(const std::string& text) {
   o.path = text.substr(0, eq);
   if (o.path.empty()) throw InputError("--set " + text + ": empty field path before '='");
   o.origin = "--set";
+  if (firstInvalidUtf8(text) != std::string::npos)
+    throw InputError("--set " + o.path + ": not valid UTF-8; a --set argument is UTF-8 text");
   splitPath(o.path, o.origin);
   const std::string value = text.substr(eq + 1);
   try {
@@ -315,6 +345,15 @@ Spec parseSpec(const std::string& text, const std::string& file, const std::vect
   spec.dir = slash == std::string::npos ? "." : file.substr(0, slash);
   if (text.size() > kMaxSpecBytes)
     throw InputError(file + ": larger than " + std::to_string(kMaxSpecBytes) + " bytes, the limit for a spec file");
+  if (const std::size_t bad = firstInvalidUtf8(text); bad != std::string::npos) {
+    const std::size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const std::size_t column = bad - (line_start == std::string::npos || bad == 0 ? 0 : line_start + 1) + 1;
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n');
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
+    throw InputError(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": not valid UTF-8 (byte " +
+                     byte + "); a spec is UTF-8 text");
+  }
   YAML::Node doc;
   try {
     doc = YAML::Load(text);

@@ -320,6 +320,15 @@ TEST(Cli, OutputFolderWithoutPermissionOrOnAReadOnlyFileSystem) {
   if (!tested) GTEST_SKIP() << "neither setpriv (as root) nor unshare -m is permitted here";
 }
 
+// Folder names are bytes: one that is not UTF-8 still gets its results (the JSON files carry U+FFFD
+// for the byte; it was "internal error: [json.exception.type_error.316]" after every run had finished).
+TEST(Cli, AResultsFolderNameThatIsNotUtf8) {
+  const fs::path out = tempDir("latin1_\xff");
+  const Result r = leash(concat({"run", miniSpec(), "--out", out.string()}, kQuick));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(readJson(out / "summary.json")["cases"].size(), 1u);
+}
+
 TEST(Cli, SameMetricsWhateverJobs) {
   const fs::path a = tempDir("jobs1"), b = tempDir("jobs2");
   Result r = leash({"run", kTiny, "--out", a.string(), "--jobs", "1"});

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -185,6 +186,22 @@ TEST_F(SpecTest, LimitsOfTheSpecLayer) {
   EXPECT_EQ(loadError(wide + "]\n"),
             "SPEC: resolving every case takes more than 20000000 YAML nodes (50000 (case, variant) pairs x about 406 "
             "nodes of the kind's sections and overrides each), the limit for a spec");
+}
+
+// A spec and a --set argument are UTF-8 text (they end up in JSON); the fuzzer's input had an
+// estimator.type of 0xE8 bytes, which ended in "internal error: [json.exception.type_error.316]".
+TEST_F(SpecTest, InvalidUtf8IsBadInput) {
+  EXPECT_EQ(loadError("experiment: x\nkind: aoa\nestimator: {type: plain\xe8\xe8}\n"),
+            "SPEC:3:24: not valid UTF-8 (byte 0xE8); a spec is UTF-8 text");
+  EXPECT_EQ(loadError("\xff"), "SPEC:1:1: not valid UTF-8 (byte 0xFF); a spec is UTF-8 text");
+  EXPECT_EQ(loadError("a: \xed\xa0\x80\n"), "SPEC:1:4: not valid UTF-8 (byte 0xED); a spec is UTF-8 text");  // a surrogate
+  EXPECT_EQ(loadError("a: \xc0\xaf\n"), "SPEC:1:4: not valid UTF-8 (byte 0xC0); a spec is UTF-8 text");  // overlong
+  EXPECT_EQ(loadError("experiment: na\xc3\xafve \xe7\xb5\x90\xe6\x9e\x9c \xf0\x9f\x90\x95\nkind: aoa\n"), "");
+  EXPECT_EQ(loadError(kSpec, {"estimator.type=plain\xe8"}), "--set estimator.type: not valid UTF-8; a --set argument is UTF-8 text");
+  std::ifstream in(std::string(LEASH_SOURCE_DIR) + "/tests/experiments/fixtures/fuzz_spec_invalid_utf8.yaml", std::ios::binary);
+  std::stringstream found;
+  found << in.rdbuf();
+  EXPECT_EQ(loadError(found.str()), "SPEC:8:44: not valid UTF-8 (byte 0xE8); a spec is UTF-8 text");
 }
 
 TEST_F(SpecTest, AFolderIsNotASpec) {
