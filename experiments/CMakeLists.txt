@@ -11,6 +11,7 @@ leash_add_library(experiments
     src/kind.cc
     src/observers.cc
     src/params_io.cc
+    src/process.cc
     src/results_store.cc
     src/runner.cc
     src/scene_experiment.cc
