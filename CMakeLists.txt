@@ -8,6 +8,10 @@ option(LEASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(LEASH_BUILD_TESTS "Build the GoogleTest suites under tests/" ON)
 option(LEASH_BUILD_BENCH "Build the Google Benchmark programs under bench/" ON)
 option(LEASH_WERROR "Treat compiler warnings as errors" OFF)
+# The real recordings and reproducers some tests read (../shared, beside the clone); a clone elsewhere
+# points this at the folder holding datasets/ and reproducers/.
+set(LEASH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder of the shared real datasets (datasets/), read by tests; absent: those tests skip")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

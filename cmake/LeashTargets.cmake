@@ -32,7 +32,8 @@ function(leash_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    LEASH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    LEASH_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    LEASH_SHARED_DIR="${LEASH_SHARED_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   leash_target_properties(${name})
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

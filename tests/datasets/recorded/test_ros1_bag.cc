@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kBag =
-    std::string(LEASH_SOURCE_DIR) + "/../shared/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
+    std::string(LEASH_SHARED_DIR) + "/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
 
 // GTEST_SKIP only leaves the function it is written in, so the check must stand in each test body.
 #define LEASH_REQUIRE_REAL_BAG()                                                            \

@@ -30,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kBag =
-    std::string(LEASH_SOURCE_DIR) + "/../shared/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
+    std::string(LEASH_SHARED_DIR) + "/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
 
 class Ros1ImportTest : public ::testing::Test {
  protected:
