@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -43,7 +44,26 @@ std::string trimmed(const std::string& s) {
 struct LastRow {
   std::int64_t frame;
   std::size_t line;
+  TimeNs t_ns;  // simulated time if the row was kept, else 0 (only compared between kept rows)
+  bool kept;
 };
+
+/// Tolerance of the end-of-file check [s]: file times are products like 3 * 0.4 = 1.2000000000000002,
+/// and a window ending at the printed 1.2 must not count as running past them.
+constexpr double kEndToleranceS = 1e-6;
+
+/// A time in messages with 15 significant digits (1.2000000000000002 reads 1.2; below 1e9 s the
+/// rounding is under kEndToleranceS, so a printed end time passes the end-of-file check).
+std::string seconds(double t_s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", t_s);
+  return buf;
+}
+
+std::string windowText(const EthUcyParams& p) {
+  return "[" + seconds(p.time_window_start_s) +
+         (p.time_window_end_s < 0.0 ? " s, end of file]" : ", " + seconds(p.time_window_end_s) + "] s");
+}
 
 }  // namespace
 
@@ -59,6 +79,7 @@ std::vector<PersonTrack> readEthUcy(const std::string& path, const EthUcyParams&
   std::string line;
   std::size_t line_no = 0;
   std::size_t rows = 0;
+  double first_time_s = 0.0, last_time_s = 0.0;  // file-time range over all rows
   while (std::getline(in, line)) {
     ++line_no;
     const std::string text = trimmed(line);
@@ -82,7 +103,9 @@ std::vector<PersonTrack> readEthUcy(const std::string& path, const EthUcyParams&
     if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || std::fabs(v[0]) > 9e15 ||
         std::fabs(v[1]) > 2e9)
       throw InputError(where + "expected an integer frame and ped_id, got '" + text + "'");
-    ++rows;
+    if (std::fabs(v[2]) > kEthUcyMaxPositionM || std::fabs(v[3]) > kEthUcyMaxPositionM)
+      throw InputError(where + "position (" + params::formatNumber(v[2]) + ", " + params::formatNumber(v[3]) +
+                       ") is beyond 1e6 m of the file origin");
     const auto frame = static_cast<std::int64_t>(v[0]);
     const int id = static_cast<int>(v[1]);
     const auto prev = last.find(id);
@@ -90,23 +113,51 @@ std::vector<PersonTrack> readEthUcy(const std::string& path, const EthUcyParams&
       throw InputError(where + "person " + std::to_string(id) + " frame " + std::to_string(frame) +
                        " is not after its previous frame " + std::to_string(prev->second.frame) +
                        " (line " + std::to_string(prev->second.line) + ")");
-    last[id] = LastRow{frame, line_no};
 
     const double file_time_s =
         static_cast<double>(frame) / params.frame_step * params.frame_period_s;
-    if (file_time_s < params.time_window_start_s) continue;
-    if (params.time_window_end_s >= 0.0 && file_time_s > params.time_window_end_s) continue;
-    TrackPoint p;
-    p.frame = frame;
-    p.t_ns = secondsToNs(file_time_s - params.time_window_start_s + params.time_offset_s);
-    p.x_m = c * v[2] - s * v[3] + params.translation_x_m;
-    p.y_m = s * v[2] + c * v[3] + params.translation_y_m;
-    PersonTrack& track = tracks[id];
-    track.id = id;
-    track.points.push_back(p);
+    if (!(std::fabs(file_time_s) <= kEthUcyMaxTimeS))
+      throw InputError(where + "frame " + std::to_string(frame) + " is at file time " +
+                       seconds(file_time_s) +
+                       " s (frame / frame_step * frame_period_s), beyond the 1e9 s (about 31 years) a replay can "
+                       "place on the simulated clock");
+    first_time_s = rows == 0 ? file_time_s : std::min(first_time_s, file_time_s);
+    last_time_s = rows == 0 ? file_time_s : std::max(last_time_s, file_time_s);
+    ++rows;
+    LastRow row{frame, line_no, 0, false};
+    const bool inside = file_time_s >= params.time_window_start_s &&
+                        (params.time_window_end_s < 0.0 || file_time_s <= params.time_window_end_s);
+    if (inside) {
+      TrackPoint p;
+      p.frame = frame;
+      // |each term| <= 1e9 s, so the sum is exact to well below a nanosecond step and fits the clock.
+      p.t_ns = secondsToNs(file_time_s - params.time_window_start_s + params.time_offset_s);
+      if (prev != last.end() && prev->second.kept && p.t_ns <= prev->second.t_ns)
+        throw InputError(where + "person " + std::to_string(id) + " frame " + std::to_string(frame) +
+                         " lands on the same simulated nanosecond as its previous frame " +
+                         std::to_string(prev->second.frame) + " (line " + std::to_string(prev->second.line) +
+                         "): frame_period_s " + params::formatNumber(params.frame_period_s) + " is too small");
+      p.x_m = c * v[2] - s * v[3] + params.translation_x_m;
+      p.y_m = s * v[2] + c * v[3] + params.translation_y_m;
+      PersonTrack& track = tracks[id];
+      track.id = id;
+      track.points.push_back(p);
+      row.t_ns = p.t_ns;
+      row.kept = true;
+    }
+    last[id] = row;
   }
   if (in.bad()) throw InputError(path + ": cannot open ETH/UCY trajectory file");
   if (rows == 0) throw InputError(path + ": no trajectory rows");
+  const std::string span = "[" + seconds(first_time_s) + ", " + seconds(last_time_s) + "] s";
+  if (tracks.empty())
+    throw InputError(path + ": no row in the time window " + windowText(params) +
+                     " (file time = frame / frame_step * frame_period_s); the file's rows span file times " + span);
+  if (params.time_window_end_s > last_time_s + kEndToleranceS)
+    throw InputError(path + ": the time window " + windowText(params) +
+                     " runs past the end of the file, whose rows span file times " + span +
+                     "; set time_window_end_s to at most " + seconds(last_time_s) +
+                     ", or to -1 to replay to the end");
 
   std::vector<PersonTrack> out;
   out.reserve(tracks.size());
@@ -115,7 +166,10 @@ std::vector<PersonTrack> readEthUcy(const std::string& path, const EthUcyParams&
 }
 
 EthUcyReplay::EthUcyReplay(std::vector<PersonTrack> tracks, double max_gap_s)
-    : tracks_(std::move(tracks)), max_gap_ns_(max_gap_s < 0.0 ? -1 : secondsToNs(max_gap_s)) {
+    : tracks_(std::move(tracks)) {
+  if (!(max_gap_s <= kEthUcyMaxTimeS))
+    throw std::invalid_argument("EthUcyReplay: max_gap_s " + params::formatNumber(max_gap_s) + " is not <= 1e9 s");
+  max_gap_ns_ = max_gap_s < 0.0 ? -1 : secondsToNs(max_gap_s);
   std::sort(tracks_.begin(), tracks_.end(),
             [](const PersonTrack& a, const PersonTrack& b) { return a.id < b.id; });
   bool first = true;

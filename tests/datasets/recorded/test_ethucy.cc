@@ -222,9 +222,77 @@ TEST_F(EthUcyTest, ErrorsNameFileLineAndExpectation) {
   EXPECT_EQ(inputErrorOf([&] { readEthUcy(empty, params()); }), empty + ": no trajectory rows");
 }
 
+// The time window must hold rows, and may not end after the file does (a replay that silently thins
+// out to nobody). The messages name the window and the file's time range.
+TEST_F(EthUcyTest, EmptyWindowIsBadInputNamingWindowAndFileRange) {
+  EthUcyParams p = params();  // kSmall spans file times 0 - 1.2 s
+  p.time_window_start_s = 5.0;
+  const std::string path = write("a.txt", kSmall);
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(path, p); }),
+            path + ": no row in the time window [5 s, end of file] (file time = frame / frame_step * "
+                   "frame_period_s); the file's rows span file times [0, 1.2] s");
+  p.time_window_start_s = 0.45;  // between frames 10 (0.4 s) and 20 (0.8 s)
+  p.time_window_end_s = 0.5;
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(path, p); }),
+            path + ": no row in the time window [0.45, 0.5] s (file time = frame / frame_step * "
+                   "frame_period_s); the file's rows span file times [0, 1.2] s");
+}
+
+TEST_F(EthUcyTest, WindowRunningPastTheEndOfTheFileIsBadInput) {
+  EthUcyParams p = params();
+  p.time_window_start_s = 0.8;
+  p.time_window_end_s = 2.0;
+  const std::string path = write("a.txt", kSmall);
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(path, p); }),
+            path + ": the time window [0.8, 2] s runs past the end of the file, whose rows span file times "
+                   "[0, 1.2] s; set time_window_end_s to at most 1.2, or to -1 to replay to the end");
+  p.time_window_end_s = 1.2;  // the last row's time as printed (30 / 10 * 0.4 = 1.2000000000000002) is fine
+  EXPECT_EQ(readEthUcy(path, p).size(), 2u);
+  p.time_window_end_s = -1.0;
+  EXPECT_EQ(readEthUcy(path, p).size(), 2u);
+}
+
+// Times beyond the simulated clock: a row's file time, or the offset, past 1e9 s (the int64 ns clock
+// overflows at 9.2e9 s, and llround before it stops being exact). Found by fuzzing (reproducers
+// ethucy_far_future.txt, ethucy_fuzz_minimized.txt).
+TEST_F(EthUcyTest, TimesBeyondTheSimulatedClockAreBadInput) {
+  const std::string far = write("far.txt", "300000000000 1.0 1.0 1.0\n300000000010 1.0 2.0 2.0\n");
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(far, params()); }),
+            far + ":1: frame 300000000000 is at file time 12000000000 s (frame / frame_step * frame_period_s), "
+                  "beyond the 1e9 s (about 31 years) a replay can place on the simulated clock");
+  const std::string fuzz = write("fuzz.txt", "70\t36\t1\t5\n214748364780\t36\t8\t8");
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(fuzz, params()); }),
+            fuzz + ":2: frame 214748364780 is at file time 8589934591.2 s (frame / frame_step * frame_period_s), "
+                   "beyond the 1e9 s (about 31 years) a replay can place on the simulated clock");
+  EthUcyParams p = params();
+  p.time_offset_s = 1e10;
+  try {
+    readEthUcy(write("a.txt", kSmall), p);
+    FAIL() << "read with a time offset of 1e10 s";
+  } catch (const ParamError& e) {
+    EXPECT_STREQ(e.what(), "time_offset_s: expected a number in [-1e+09, 1e+09], got 1e+10");
+  }
+  p = params();
+  p.max_gap_s = 1e300;
+  EXPECT_THROW(p.validate(), ParamError);
+}
+
+TEST_F(EthUcyTest, FramesThatLandOnTheSameNanosecondAreBadInput) {
+  const std::string path = write("a.txt", "0 1.0 0 0\n1 1.0 1 0\n");
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(path, params(1e-12)); }),
+            path + ":2: person 1 frame 1 lands on the same simulated nanosecond as its previous frame 0 "
+                   "(line 1): frame_period_s 1e-12 is too small");
+}
+
+TEST_F(EthUcyTest, PositionsBeyondAMillionMetresAreBadInput) {
+  const std::string path = write("a.txt", "0 1.0 0 0\n10 1.0 1e300 0\n");
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(path, params()); }),
+            path + ":2: position (1e+300, 0) is beyond 1e6 m of the file origin");
+}
+
 // ---- the real files -------------------------------------------------------------------------------
 
-const std::string kEthUcyDir = std::string(LEASH_SOURCE_DIR) + "/../shared/datasets/ethucy";
+const std::string kEthUcyDir = std::string(LEASH_SHARED_DIR) + "/datasets/ethucy";
 
 struct RealFile {
   const char* name;

@@ -11,6 +11,12 @@
 /// Position: the file's (x, y) is rotated counter-clockwise by `rotation_deg` about the file origin,
 /// then translated by (translation_x_m, translation_y_m): p_W = R(rotation) * p_file + translation.
 ///
+/// Window: it must hold at least one row and must not end after the file's last row (a window past
+/// the end would replay a crowd that thins out to nobody without a word); a negative end replays to
+/// the end of the file. A window may start before the first row (people appear when their rows begin).
+/// Range: every row's file time and every replayed time lie within +-kEthUcyMaxTimeS (1e9 s, about 31
+/// years), so times stay exact on the int64 ns clock; positions within 1e6 m of the file origin.
+///
 /// The frame period is not stored in the files and differs between them (0.4 s per step for hotel,
 /// zara and univ; about 0.667 s for the resampled biwi_eth file), so it has no default: a Params with
 /// `frame_period_s` left at 0 does not validate.
@@ -24,6 +30,12 @@
 #include "leash/core/time.h"
 
 namespace leash::recorded {
+
+/// Largest |file time|, |time offset| and window bound a replay accepts [s] (the int64 ns clock ends
+/// at 9.2e9 s; the margin keeps sums of these times exact).
+inline constexpr double kEthUcyMaxTimeS = 1e9;
+/// Largest |x| and |y| of a row [m].
+inline constexpr double kEthUcyMaxPositionM = 1e6;
 
 /// How an ETH/UCY file is read and placed in the world.
 struct EthUcyParams {
@@ -47,19 +59,27 @@ struct EthUcyParams {
             "increment of the file's frame numbers per annotation step (10 in the ETH/UCY files)",
             params::atLeast(1));
     v.field("time_offset_s", time_offset_s,
-            "simulated time at which the window start (time_window_start_s) is replayed [s]");
+            "simulated time at which the window start (time_window_start_s) is replayed [s]",
+            params::inRange(-kEthUcyMaxTimeS, kEthUcyMaxTimeS));
     v.field("rotation_deg", rotation_deg,
-            "counter-clockwise rotation of the file's x/y axes into the world frame [deg]");
-    v.field("translation_x_m", translation_x_m, "world x of the file's origin, after rotation [m]");
-    v.field("translation_y_m", translation_y_m, "world y of the file's origin, after rotation [m]");
+            "counter-clockwise rotation of the file's x/y axes into the world frame [deg]",
+            params::inRange(-360.0, 360.0));
+    v.field("translation_x_m", translation_x_m, "world x of the file's origin, after rotation [m]",
+            params::inRange(-kEthUcyMaxPositionM, kEthUcyMaxPositionM));
+    v.field("translation_y_m", translation_y_m, "world y of the file's origin, after rotation [m]",
+            params::inRange(-kEthUcyMaxPositionM, kEthUcyMaxPositionM));
     v.field("time_window_start_s", time_window_start_s,
-            "rows with file time (frame / frame_step * frame_period_s) before this are dropped [s]",
-            params::atLeast(0.0));
+            "rows with file time (frame / frame_step * frame_period_s) before this are dropped [s]; the window "
+            "must hold at least one row",
+            params::inRange(0.0, kEthUcyMaxTimeS));
     v.field("time_window_end_s", time_window_end_s,
-            "rows with file time after this are dropped [s]; negative keeps everything to the end");
+            "rows with file time after this are dropped [s]; negative keeps everything to the end; at most the "
+            "file's last row time (a window running past the end of the file is an error)",
+            params::atMost(kEthUcyMaxTimeS));
     v.field("max_gap_s", max_gap_s,
             "two consecutive rows of a person further apart than this are not interpolated: the person is "
-            "absent in between [s]; negative interpolates across every gap");
+            "absent in between [s]; negative interpolates across every gap",
+            params::atMost(kEthUcyMaxTimeS));
   }
   /// Field bounds, then: a non-negative time_window_end_s must not be before time_window_start_s.
   /// @throws ParamError naming the field.
@@ -88,7 +108,13 @@ struct PersonTrack {
 ///   "PATH:LINE: non-finite number in 'TEXT'" for nan/inf;
 ///   "PATH:LINE: expected an integer frame and ped_id, got 'TEXT'" for fractional ones;
 ///   "PATH:LINE: person ID frame F is not after its previous frame G (line L)" when a person's frames
-///   do not increase; "PATH: no trajectory rows" for a file without rows.
+///   do not increase; "PATH: no trajectory rows" for a file without rows;
+///   "PATH:LINE: frame F is at file time T s (...), beyond the 1e9 s (about 31 years) a replay can place
+///   on the simulated clock"; "PATH:LINE: position (X, Y) is beyond 1e6 m of the file origin";
+///   "PATH:LINE: person ID frame F lands on the same simulated nanosecond as its previous frame G (line
+///   L): frame_period_s P is too small"; "PATH: no row in the time window [S, E] s (...); the file's rows
+///   span file times [A, B] s"; "PATH: the time window [S, E] s runs past the end of the file, whose rows
+///   span file times [A, B] s; set time_window_end_s to at most B, or to -1 to replay to the end".
 std::vector<PersonTrack> readEthUcy(const std::string& path, const EthUcyParams& params);
 
 /// A person's replayed state at one time, in the world frame.
@@ -112,7 +138,8 @@ struct PersonState {
 class EthUcyReplay {
  public:
   /// Takes tracks as readEthUcy returns them. `max_gap_s` as in EthUcyParams (negative: no limit).
-  /// @throws std::invalid_argument if a track is empty or its times do not strictly increase.
+  /// @throws std::invalid_argument if a track is empty, its times do not strictly increase, or max_gap_s
+  ///   is above kEthUcyMaxTimeS (tracks from readEthUcy and a validated max_gap_s never throw).
   explicit EthUcyReplay(std::vector<PersonTrack> tracks, double max_gap_s = -1.0);
 
   /// Every person present at `t_ns`, sorted by id.
