@@ -26,6 +26,8 @@ namespace {
 
 using Json = nlohmann::json;
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+/// Latest cycle time the reader indexes [s]: the int64 ns clock ends at 9.2e9 s.
+constexpr double kMaxCycleTimeS = 1e9;
 
 /// Reads and validates the metadata; every error is an InputError starting with the meta path.
 class MetaParser {
@@ -183,7 +185,8 @@ SigmfAoaReader::SigmfAoaReader(const std::string& meta_path) {
   Json meta;
   try {
     meta = Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
+    // parse_error for syntax, out_of_range for a number beyond double range (1e999).
     throw InputError(meta_path_ + ": invalid JSON: " + parseErrorText(e.what()));
   }
 
@@ -415,6 +418,8 @@ SigmfAoaReader::SigmfAoaReader(const std::string& meta_path) {
   try {
     const std::string end_note = " is beyond the end of the data (" + std::to_string(info.num_samples) + " samples in " +
                                  data_path_ + ")";
+    if (info.schedule.first_slot_start > info.num_samples)
+      p.fail("global.leash_tdm:first_slot_start", std::to_string(info.schedule.first_slot_start + offset) + end_note);
     for (std::size_t i = 0; i < info.captures.size(); ++i)
       if (info.captures[i].sample_start > info.num_samples)
         p.fail("captures[" + std::to_string(i) + "].core:sample_start", std::to_string(capture_starts_abs[i]) + end_note);
@@ -433,17 +438,34 @@ SigmfAoaReader::SigmfAoaReader(const std::string& meta_path) {
     throw;
   }
 
-  // Index every full cycle on the grid that lies wholly inside one capture segment.
-  const std::int64_t cs = info.schedule.cycleSamples();
-  const std::int64_t fss = info.schedule.first_slot_start;
-  const double interval_s = info.effectiveCycleIntervalS();
-  const double t0_s = static_cast<double>(fss) / info.sample_rate_hz;
-  for (std::size_t ci = 0; ci < info.captures.size(); ++ci) {
-    const std::int64_t begin = info.captures[ci].sample_start;
-    const std::int64_t end = ci + 1 < info.captures.size() ? info.captures[ci + 1].sample_start : info.num_samples;
-    std::int64_t k = begin <= fss ? 0 : (begin - fss + cs - 1) / cs;
-    for (; fss + k * cs + cs <= end; ++k)
-      cycles_.push_back({fss + k * cs, static_cast<int>(ci), secondsToNs(t0_s + static_cast<double>(k) * interval_s)});
+  // Index every full cycle on the grid that lies wholly inside one capture segment. first_slot_start
+  // and every capture start are at most num_samples (checked above), so the grid arithmetic stays far
+  // from int64 overflow; the times are checked before they become int64 nanoseconds.
+  try {
+    const std::int64_t cs = info.schedule.cycleSamples();
+    const std::int64_t fss = info.schedule.first_slot_start;
+    const double interval_s = info.effectiveCycleIntervalS();
+    const double t0_s = static_cast<double>(fss) / info.sample_rate_hz;
+    for (std::size_t ci = 0; ci < info.captures.size(); ++ci) {
+      const std::int64_t begin = info.captures[ci].sample_start;
+      const std::int64_t end = ci + 1 < info.captures.size() ? info.captures[ci + 1].sample_start : info.num_samples;
+      std::int64_t k = begin <= fss ? 0 : (begin - fss + cs - 1) / cs;
+      for (; end - fss >= (k + 1) * cs; ++k) {
+        const double t_s = t0_s + static_cast<double>(k) * interval_s;
+        if (!(t_s <= kMaxCycleTimeS)) {
+          std::ostringstream m;
+          m << meta_path_ << ": cycle " << k << " would start at " << t_s
+            << " s (leash_tdm:first_slot_start / core:sample_rate + k x the cycle interval " << interval_s
+            << " s), beyond the 1e9 s (about 31 years) of leash's clock";
+          throw InputError(m.str());
+        }
+        cycles_.push_back({fss + k * cs, static_cast<int>(ci), secondsToNs(t_s)});
+      }
+    }
+  } catch (...) {
+    if (map_) ::munmap(const_cast<unsigned char*>(map_), map_bytes_);
+    map_ = nullptr;
+    throw;
   }
 }
 

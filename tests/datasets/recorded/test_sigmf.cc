@@ -664,6 +664,47 @@ TEST_F(SigmfErrorTest, CaptureBeyondTheData) {
                            data_path_ + ")");
 }
 
+// Numbers beyond double range: nlohmann throws out_of_range (not parse_error) while parsing; found by
+// fuzzing (reproducers sigmf_number_overflow_min.sigmf-meta, sigmf_fuzz_minimized.sigmf-meta).
+TEST_F(SigmfErrorTest, NumberBeyondDoubleRangeIsInvalidJson) {
+  writeText(meta_path_, "{\"global\": 1e999}");
+  EXPECT_EQ(errorOfFile(), meta_path_ + ": invalid JSON: number overflow parsing '1e999'");
+  writeText(meta_path_, "8E677");
+  EXPECT_EQ(errorOfFile(), meta_path_ + ": invalid JSON: number overflow parsing '8E677'");
+  std::string text = meta_.dump();
+  const std::string rate = "\"core:sample_rate\":2000000.0";
+  ASSERT_NE(text.find(rate), std::string::npos);
+  text.replace(text.find(rate), rate.size(), "\"core:sample_rate\":0.0567E2455");
+  writeText(meta_path_, text);
+  EXPECT_EQ(errorOfFile(), meta_path_ + ": invalid JSON: number overflow parsing '0.0567E2455'");
+}
+
+// A first slot start near INT64_MAX overflowed the cycle grid (first_slot_start + k * cycle) and then
+// indexed cycles without end (reproducer sigmf_first_slot_start_overflow.sigmf-meta).
+TEST_F(SigmfErrorTest, FirstSlotStartBeyondTheData) {
+  meta_["global"]["leash_tdm:first_slot_start"] = 9223372036854775000LL;
+  EXPECT_EQ(errorOf(), meta_path_ + ": global.leash_tdm:first_slot_start: 9223372036854775000 is beyond the end of "
+                                    "the data (36 samples in " + data_path_ + ")");
+  meta_["global"]["leash_tdm:first_slot_start"] = 36;  // at the end: valid, no full cycle
+  EXPECT_EQ(errorOf(), "");
+  EXPECT_TRUE(SigmfAoaReader(meta_path_).cycles().empty());
+}
+
+// Cycle times are int64 ns: a sample rate or cycle interval putting a cycle beyond 1e9 s is bad input
+// (llround of 1e300 is undefined).
+TEST_F(SigmfErrorTest, CycleTimesBeyondTheClock) {
+  const Json saved = meta_;
+  meta_["global"]["core:sample_rate"] = 1e-300;
+  EXPECT_EQ(errorOf(), meta_path_ + ": cycle 0 would start at 3e+300 s (leash_tdm:first_slot_start / core:sample_rate "
+                                    "+ k x the cycle interval 1.6e+301 s), beyond the 1e9 s (about 31 years) of "
+                                    "leash's clock");
+  meta_ = saved;
+  meta_["global"]["leash_tdm:cycle_interval_s"] = 1e300;
+  EXPECT_EQ(errorOf(), meta_path_ + ": cycle 1 would start at 1e+300 s (leash_tdm:first_slot_start / core:sample_rate "
+                                    "+ k x the cycle interval 1e+300 s), beyond the 1e9 s (about 31 years) of "
+                                    "leash's clock");
+}
+
 // ------------------------------------------------------------------------------------------------
 // Robustness: corrupt files give InputError (or read fine), never a crash or another exception.
 
@@ -684,6 +725,9 @@ TEST_F(SigmfErrorTest, TruncatedDataNeverCrashes) {
     const std::string err = errorOfFile();
     if (n % 16 != 0) {
       EXPECT_NE(err.find(": truncated: "), std::string::npos) << n;
+    } else if (n / 16 < 3) {  // the data ends before leash_tdm:first_slot_start 3
+      EXPECT_NE(err.find(": global.leash_tdm:first_slot_start: 3 is beyond the end of the data"), std::string::npos)
+          << n;
     } else {
       ASSERT_EQ(err, "") << n;
       const SigmfAoaReader r(meta_path_);

@@ -138,7 +138,9 @@ class SigmfAoaReader {
   /// message starting with the offending file's path and naming the field and what was expected:
   /// unreadable or invalid metadata, a missing or ill-typed required field, an unsupported datatype,
   /// num_channels != 2, an undeclared or unsupported extension, captures not ascending, a missing or
-  /// truncated data file, and metadata that points beyond the end of the data.
+  /// truncated data file, metadata that points beyond the end of the data (a capture, an annotation,
+  /// leash_tdm:first_slot_start), a number beyond double range ("invalid JSON: number overflow ..."),
+  /// and a cycle time beyond 1e9 s (a tiny sample rate or a huge cycle interval).
   explicit SigmfAoaReader(const std::string& meta_path);
   ~SigmfAoaReader();
   SigmfAoaReader(const SigmfAoaReader&) = delete;
