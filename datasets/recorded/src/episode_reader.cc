@@ -548,6 +548,14 @@ void RecordedEpisode::Impl::load() {
   suite = internal::suiteFromJson(f.member(j, "", "sensors"), f);
   num_steps = f.integer(f.member(j, "", "num_steps"), "num_steps");
   if (num_steps < 0) f.fail("num_steps", "expected an integer >= 0, got " + std::to_string(num_steps));
+  // Every step time start_ns + (k + 1) * step_ns, k < num_steps, must be an int64: checked once here
+  // (step_ns > 0, so the last step's is the extreme).
+  TimeNs span_ns = 0, end_ns = 0;
+  if (__builtin_mul_overflow(num_steps, info.step_ns, &span_ns) ||
+      __builtin_add_overflow(info.start_ns, span_ns, &end_ns))
+    f.fail("info.start_ns", "start_ns " + std::to_string(info.start_ns) + " + num_steps " + std::to_string(num_steps) +
+                                " x step_ns " + std::to_string(info.step_ns) +
+                                " is beyond the int64 nanosecond clock");
   has_truth = f.boolean(f.member(j, "", "has_ground_truth"), "has_ground_truth");
   const Json& counts = f.object(f.member(j, "", "counts"), "counts");
   std::int64_t totals[kKinds];

@@ -568,6 +568,64 @@ TEST_F(EpisodeTest, ParserErrorsNameFileAndLine) {
                                        "valid hit_id, WIDTH 4, HEIGHT 90)");
 }
 
+// The last step's time start_ns + num_steps * step_ns must fit the int64 ns clock; INT64_MAX
+// overflowed while steps.csv was checked (reproducer episode_start_ns_overflow.episode.json).
+TEST_F(EpisodeTest, StepTimesBeyondTheClockAreBadInput) {
+  const std::string d = dir("ep");
+  writeEpisode(d, 7, 30, true);
+  const fs::path json = fs::path(d) / "episode.json";
+  nlohmann::json j = nlohmann::json::parse(readFile(json));
+  j["info"]["start_ns"] = std::numeric_limits<std::int64_t>::max();
+  writeFile(json, j.dump(2) + "\n");
+  EXPECT_EQ(errorOf(d), json.string() + ": field 'info.start_ns': start_ns 9223372036854775807 + num_steps 30 x "
+                                        "step_ns 5000000 is beyond the int64 nanosecond clock");
+  j["info"]["start_ns"] = std::numeric_limits<std::int64_t>::max() - 30 * kStepNs;  // the last step fits exactly
+  writeFile(json, j.dump(2) + "\n");
+  EXPECT_NE(errorOf(d).find("steps.csv:2: t_ns"), std::string::npos);  // then steps.csv's times disagree
+  j["info"]["start_ns"] = kStartNs;
+  j["info"]["step_ns"] = std::numeric_limits<std::int64_t>::max() / 2;
+  writeFile(json, j.dump(2) + "\n");
+  EXPECT_EQ(errorOf(d), json.string() + ": field 'info.start_ns': start_ns 1000000000 + num_steps 30 x step_ns "
+                                        "4611686018427387903 is beyond the int64 nanosecond clock");
+}
+
+// The shared reproducers of the episode format (tests/datasets/recorded/reproducers/*.episode.json),
+// each as the episode.json of a folder: an InputError naming it, no crash. No leash command opens a
+// user's episode folder, so this is the reproducers' test (the CLI walk covers the other readers).
+TEST_F(EpisodeTest, ReproducersAreInputErrors) {
+  const fs::path folder = fs::path(LEASH_SOURCE_DIR) / "tests/datasets/recorded/reproducers";
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    const std::string suffix = ".episode.json";
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    SCOPED_TRACE(name);
+    const std::string d = dir(name);
+    writeEpisode(d, 7, 120, true);
+    fs::copy_file(entry.path(), fs::path(d) / "episode.json", fs::copy_options::overwrite_existing);
+    EXPECT_TRUE(startsWith(errorOf(d), (fs::path(d) / "episode.json").string() + ": "));
+    ++seen;
+  }
+  EXPECT_GT(seen, 0);
+}
+
+// A number beyond double range in the episode's SigMF metadata is the SigMF reader's InputError.
+TEST_F(EpisodeTest, AoaMetaNumberBeyondDoubleRangeIsBadInput) {
+  const std::string d = dir("ep");
+  writeEpisode(d, 7, 30, true);
+  const fs::path meta = fs::path(d) / "aoa.sigmf-meta";
+  unlistFile(d, "aoa.sigmf-meta");
+  std::string text = readFile(meta);
+  const std::string key = "\"core:sample_rate\":";
+  const std::size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t value = text.find_first_not_of(' ', at + key.size());
+  text.replace(value, text.find_first_of(",\n}", value) - value, "0.0567E2455");
+  writeFile(meta, text);
+  EXPECT_EQ(errorOf(d), meta.string() + ": invalid JSON: number overflow parsing '0.0567E2455'");
+}
+
 /// Damages each kind of file at many offsets (truncation, and byte flips with the size check out of
 /// the way): every copy either replays or gives an InputError naming the damaged file; nothing crashes.
 TEST_F(EpisodeTest, FuzzedFilesGiveInputErrorsNeverCrashes) {
