@@ -21,7 +21,8 @@ target_sources(leash_recorded PRIVATE
   src/ros1_import.cc)
 target_link_libraries(leash_recorded PRIVATE pcl_io pcl_common)
 
-# ROS1 bags through Debian's rosbag_storage (packages in scripts/install_deps.sh). Debian builds it
+# ROS1 bags through Debian's rosbag_storage (packages in scripts/install_deps.sh); libbz2 and roslz4
+# (rosbag's own decompressors) let the reader check compressed chunks before rosbag reads them. Debian builds it
 # against ROS 2's pluginlib, whose headers sit one folder deeper, hence the extra include dirs. With
 # LEASH_ROS1=ON (the default) a missing piece stops the configure instead of silently dropping the
 # reader; -DLEASH_ROS1=OFF builds a stand-in whose Ros1Bag constructor throws InputError.
@@ -33,7 +34,7 @@ if(LEASH_ROS1)
                "nav_msgs/Odometry.h;" "console_bridge/console.h;"
                "pluginlib/class_loader.hpp;pluginlib" "class_loader/class_loader.hpp;class_loader"
                "rcpputils/filesystem_helper.hpp;rcpputils" "rcutils/types.h;rcutils"
-               "ament_index_cpp/get_package_prefix.hpp;ament_index_cpp")
+               "ament_index_cpp/get_package_prefix.hpp;ament_index_cpp" "bzlib.h;" "roslz4/lz4s.h;")
     list(GET spec 0 _hdr)
     list(LENGTH spec _n)
     set(_suffix "")
@@ -50,7 +51,7 @@ if(LEASH_ROS1)
   endforeach()
   set(_leash_ros1_libs "")
   foreach(lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge class_loader
-              rcpputils rcutils ament_index_cpp boost_system)
+              rcpputils rcutils ament_index_cpp boost_system bz2 roslz4)
     find_library(LEASH_ROS1_LIB_${lib} ${lib})
     if(LEASH_ROS1_LIB_${lib})
       list(APPEND _leash_ros1_libs ${LEASH_ROS1_LIB_${lib}})

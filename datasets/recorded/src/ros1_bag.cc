@@ -9,12 +9,18 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/PointField.h>
 
+#include <bzlib.h>
+#include <roslz4/lz4s.h>
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "leash/core/error.h"
 
@@ -39,8 +45,8 @@ std::string cannotRead(const std::string& path, const std::string& reason) {
 // (format 2.0: "#ROSBAG V2.0\n", then records of [u32 header_len][header][u32 data_len][data], header
 // = fields [u32 len]["name=value"]) and check that every length stays inside its container, every
 // index entry points at a message record of the chunk before it, every chunk info at a chunk, and
-// every connection id used is declared. Records inside compressed chunks cannot be checked without
-// decompressing them; those chunks are checked as a whole only.
+// every connection id used is declared. Compressed (bz2, lz4) chunks are decompressed with the same
+// libraries rosbag uses, to exactly their `size` field, and walked like uncompressed ones.
 
 struct BagFormatError {
   std::string reason;
@@ -48,22 +54,20 @@ struct BagFormatError {
 
 using Fields = std::map<std::string, std::string>;
 
-class FileWalker {
+/// Largest decompressed chunk accepted [bytes]. rosbag writes chunks of about 768 KB (a chunk holds
+/// whole messages, so one larger message makes a larger chunk); the cap bounds the memory a small
+/// corrupt file can claim.
+constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{256} << 20;
+
+/// Random access to the bytes records are read from: the file, or one decompressed chunk.
+class Bytes {
  public:
-  explicit FileWalker(const std::string& path) : in_(path, std::ios::binary) {
-    if (!in_) throw BagFormatError{"cannot open file"};
-    in_.seekg(0, std::ios::end);
-    size_ = static_cast<std::uint64_t>(in_.tellg());
-  }
-  std::uint64_t size() const { return size_; }
-  void read(std::uint64_t pos, void* out, std::uint64_t n) {
-    if (pos > size_ || n > size_ - pos)
-      throw BagFormatError{"truncated: wanted " + std::to_string(n) + " bytes at byte " + std::to_string(pos) +
-                           " of a " + std::to_string(size_) + "-byte file"};
-    in_.seekg(static_cast<std::streamoff>(pos));
-    in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
-    if (!in_) throw BagFormatError{"read error at byte " + std::to_string(pos)};
-  }
+  virtual ~Bytes() = default;
+  virtual std::uint64_t size() const = 0;
+  /// Copies n bytes at pos; throws BagFormatError if they are not all there.
+  virtual void read(std::uint64_t pos, void* out, std::uint64_t n) = 0;
+  /// "file" or "chunk": what a length runs past the end of.
+  virtual const char* name() const = 0;
   std::uint32_t u32(std::uint64_t pos) {
     std::uint8_t b[4];
     read(pos, b, 4);
@@ -71,9 +75,48 @@ class FileWalker {
            static_cast<std::uint32_t>(b[2]) << 16 | static_cast<std::uint32_t>(b[3]) << 24;
   }
 
+ protected:
+  void checkRange(std::uint64_t pos, std::uint64_t n) const {
+    if (pos > size() || n > size() - pos)
+      throw BagFormatError{"truncated: wanted " + std::to_string(n) + " bytes at byte " + std::to_string(pos) +
+                           " of a " + std::to_string(size()) + "-byte " + name()};
+  }
+};
+
+class FileBytes : public Bytes {
+ public:
+  explicit FileBytes(const std::string& path) : in_(path, std::ios::binary) {
+    if (!in_) throw BagFormatError{"cannot open file"};
+    in_.seekg(0, std::ios::end);
+    size_ = static_cast<std::uint64_t>(in_.tellg());
+  }
+  std::uint64_t size() const override { return size_; }
+  const char* name() const override { return "file"; }
+  void read(std::uint64_t pos, void* out, std::uint64_t n) override {
+    checkRange(pos, n);
+    in_.seekg(static_cast<std::streamoff>(pos));
+    in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+    if (!in_) throw BagFormatError{"read error at byte " + std::to_string(pos)};
+  }
+
  private:
   std::ifstream in_;
   std::uint64_t size_ = 0;
+};
+
+class MemoryBytes : public Bytes {
+ public:
+  MemoryBytes(std::unique_ptr<char[]> data, std::uint64_t size) : data_(std::move(data)), size_(size) {}
+  std::uint64_t size() const override { return size_; }
+  const char* name() const override { return "chunk"; }
+  void read(std::uint64_t pos, void* out, std::uint64_t n) override {
+    checkRange(pos, n);
+    if (n > 0) std::memcpy(out, data_.get() + pos, n);
+  }
+
+ private:
+  std::unique_ptr<char[]> data_;
+  std::uint64_t size_;
 };
 
 std::uint64_t leU(const std::string& v, std::size_t bytes, const char* name, std::uint64_t at) {
@@ -121,40 +164,107 @@ struct Record {
   std::uint64_t end() const { return data_pos + data_len; }
 };
 
-/// Reads the record at `pos`, which must end at or before `limit`.
-Record readRecord(FileWalker& file, std::uint64_t pos, std::uint64_t limit) {
+/// Reads the record at `pos` of `bytes`, which must end at or before `limit` (the end of `bytes`, or
+/// of the uncompressed chunk holding it).
+Record readRecord(Bytes& bytes, std::uint64_t pos, std::uint64_t limit) {
   Record r;
   r.pos = pos;
-  const std::uint32_t header_len = file.u32(pos);
+  const char* container = limit == bytes.size() ? bytes.name() : "chunk";
+  const std::uint32_t header_len = bytes.u32(pos);
   if (header_len > limit - pos - 4 || limit - pos - 4 - header_len < 4)
     throw BagFormatError{"record at byte " + std::to_string(pos) + ": header length " + std::to_string(header_len) +
-                         " runs past the end of its " + (limit == file.size() ? "file" : "chunk")};
+                         " runs past the end of its " + container};
   std::string header(header_len, '\0');
-  file.read(pos + 4, header.data(), header_len);
+  bytes.read(pos + 4, header.data(), header_len);
   r.fields = parseFields(header, pos);
-  r.data_len = file.u32(pos + 4 + header_len);
+  r.data_len = bytes.u32(pos + 4 + header_len);
   r.data_pos = pos + 8 + header_len;
   if (r.data_len > limit - r.data_pos)
     throw BagFormatError{"record at byte " + std::to_string(pos) + ": data length " + std::to_string(r.data_len) +
-                         " runs past the end of its " + (limit == file.size() ? "file" : "chunk")};
+                         " runs past the end of its " + container};
   const std::string& op = need(r.fields, "op", pos);
   if (op.size() != 1) throw BagFormatError{"record at byte " + std::to_string(pos) + ": op field is not one byte"};
   r.op = static_cast<std::uint8_t>(op[0]);
   return r;
 }
 
+/// Decompresses the data of the chunk record `r` (`compression` bz2 or lz4) to exactly `size` bytes,
+/// as rosbag will; throws BagFormatError (naming the chunk) if the data is corrupt or does not
+/// decompress to that size.
+std::unique_ptr<MemoryBytes> decompressChunk(Bytes& file, const Record& r, const std::string& compression,
+                                             std::uint64_t size) {
+  const std::string at = "chunk at byte " + std::to_string(r.pos);
+  if (size > kMaxChunkBytes)
+    throw BagFormatError{at + ": size " + std::to_string(size) + " bytes is more than the " +
+                         std::to_string(kMaxChunkBytes >> 20) + " MiB leash accepts for one chunk"};
+  std::vector<char> in(r.data_len);
+  file.read(r.data_pos, in.data(), r.data_len);
+  // One byte more than the chunk claims, so that longer output is seen as such; left uninitialised, so
+  // a claimed size costs memory only as far as the data really decompresses.
+  std::unique_ptr<char[]> out(new char[size + 1]);
+  auto out_len = static_cast<unsigned int>(size + 1);
+  bool ok = false;
+  if (compression == "bz2") {
+    const int rc = BZ2_bzBuffToBuffDecompress(out.get(), &out_len, in.data(), r.data_len, 0, 0);
+    ok = rc == BZ_OK;
+    if (rc == BZ_OUTBUFF_FULL)
+      throw BagFormatError{at + ": decompresses to more than the " + std::to_string(size) + " bytes its size field says"};
+  } else {
+    const int rc = roslz4_buffToBuffDecompress(in.data(), r.data_len, out.get(), &out_len);
+    ok = rc == ROSLZ4_OK;
+    if (rc == ROSLZ4_OUTPUT_SMALL)
+      throw BagFormatError{at + ": decompresses to more than the " + std::to_string(size) + " bytes its size field says"};
+  }
+  if (!ok) throw BagFormatError{at + ": corrupt " + compression + " data"};
+  if (out_len != size)
+    throw BagFormatError{at + ": decompresses to " + std::to_string(out_len) + " bytes, its size field says " +
+                         std::to_string(size)};
+  return std::make_unique<MemoryBytes>(std::move(out), size);
+}
+
+/// What the walk collects about the records it has seen.
+struct BagIds {
+  std::set<std::uint32_t> connections, used_connections;
+};
+
+/// Walks the records of one uncompressed chunk body ([begin, end) of `bytes`): messages and
+/// connections only. Records the message offsets relative to `begin` in `messages`. `where` names the
+/// chunk in errors of a decompressed one ("" for a chunk read from the file itself).
+void walkChunk(Bytes& bytes, std::uint64_t begin, std::uint64_t end, const std::string& where, BagIds& ids,
+               std::set<std::uint32_t>& messages) {
+  try {
+    for (std::uint64_t p = begin; p < end;) {
+      const Record m = readRecord(bytes, p, end);
+      if (m.op == 0x02) {
+        ids.used_connections.insert(static_cast<std::uint32_t>(leU(need(m.fields, "conn", p), 4, "conn", p)));
+        leU(need(m.fields, "time", p), 8, "time", p);
+        messages.insert(static_cast<std::uint32_t>(p - begin));
+      } else if (m.op == 0x07) {
+        ids.connections.insert(static_cast<std::uint32_t>(leU(need(m.fields, "conn", p), 4, "conn", p)));
+      } else {
+        throw BagFormatError{"record at byte " + std::to_string(p) + " inside a chunk has op " +
+                             std::to_string(m.op) + ", expected a message (2) or connection (7)"};
+      }
+      p = m.end();
+    }
+  } catch (const BagFormatError& e) {
+    if (where.empty()) throw;
+    throw BagFormatError{where + ": " + e.reason};
+  }
+}
+
 void checkBagStructure(const std::string& path) {
-  FileWalker file(path);
+  FileBytes file(path);
   const std::string magic = "#ROSBAG V2.0\n";
   std::string first(magic.size(), '\0');
   if (file.size() < magic.size()) throw BagFormatError{"not a ROS1 bag: no '#ROSBAG V2.0' line"};
   file.read(0, first.data(), first.size());
   if (first != magic) throw BagFormatError{"not a ROS1 bag 2.0: the file does not start with '#ROSBAG V2.0'"};
 
-  std::set<std::uint32_t> connections, used_connections;
+  BagIds ids;
   std::set<std::uint64_t> record_starts, chunk_starts;
-  std::set<std::uint32_t> chunk_messages;  // message offsets inside the last chunk
-  bool last_chunk_checked = false, have_chunk = false, have_header = false;
+  std::set<std::uint32_t> chunk_messages;  // message offsets inside the last chunk (uncompressed)
+  bool have_chunk = false, have_header = false;
   std::uint64_t index_pos = 0;
   std::vector<std::uint64_t> chunk_info_targets;
   for (std::uint64_t pos = magic.size(); pos < file.size();) {
@@ -172,26 +282,16 @@ void checkBagStructure(const std::string& path) {
         chunk_starts.insert(pos);
         have_chunk = true;
         chunk_messages.clear();
-        last_chunk_checked = compression == "none";
         if (compression == "none") {
           if (size != r.data_len)
             throw BagFormatError{at + ": uncompressed chunk of " + std::to_string(r.data_len) +
                                  " bytes claims size " + std::to_string(size)};
-          for (std::uint64_t p = r.data_pos; p < r.end();) {
-            const Record m = readRecord(file, p, r.end());
-            if (m.op == 0x02) {
-              used_connections.insert(static_cast<std::uint32_t>(leU(need(m.fields, "conn", p), 4, "conn", p)));
-              leU(need(m.fields, "time", p), 8, "time", p);
-              chunk_messages.insert(static_cast<std::uint32_t>(p - r.data_pos));
-            } else if (m.op == 0x07) {
-              connections.insert(static_cast<std::uint32_t>(leU(need(m.fields, "conn", p), 4, "conn", p)));
-            } else {
-              throw BagFormatError{"record at byte " + std::to_string(p) + " inside a chunk has op " +
-                                   std::to_string(m.op) + ", expected a message (2) or connection (7)"};
-            }
-            p = m.end();
-          }
-        } else if (compression != "bz2" && compression != "lz4") {
+          walkChunk(file, r.data_pos, r.end(), "", ids, chunk_messages);
+        } else if (compression == "bz2" || compression == "lz4") {
+          const std::unique_ptr<MemoryBytes> body = decompressChunk(file, r, compression, size);
+          walkChunk(*body, 0, body->size(), "decompressed " + compression + " chunk at byte " + std::to_string(pos),
+                    ids, chunk_messages);
+        } else {
           throw BagFormatError{at + ": unknown chunk compression '" + compression + "'"};
         }
         break;
@@ -200,18 +300,17 @@ void checkBagStructure(const std::string& path) {
         if (!have_chunk) throw BagFormatError{at + ": index record before any chunk"};
         if (leU(need(r.fields, "ver", pos), 4, "ver", pos) != 1)
           throw BagFormatError{at + ": index record version is not 1"};
-        used_connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
+        ids.used_connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
         const std::uint64_t count = leU(need(r.fields, "count", pos), 4, "count", pos);
         if (count * 12 != r.data_len)
           throw BagFormatError{at + ": index record of " + std::to_string(count) + " entries has " +
                                std::to_string(r.data_len) + " data bytes"};
-        if (last_chunk_checked)
-          for (std::uint64_t k = 0; k < count; ++k) {
-            const std::uint32_t offset = file.u32(r.data_pos + 12 * k + 8);
-            if (chunk_messages.count(offset) == 0)
-              throw BagFormatError{at + ": index entry " + std::to_string(k) + " points at offset " +
-                                   std::to_string(offset) + ", which is not a message of its chunk"};
-          }
+        for (std::uint64_t k = 0; k < count; ++k) {
+          const std::uint32_t offset = file.u32(r.data_pos + 12 * k + 8);
+          if (chunk_messages.count(offset) == 0)
+            throw BagFormatError{at + ": index entry " + std::to_string(k) + " points at offset " +
+                                 std::to_string(offset) + ", which is not a message of its chunk"};
+        }
         break;
       }
       case 0x06: {  // chunk info
@@ -222,14 +321,14 @@ void checkBagStructure(const std::string& path) {
         if (count * 8 != r.data_len)
           throw BagFormatError{at + ": chunk info of " + std::to_string(count) + " connections has " +
                                std::to_string(r.data_len) + " data bytes"};
-        for (std::uint64_t k = 0; k < count; ++k) used_connections.insert(file.u32(r.data_pos + 8 * k));
+        for (std::uint64_t k = 0; k < count; ++k) ids.used_connections.insert(file.u32(r.data_pos + 8 * k));
         break;
       }
       case 0x07:  // connection
-        connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
+        ids.connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
         break;
       case 0x02:  // a message outside a chunk
-        used_connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
+        ids.used_connections.insert(static_cast<std::uint32_t>(leU(need(r.fields, "conn", pos), 4, "conn", pos)));
         break;
       default:
         throw BagFormatError{at + ": unknown record op " + std::to_string(r.op)};
@@ -243,8 +342,8 @@ void checkBagStructure(const std::string& path) {
   for (std::uint64_t target : chunk_info_targets)
     if (chunk_starts.count(target) == 0)
       throw BagFormatError{"a chunk info points at byte " + std::to_string(target) + ", which is not a chunk"};
-  for (std::uint32_t c : used_connections)
-    if (connections.count(c) == 0)
+  for (std::uint32_t c : ids.used_connections)
+    if (ids.connections.count(c) == 0)
       throw BagFormatError{"connection " + std::to_string(c) + " is used but never declared"};
 }
 

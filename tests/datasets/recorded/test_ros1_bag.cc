@@ -197,10 +197,12 @@ TEST_F(Ros1BagTest, GarbageAndMissingFilesAreInputErrors) {
 
 #ifdef LEASH_TEST_WRITE_BAGS
 /// Writes a bag with a PointCloud2 topic (x, y, z float32 plus a padding "intensity" field, one
-/// deliberately short cloud on /bad_cloud) and an Odometry topic.
-void writeTestBag(const std::string& path) {
+/// deliberately short cloud on /bad_cloud) and an Odometry topic, its chunks compressed as given.
+void writeTestBag(const std::string& path,
+                  rosbag::CompressionType compression = rosbag::compression::Uncompressed) {
   rosbag::Bag bag;
   bag.open(path, rosbag::bagmode::Write);
+  bag.setCompression(compression);
   for (int k = 0; k < 3; ++k) {
     sensor_msgs::PointCloud2 c;
     c.header.stamp.fromNSec(1'000'000'000ULL + 100'000'000ULL * static_cast<unsigned>(k));
@@ -295,7 +297,113 @@ TEST_F(Ros1BagTest, PointCloudAndOdometryRoundTrip) {
   EXPECT_EQ(inputErrorOf([&] { bag.readLaserScans("/odom"); }),
             path + ": topic /odom has type nav_msgs/Odometry, not sensor_msgs/LaserScan");
 }
+
+std::vector<char> readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+void writeBytes(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+TEST_F(Ros1BagTest, CompressedChunksReadLikeUncompressedOnes) {
+  const std::string plain = (dir_ / "plain.bag").string();
+  writeTestBag(plain);
+  const auto clouds = Ros1Bag(plain).readPointClouds("/points");
+  const auto odom = Ros1Bag(plain).readOdometry("/odom");
+  for (const auto compression : {rosbag::compression::BZ2, rosbag::compression::LZ4}) {
+    const std::string path = (dir_ / "compressed.bag").string();
+    writeTestBag(path, compression);
+    SCOPED_TRACE(compression == rosbag::compression::BZ2 ? "bz2" : "lz4");
+    const Ros1Bag bag(path);
+    const auto c = bag.readPointClouds("/points");
+    ASSERT_EQ(c.size(), clouds.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      ASSERT_EQ(c[i].points.size(), clouds[i].points.size());
+      for (std::size_t k = 0; k < c[i].points.size(); ++k) EXPECT_EQ(c[i].points[k].x_m, clouds[i].points[k].x_m);
+    }
+    const auto o = bag.readOdometry("/odom");
+    ASSERT_EQ(o.size(), odom.size());
+    EXPECT_EQ(o[2].position_m[0], odom[2].position_m[0]);
+  }
+}
+
+// rosbag_storage follows the index entries of compressed chunks too: before, the structure check
+// skipped them and a bz2 / lz4 bag whose index points outside its chunk crashed (SEGV).
+TEST_F(Ros1BagTest, CorruptCompressedChunksAreInputErrorsNeverCrashes) {
+  for (const auto compression : {rosbag::compression::BZ2, rosbag::compression::LZ4}) {
+    const char* name = compression == rosbag::compression::BZ2 ? "bz2" : "lz4";
+    SCOPED_TRACE(name);
+    const std::string good = (dir_ / "good.bag").string();
+    writeTestBag(good, compression);
+    const std::vector<char> original = readBytes(good);
+    const std::string path = (dir_ / "corrupt.bag").string();
+
+    // The chunk claims more than the reader decompresses for one chunk.
+    const std::string tag = std::string("compression=") + name;
+    const auto chunk = std::search(original.begin(), original.end(), tag.begin(), tag.end());
+    ASSERT_NE(chunk, original.end());
+    const std::string size_tag = "size=";
+    const auto size_at = std::search(chunk, original.end(), size_tag.begin(), size_tag.end()) + 5;
+    std::vector<char> bytes = original;
+    const auto size_pos = static_cast<std::size_t>(size_at - original.begin());
+    bytes[size_pos + 3] = 0x40;  // 1 GiB and more
+    writeBytes(path, bytes);
+    const std::string huge = inputErrorOf([&] { Ros1Bag bag(path); });
+    EXPECT_NE(huge.find(" bytes is more than the 256 MiB leash accepts for one chunk"), std::string::npos) << huge;
+    // A size field one byte short or long.
+    std::uint32_t size = 0;
+    for (int i = 0; i < 4; ++i) size |= static_cast<std::uint32_t>(static_cast<std::uint8_t>(original[size_pos + i])) << (8 * i);
+    for (const std::uint32_t claimed : {size - 1, size + 1, size / 2}) {
+      bytes = original;
+      for (int i = 0; i < 4; ++i) bytes[size_pos + i] = static_cast<char>(claimed >> (8 * i));
+      writeBytes(path, bytes);
+      const std::string expected = claimed == size / 2 ? "decompresses to more than the " + std::to_string(claimed) +
+                                                             " bytes its size field says"
+                                                       : "decompresses to " + std::to_string(size) +
+                                                             " bytes, its size field says " + std::to_string(claimed);
+      const std::string e = inputErrorOf([&] { Ros1Bag bag(path); });
+      EXPECT_NE(e.find(": chunk at byte "), std::string::npos) << e;
+      EXPECT_NE(e.find(expected), std::string::npos) << e;
+    }
+
+    Rng rng(13, std::string("test_ros1_bag.compressed.") + name);
+    const auto n = static_cast<std::int64_t>(original.size());
+    std::size_t errors = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+      bytes = original;
+      for (int k = 0; k < 4; ++k)
+        bytes[static_cast<std::size_t>(rng.uniformInt(13, n - 1))] ^= static_cast<char>(rng.uniformInt(1, 255));
+      writeBytes(path, bytes);
+      try {
+        const Ros1Bag bag(path);
+        bag.topics();
+        bag.readPointClouds("/points");
+        bag.readOdometry("/odom");
+      } catch (const InputError& e) {
+        ++errors;
+        EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+      }
+    }
+    EXPECT_GT(errors, 30u);
+  }
+}
 #endif
+
+// The shared reproducers: small bz2 / lz4 bags whose index entries point at offset 0x10000000.
+TEST_F(Ros1BagTest, CompressedChunkIndexOutsideItsChunkIsAnInputError) {
+  const std::string dir = std::string(LEASH_SOURCE_DIR) + "/tests/datasets/recorded/reproducers/";
+  for (const auto& [name, record] : {std::pair{"bag_bz2_corrupt_index_offset.bag", 6305},
+                                     std::pair{"bag_lz4_corrupt_index_offset.bag", 6909}}) {
+    const std::string path = dir + name;
+    EXPECT_EQ(inputErrorOf([&] {
+                const Ros1Bag bag(path);
+                bag.readLaserScans("/scan");
+              }),
+              path + ": cannot read ROS1 bag: record at byte " + std::to_string(record) +
+                  ": index entry 0 points at offset 268435456, which is not a message of its chunk");
+  }
+}
 
 }  // namespace
 }  // namespace leash::recorded

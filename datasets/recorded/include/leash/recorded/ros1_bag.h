@@ -12,8 +12,9 @@
 /// message starts with the bag's path; the bag library's own exceptions never escape. Because
 /// rosbag_storage trusts the offsets and lengths in the file (corrupt ones crash it), the constructor
 /// first walks every record of the file and checks lengths, index entries, chunk infos and connection
-/// ids; message payloads are then deserialized by this reader with every length checked (records in
-/// bz2/lz4 chunks are checked only as a whole before rosbag decompresses them).
+/// ids (bz2 / lz4 chunks are decompressed for this, with rosbag's own libraries, and must decompress
+/// to exactly their size field, at most 256 MiB); message payloads are then deserialized by this reader
+/// with every length checked.
 
 #include <array>
 #include <cstdint>
