@@ -12,6 +12,7 @@
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
 #include "leash/core/messages.h"
+#include "leash/core/params.h"
 #include "leash/recorded/episode.h"
 #include "leash/recorded/ros1_bag.h"
 #include "leash/recorded/ros1_import.h"
@@ -80,6 +81,24 @@ LidarScan scanFromLaser(const LaserScanMsg& m) {
   return s;
 }
 
+/// Checks the LaserScan fields the import uses: the beam angles and the valid range interval.
+/// @throws InputError "BAG: topic T message N: FIELD is V, expected ..." otherwise.
+void checkLaserScan(const std::string& bag_path, const std::string& topic, std::size_t index, const LaserScanMsg& m) {
+  const std::string where = bag_path + ": topic " + topic + " message " + std::to_string(index) + ": ";
+  auto angle = [&](const char* name, float v) {
+    if (!(std::fabs(v) <= 2.0 * kPi))
+      throw InputError(where + name + " is " + params::formatNumber(v) +
+                       ", expected a finite angle of at most 2 pi rad in magnitude");
+  };
+  auto range = [&](const char* name, float v) {
+    if (!std::isfinite(v)) throw InputError(where + name + " is " + params::formatNumber(v) + ", expected a finite range [m]");
+  };
+  angle("angle_min", m.angle_min_rad);
+  angle("angle_increment", m.angle_increment_rad);
+  range("range_min", m.range_min_m);
+  range("range_max", m.range_max_m);
+}
+
 LidarScan scanFromCloud(const PointCloudMsg& m) {
   LidarScan s;
   s.t_ns = m.stamp_ns;
@@ -92,12 +111,15 @@ LidarScan scanFromCloud(const PointCloudMsg& m) {
       const CloudPoint& c = organized ? m.points[r * m.width + a] : m.points[a];
       LidarPoint& p = s.points[a * static_cast<std::size_t>(s.num_rings) + r];
       p.ring = static_cast<std::uint16_t>(r);
-      p.valid = std::isfinite(c.x_m) && std::isfinite(c.y_m) && std::isfinite(c.z_m);
+      // In double: a float point near FLT_MAX has a range beyond float, which makes it invalid.
+      const double x = c.x_m, y = c.y_m, z = c.z_m;
+      const double range = std::sqrt(x * x + y * y + z * z);
+      p.valid = std::isfinite(range) && range <= std::numeric_limits<float>::max();
       if (p.valid) {
         p.x = c.x_m;
         p.y = c.y_m;
         p.z = c.z_m;
-        p.range_m = std::sqrt(c.x_m * c.x_m + c.y_m * c.y_m + c.z_m * c.z_m);
+        p.range_m = static_cast<float>(range);
         p.azimuth_rad = std::atan2(c.y_m, c.x_m);
       }
     }
@@ -145,6 +167,7 @@ void importRos1Bag(const std::string& bag_path, const Ros1ImportOptions& options
     for (std::size_t i = 0; i < msgs.size(); ++i) {
       if (msgs[i].ranges_m.empty())
         throw InputError(bag_path + ": topic " + scan_topic + " message " + std::to_string(i) + ": no beams");
+      checkLaserScan(bag_path, scan_topic, i, msgs[i]);
       scans.push_back(scanFromLaser(msgs[i]));
       scan_stamps.push_back(msgs[i].stamp_ns);
     }

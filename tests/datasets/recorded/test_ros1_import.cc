@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -206,6 +207,89 @@ void writeBag(const std::string& path, bool extra_laser_topics) {
     }
   }
   bag.close();
+}
+
+/// A bag with one LaserScan topic /scan of two 4-beam messages; `edit` changes the first message.
+template <class Edit>
+void writeLaserBag(const std::string& path, Edit&& edit) {
+  rosbag::Bag bag;
+  bag.open(path, rosbag::bagmode::Write);
+  for (int k = 0; k < 2; ++k) {
+    sensor_msgs::LaserScan s;
+    s.header.stamp.fromNSec(2'000'000'000ULL + 100'000'000ULL * static_cast<unsigned>(k));
+    s.header.frame_id = "laser";
+    s.angle_min = -1.0f;
+    s.angle_increment = 0.5f;
+    s.angle_max = 0.5f;
+    s.range_min = 0.1f;
+    s.range_max = 5.0f;
+    s.ranges = {1.0f, 2.0f, 3.0f, 4.0f};
+    if (k == 0) edit(s);
+    bag.write("/scan", s.header.stamp, s);
+  }
+  bag.close();
+}
+
+// A well-formed bag whose LaserScan has a non-finite angle or range limit is bad input (it ended in
+// "internal error: EpisodeWriter: ... is not finite"; reproducers scan_nan_increment.bag,
+// scan_inf_rangemax.bag).
+TEST_F(Ros1ImportTest, NonFiniteLaserScanFieldsAreBadInput) {
+  if (!ros1BagSupported()) GTEST_SKIP() << "this build has no ROS1 bag support (LEASH_ROS1=OFF)";
+  const std::string bag = (dir_ / "scan.bag").string();
+  const float nan = std::nanf(""), inf = std::numeric_limits<float>::infinity();
+  writeLaserBag(bag, [&](sensor_msgs::LaserScan& s) { s.angle_increment = nan; });
+  EXPECT_EQ(importError(bag, {}, out()),
+            bag + ": topic /scan message 0: angle_increment is nan, expected a finite angle of at most 2 pi rad in "
+                  "magnitude");
+  writeLaserBag(bag, [&](sensor_msgs::LaserScan& s) { s.angle_min = 7.0f; });
+  EXPECT_EQ(importError(bag, {}, out()),
+            bag + ": topic /scan message 0: angle_min is 7, expected a finite angle of at most 2 pi rad in magnitude");
+  writeLaserBag(bag, [&](sensor_msgs::LaserScan& s) { s.range_max = inf; });
+  EXPECT_EQ(importError(bag, {}, out()), bag + ": topic /scan message 0: range_max is inf, expected a finite range [m]");
+  writeLaserBag(bag, [&](sensor_msgs::LaserScan& s) { s.range_min = -inf; });
+  EXPECT_EQ(importError(bag, {}, out()), bag + ": topic /scan message 0: range_min is -inf, expected a finite range [m]");
+  EXPECT_FALSE(fs::exists(fs::path(out()) / "episode.json"));
+  writeLaserBag(bag, [](sensor_msgs::LaserScan&) {});
+  EXPECT_EQ(importError(bag, {}, out()), "");
+  EXPECT_EQ(RecordedEpisode(out()).sensors().lidar.model.max_range_m, 5.0);
+}
+
+// Cloud points whose norm is beyond float range are invalid points, not an infinite model range.
+TEST_F(Ros1ImportTest, CloudPointsBeyondFloatRangeAreInvalid) {
+  if (!ros1BagSupported()) GTEST_SKIP() << "this build has no ROS1 bag support (LEASH_ROS1=OFF)";
+  const std::string bag = (dir_ / "cloud.bag").string();
+  {
+    rosbag::Bag b;
+    b.open(bag, rosbag::bagmode::Write);
+    sensor_msgs::PointCloud2 c;
+    c.header.stamp.fromNSec(1'000'000'000ULL);
+    c.height = 1;
+    c.width = 2;
+    const char* names[] = {"x", "y", "z"};
+    for (int f = 0; f < 3; ++f) {
+      sensor_msgs::PointField pf;
+      pf.name = names[f];
+      pf.offset = static_cast<std::uint32_t>(4 * f);
+      pf.datatype = sensor_msgs::PointField::FLOAT32;
+      pf.count = 1;
+      c.fields.push_back(pf);
+    }
+    c.point_step = 12;
+    c.row_step = 24;
+    const float v[6] = {3e38f, 3e38f, 0.0f, 3.0f, 4.0f, 0.0f};
+    c.data.resize(sizeof v);
+    std::memcpy(c.data.data(), v, sizeof v);
+    b.write("/points", c.header.stamp, c);
+    b.close();
+  }
+  ASSERT_EQ(importError(bag, {}, out()), "");
+  RecordedEpisode ep(out());
+  EXPECT_EQ(ep.sensors().lidar.model.max_range_m, 5.0);
+  SensorFrame frame;
+  ep.step({}, frame, nullptr);
+  ASSERT_EQ(frame.lidar.size(), 1u);
+  EXPECT_FALSE(frame.lidar[0].points[0].valid);
+  EXPECT_TRUE(frame.lidar[0].points[1].valid);
 }
 
 TEST_F(Ros1ImportTest, PointCloudAndOdometryImport) {

@@ -52,8 +52,9 @@ struct Ros1ImportOptions {
 ///   Ros1Bag; a build without ROS1 support says so), a requested topic that is missing or of another
 ///   type, an ambiguous auto-detection ("BAG: several sensor_msgs/LaserScan topics (/a, /b); set
 ///   laser_scan_topic"), both a LaserScan and a PointCloud2 source, nothing to import, a message
-///   that does not fit a scan (no beams, stamps before the origin cannot occur); InputError from
-///   EpisodeWriter for the output folder.
+///   that does not fit a scan (no beams; a LaserScan angle or range limit that is not finite, "BAG: topic
+///   T message N: angle_increment is nan, expected a finite angle of at most 2 pi rad in magnitude");
+///   InputError from EpisodeWriter for the output folder.
 void importRos1Bag(const std::string& bag_path, const Ros1ImportOptions& options, const std::string& out_dir);
 
 }  // namespace leash::recorded
