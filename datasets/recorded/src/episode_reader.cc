@@ -20,6 +20,7 @@
 #include "leash/core/error.h"
 #include "leash/recorded/episode.h"
 #include "leash/recorded/sigmf.h"
+#include "quote.h"
 
 namespace leash::recorded {
 
@@ -69,7 +70,9 @@ class LineFile {
     if (header) {
       columns_ = split(header, ',');
       if (!next()) throw InputError(path_ + ": empty file; expected the header line '" + std::string(header) + "'");
-      if (current_ != header) fail(line_, "expected the header '" + std::string(header) + "', got '" + current_ + "'");
+      if (current_ != header)
+        fail(line_, "expected the header '" + std::string(header) + "', got '" + internal::quoteForMessage(current_) +
+                        "'");
     }
   }
   /// Advances to the next line; false at the end of the file. For CSV, splits it into cells.
@@ -100,7 +103,7 @@ class LineFile {
     char* end = nullptr;
     const long long v = std::strtoll(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0' || errno == ERANGE || std::isspace(static_cast<unsigned char>(s[0])))
-      fail("column '" + columns_[col] + "': expected an integer, got '" + s + "'");
+      fail("column '" + columns_[col] + "': expected an integer, got '" + internal::quoteForMessage(s) + "'");
     return v;
   }
   int i32(std::size_t col) const {
@@ -113,12 +116,13 @@ class LineFile {
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
     if (s.empty() || *end != '\0' || std::isspace(static_cast<unsigned char>(s[0])))
-      fail("column '" + columns_[col] + "': expected a number, got '" + s + "'");
+      fail("column '" + columns_[col] + "': expected a number, got '" + internal::quoteForMessage(s) + "'");
     return v;
   }
   bool flag(std::size_t col) const {
     const std::string& s = cell(col);
-    if (s != "0" && s != "1") fail("column '" + columns_[col] + "': expected 0 or 1, got '" + s + "'");
+    if (s != "0" && s != "1")
+      fail("column '" + columns_[col] + "': expected 0 or 1, got '" + internal::quoteForMessage(s) + "'");
     return s == "1";
   }
   const std::string& cell(std::size_t col) const { return cells_[col]; }
@@ -315,7 +319,8 @@ void RecordedEpisode::Impl::loadLidar(std::int64_t total) {
       f.fail("num_rings " + std::to_string(ref.num_rings) + " x azimuth_steps " + std::to_string(ref.azimuth_steps) +
              " is not a valid scan size");
     const std::string expected = internal::pcdName(index);
-    if (f.cell(5) != expected) f.fail("file '" + f.cell(5) + "', expected '" + expected + "'");
+    if (f.cell(5) != expected)
+      f.fail("file '" + internal::quoteForMessage(f.cell(5)) + "', expected '" + expected + "'");
     ref.path = path(expected);
     std::error_code ec;
     const std::uintmax_t size = fs::file_size(ref.path, ec);

@@ -12,6 +12,7 @@
 
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
+#include "quote.h"
 
 namespace leash::recorded {
 
@@ -97,12 +98,13 @@ std::vector<PersonTrack> readEthUcy(const std::string& path, const EthUcyParams&
       }
       ++n;
     }
-    if (!ok || n != 4) throw InputError(where + "expected 4 numbers 'frame ped_id x y', got '" + text + "'");
+    if (!ok || n != 4)
+      throw InputError(where + "expected 4 numbers 'frame ped_id x y', got '" + internal::quoteForMessage(text) + "'");
     for (double x : v)
-      if (!std::isfinite(x)) throw InputError(where + "non-finite number in '" + text + "'");
+      if (!std::isfinite(x)) throw InputError(where + "non-finite number in '" + internal::quoteForMessage(text) + "'");
     if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || std::fabs(v[0]) > 9e15 ||
         std::fabs(v[1]) > 2e9)
-      throw InputError(where + "expected an integer frame and ped_id, got '" + text + "'");
+      throw InputError(where + "expected an integer frame and ped_id, got '" + internal::quoteForMessage(text) + "'");
     if (std::fabs(v[2]) > kEthUcyMaxPositionM || std::fabs(v[3]) > kEthUcyMaxPositionM)
       throw InputError(where + "position (" + params::formatNumber(v[2]) + ", " + params::formatNumber(v[3]) +
                        ") is beyond 1e6 m of the file origin");

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "leash/core/error.h"
+#include "quote.h"
 
 namespace leash::recorded {
 
@@ -208,12 +209,14 @@ std::unique_ptr<MemoryBytes> decompressChunk(Bytes& file, const Record& r, const
     const int rc = BZ2_bzBuffToBuffDecompress(out.get(), &out_len, in.data(), r.data_len, 0, 0);
     ok = rc == BZ_OK;
     if (rc == BZ_OUTBUFF_FULL)
-      throw BagFormatError{at + ": decompresses to more than the " + std::to_string(size) + " bytes its size field says"};
+      throw BagFormatError{at + ": decompresses to more than the " + std::to_string(size) +
+                           " bytes its size field says"};
   } else {
     const int rc = roslz4_buffToBuffDecompress(in.data(), r.data_len, out.get(), &out_len);
     ok = rc == ROSLZ4_OK;
     if (rc == ROSLZ4_OUTPUT_SMALL)
-      throw BagFormatError{at + ": decompresses to more than the " + std::to_string(size) + " bytes its size field says"};
+      throw BagFormatError{at + ": decompresses to more than the " + std::to_string(size) +
+                           " bytes its size field says"};
   }
   if (!ok) throw BagFormatError{at + ": corrupt " + compression + " data"};
   if (out_len != size)
@@ -422,15 +425,17 @@ void forEachMessage(const std::string& path, rosbag::Bag& bag, const std::string
       std::sort(names.begin(), names.end());
       names.erase(std::unique(names.begin(), names.end()), names.end());
       std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + internal::quoteForMessage(n);
       throw InputError(path + ": no topic " + topic + " in the bag (topics: " +
                        (list.empty() ? "none" : list) + ")");
     }
     if (found_type != type)
-      throw InputError(path + ": topic " + topic + " has type " + found_type + ", not " + type);
+      throw InputError(path + ": topic " + topic + " has type " + internal::quoteForMessage(found_type) + ", not " +
+                       type);
     const std::string md5 = ros::message_traits::MD5Sum<Msg>::value();
     if (found_md5 != md5)
-      throw InputError(cannotRead(path, "topic " + topic + " has " + type + " md5sum " + found_md5 +
+      throw InputError(cannotRead(path, "topic " + topic + " has " + type + " md5sum " +
+                                            internal::quoteForMessage(found_md5) +
                                             ", this reader knows " + md5));
     rosbag::View view(bag, rosbag::TopicQuery(topic));
     std::size_t index = 0;

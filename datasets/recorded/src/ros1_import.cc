@@ -16,6 +16,7 @@
 #include "leash/recorded/episode.h"
 #include "leash/recorded/ros1_bag.h"
 #include "leash/recorded/ros1_import.h"
+#include "quote.h"
 
 namespace leash::recorded {
 namespace {
@@ -26,7 +27,8 @@ constexpr const char* kOdometryType = "nav_msgs/Odometry";
 
 std::string joinTopics(const std::vector<BagTopicInfo>& topics) {
   std::string s;
-  for (const BagTopicInfo& t : topics) s += (s.empty() ? "" : ", ") + t.topic + " (" + t.type + ")";
+  for (const BagTopicInfo& t : topics)
+    s += (s.empty() ? "" : ", ") + internal::quoteForMessage(t.topic) + " (" + internal::quoteForMessage(t.type) + ")";
   return s.empty() ? "none" : s;
 }
 
@@ -40,7 +42,7 @@ std::string resolveTopic(const std::string& bag_path, const std::vector<BagTopic
     if (t.type == type) found.push_back(t.topic);
   if (found.size() <= 1) return found.empty() ? "" : found.front();
   std::string list;
-  for (const std::string& t : found) list += (list.empty() ? "" : ", ") + t;
+  for (const std::string& t : found) list += (list.empty() ? "" : ", ") + internal::quoteForMessage(t);
   throw InputError(bag_path + ": several " + type + " topics (" + list + "); set " + option_name);
 }
 
@@ -91,7 +93,8 @@ void checkLaserScan(const std::string& bag_path, const std::string& topic, std::
                        ", expected a finite angle of at most 2 pi rad in magnitude");
   };
   auto range = [&](const char* name, float v) {
-    if (!std::isfinite(v)) throw InputError(where + name + " is " + params::formatNumber(v) + ", expected a finite range [m]");
+    if (!std::isfinite(v))
+      throw InputError(where + name + " is " + params::formatNumber(v) + ", expected a finite range [m]");
   };
   angle("angle_min", m.angle_min_rad);
   angle("angle_increment", m.angle_increment_rad);

@@ -290,6 +290,15 @@ TEST_F(EthUcyTest, PositionsBeyondAMillionMetresAreBadInput) {
             path + ":2: position (1e+300, 0) is beyond 1e6 m of the file origin");
 }
 
+// File content quoted in a message is cut and escaped, so a binary file cannot flood the terminal.
+TEST_F(EthUcyTest, BinaryContentIsQuotedEscapedAndCut) {
+  std::string garbage = "\x1b[2J";
+  garbage += std::string(200, 'x');
+  const std::string path = write("bin.txt", garbage + "\n");
+  EXPECT_EQ(inputErrorOf([&] { readEthUcy(path, params()); }),
+            path + ":1: expected 4 numbers 'frame ped_id x y', got '\\x1b[2J" + std::string(73, 'x') + "...'");
+}
+
 // ---- the real files -------------------------------------------------------------------------------
 
 const std::string kEthUcyDir = std::string(LEASH_SHARED_DIR) + "/datasets/ethucy";
