@@ -18,3 +18,9 @@ if(TARGET leash::ros1_deps)
   target_link_libraries(test_recorded_ros1_import PRIVATE leash::ros1_deps)
   target_compile_definitions(test_recorded_ros1_import PRIVATE LEASH_TEST_WRITE_BAGS)
 endif()
+
+# Hostile input through the `leash` command: every reproducer of reproducers/ (README.md there) and
+# generated empty / garbage / folder / missing inputs per reader end in exit 2 naming the file.
+add_test(NAME recorded.hostile_input_cli
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reproducers_cli.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
+set_tests_properties(recorded.hostile_input_cli PROPERTIES TIMEOUT 600)
