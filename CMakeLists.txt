@@ -4,7 +4,9 @@ cmake_minimum_required(VERSION 3.22)
 # C is enabled because PCL's VTK config (later issues) fails without it.
 project(leash VERSION 0.1.0 LANGUAGES C CXX)
 
-option(LEASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LEASH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (UB findings are fatal)" OFF)
+option(LEASH_FUZZ "Build the libFuzzer targets of tests/fuzz and instrument every target for them (clang, LEASH_SANITIZE)"
+       OFF)
 option(LEASH_BUILD_TESTS "Build the GoogleTest suites under tests/" ON)
 option(LEASH_BUILD_BENCH "Build the Google Benchmark programs under bench/" ON)
 option(LEASH_WERROR "Treat compiler warnings as errors" OFF)
@@ -22,6 +24,17 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(LEASH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LEASH_FUZZ=ON needs clang (libFuzzer, -fsanitize=fuzzer); configure with "
+                        "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(NOT LEASH_SANITIZE)
+    message(FATAL_ERROR "LEASH_FUZZ=ON needs LEASH_SANITIZE=ON: the fuzz targets find memory errors and undefined "
+                        "behaviour through the sanitizers (whose runtime also serves the coverage hooks)")
+  endif()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(LeashTargets)
@@ -54,4 +67,7 @@ if(LEASH_BUILD_TESTS)
 endif()
 if(LEASH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(LEASH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,15 +1,25 @@
-# Shared target settings for every leash target: standard, warnings, sanitizers.
+# Shared target settings for every leash target: standard, warnings, sanitizers, fuzzing coverage.
 
-# leash_target_properties(<target>): C++17, -Wall -Wextra -Wpedantic (and friends), optional
-# -Werror (LEASH_WERROR) and ASan/UBSan (LEASH_SANITIZE).
+# leash_target_properties(<target>): C++17, -Wall -Wextra -Wpedantic (and friends; the shadowing
+# warning in each compiler's spelling), optional -Werror (LEASH_WERROR), ASan + UBSan with UB findings
+# fatal (LEASH_SANITIZE), and libFuzzer's coverage instrumentation without its main (LEASH_FUZZ), so
+# the fuzz targets of tests/fuzz see the branches of every leash library.
 function(leash_target_properties target)
   target_compile_features(${target} PUBLIC cxx_std_17)
   target_compile_options(${target} PRIVATE
-    -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+    -Wall -Wextra -Wpedantic -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
+    $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>
+    $<$<CXX_COMPILER_ID:Clang>:-Wshadow-uncaptured-local>
     $<$<BOOL:${LEASH_WERROR}>:-Werror>)
   if(LEASH_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    # Line tables only: sanitizer reports name file:line at a fraction of full debug info's build time.
+    target_compile_options(${target} PRIVATE
+      -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+      $<$<CXX_COMPILER_ID:Clang>:-gline-tables-only> $<$<CXX_COMPILER_ID:GNU>:-g1>)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+  if(LEASH_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
 endfunction()
 

@@ -561,12 +561,9 @@ TEST(RfSimulator, StreamsAreIndependent) {
     const AoaCycle ca = a.simulateCycle(p_AB, t), cb = b.simulateCycle(p_AB, t), cc = c.simulateCycle(p_AB, t);
     // The interferer's stream does not touch noise, phase noise or jitter: outside its bursts the
     // samples are bit-identical; the jitter does not touch the reference channel at all.
-    long compared = 0, differing = 0;
+    long compared = 0;
     for (int n = 0; n < 8192; ++n) {
-      if (b.interfererActive(t + secondsToNs(n * 1e-6))) {
-        differing += ca.ch1[n] != cb.ch1[n];
-        continue;
-      }
+      if (b.interfererActive(t + secondsToNs(n * 1e-6))) continue;
       ++compared;
       EXPECT_EQ(ca.ch0[n], cb.ch0[n]);
       EXPECT_EQ(ca.ch1[n], cb.ch1[n]);
