@@ -6,7 +6,10 @@ file(GLOB LEASH_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_
 foreach(src ${LEASH_FUZZ_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE leash::experiments leash::recorded leash::metrics leash::core)
+  target_link_libraries(${name} PRIVATE leash::experiments leash::recorded leash::metrics leash::core
+                                         nlohmann_json::nlohmann_json)
+  # Targets read fixed partner files (the shipped SigMF data, the seed episode) from the source tree.
+  target_compile_definitions(${name} PRIVATE LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)

@@ -610,6 +610,30 @@ TEST_F(EpisodeTest, ReproducersAreInputErrors) {
   EXPECT_GT(seen, 0);
 }
 
+// The fuzz targets mutate one file of this committed episode at a time; it must replay cleanly, or
+// they would fuzz an error path only.
+TEST(EpisodeFuzzSeed, TheSeedEpisodeReplaysEveryStep) {
+  RecordedEpisode ep(std::string(LEASH_SOURCE_DIR) + "/tests/fuzz/episode");
+  EXPECT_EQ(ep.numSteps(), 120);
+  SensorFrame frame;
+  GroundTruth truth;
+  std::size_t scans = 0, images = 0, detections = 0, cycles = 0, people = 0;
+  while (!ep.done()) {
+    ep.step({}, frame, &truth);
+    scans += frame.lidar.size();
+    images += frame.depth.size();
+    detections += frame.detections.size();
+    cycles += frame.aoa.size();
+    people += truth.people.size();
+  }
+  // Every file kind holds data for the targets to start from.
+  EXPECT_GT(scans, 0u);
+  EXPECT_GT(images, 0u);
+  EXPECT_GT(detections, 0u);
+  EXPECT_GT(cycles, 0u);
+  EXPECT_GT(people, 0u);
+}
+
 // A number beyond double range in the episode's SigMF metadata is the SigMF reader's InputError.
 TEST_F(EpisodeTest, AoaMetaNumberBeyondDoubleRangeIsBadInput) {
   const std::string d = dir("ep");
