@@ -7,4 +7,4 @@ add_test(NAME experiments.shipped_specs_schema
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_shipped_specs.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
 add_test(NAME experiments.paper_claims
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_claims.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
-set_tests_properties(experiments.paper_claims PROPERTIES TIMEOUT 1800)
+set_tests_properties(experiments.paper_claims PROPERTIES TIMEOUT 1800 LABELS long)
