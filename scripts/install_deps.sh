@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package leash needs to build, test, benchmark and report.
+# Installs every Debian 12 package leash needs to build, test, benchmark and report, and for the
+# sanitizer + fuzzing step of CI (scripts/test.sh --sanitize): clang, its sanitizer and libFuzzer
+# runtimes (libclang-rt-dev) and llvm-symbolizer (llvm) for readable reports.
 # Idempotent: packages already present are skipped by apt; safe to run repeatedly. Needs root.
 set -euo pipefail
 
@@ -11,6 +13,7 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy python3-jsonschema
   librosbag-dev libsensor-msgs-dev libnav-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev libbz2-dev libroslz4-dev
   librcutils-dev libament-index-cpp-dev
+  clang libclang-rt-dev llvm
 )
 
 missing=()
