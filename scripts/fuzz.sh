@@ -34,7 +34,6 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 
 work="$build/fuzz/run"
-rm -rf "$work"
 mkdir -p "$work"
 
 # Copies the seeds listed in tests/fuzz/seeds/<name>.txt into the fresh corpus folder $2.
@@ -67,6 +66,7 @@ copy_seeds() {
 # Runs one target; its log, corpus and findings are under $work/<name>/.
 run_target() {
   local name=$1 dir="$work/$1"
+  rm -rf "$dir"
   mkdir -p "$dir/findings"
   copy_seeds "${name#fuzz_}" "$dir/corpus"
   "$build/fuzz/$name" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -max_len=65536 \

@@ -13,9 +13,6 @@
 #include <system_error>
 #include <vector>
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
-
 #include "episode_internal.h"
 #include "leash/core/error.h"
 #include "leash/recorded/episode.h"
@@ -213,7 +210,7 @@ struct RecordedEpisode::Impl {
   std::vector<std::string> depth_paths;
   std::vector<std::unique_ptr<std::ifstream>> depth_files;
   // Storage reused from step to step (a VLP-16 scan is 0.8 MB; fresh allocations page-fault).
-  pcl::PCLPointCloud2 cloud;
+  std::vector<unsigned char> points_buffer;  // one scan's PCD point records
   std::vector<LidarScan> spare_scans;
   std::vector<DepthImage> spare_images;
 
@@ -596,34 +593,30 @@ void RecordedEpisode::Impl::load() {
 }
 
 void RecordedEpisode::Impl::readScan(const LidarRef& ref, LidarScan& scan) {
+  // The header must be exactly the writer's; the point records that follow it are then read here, not
+  // by PCL: PCL's header parser reads one line past "DATA binary", so point data starting with the
+  // bytes "DATA" (a first x of 13.27 m) made it throw or re-parse the data as header.
   const std::string header = internal::pcdHeader(ref.num_rings, ref.azimuth_steps);
-  {
-    std::ifstream in(ref.path, std::ios::binary);
-    if (!in) throw InputError(ref.path + ": cannot open: " + std::strerror(errno));
-    std::string got(header.size(), '\0');
-    in.read(got.data(), static_cast<std::streamsize>(got.size()));
-    if (static_cast<std::size_t>(in.gcount()) != got.size() || got != header)
-      throw InputError(ref.path + ": not the PCD header lidar.csv implies (binary x y z range azimuth ring valid "
-                                  "hit_id, WIDTH " +
-                       std::to_string(ref.num_rings) + ", HEIGHT " + std::to_string(ref.azimuth_steps) + ")");
-  }
-  // The header is known to be exactly the writer's, so PCL parses only a well-formed file.
-  pcl::PCDReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  if (reader.read(ref.path, cloud, origin, orientation, version) != 0)
-    throw InputError(ref.path + ": PCL cannot read the PCD file");
   const std::size_t n = static_cast<std::size_t>(ref.num_rings) * static_cast<std::size_t>(ref.azimuth_steps);
-  if (cloud.width != static_cast<std::uint32_t>(ref.num_rings) ||
-      cloud.height != static_cast<std::uint32_t>(ref.azimuth_steps) || cloud.point_step != internal::kPcdPointBytes ||
-      cloud.data.size() != n * internal::kPcdPointBytes)
-    throw InputError(ref.path + ": PCL read a cloud of another size than lidar.csv says");
+  std::ifstream file(ref.path, std::ios::binary);
+  if (!file) throw InputError(ref.path + ": cannot open: " + std::strerror(errno));
+  std::string got(header.size(), '\0');
+  file.read(got.data(), static_cast<std::streamsize>(got.size()));
+  if (static_cast<std::size_t>(file.gcount()) != got.size() || got != header)
+    throw InputError(ref.path + ": not the PCD header lidar.csv implies (binary x y z range azimuth ring valid "
+                                "hit_id, WIDTH " +
+                     std::to_string(ref.num_rings) + ", HEIGHT " + std::to_string(ref.azimuth_steps) + ")");
+  points_buffer.resize(n * internal::kPcdPointBytes);
+  file.read(reinterpret_cast<char*>(points_buffer.data()), static_cast<std::streamsize>(points_buffer.size()));
+  if (static_cast<std::size_t>(file.gcount()) != points_buffer.size())
+    throw InputError(ref.path + ": " + std::to_string(file.gcount()) + " bytes of points after the header, a " +
+                     std::to_string(ref.num_rings) + " x " + std::to_string(ref.azimuth_steps) + " scan needs " +
+                     std::to_string(points_buffer.size()) + " (the file was truncated after the episode was opened)");
   scan.t_ns = ref.t_ns;
   scan.num_rings = ref.num_rings;
   scan.azimuth_steps = ref.azimuth_steps;
   scan.points.resize(n);
-  const unsigned char* in = cloud.data.data();
+  const unsigned char* in = points_buffer.data();
   for (std::size_t i = 0; i < n; ++i, in += internal::kPcdPointBytes) {
     LidarPoint& p = scan.points[i];
     std::memcpy(&p.x, in + 0, 4);

@@ -634,6 +634,40 @@ TEST(EpisodeFuzzSeed, TheSeedEpisodeReplaysEveryStep) {
   EXPECT_GT(people, 0u);
 }
 
+// PCD files found by fuzz_episode_pcd (tests/datasets/recorded/reproducers/*.pcd), each as the first
+// scan of the fuzz seed episode: PCL's header parser read one line past "DATA binary" and threw
+// std::out_of_range on point data starting with "DATA"; the reader now reads the points itself.
+TEST_F(EpisodeTest, FuzzedPcdFilesAreReadByTheReaderNotPcl) {
+  const fs::path folder = fs::path(LEASH_SOURCE_DIR) / "tests/datasets/recorded/reproducers";
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() != ".pcd") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    const fs::path d = root_ / entry.path().filename();
+    fs::copy(fs::path(LEASH_SOURCE_DIR) / "tests/fuzz/episode", d, fs::copy_options::recursive);
+    const fs::path pcd = d / "lidar" / "scan_000000.pcd";
+    unlistFile(d, "lidar/scan_000000.pcd");
+    fs::copy_file(entry.path(), pcd, fs::copy_options::overwrite_existing);
+    EXPECT_TRUE(startsWith(errorOf(d.string()), pcd.string() + ": ")) << errorOf(d.string());
+    ++seen;
+  }
+  EXPECT_GT(seen, 0);
+  // A valid scan whose first point's x has the bytes "DATA" (13.27 m) replays exactly.
+  const std::string d = dir("data_x");
+  fs::copy(fs::path(LEASH_SOURCE_DIR) / "tests/fuzz/episode", d, fs::copy_options::recursive);
+  const fs::path pcd = fs::path(d) / "lidar" / "scan_000000.pcd";
+  std::string bytes = readFile(pcd);
+  const std::size_t data = bytes.find("DATA binary\n") + 12;
+  bytes.replace(data, 4, "DATA");
+  writeFile(pcd, bytes);
+  RecordedEpisode ep(d);
+  SensorFrame frame;
+  while (frame.lidar.empty()) ep.step({}, frame, nullptr);
+  float x = 0.0f;
+  std::memcpy(&x, "DATA", 4);
+  EXPECT_EQ(frame.lidar[0].points[0].x, x);
+}
+
 // A number beyond double range in the episode's SigMF metadata is the SigMF reader's InputError.
 TEST_F(EpisodeTest, AoaMetaNumberBeyondDoubleRangeIsBadInput) {
   const std::string d = dir("ep");

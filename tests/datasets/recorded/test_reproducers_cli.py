@@ -6,7 +6,8 @@ the file, never "internal error", within a time and memory limit.
 
 The reader is chosen by the file name (the rules in READERS); a reproducer no rule takes fails the test,
 so a new one cannot be skipped by accident. Episode folders are not opened by any leash command, so
-`*.episode.json` reproducers are the business of test_recorded_episode (ReproducersAreInputErrors).
+the episode reproducers (`*.episode.json`, `*.pcd`) are the business of test_recorded_episode
+(HANDLED_ELSEWHERE).
 
 Usage: test_reproducers_cli.py LEASH_EXE SOURCE_DIR
 """
@@ -59,7 +60,11 @@ READERS = [
     (".sigmf-meta", "SigMF", sigmf_command),
     (".txt", "ETH/UCY", ethucy_command),
 ]
-HANDLED_ELSEWHERE = {".episode.json": "test_recorded_episode ReproducersAreInputErrors", ".md": "documentation"}
+HANDLED_ELSEWHERE = {
+    ".episode.json": "test_recorded_episode EpisodeTest.ReproducersAreInputErrors",
+    ".pcd": "test_recorded_episode EpisodeTest.FuzzedPcdFilesAreReadByTheReaderNotPcl",
+    ".md": "documentation",
+}
 
 
 def reader_of(name):
