@@ -13,13 +13,11 @@
 #include <system_error>
 #include <vector>
 
-#include <pcl/PCLPointCloud2.h>
-#include <pcl/io/pcd_io.h>
-
 #include "episode_internal.h"
 #include "leash/core/error.h"
 #include "leash/recorded/episode.h"
 #include "leash/recorded/sigmf.h"
+#include "quote.h"
 
 namespace leash::recorded {
 
@@ -69,7 +67,9 @@ class LineFile {
     if (header) {
       columns_ = split(header, ',');
       if (!next()) throw InputError(path_ + ": empty file; expected the header line '" + std::string(header) + "'");
-      if (current_ != header) fail(line_, "expected the header '" + std::string(header) + "', got '" + current_ + "'");
+      if (current_ != header)
+        fail(line_, "expected the header '" + std::string(header) + "', got '" + internal::quoteForMessage(current_) +
+                        "'");
     }
   }
   /// Advances to the next line; false at the end of the file. For CSV, splits it into cells.
@@ -100,7 +100,7 @@ class LineFile {
     char* end = nullptr;
     const long long v = std::strtoll(s.c_str(), &end, 10);
     if (s.empty() || *end != '\0' || errno == ERANGE || std::isspace(static_cast<unsigned char>(s[0])))
-      fail("column '" + columns_[col] + "': expected an integer, got '" + s + "'");
+      fail("column '" + columns_[col] + "': expected an integer, got '" + internal::quoteForMessage(s) + "'");
     return v;
   }
   int i32(std::size_t col) const {
@@ -113,12 +113,13 @@ class LineFile {
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
     if (s.empty() || *end != '\0' || std::isspace(static_cast<unsigned char>(s[0])))
-      fail("column '" + columns_[col] + "': expected a number, got '" + s + "'");
+      fail("column '" + columns_[col] + "': expected a number, got '" + internal::quoteForMessage(s) + "'");
     return v;
   }
   bool flag(std::size_t col) const {
     const std::string& s = cell(col);
-    if (s != "0" && s != "1") fail("column '" + columns_[col] + "': expected 0 or 1, got '" + s + "'");
+    if (s != "0" && s != "1")
+      fail("column '" + columns_[col] + "': expected 0 or 1, got '" + internal::quoteForMessage(s) + "'");
     return s == "1";
   }
   const std::string& cell(std::size_t col) const { return cells_[col]; }
@@ -209,7 +210,7 @@ struct RecordedEpisode::Impl {
   std::vector<std::string> depth_paths;
   std::vector<std::unique_ptr<std::ifstream>> depth_files;
   // Storage reused from step to step (a VLP-16 scan is 0.8 MB; fresh allocations page-fault).
-  pcl::PCLPointCloud2 cloud;
+  std::vector<unsigned char> points_buffer;  // one scan's PCD point records
   std::vector<LidarScan> spare_scans;
   std::vector<DepthImage> spare_images;
 
@@ -315,7 +316,8 @@ void RecordedEpisode::Impl::loadLidar(std::int64_t total) {
       f.fail("num_rings " + std::to_string(ref.num_rings) + " x azimuth_steps " + std::to_string(ref.azimuth_steps) +
              " is not a valid scan size");
     const std::string expected = internal::pcdName(index);
-    if (f.cell(5) != expected) f.fail("file '" + f.cell(5) + "', expected '" + expected + "'");
+    if (f.cell(5) != expected)
+      f.fail("file '" + internal::quoteForMessage(f.cell(5)) + "', expected '" + expected + "'");
     ref.path = path(expected);
     std::error_code ec;
     const std::uintmax_t size = fs::file_size(ref.path, ec);
@@ -548,6 +550,14 @@ void RecordedEpisode::Impl::load() {
   suite = internal::suiteFromJson(f.member(j, "", "sensors"), f);
   num_steps = f.integer(f.member(j, "", "num_steps"), "num_steps");
   if (num_steps < 0) f.fail("num_steps", "expected an integer >= 0, got " + std::to_string(num_steps));
+  // Every step time start_ns + (k + 1) * step_ns, k < num_steps, must be an int64: checked once here
+  // (step_ns > 0, so the last step's is the extreme).
+  TimeNs span_ns = 0, end_ns = 0;
+  if (__builtin_mul_overflow(num_steps, info.step_ns, &span_ns) ||
+      __builtin_add_overflow(info.start_ns, span_ns, &end_ns))
+    f.fail("info.start_ns", "start_ns " + std::to_string(info.start_ns) + " + num_steps " + std::to_string(num_steps) +
+                                " x step_ns " + std::to_string(info.step_ns) +
+                                " is beyond the int64 nanosecond clock");
   has_truth = f.boolean(f.member(j, "", "has_ground_truth"), "has_ground_truth");
   const Json& counts = f.object(f.member(j, "", "counts"), "counts");
   std::int64_t totals[kKinds];
@@ -583,34 +593,30 @@ void RecordedEpisode::Impl::load() {
 }
 
 void RecordedEpisode::Impl::readScan(const LidarRef& ref, LidarScan& scan) {
+  // The header must be exactly the writer's; the point records that follow it are then read here, not
+  // by PCL: PCL's header parser reads one line past "DATA binary", so point data starting with the
+  // bytes "DATA" (a first x of 13.27 m) made it throw or re-parse the data as header.
   const std::string header = internal::pcdHeader(ref.num_rings, ref.azimuth_steps);
-  {
-    std::ifstream in(ref.path, std::ios::binary);
-    if (!in) throw InputError(ref.path + ": cannot open: " + std::strerror(errno));
-    std::string got(header.size(), '\0');
-    in.read(got.data(), static_cast<std::streamsize>(got.size()));
-    if (static_cast<std::size_t>(in.gcount()) != got.size() || got != header)
-      throw InputError(ref.path + ": not the PCD header lidar.csv implies (binary x y z range azimuth ring valid "
-                                  "hit_id, WIDTH " +
-                       std::to_string(ref.num_rings) + ", HEIGHT " + std::to_string(ref.azimuth_steps) + ")");
-  }
-  // The header is known to be exactly the writer's, so PCL parses only a well-formed file.
-  pcl::PCDReader reader;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  if (reader.read(ref.path, cloud, origin, orientation, version) != 0)
-    throw InputError(ref.path + ": PCL cannot read the PCD file");
   const std::size_t n = static_cast<std::size_t>(ref.num_rings) * static_cast<std::size_t>(ref.azimuth_steps);
-  if (cloud.width != static_cast<std::uint32_t>(ref.num_rings) ||
-      cloud.height != static_cast<std::uint32_t>(ref.azimuth_steps) || cloud.point_step != internal::kPcdPointBytes ||
-      cloud.data.size() != n * internal::kPcdPointBytes)
-    throw InputError(ref.path + ": PCL read a cloud of another size than lidar.csv says");
+  std::ifstream file(ref.path, std::ios::binary);
+  if (!file) throw InputError(ref.path + ": cannot open: " + std::strerror(errno));
+  std::string got(header.size(), '\0');
+  file.read(got.data(), static_cast<std::streamsize>(got.size()));
+  if (static_cast<std::size_t>(file.gcount()) != got.size() || got != header)
+    throw InputError(ref.path + ": not the PCD header lidar.csv implies (binary x y z range azimuth ring valid "
+                                "hit_id, WIDTH " +
+                     std::to_string(ref.num_rings) + ", HEIGHT " + std::to_string(ref.azimuth_steps) + ")");
+  points_buffer.resize(n * internal::kPcdPointBytes);
+  file.read(reinterpret_cast<char*>(points_buffer.data()), static_cast<std::streamsize>(points_buffer.size()));
+  if (static_cast<std::size_t>(file.gcount()) != points_buffer.size())
+    throw InputError(ref.path + ": " + std::to_string(file.gcount()) + " bytes of points after the header, a " +
+                     std::to_string(ref.num_rings) + " x " + std::to_string(ref.azimuth_steps) + " scan needs " +
+                     std::to_string(points_buffer.size()) + " (the file was truncated after the episode was opened)");
   scan.t_ns = ref.t_ns;
   scan.num_rings = ref.num_rings;
   scan.azimuth_steps = ref.azimuth_steps;
   scan.points.resize(n);
-  const unsigned char* in = cloud.data.data();
+  const unsigned char* in = points_buffer.data();
   for (std::size_t i = 0; i < n; ++i, in += internal::kPcdPointBytes) {
     LidarPoint& p = scan.points[i];
     std::memcpy(&p.x, in + 0, 4);

@@ -568,6 +568,122 @@ TEST_F(EpisodeTest, ParserErrorsNameFileAndLine) {
                                        "valid hit_id, WIDTH 4, HEIGHT 90)");
 }
 
+// The last step's time start_ns + num_steps * step_ns must fit the int64 ns clock; INT64_MAX
+// overflowed while steps.csv was checked (reproducer episode_start_ns_overflow.episode.json).
+TEST_F(EpisodeTest, StepTimesBeyondTheClockAreBadInput) {
+  const std::string d = dir("ep");
+  writeEpisode(d, 7, 30, true);
+  const fs::path json = fs::path(d) / "episode.json";
+  nlohmann::json j = nlohmann::json::parse(readFile(json));
+  j["info"]["start_ns"] = std::numeric_limits<std::int64_t>::max();
+  writeFile(json, j.dump(2) + "\n");
+  EXPECT_EQ(errorOf(d), json.string() + ": field 'info.start_ns': start_ns 9223372036854775807 + num_steps 30 x "
+                                        "step_ns 5000000 is beyond the int64 nanosecond clock");
+  j["info"]["start_ns"] = std::numeric_limits<std::int64_t>::max() - 30 * kStepNs;  // the last step fits exactly
+  writeFile(json, j.dump(2) + "\n");
+  EXPECT_NE(errorOf(d).find("steps.csv:2: t_ns"), std::string::npos);  // then steps.csv's times disagree
+  j["info"]["start_ns"] = kStartNs;
+  j["info"]["step_ns"] = std::numeric_limits<std::int64_t>::max() / 2;
+  writeFile(json, j.dump(2) + "\n");
+  EXPECT_EQ(errorOf(d), json.string() + ": field 'info.start_ns': start_ns 1000000000 + num_steps 30 x step_ns "
+                                        "4611686018427387903 is beyond the int64 nanosecond clock");
+}
+
+// The shared reproducers of the episode format (tests/datasets/recorded/reproducers/*.episode.json),
+// each as the episode.json of a folder: an InputError naming it, no crash. No leash command opens a
+// user's episode folder, so this is the reproducers' test (the CLI walk covers the other readers).
+TEST_F(EpisodeTest, ReproducersAreInputErrors) {
+  const fs::path folder = fs::path(LEASH_SOURCE_DIR) / "tests/datasets/recorded/reproducers";
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    const std::string suffix = ".episode.json";
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    SCOPED_TRACE(name);
+    const std::string d = dir(name);
+    writeEpisode(d, 7, 120, true);
+    fs::copy_file(entry.path(), fs::path(d) / "episode.json", fs::copy_options::overwrite_existing);
+    EXPECT_TRUE(startsWith(errorOf(d), (fs::path(d) / "episode.json").string() + ": "));
+    ++seen;
+  }
+  EXPECT_GT(seen, 0);
+}
+
+// The fuzz targets mutate one file of this committed episode at a time; it must replay cleanly, or
+// they would fuzz an error path only.
+TEST(EpisodeFuzzSeed, TheSeedEpisodeReplaysEveryStep) {
+  RecordedEpisode ep(std::string(LEASH_SOURCE_DIR) + "/tests/fuzz/episode");
+  EXPECT_EQ(ep.numSteps(), 120);
+  SensorFrame frame;
+  GroundTruth truth;
+  std::size_t scans = 0, images = 0, detections = 0, cycles = 0, people = 0;
+  while (!ep.done()) {
+    ep.step({}, frame, &truth);
+    scans += frame.lidar.size();
+    images += frame.depth.size();
+    detections += frame.detections.size();
+    cycles += frame.aoa.size();
+    people += truth.people.size();
+  }
+  // Every file kind holds data for the targets to start from.
+  EXPECT_GT(scans, 0u);
+  EXPECT_GT(images, 0u);
+  EXPECT_GT(detections, 0u);
+  EXPECT_GT(cycles, 0u);
+  EXPECT_GT(people, 0u);
+}
+
+// PCD files found by fuzz_episode_pcd (tests/datasets/recorded/reproducers/*.pcd), each as the first
+// scan of the fuzz seed episode: PCL's header parser read one line past "DATA binary" and threw
+// std::out_of_range on point data starting with "DATA"; the reader now reads the points itself.
+TEST_F(EpisodeTest, FuzzedPcdFilesAreReadByTheReaderNotPcl) {
+  const fs::path folder = fs::path(LEASH_SOURCE_DIR) / "tests/datasets/recorded/reproducers";
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.path().extension() != ".pcd") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    const fs::path d = root_ / entry.path().filename();
+    fs::copy(fs::path(LEASH_SOURCE_DIR) / "tests/fuzz/episode", d, fs::copy_options::recursive);
+    const fs::path pcd = d / "lidar" / "scan_000000.pcd";
+    unlistFile(d, "lidar/scan_000000.pcd");
+    fs::copy_file(entry.path(), pcd, fs::copy_options::overwrite_existing);
+    EXPECT_TRUE(startsWith(errorOf(d.string()), pcd.string() + ": ")) << errorOf(d.string());
+    ++seen;
+  }
+  EXPECT_GT(seen, 0);
+  // A valid scan whose first point's x has the bytes "DATA" (13.27 m) replays exactly.
+  const std::string d = dir("data_x");
+  fs::copy(fs::path(LEASH_SOURCE_DIR) / "tests/fuzz/episode", d, fs::copy_options::recursive);
+  const fs::path pcd = fs::path(d) / "lidar" / "scan_000000.pcd";
+  std::string bytes = readFile(pcd);
+  const std::size_t data = bytes.find("DATA binary\n") + 12;
+  bytes.replace(data, 4, "DATA");
+  writeFile(pcd, bytes);
+  RecordedEpisode ep(d);
+  SensorFrame frame;
+  while (frame.lidar.empty()) ep.step({}, frame, nullptr);
+  float x = 0.0f;
+  std::memcpy(&x, "DATA", 4);
+  EXPECT_EQ(frame.lidar[0].points[0].x, x);
+}
+
+// A number beyond double range in the episode's SigMF metadata is the SigMF reader's InputError.
+TEST_F(EpisodeTest, AoaMetaNumberBeyondDoubleRangeIsBadInput) {
+  const std::string d = dir("ep");
+  writeEpisode(d, 7, 30, true);
+  const fs::path meta = fs::path(d) / "aoa.sigmf-meta";
+  unlistFile(d, "aoa.sigmf-meta");
+  std::string text = readFile(meta);
+  const std::string key = "\"core:sample_rate\":";
+  const std::size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t value = text.find_first_not_of(' ', at + key.size());
+  text.replace(value, text.find_first_of(",\n}", value) - value, "0.0567E2455");
+  writeFile(meta, text);
+  EXPECT_EQ(errorOf(d), meta.string() + ": invalid JSON: number overflow parsing '0.0567E2455'");
+}
+
 /// Damages each kind of file at many offsets (truncation, and byte flips with the size check out of
 /// the way): every copy either replays or gives an InputError naming the damaged file; nothing crashes.
 TEST_F(EpisodeTest, FuzzedFilesGiveInputErrorsNeverCrashes) {
