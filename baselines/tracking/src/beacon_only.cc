@@ -31,7 +31,8 @@ BeaconOnlyTracker::BeaconOnlyTracker(const BeaconOnlyParams& params, const Senso
   if (!suite_.has_aoa) throw std::invalid_argument("BeaconOnlyTracker: the sensor suite has no AoA sensor");
 }
 
-std::optional<double> BeaconOnlyTracker::sectorRange(const LidarScan& scan, double bearing_R) const {
+std::optional<double> BeaconOnlyTracker::sectorRange(const LidarScan& scan, double bearing_R,
+                                                     std::optional<double> expected_m, double gate_m) const {
   const Pose3& X_RL = suite_.lidar.X_RL;
   const Eigen::Vector2d p_RA = suite_.aoa.X_RA.p.head<2>();
   const Eigen::Vector2d ray(std::cos(bearing_R), std::sin(bearing_R));
@@ -48,12 +49,17 @@ std::optional<double> BeaconOnlyTracker::sectorRange(const LidarScan& scan, doub
     ranges.push_back(r);
   }
   std::sort(ranges.begin(), ranges.end());
-  for (std::size_t i = 0; i < ranges.size(); ++i) {
-    std::size_t j = i;
+  std::optional<double> best;
+  for (std::size_t i = 0, j = 0; i < ranges.size(); ++i) {
+    j = std::max(j, i);
     while (j < ranges.size() && ranges[j] <= ranges[i] + p_.group_depth_m) ++j;
-    if (j - i >= static_cast<std::size_t>(p_.min_returns)) return ranges[i + (j - i) / 2] + p_.surface_to_centre_m;
+    if (j - i < static_cast<std::size_t>(p_.min_returns)) continue;
+    const double r = ranges[i + (j - i) / 2] + p_.surface_to_centre_m;
+    if (!expected_m) return r;
+    if (std::abs(r - *expected_m) <= gate_m && (!best || std::abs(r - *expected_m) < std::abs(*best - *expected_m)))
+      best = r;
   }
-  return std::nullopt;
+  return best;
 }
 
 LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
@@ -75,11 +81,18 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
     bearings_.push_back(b);
   }
   if (bearing_R_ && suite_.has_lidar && !messages.lidar.empty()) {
-    if (const auto r = sectorRange(messages.lidar.back(), *bearing_R_)) {
+    std::optional<double> expected;
+    double gate = 0.0;
+    if (last_p_OL_) {
+      expected = (X_OR_.inverse() * *last_p_OL_ - suite_.aoa.X_RA.p.head<2>()).norm();
+      gate = p_.range_gate_m + p_.max_range_rate_mps * nsToSeconds(messages.t_ns - range_t_ns_);
+    }
+    if (const auto r = sectorRange(messages.lidar.back(), *bearing_R_, expected, gate)) {
       range_m_ = r;
-    } else if (last_p_OL_) {
-      // Nothing along the bearing: the leader is where it was last, as far as the range goes.
-      range_m_ = (X_OR_.inverse() * *last_p_OL_ - suite_.aoa.X_RA.p.head<2>()).norm();
+      range_t_ns_ = messages.t_ns;
+    } else if (expected) {
+      // Nothing along the bearing that can be the leader: as far as the range goes, it is where it was last.
+      range_m_ = expected;
     }
   }
 

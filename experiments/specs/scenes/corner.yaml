@@ -1,7 +1,9 @@
-# A corner: the leader walks past a 2 m x 2 m block (a kiosk, a building corner) and turns around it, so
-# that for a while the straight line from a following robot to the leader cuts through the block. A
-# follower that only heads for the leader (the related work's beacon follower) walks into it; one that
-# avoids obstacles goes round.
+# A corner: the leader walks past a 2 m x 2 m block (a kiosk, a building corner), 1 m from its side with the
+# beacon in the right hand on the block's side, and turns around its far corner, so that for a while the
+# straight line from a following robot to the leader cuts through the block. A follower that only heads
+# for the leader (the related work's beacon follower) walks into it; one that avoids obstacles goes round.
+# (Walking closer, 0.35 m from the block, the beacon-only tracker's LiDAR corridor along the bearing of the
+# beacon held on the block's side takes the block's face for the leader, and the follower stops short.)
 # The robot is moved here by a scripted drive around the block (a test driver, for recordings and the
 # simulator's speed); the follow experiments use the scene with a pipeline.
 experiment: corner
@@ -24,8 +26,8 @@ scene:
   people:
     leader_id: 1
     people:
-      - {id: 1, behaviour: path, x_m: 2.0, y_m: 0.0, start_s: 2.0,
-         waypoints: [{x_m: 6.8, y_m: 0.0, speed_mps: 0.9}, {x_m: 7.0, y_m: -3.5, speed_mps: 0.8},
+      - {id: 1, behaviour: path, x_m: 2.0, y_m: 0.4, start_s: 2.0,
+         waypoints: [{x_m: 7.0, y_m: 0.4, speed_mps: 0.9}, {x_m: 7.1, y_m: -3.6, speed_mps: 0.8},
                      {x_m: 3.0, y_m: -3.6, speed_mps: 0.9, stop_s: 10.0}]}
   beacon: {height_m: 1.0, offset_forward_m: 0.0, offset_left_m: -0.3}
   robot: {x_m: 0.0, y_m: 0.0, yaw_deg: 0.0}

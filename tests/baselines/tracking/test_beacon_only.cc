@@ -124,6 +124,36 @@ TEST(BeaconOnly, PlacesTheLeaderThroughTheMountsAndTheOdometryAndGoesThroughItsS
   EXPECT_FALSE(t->lastBearings()[0].valid);
 }
 
+// Something that steps between the robot and the leader is not taken for the leader: a group far from
+// the last position's range is rejected until the gate, widening with time, reaches it.
+TEST(BeaconOnly, AGroupThatAppearsNearerThanTheLeaderIsAnOccluderUntilTheGateReachesIt) {
+  ScriptedEstimator* est = nullptr;
+  BeaconOnlyParams p;
+  p.median_window = 1;
+  auto t = tracker(&est, p);
+  est->bearings = {deg2rad(-90)};  // straight ahead of the base
+  SensorFrame f;
+  f.aoa.resize(1);
+  f.lidar = {scene()};
+  f.t_ns = 0;
+  const double leader = std::hypot(3.06, 0.1) + 0.15;
+  EXPECT_NEAR(t->update(f).p_OL.x(), 0.2 + leader, 1e-6);
+  // An occluder 1.5 m ahead of the array: the leader's returns are behind it, then hidden.
+  LidarScan occluded = scene();
+  for (double dx : {0.0, 0.04, 0.08}) occluded.points.push_back(at(1.7 + dx, -0.05, 1.2));
+  EXPECT_NEAR(*t->sectorRange(occluded, 0.0), std::hypot(1.54, 0.05) + 0.15, 1e-6);  // nearest group without a prior
+  f.lidar = {occluded};
+  f.t_ns = 100'000'000;
+  EXPECT_NEAR(t->update(f).p_OL.x(), 0.2 + leader, 1e-6);  // the leader's group, not the nearer one
+  LidarScan hidden;
+  for (double dx : {0.0, 0.04, 0.08}) hidden.points.push_back(at(1.7 + dx, -0.05, 1.2));
+  f.lidar = {hidden};
+  f.t_ns = 200'000'000;
+  EXPECT_NEAR(t->update(f).p_OL.x(), 0.2 + leader, 1e-6);  // kept: 1.69 m is outside 0.5 + 3 * 0.1 m
+  f.t_ns = 800'000'000;  // 0.7 s after the last accepted range: the gate is 2.6 m wide
+  EXPECT_NEAR(t->update(f).p_OL.x(), 0.2 + std::hypot(1.54, 0.05) + 0.15, 1e-6);
+}
+
 TEST(BeaconOnly, TheMedianFilterAndBadSetups) {
   ScriptedEstimator* est = nullptr;
   auto t = tracker(&est);  // median of 3

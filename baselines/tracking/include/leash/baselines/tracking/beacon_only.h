@@ -5,8 +5,13 @@
 /// estimator chosen by name, then the circular median filter); the range is that of the nearest solid
 /// group of LiDAR returns in a narrow corridor along the bearing (a sector whose width is set in metres,
 /// since the beacon is held at arm's length beside the body: 0.3 m is 7 deg at 2.5 m but 17 deg at 1 m),
-/// or, when the corridor is empty, the distance to the last known position. The leader is placed at that
-/// bearing and range from the array and kept in the odometry frame O.
+/// or, when the corridor is empty, the distance to the last known position. Once a range is known, a
+/// group counts only if its range is within a gate of the last known position's range (range_gate_m
+/// plus max_range_rate_mps times the time since the last accepted range): a nearer group that appears
+/// from one scan to the next is something that stepped or came between (a passer-by, a corner), not
+/// the leader, and the last known position's range is kept. The leader is placed at that bearing and
+/// range from the array and kept in the odometry frame O. Like the related work, the tracker has no
+/// idea of obstacles: a follower driving at this estimate meets what is on the line to the leader.
 ///
 /// Frames: the bearing is measured in the array frame A and turned into the base frame R through the
 /// array mount X_RA; LiDAR returns go from L to R through X_RL; R to O through the latest odometry
@@ -40,6 +45,8 @@ struct BeaconOnlyParams {
   int min_returns = 3;                   ///< returns a group needs to count as a body
   double group_depth_m = 0.3;            ///< depth of the range window that groups returns [m]
   double surface_to_centre_m = 0.15;     ///< added to the group's range: returns hit the body's surface [m]
+  double range_gate_m = 0.5;             ///< a group farther than this from the expected range is not the leader [m]
+  double max_range_rate_mps = 3.0;       ///< the gate widens by this per second without an accepted range [m/s]
   double lost_after_s = 2.0;             ///< no valid bearing for this long: state lost [s]
   double velocity_time_constant_s = 0.5; ///< low-pass of the finite-difference velocity [s]
 
@@ -69,6 +76,15 @@ struct BeaconOnlyParams {
     v.field("surface_to_centre_m", surface_to_centre_m,
             "added to the group's median range to reach the body's centre, since returns hit its front surface [m]",
             params::inRange(0, 2));
+    v.field("range_gate_m", range_gate_m,
+            "once a range is known, only a group within this distance of the range of the last known position "
+            "(plus max_range_rate_mps times the time since the last accepted range) is the leader; nearer or farther "
+            "groups are occluders or clutter and the last position's range is kept [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("max_range_rate_mps", max_range_rate_mps,
+            "how fast the range gate widens while no group is accepted [m/s]; 3 m/s covers a walking leader and "
+            "the robot closing in at 1.5 m/s each",
+            params::inRange(0, 100));
     v.field("lost_after_s", lost_after_s, "without a valid bearing for this long the track is lost [s]",
             params::inHalfOpenRange(0, 1e4));
     v.field("velocity_time_constant_s", velocity_time_constant_s,
@@ -90,9 +106,12 @@ class BeaconOnlyTracker final : public leash::tracking::LeaderTracker {
   leash::tracking::LeaderEstimate update(const SensorFrame& messages) override;
   const std::vector<leash::tracking::AoaBearing>& lastBearings() const override { return bearings_; }
 
-  /// The range [m] from the array to the nearest group of returns of `scan` within the corridor along
-  /// `bearing_R` (base frame, seen from the array), or nullopt if the corridor holds none.
-  std::optional<double> sectorRange(const LidarScan& scan, double bearing_R) const;
+  /// The range [m] from the array to a group of returns of `scan` within the corridor along
+  /// `bearing_R` (base frame, seen from the array): without `expected_m`, the nearest group; with it,
+  /// the group whose range is nearest to `expected_m` [m] provided it is within `gate_m` [m] of it.
+  /// nullopt if the corridor holds no such group.
+  std::optional<double> sectorRange(const LidarScan& scan, double bearing_R, std::optional<double> expected_m = std::nullopt,
+                                    double gate_m = 0.0) const;
 
  private:
   BeaconOnlyParams p_;
@@ -103,6 +122,7 @@ class BeaconOnlyTracker final : public leash::tracking::LeaderTracker {
   std::optional<double> bearing_R_;  // latest filtered bearing in R [rad]
   TimeNs bearing_t_ns_ = 0;
   std::optional<double> range_m_;    // latest range from the array [m]
+  TimeNs range_t_ns_ = 0;            // time of the latest range from a LiDAR group
   Pose2 X_OR_;
   leash::tracking::LeaderEstimate estimate_;
   std::optional<Eigen::Vector2d> last_p_OL_;
