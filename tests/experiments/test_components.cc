@@ -57,9 +57,12 @@ TEST(Components, ReadsTheChosenTypesOwnSection) {
 }
 
 TEST(Components, EveryMistakeHasItsMessage) {
+  // The registered trackers (other test files of this executable register their own).
+  std::string known;
+  for (const std::string& n : registry<tracking::LeaderTracker>().names()) known += (known.empty() ? "" : ", ") + n;
+  ASSERT_EQ(known.rfind("beacon_only, oracle_leader", 0), 0u) << known;
   EXPECT_EQ(errorOf("tracker: {type: beacon_onl}"),
-            "spec.yaml:1: tracker.type: unknown tracker 'beacon_onl'; did you mean beacon_only? (known: beacon_only, "
-            "oracle_leader)");
+            "spec.yaml:1: tracker.type: unknown tracker 'beacon_onl'; did you mean beacon_only? (known: " + known + ")");
   EXPECT_EQ(errorOf("tracker:\n  type: beacon_only\n  oracle_leader: {latency_s: 1}\n"),
             "spec.yaml:3: tracker.oracle_leader: a section for tracker type oracle_leader, but tracker.type is "
             "beacon_only (remove it, or set tracker.type: oracle_leader)");
@@ -75,7 +78,7 @@ TEST(Components, EveryMistakeHasItsMessage) {
   EXPECT_EQ(errorOf("tracker: [1, 2]"),
             "spec.yaml:1: tracker: expected a map {type: NAME, NAME: {...}} choosing a tracker");
   EXPECT_EQ(errorOf("tracker: {type: [x]}"),
-            "spec.yaml:1: tracker.type: expected the name of a tracker (one of beacon_only, oracle_leader)");
+            "spec.yaml:1: tracker.type: expected the name of a tracker (one of " + known + ")");
 }
 
 TEST(Components, DocumentsEveryTypesFields) {

@@ -3,9 +3,12 @@
 // fields of a frame, and the per-type errors of a follow spec.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +23,7 @@
 #include "leash/experiments/spec.h"
 #include "leash/navigation/local_planner.h"
 #include "leash/pipeline/pipeline.h"
+#include "leash/recorded/ros1_import.h"
 #include "leash/sim/scene_simulator.h"
 #include "leash/tracking/leader_tracker.h"
 
@@ -72,6 +76,52 @@ TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
   for (const char* log : {"trajectories.csv", "estimates.csv", "aoa_bearings.csv"}) EXPECT_TRUE(fs::exists(dir / log)) << log;
 }
 
+std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A follow run recorded with `leash record` and replayed through the same pipeline gives the same
+// estimates, goals and commands in the same frames, row for row, and the same scores: the episode holds
+// the base's limits (the planner's clamp) and X_WO (the estimate in W), here with a robot that does not
+// start at the world's origin.
+TEST(FollowKind, ARecordedRunReplaysToTheSameEstimatesCommandsAndScores) {
+  const std::vector<std::string> sets{"scene.duration_s=8", "scene.robot.x_m=-1.0", "scene.robot.y_m=-0.5",
+                                      "scene.robot.yaw_deg=10"};
+  const fs::path live = tempDir("live"), replay = tempDir("replay"), episodes = tempDir("episodes");
+  const MetricValues a = runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only", sets, live);
+  {
+    const Spec spec = loadSpec(specFile("follow_beacon.yaml"), sets);
+    for (const ResolvedCase& c : resolveCases(spec)) {
+      if (c.case_name != "open_field" || c.variant != "beacon_only") continue;
+      RunRequest req;
+      req.experiment = spec.experiment;
+      req.case_name = c.case_name;
+      req.variant = c.variant;
+      req.seed = spec.seeds.start;
+      req.body = c.body;
+      req.origins = c.origins;
+      KindRegistry::builtin().get("follow", "test").record(req, episodes.string());
+    }
+  }
+  std::vector<std::string> replay_sets = sets;
+  replay_sets.push_back("source.type=recorded");
+  replay_sets.push_back("source.path=" + (episodes / "open_field").string());
+  std::vector<std::string> warnings;
+  const MetricValues b = runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only", replay_sets, replay, &warnings);
+  const std::string estimates = readText(live / "estimates.csv");
+  EXPECT_GT(std::count(estimates.begin(), estimates.end(), '\n'), 300);
+  EXPECT_EQ(estimates, readText(replay / "estimates.csv"));
+  EXPECT_EQ(readText(live / "aoa_bearings.csv"), readText(replay / "aoa_bearings.csv"));
+  for (const auto& [name, value] : a) {
+    if (name.rfind("runtime_", 0) == 0 || name == "realtime_factor") continue;
+    ASSERT_EQ(b.count(name), 1u) << name;
+    EXPECT_EQ(value, b.at(name)) << name;
+  }
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "open loop on a recording: the pipeline's commands were not applied");
+}
+
 /// A planner that only turns, registered from this file alone: one struct of params, one class, one line.
 struct SpinParams {
   double yaw_rate_radps = 0.5;
@@ -110,6 +160,83 @@ TEST(FollowKind, APlannerRegisteredFromATestFileRunsFromASpecByName) {
   while (std::getline(in, line)) last = line;
   const double yaw = std::stod(last.substr(last.find(',', last.find(',', last.find(',') + 1) + 1) + 1));
   EXPECT_NEAR(std::remainder(yaw - 0.4 * 5.8, 2 * M_PI), 0.0, 0.15) << last;
+}
+
+/// A tracker that takes the nearest LiDAR return for the leader, registered from this file: it needs
+/// no AoA, so it runs on an imported laser bag.
+struct NearestReturnParams {
+  double min_range_m = 0.1;
+  template <class V>
+  void visit(V& v) {
+    v.field("min_range_m", min_range_m, "returns nearer than this are ignored [m]", params::inRange(0, 10));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+class NearestReturnTracker final : public tracking::LeaderTracker {
+ public:
+  explicit NearestReturnTracker(const NearestReturnParams& p) : p_(p) {}
+  tracking::LeaderEstimate update(const SensorFrame& messages) override {
+    e_.t_ns = messages.t_ns;
+    for (const LidarScan& scan : messages.lidar) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const LidarPoint& pt : scan.points)
+        if (pt.valid && pt.range_m >= p_.min_range_m && pt.range_m < best) {
+          best = pt.range_m;
+          e_.p_OL = {pt.x, pt.y};
+          e_.has_position = true;
+          e_.state = tracking::TrackState::kLocked;
+        }
+    }
+    return e_;
+  }
+
+ private:
+  NearestReturnParams p_;
+  tracking::LeaderEstimate e_;
+};
+const bool kNearestRegistered = [] {
+  registry<tracking::LeaderTracker>().add<NearestReturnParams>(
+      "test_nearest_return", "the nearest LiDAR return (registered by a test)",
+      [](const NearestReturnParams& p, const ComponentContext&) { return std::make_unique<NearestReturnTracker>(p); });
+  return true;
+}();
+
+// A real laser bag imported with `leash import-ros1` (no ground truth, no AoA) goes through the same
+// loop open loop: the pipeline runs on every step, only runtime metrics are reported, and the run says why.
+TEST(FollowKind, AnImportedBagWithoutTruthReplaysWithRuntimeMetricsOnly) {
+  ASSERT_TRUE(kNearestRegistered && kSpinRegistered);
+  const std::string bag =
+      std::string(LEASH_SOURCE_DIR) + "/../shared/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
+  if (!fs::exists(bag)) GTEST_SKIP() << "../shared/datasets/ros1_laser_people absent (fresh clone): real bag not tested";
+  const fs::path episode = tempDir("bag_episode"), dir = tempDir("bag_replay");
+  recorded::Ros1ImportOptions options;
+  options.step_ns = 20'000'000;
+  recorded::importRos1Bag(bag, options, episode.string());
+  std::vector<std::string> warnings;
+  const MetricValues m =
+      runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only",
+              {"source.type=recorded", "source.path=" + episode.string(), "pipeline.tracker.type=test_nearest_return",
+               "pipeline.planner.type=test_spin"},
+              dir, &warnings);
+  for (const auto& [name, value] : m)
+    EXPECT_TRUE(name.rfind("runtime_", 0) == 0 || name == "realtime_factor") << name << " needs truth";
+  EXPECT_EQ(m.count("runtime_tracker_p50_ms"), 1u);
+  EXPECT_EQ(m.count("runtime_planner_max_ms"), 1u);
+  EXPECT_GT(m.at("runtime_pipeline_cores"), 0.0);
+  EXPECT_EQ(warnings, (std::vector<std::string>{"the episode has no ground truth: only runtime metrics are reported",
+                                                "open loop on a recording: the pipeline's commands were not applied"}));
+  // One estimate row per tracker update at 10 Hz over the bag's ~126 s, the truth columns empty.
+  std::ifstream in(dir / "estimates.csv");
+  std::string line;
+  std::getline(in, line);
+  int rows = 0, located = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    if (line.find(",locked,1,") != std::string::npos) ++located;
+    EXPECT_NE(line.find(",,,"), std::string::npos) << line;  // no truth
+  }
+  EXPECT_GT(rows, 1200);
+  EXPECT_GT(located, 1200);
 }
 
 /// Frames of a short simulation of the open field, each also with its truth-only fields scrambled.

@@ -76,6 +76,11 @@ inline void expectSuite(const SensorSuite& a, const SensorSuite& b) {
   EXPECT_BITS(a.footprint.length_m, b.footprint.length_m);
   EXPECT_BITS(a.footprint.width_m, b.footprint.width_m);
   EXPECT_BITS(a.footprint.height_m, b.footprint.height_m);
+  EXPECT_BITS(a.limits.max_vx_mps, b.limits.max_vx_mps);
+  EXPECT_BITS(a.limits.max_vy_mps, b.limits.max_vy_mps);
+  EXPECT_BITS(a.limits.max_yaw_rate_radps, b.limits.max_yaw_rate_radps);
+  EXPECT_BITS(a.limits.max_accel_mps2, b.limits.max_accel_mps2);
+  EXPECT_BITS(a.limits.max_yaw_accel_radps2, b.limits.max_yaw_accel_radps2);
 }
 
 inline void expectFrame(const SensorFrame& a, const SensorFrame& b) {
@@ -157,6 +162,9 @@ inline void expectTruth(const GroundTruth& a, const GroundTruth& b) {
   EXPECT_BITS(a.X_WR.x, b.X_WR.x);
   EXPECT_BITS(a.X_WR.y, b.X_WR.y);
   EXPECT_BITS(a.X_WR.yaw, b.X_WR.yaw);
+  EXPECT_BITS(a.X_WO.x, b.X_WO.x);
+  EXPECT_BITS(a.X_WO.y, b.X_WO.y);
+  EXPECT_BITS(a.X_WO.yaw, b.X_WO.yaw);
   EXPECT_BITS(a.v_R.vx_mps, b.v_R.vx_mps);
   EXPECT_BITS(a.v_R.vy_mps, b.v_R.vy_mps);
   EXPECT_BITS(a.v_R.yaw_rate_radps, b.v_R.yaw_rate_radps);

@@ -123,7 +123,20 @@ Json suiteToJson(const SensorSuite& s) {
   j["footprint"] = Json{{"length_m", finite(s.footprint.length_m, "footprint.length_m")},
                         {"width_m", finite(s.footprint.width_m, "footprint.width_m")},
                         {"height_m", finite(s.footprint.height_m, "footprint.height_m")}};
+  const BaseLimits& l = s.limits;
+  j["limits"] = Json{{"max_vx_mps", finite(l.max_vx_mps, "limits.max_vx_mps")},
+                     {"max_vy_mps", finite(l.max_vy_mps, "limits.max_vy_mps")},
+                     {"max_yaw_rate_radps", finite(l.max_yaw_rate_radps, "limits.max_yaw_rate_radps")},
+                     {"max_accel_mps2", finite(l.max_accel_mps2, "limits.max_accel_mps2")},
+                     {"max_yaw_accel_radps2", finite(l.max_yaw_accel_radps2, "limits.max_yaw_accel_radps2")}};
   return j;
+}
+
+Json pose2ToJson(const Pose2& X, const std::string& ctx) {
+  for (double v : {X.x, X.y, X.yaw})
+    if (!std::isfinite(v))
+      throw std::invalid_argument("EpisodeWriter: " + ctx + " is not finite; episode.json can hold finite numbers only");
+  return Json{{"x_m", X.x}, {"y_m", X.y}, {"yaw_rad", X.yaw}};
 }
 
 Json infoToJson(const EpisodeInfo& info) {
@@ -219,7 +232,12 @@ bool boolField(const JsonFields& f, const Json& obj, const std::string& ctx, con
 
 }  // namespace
 
-SensorSuite suiteFromJson(const Json& j, const JsonFields& f) {
+Pose2 pose2FromJson(const Json& j, const JsonFields& f, const std::string& ctx) {
+  f.object(j, ctx);
+  return Pose2{numberField(f, j, ctx, "x_m"), numberField(f, j, ctx, "y_m"), numberField(f, j, ctx, "yaw_rad")};
+}
+
+SensorSuite suiteFromJson(const Json& j, const JsonFields& f, std::int64_t format_version) {
   const std::string c = "sensors";
   f.object(j, c);
   SensorSuite s;
@@ -307,6 +325,23 @@ SensorSuite suiteFromJson(const Json& j, const JsonFields& f) {
     s.footprint.length_m = numberField(f, fp, cf, "length_m");
     s.footprint.width_m = numberField(f, fp, cf, "width_m");
     s.footprint.height_m = numberField(f, fp, cf, "height_m");
+  }
+  if (format_version >= 2) {
+    const std::string cl = c + ".limits";
+    const Json& l = f.object(f.member(j, c, "limits"), cl);
+    BaseLimits& b = s.limits;
+    for (auto [key, value] : {std::pair<const char*, double*>{"max_vx_mps", &b.max_vx_mps},
+                              {"max_vy_mps", &b.max_vy_mps},
+                              {"max_yaw_rate_radps", &b.max_yaw_rate_radps},
+                              {"max_accel_mps2", &b.max_accel_mps2},
+                              {"max_yaw_accel_radps2", &b.max_yaw_accel_radps2}}) {
+      *value = numberField(f, l, cl, key);
+      if (!(*value >= 0)) {
+        std::string got;
+        appendDouble(got, *value);
+        f.fail(cl + "." + key, "expected a number >= 0, got " + got);
+      }
+    }
   }
   return s;
 }

@@ -100,8 +100,13 @@ class JsonFields {
   std::string path_;
 };
 
-/// JSON -> SensorSuite (InputError through `f`, fields named from "sensors").
-SensorSuite suiteFromJson(const Json& j, const JsonFields& f);
+/// JSON -> SensorSuite (InputError through `f`, fields named from "sensors"). `format_version` 1 has
+/// no `limits` (read as all 0, unknown); from 2 on they are required.
+SensorSuite suiteFromJson(const Json& j, const JsonFields& f, std::int64_t format_version);
+/// Pose2 -> JSON {"x_m", "y_m", "yaw_rad"} (throws std::invalid_argument on a non-finite number).
+Json pose2ToJson(const Pose2& X, const std::string& ctx);
+/// JSON {"x_m", "y_m", "yaw_rad"} -> Pose2 (InputError through `f`, fields named from `ctx`).
+Pose2 pose2FromJson(const Json& j, const JsonFields& f, const std::string& ctx);
 /// JSON -> EpisodeInfo (InputError through `f`, fields named from "info").
 EpisodeInfo infoFromJson(const Json& j, const JsonFields& f);
 

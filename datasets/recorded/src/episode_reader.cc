@@ -196,6 +196,7 @@ struct RecordedEpisode::Impl {
   EpisodeInfo info;
   SensorSuite suite;
   bool has_truth = false;
+  Pose2 X_WO;  // the odometry frame in the world (truth_X_WO; identity in format 1)
   std::int64_t num_steps = 0;
   std::int64_t next_step = 0;
   std::vector<StepRow> steps;
@@ -543,11 +544,12 @@ void RecordedEpisode::Impl::load() {
   if (format != internal::kEpisodeFormatName)
     f.fail("format", "expected \"" + std::string(internal::kEpisodeFormatName) + "\", got \"" + format + "\"");
   const std::int64_t version = f.integer(f.member(j, "", "format_version"), "format_version");
-  if (version != kEpisodeFormatVersion)
+  if (version < kOldestEpisodeFormatVersion || version > kEpisodeFormatVersion)
     f.fail("format_version", "version " + std::to_string(version) + " is not supported (this leash reads " +
+                                 std::to_string(kOldestEpisodeFormatVersion) + " to " +
                                  std::to_string(kEpisodeFormatVersion) + ")");
   info = internal::infoFromJson(f.member(j, "", "info"), f);
-  suite = internal::suiteFromJson(f.member(j, "", "sensors"), f);
+  suite = internal::suiteFromJson(f.member(j, "", "sensors"), f, version);
   num_steps = f.integer(f.member(j, "", "num_steps"), "num_steps");
   if (num_steps < 0) f.fail("num_steps", "expected an integer >= 0, got " + std::to_string(num_steps));
   // Every step time start_ns + (k + 1) * step_ns, k < num_steps, must be an int64: checked once here
@@ -559,6 +561,7 @@ void RecordedEpisode::Impl::load() {
                                 " x step_ns " + std::to_string(info.step_ns) +
                                 " is beyond the int64 nanosecond clock");
   has_truth = f.boolean(f.member(j, "", "has_ground_truth"), "has_ground_truth");
+  if (has_truth && version >= 2) X_WO = internal::pose2FromJson(f.member(j, "", "truth_X_WO"), f, "truth_X_WO");
   const Json& counts = f.object(f.member(j, "", "counts"), "counts");
   std::int64_t totals[kKinds];
   for (int i = 0; i < kKinds; ++i) {
@@ -740,6 +743,7 @@ void RecordedEpisode::step(const VelocityCommand& /*command: ignored, open loop*
   }
   if (truth && m.has_truth) {
     *truth = m.truth[static_cast<std::size_t>(m.next_step)];
+    truth->X_WO = m.X_WO;
     truth->people.assign(m.people.begin() + static_cast<std::ptrdiff_t>(row.first_person),
                          m.people.begin() + static_cast<std::ptrdiff_t>(row.first_person + row.people));
   }

@@ -99,6 +99,7 @@ struct EpisodeWriter::Impl {
   std::int64_t steps_written = 0;
   std::int64_t n_odometry = 0, n_lidar = 0, n_depth = 0, n_detections = 0, n_aoa = 0, n_people = 0;
   std::optional<bool> has_truth;
+  std::optional<Pose2> X_WO;  // the odometry frame's pose in W, from the first step's ground truth
   bool finished = false;
   bool failed = false;
   std::string line;  // reused line buffer
@@ -267,6 +268,13 @@ void EpisodeWriter::Impl::writeStep(const VelocityCommand& command, const Sensor
   if (has_truth && *has_truth != (gt != nullptr))
     invalid("step " + std::to_string(k) + (gt ? " has ground truth but earlier steps had none"
                                               : " has no ground truth but earlier steps had it"));
+  if (gt && X_WO && !(gt->X_WO.x == X_WO->x && gt->X_WO.y == X_WO->y && gt->X_WO.yaw == X_WO->yaw))
+    invalid("step " + std::to_string(k) + " ground truth X_WO differs from the first step's (the format holds one "
+            "odometry frame per episode)");
+  if (gt && !X_WO) {
+    (void)internal::pose2ToJson(gt->X_WO, "truth_X_WO");  // refuses a non-finite pose before anything is written
+    X_WO = gt->X_WO;
+  }
   has_truth = gt != nullptr;
   // Check everything that can be refused before writing anything of this step.
   for (const CameraDepthFrame& d : frame.depth) {
@@ -446,6 +454,7 @@ void EpisodeWriter::finish() {
   j["info"] = internal::infoToJson(m.info);
   j["num_steps"] = m.steps_written;
   j["has_ground_truth"] = m.has_truth.value_or(false);
+  if (m.X_WO) j["truth_X_WO"] = internal::pose2ToJson(*m.X_WO, "truth_X_WO");
   j["counts"] = Json{{"odometry", m.n_odometry}, {"lidar", m.n_lidar},   {"depth", m.n_depth},
                      {"detections", m.n_detections}, {"aoa", m.n_aoa}, {"truth_people", m.n_people}};
   Json files = Json::object();

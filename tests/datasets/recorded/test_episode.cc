@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <stdexcept>
@@ -71,6 +72,7 @@ SensorSuite makeSuite() {
   s.aoa.center_frequency_hz = 2.44e9;
   s.aoa.carrier_frequency_hz = 2.4400001e9;
   s.footprint = {0.93, 0.53, 0.7};
+  s.limits = {1.0 / 3.0, 0.0, 1.7e-3, 2.5, 4.9e-324};
   return s;
 }
 
@@ -161,6 +163,7 @@ GroundTruth makeTruth(Rng& rng, std::int64_t k) {
   GroundTruth g;
   g.t_ns = kStartNs + (k + 1) * kStepNs;
   g.X_WR = {rng.normal(), rng.normal(), rng.uniform(-3.1, 3.1)};
+  g.X_WO = {-1.0 / 3.0, 2.0e7, 3.0};  // constant over the episode
   g.v_R = {rng.normal(), rng.normal(), rng.normal()};
   const int people = static_cast<int>(rng.uniformInt(0, 3));
   for (int i = 0; i < people; ++i) {
@@ -464,6 +467,22 @@ TEST_F(EpisodeTest, WriterRejectsInconsistentSteps) {
     }
   }
   {
+    EpisodeWriter w(dir("o"), suite, info);
+    SensorFrame f;
+    GroundTruth g;
+    f.t_ns = kStartNs + kStepNs;
+    w.write({}, f, &g);
+    f.t_ns += kStepNs;
+    g.X_WO.yaw = 0.5;
+    try {
+      w.write({}, f, &g);
+      FAIL() << "expected invalid_argument";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), "EpisodeWriter::write: step 1 ground truth X_WO differs from the first step's "
+                                       "(the format holds one odometry frame per episode)");
+    }
+  }
+  {
     EpisodeWriter w(dir("c"), suite, info);
     SensorFrame f;
     f.t_ns = kStartNs + kStepNs;
@@ -589,6 +608,47 @@ TEST_F(EpisodeTest, StepTimesBeyondTheClockAreBadInput) {
                                         "4611686018427387903 is beyond the int64 nanosecond clock");
 }
 
+// Version 2 holds the base's limits and X_WO; version 1 episodes read as before (no limits, X_WO the
+// identity); other versions and bad values are named.
+TEST_F(EpisodeTest, FormatVersionsAndTheFieldsVersionTwoAdded) {
+  const std::string d = dir("ep");
+  writeEpisode(d, 7, 30, true);
+  const fs::path json = fs::path(d) / "episode.json";
+  const nlohmann::json saved = nlohmann::json::parse(readFile(json));
+  EXPECT_EQ(saved["format_version"], 2);
+  auto withJson = [&](const std::function<void(nlohmann::json&)>& change) {
+    nlohmann::json j = saved;
+    change(j);
+    writeFile(json, j.dump(2) + "\n");
+    return errorOf(d);
+  };
+  const std::string at = json.string() + ": field ";
+  EXPECT_EQ(withJson([](nlohmann::json& j) { j["format_version"] = 3; }),
+            at + "'format_version': version 3 is not supported (this leash reads 1 to 2)");
+  EXPECT_EQ(withJson([](nlohmann::json& j) { j["format_version"] = 0; }),
+            at + "'format_version': version 0 is not supported (this leash reads 1 to 2)");
+  EXPECT_EQ(withJson([](nlohmann::json& j) { j["sensors"]["limits"]["max_accel_mps2"] = -0.5; }),
+            at + "'sensors.limits.max_accel_mps2': expected a number >= 0, got -0.5");
+  EXPECT_EQ(withJson([](nlohmann::json& j) { j["sensors"].erase("limits"); }), at + "'sensors.limits': missing");
+  EXPECT_EQ(withJson([](nlohmann::json& j) { j.erase("truth_X_WO"); }), at + "'truth_X_WO': missing");
+  EXPECT_EQ(withJson([](nlohmann::json& j) { j["truth_X_WO"]["yaw_rad"] = "north"; }),
+            at + "'truth_X_WO.yaw_rad': expected a number, got \"north\"");
+  // The same episode as version 1, without the new fields, replays with unknown limits and X_WO = identity.
+  nlohmann::json v1 = saved;
+  v1["format_version"] = 1;
+  v1["sensors"].erase("limits");
+  v1.erase("truth_X_WO");
+  writeFile(json, v1.dump(2) + "\n");
+  RecordedEpisode ep(d);
+  EXPECT_EQ(ep.sensors().limits.max_vx_mps, 0.0);
+  SensorFrame frame;
+  GroundTruth truth;
+  truth.X_WO = {5.0, 5.0, 1.0};
+  ep.step({}, frame, &truth);
+  EXPECT_EQ(truth.X_WO.x, 0.0);
+  EXPECT_EQ(truth.X_WO.yaw, 0.0);
+}
+
 // The shared reproducers of the episode format (tests/datasets/recorded/reproducers/*.episode.json),
 // each as the episode.json of a folder: an InputError naming it, no crash. No leash command opens a
 // user's episode folder, so this is the reproducers' test (the CLI walk covers the other readers).
@@ -615,6 +675,9 @@ TEST_F(EpisodeTest, ReproducersAreInputErrors) {
 TEST(EpisodeFuzzSeed, TheSeedEpisodeReplaysEveryStep) {
   RecordedEpisode ep(std::string(LEASH_SOURCE_DIR) + "/tests/fuzz/episode");
   EXPECT_EQ(ep.numSteps(), 120);
+  // It is a format_version 1 episode: no limits (unknown, 0) and X_WO the identity.
+  EXPECT_EQ(ep.sensors().limits.max_vx_mps, 0.0);
+  EXPECT_EQ(ep.sensors().limits.max_yaw_accel_radps2, 0.0);
   SensorFrame frame;
   GroundTruth truth;
   std::size_t scans = 0, images = 0, detections = 0, cycles = 0, people = 0;
@@ -632,6 +695,9 @@ TEST(EpisodeFuzzSeed, TheSeedEpisodeReplaysEveryStep) {
   EXPECT_GT(detections, 0u);
   EXPECT_GT(cycles, 0u);
   EXPECT_GT(people, 0u);
+  EXPECT_EQ(truth.X_WO.x, 0.0);
+  EXPECT_EQ(truth.X_WO.y, 0.0);
+  EXPECT_EQ(truth.X_WO.yaw, 0.0);
 }
 
 // PCD files found by fuzz_episode_pcd (tests/datasets/recorded/reproducers/*.pcd), each as the first

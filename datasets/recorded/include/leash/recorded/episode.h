@@ -3,7 +3,7 @@
 /// Recorded episodes: a folder holding, step by step, everything a `leash::Source` delivered (sensor
 /// metadata, commands, odometry, LiDAR scans, depth images, detections, AoA IQ, optional ground
 /// truth), written by `EpisodeWriter` and replayed open loop by `RecordedEpisode`, frame for frame
-/// identical. The folder layout (format_version 1) is documented in
+/// identical. The folder layout (format_version 2; version 1 is still read) is documented in
 /// datasets/recorded/EPISODE_FORMAT.md; every number reads back bit-identical.
 
 #include <cstdint>
@@ -17,8 +17,13 @@
 
 namespace leash::recorded {
 
-/// The version of the episode format this library writes and reads.
-inline constexpr int kEpisodeFormatVersion = 1;
+/// The version of the episode format this library writes. It reads this one and every earlier one
+/// (kOldestEpisodeFormatVersion on); version 2 added the base's limits (`sensors.limits`) and the
+/// odometry frame's pose in the world (`truth_X_WO`), which a version 1 episode reads as all limits 0
+/// and as the identity.
+inline constexpr int kEpisodeFormatVersion = 2;
+/// The oldest episode format version this library reads.
+inline constexpr int kOldestEpisodeFormatVersion = 1;
 
 /// What an episode is and how it was made (episode.json "info").
 struct EpisodeInfo {
