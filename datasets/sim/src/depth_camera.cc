@@ -88,7 +88,7 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
   const Pose3 X_WC = X_WR * X_RC_;
   const std::size_t n = directions_C_.size();
   for (std::size_t i = 0; i < n; ++i) directions_W_[i].noalias() = X_WC.R * directions_C_[i];
-  caster.castFrom(X_WC.p, directions_W_.data(), n, max_ray_m_, hits_.data());
+  caster.castPinhole(X_WC, params_.intrinsics, directions_W_.data(), max_ray_m_, hits_.data());
 
   image.t_ns = t_ns;
   image.width = params_.intrinsics.width;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace leash::sim {
 namespace {
@@ -302,15 +303,308 @@ inline double pseudoAngle(double x, double y) {
 
 /// Number of azimuth bins of the per-origin candidate lists (~0.35 deg each).
 constexpr int kAzimuthBins = 1024;
-/// Batches from one origin at least this large use the azimuth bins instead of the BVH.
+/// Batches from one origin at least this large use the azimuth bins (castPinhole: image rows) instead of
+/// the BVH.
 constexpr std::size_t kBinnedBatchMin = 256;
+/// Most rays per group of castFrom's binned path.
+constexpr int kRayBlock = 64;
+/// castPinhole clips objects at this depth in front of the camera [m] to bound their projection.
+constexpr double kClipDepthM = 0.02;
+/// castPinhole's margin around an object's projection [pixels]: far more than any rounding.
+constexpr double kMarginPx = 1.0;
 
-/// One object in an azimuth bin: its horizontal distance from the origin, height range, and which it is.
+/// One candidate of a ray batch: the object's smallest horizontal distance from the origin, its height
+/// range, and its slot in the batch's prepared objects.
 struct BinEntry {
-  double d_min;          ///< smallest horizontal distance of the object's footprint from the origin [m]
-  double z_lo, z_hi;     ///< height range of the object [m]
-  std::int32_t item;     ///< >= 0: static item index; < 0: body -(item + 1)
+  double d_min;       ///< smallest horizontal distance of the object's footprint from the origin [m]
+  double z_lo, z_hi;  ///< height range of the object [m]
+  std::int32_t slot;  ///< index into Impl::prepared
 };
+
+/// An object prepared for rays from one origin o: the terms of its exact test that depend on o only,
+/// computed once per batch with the same operations as intersectBox / intersectCylinder /
+/// intersectBody, so that the prepared tests return the same bits as those.
+struct PreparedObject {
+  enum class Kind : std::uint8_t { kAxisBox, kYawedBox, kCylinder, kCapsule };
+  Kind kind = Kind::kAxisBox;
+  bool inside[3] = {false, false, false};  ///< boxes: o lies within the slab of axis k (box frame)
+  int id = kNoHitId;
+  SemanticClass semantic_class = SemanticClass::kNone;
+  double lo[3] = {0.0, 0.0, 0.0};  ///< boxes: -h_k - o_k (o in the box frame)
+  double hi[3] = {0.0, 0.0, 0.0};  ///< boxes: h_k - o_k
+  double cos_yaw = 1.0, sin_yaw = 0.0;  ///< yawed boxes
+  double cx = 0.0, cy = 0.0, rad = 0.0;  ///< columns: axis position and radius [m]
+  double z0 = 0.0, z1 = 0.0;  ///< columns: height range of the side (capsule: between the sphere centres) [m]
+  double ox = 0.0, oy = 0.0;  ///< columns: o.x - cx, o.y - cy
+  double w0 = 0.0, w1 = 0.0;  ///< cylinder: z0 - o.z, z1 - o.z (cap planes); capsule: o.z - z0, o.z - z1
+};
+
+/// Rays from one origin as structure of arrays (views into RayStore): the unit of work of the batch
+/// paths. The per-ray terms are computed in vectorised passes (their divisions and square roots
+/// pipeline), then each candidate object is tested against a range of the rays in turn (object-major:
+/// the object's terms stay in registers and the dispatch on its kind happens once per range).
+struct RaySoa {
+  double* d0;     ///< unit direction, x
+  double* d1;     ///< unit direction, y
+  double* d2;     ///< unit direction, z
+  double* h2;     ///< d0^2 + d1^2
+  double* inv_h;  ///< 1 / sqrt(h2): ray length per metre of horizontal travel
+  double* slope;  ///< d2 * inv_h: height gained per metre of horizontal travel
+  double* inv0;   ///< 1 / d0 (the reciprocal of PreparedRay where |d0| >= kParallelEps, the only place it is read)
+  double* inv1;   ///< 1 / d1
+  double* inv2;   ///< 1 / d2
+  double* t_max;  ///< range of the first hit so far (the search limit if none) [m]
+  int* id;        ///< its object id, kNoHitId if none
+  SemanticClass* cls;  ///< its class
+};
+
+/// Storage of a RaySoa for up to `capacity` rays.
+class RayStore {
+ public:
+  RaySoa reserve(std::size_t capacity) {
+    if (capacity > capacity_) {
+      buf_.assign(10 * capacity, 0.0);
+      id_.assign(capacity, kNoHitId);
+      cls_.assign(capacity, SemanticClass::kNone);
+      capacity_ = capacity;
+    }
+    double* b = buf_.data();
+    const std::size_t c = capacity_;
+    return {b, b + c, b + 2 * c, b + 3 * c, b + 4 * c, b + 5 * c, b + 6 * c, b + 7 * c, b + 8 * c, b + 9 * c,
+            id_.data(), cls_.data()};
+  }
+
+ private:
+  std::size_t capacity_ = 0;
+  std::vector<double> buf_;
+  std::vector<int> id_;
+  std::vector<SemanticClass> cls_;
+};
+
+using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
+
+/// Rays [0, m) of `a` (directions filled): h2, inv_h, slope, and the ground hit as the first hit
+/// (groundTest: the plane z = 0 where `ground`, at range in (0, t_limit)), else t_limit and no id.
+inline void prepareRays(RaySoa& a, int m, double o_z, bool ground, double t_limit) {
+  const Eigen::Index n = m;
+  ArrayMap d0(a.d0, n), d1(a.d1, n), d2(a.d2, n), h2(a.h2, n), inv_h(a.inv_h, n), slope(a.slope, n), t(a.t_max, n);
+  h2 = d0 * d0 + d1 * d1;
+  inv_h = h2.sqrt().inverse();
+  slope = d2 * inv_h;
+  t = Eigen::ArrayXd::Constant(n, -o_z) / d2;  // where the line meets z = 0
+  for (int j = 0; j < m; ++j) {
+    const bool on_ground = ground && std::abs(a.d2[j]) >= kParallelEps && a.t_max[j] > 0.0 && a.t_max[j] < t_limit;
+    a.t_max[j] = on_ground ? a.t_max[j] : t_limit;
+    a.id[j] = on_ground ? kGroundId : kNoHitId;
+    a.cls[j] = on_ground ? SemanticClass::kGround : SemanticClass::kNone;
+  }
+}
+
+/// The reciprocal directions of rays [j0, j1) of `a`.
+inline void prepareInverse(RaySoa& a, int j0, int j1) {
+  const Eigen::Index n = j1 - j0;
+  if (n <= 0) return;
+  ArrayMap(a.inv0 + j0, n) = ArrayMap(a.d0 + j0, n).inverse();
+  ArrayMap(a.inv1 + j0, n) = ArrayMap(a.d1 + j0, n).inverse();
+  ArrayMap(a.inv2 + j0, n) = ArrayMap(a.d2 + j0, n).inverse();
+}
+
+/// One ray as the prepared tests read it: origin, direction and (axis-aligned boxes) reciprocal direction.
+struct SoaRay {
+  const double* o;
+  double d[3];
+  double inv[3];
+};
+
+inline double preparedAxisBox(const PreparedObject& p, const SoaRay& r, double t_max) {
+  double t_near = -kInf, t_far = kInf;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(r.d[k]) < kParallelEps) {
+      if (!p.inside[k]) return kInf;
+      continue;
+    }
+    double ta = p.lo[k] * r.inv[k], tb = p.hi[k] * r.inv[k];
+    if (ta > tb) std::swap(ta, tb);
+    t_near = std::max(t_near, ta);
+    t_far = std::min(t_far, tb);
+    if (t_near > t_far) return kInf;
+  }
+  return firstRoot(t_near, t_far, t_max, [](double) { return true; });
+}
+
+inline double preparedYawedBox(const PreparedObject& p, const SoaRay& r, double t_max) {
+  const double d[3] = {p.cos_yaw * r.d[0] + p.sin_yaw * r.d[1], -p.sin_yaw * r.d[0] + p.cos_yaw * r.d[1], r.d[2]};
+  double t_near = -kInf, t_far = kInf;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < kParallelEps) {
+      if (!p.inside[k]) return kInf;
+      continue;
+    }
+    const double inv = 1.0 / d[k];
+    double ta = p.lo[k] * inv, tb = p.hi[k] * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t_near = std::max(t_near, ta);
+    t_far = std::min(t_far, tb);
+    if (t_near > t_far) return kInf;
+  }
+  return firstRoot(t_near, t_far, t_max, [](double) { return true; });
+}
+
+/// intersectSide for a prepared column; a = d0^2 + d1^2 of the ray.
+inline double preparedSide(const PreparedObject& p, const SoaRay& r, double a, double t_max) {
+  if (a < kParallelEps * kParallelEps) return kInf;
+  const double b = p.ox * r.d[0] + p.oy * r.d[1];
+  const double cross = p.ox * r.d[1] - p.oy * r.d[0];
+  const double disc = a * p.rad * p.rad - cross * cross;
+  if (disc < 0.0) return kInf;
+  const double sq = std::sqrt(disc);
+  return firstRoot((-b - sq) / a, (-b + sq) / a, t_max, [&](double t) {
+    const double z = r.o[2] + t * r.d[2];
+    return z >= p.z0 && z <= p.z1;
+  });
+}
+
+/// intersectDisk for a prepared cylinder's cap; w = cap height - o.z.
+inline double preparedDisk(const PreparedObject& p, double w, const SoaRay& r, double t_max) {
+  if (std::abs(r.d[2]) < kParallelEps) return kInf;
+  const double t = w / r.d[2];
+  if (!(t > 0.0 && t < t_max)) return kInf;
+  const double x = r.o[0] + t * r.d[0] - p.cx, y = r.o[1] + t * r.d[1] - p.cy;
+  return x * x + y * y <= p.rad * p.rad ? t : kInf;
+}
+
+/// intersectSphere for a prepared capsule's end sphere; oz = o.z - centre height.
+inline double preparedSphere(const PreparedObject& p, double oz, const SoaRay& r, double t_max) {
+  const double b = p.ox * r.d[0] + p.oy * r.d[1] + oz * r.d[2];
+  const double px = p.ox - b * r.d[0], py = p.oy - b * r.d[1], pz = oz - b * r.d[2];
+  const double disc = p.rad * p.rad - (px * px + py * py + pz * pz);
+  if (disc < 0.0) return kInf;
+  const double sq = std::sqrt(disc);
+  return firstRoot(-b - sq, -b + sq, t_max, [](double) { return true; });
+}
+
+/// Tests candidate `e` (prepared object p) against rays [j0, j1) of `a`, exactly as the ray-by-ray loop
+/// over a candidate list does: a ray skips it if it is farther than the ray's hit so far (then so is
+/// every later candidate of the list: the ray-by-ray loop stops there) or if the ray passes above it
+/// while climbing or below it while descending. `test(r, j, t_max)` is the exact test.
+template <class Test>
+inline void testRange(const BinEntry& e, const PreparedObject& p, const double* o, RaySoa& a, int j0, int j1,
+                      Test&& test) {
+  SoaRay r;
+  r.o = o;
+  for (int j = j0; j < j1; ++j) {
+    const double t_max = a.t_max[j];
+    if (e.d_min * a.inv_h[j] >= t_max) continue;
+    const double slope = a.slope[j];
+    const double z = o[2] + e.d_min * slope;
+    if ((slope >= 0.0 && z > e.z_hi) || (slope <= 0.0 && z < e.z_lo)) continue;
+    r.d[0] = a.d0[j];
+    r.d[1] = a.d1[j];
+    r.d[2] = a.d2[j];
+    const double t = test(r, j, t_max);
+    if (t < t_max) {
+      a.t_max[j] = t;
+      a.id[j] = p.id;
+      a.cls[j] = p.semantic_class;
+    }
+  }
+}
+
+/// Tests candidate `e` against rays [j0, j1) of `a` (testRange with the test of the object's kind).
+/// The axis-aligned box test needs prepareInverse for those rays.
+inline void testObject(const BinEntry& e, const PreparedObject& p, const double* o, RaySoa& a, int j0, int j1) {
+  switch (p.kind) {
+    case PreparedObject::Kind::kAxisBox:
+      testRange(e, p, o, a, j0, j1, [&](SoaRay& r, int j, double t_max) {
+        r.inv[0] = a.inv0[j];
+        r.inv[1] = a.inv1[j];
+        r.inv[2] = a.inv2[j];
+        return preparedAxisBox(p, r, t_max);
+      });
+      break;
+    case PreparedObject::Kind::kYawedBox:
+      testRange(e, p, o, a, j0, j1, [&](const SoaRay& r, int, double t_max) { return preparedYawedBox(p, r, t_max); });
+      break;
+    case PreparedObject::Kind::kCylinder:
+      testRange(e, p, o, a, j0, j1, [&](const SoaRay& r, int j, double t_max) {
+        double t = preparedSide(p, r, a.h2[j], t_max);
+        t = std::min(t, preparedDisk(p, p.w0, r, std::min(t, t_max)));
+        return std::min(t, preparedDisk(p, p.w1, r, std::min(t, t_max)));
+      });
+      break;
+    case PreparedObject::Kind::kCapsule:
+      testRange(e, p, o, a, j0, j1, [&](const SoaRay& r, int j, double t_max) {
+        double t = preparedSide(p, r, a.h2[j], t_max);
+        t = std::min(t, preparedSphere(p, p.w0, r, std::min(t, t_max)));
+        return std::min(t, preparedSphere(p, p.w1, r, std::min(t, t_max)));
+      });
+      break;
+  }
+}
+
+/// Where an object can appear in a pinhole image: nowhere, anywhere, or within a convex polygon.
+struct ImageHull {
+  enum class State { kEmpty, kFull, kPolygon };
+  State state = State::kEmpty;
+  int n = 0;            ///< polygon vertices (counter-clockwise in pixel coordinates), <= 20
+  double x[20], y[20];  ///< [pixels]: u = fx x_C / z_C + cx, v = fy y_C / z_C + cy
+  int v0 = 0, v1 = -1;  ///< the rows it can touch (with the margin)
+
+  /// Columns [u0, u1] of row v within kMarginPx of the polygon (u0 > u1 if none); not for kEmpty.
+  void rowSpan(int v, int width, int& u0, int& u1) const {
+    if (state == State::kFull) {
+      u0 = 0;
+      u1 = width - 1;
+      return;
+    }
+    // x extent of the polygon within the strip |y - v| <= margin, from its edges clipped to the strip.
+    const double y0 = v - kMarginPx, y1 = v + kMarginPx;
+    double x_lo = kInf, x_hi = -kInf;
+    for (int i = 0; i < n; ++i) {
+      const int k = i + 1 < n ? i + 1 : 0;
+      const double ya = y[i], yb = y[k];
+      if ((ya < y0 && yb < y0) || (ya > y1 && yb > y1)) continue;
+      double s0 = 0.0, s1 = 1.0;
+      if (ya != yb) {
+        const double sa = (y0 - ya) / (yb - ya), sb = (y1 - ya) / (yb - ya);
+        s0 = std::max(0.0, std::min(sa, sb));
+        s1 = std::min(1.0, std::max(sa, sb));
+      }
+      const double xa = x[i] + s0 * (x[k] - x[i]), xb = x[i] + s1 * (x[k] - x[i]);
+      x_lo = std::min({x_lo, xa, xb});
+      x_hi = std::max({x_hi, xa, xb});
+    }
+    u0 = 0;
+    u1 = -1;
+    if (!(x_lo <= x_hi)) return;
+    const double lo = std::ceil(std::clamp(x_lo - kMarginPx, -1.0, static_cast<double>(width)));
+    const double hi = std::floor(std::clamp(x_hi + kMarginPx, -1.0, static_cast<double>(width)));
+    u0 = std::max(0, static_cast<int>(lo));
+    u1 = std::min(width - 1, static_cast<int>(hi));
+  }
+};
+
+/// Counter-clockwise convex hull of points (x[i], y[i]), i < n (Andrew's monotone chain), into `hull`.
+void convexHull(int n, const double* px, const double* py, ImageHull& hull) {
+  int order[20];
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::sort(order, order + n, [&](int a, int b) { return px[a] < px[b] || (px[a] == px[b] && py[a] < py[b]); });
+  const auto cross = [&](int o, int a, int b) {
+    return (px[a] - px[o]) * (py[b] - py[o]) - (py[a] - py[o]) * (px[b] - px[o]);
+  };
+  int h[41];
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], order[i]) <= 0.0) --k;
+    h[k++] = order[i];
+  }
+  for (int i = n - 2, lower = k + 1; i >= 0; --i) {
+    while (k >= lower && cross(h[k - 2], h[k - 1], order[i]) <= 0.0) --k;
+    h[k++] = order[i];
+  }
+  hull.n = std::max(1, k - 1);  // the last point repeats the first
+  for (int i = 0; i < hull.n; ++i) hull.x[i] = px[h[i]], hull.y[i] = py[h[i]];
+}
 
 }  // namespace
 
@@ -321,14 +615,26 @@ struct RayCaster::Impl {
   Bvh body_bvh;
   std::vector<Aabb> scratch_bounds;
   // Per-origin azimuth bins (castFrom): entries of bin b are bin_entries[bin_start[b] .. bin_start[b+1]),
-  // sorted by d_min. Rebuilt per batch, memory reused.
+  // sorted by d_min (the order of `spans`). Rebuilt per batch, memory reused.
   std::vector<std::int32_t> bin_start;
   std::vector<BinEntry> bin_entries;
+  std::vector<std::int32_t> fill_;
   struct Span {
     BinEntry entry;
     int first_bin, last_bin;  ///< inclusive, may wrap (first > last); first < 0: every bin
   };
   std::vector<Span> spans;
+  /// Every object (static items first, then bodies) prepared for the batch's origin; BinEntry::slot.
+  std::vector<PreparedObject> prepared;
+  RayStore rays_;
+  // castPinhole: each span's image hull, and one row's candidates (span index, first and last column).
+  std::vector<ImageHull> hulls_;
+  struct RowCandidate {
+    std::size_t span;
+    int u0, u1;
+  };
+  std::vector<RowCandidate> row_;
+  std::vector<int> vertical_;
 
   explicit Impl(const World& w) : world(w) {
     std::vector<Aabb> bounds;
@@ -445,14 +751,18 @@ struct RayCaster::Impl {
 
   static constexpr double kPi_ = 3.14159265358979323846;
 
-  /// Builds the azimuth bins of every object (static and dynamic) seen from origin o.
-  void buildBins(const Eigen::Vector3d& o) {
+  /// Every object (static and dynamic) seen from origin o: `spans` sorted by d_min (with their azimuth
+  /// bins if `with_bins`) and `prepared`. Slots: static item i is slot i, body j slot items.size() + j.
+  void buildSpans(const Eigen::Vector3d& o, bool with_bins) {
     spans.clear();
     const double ox = o.x(), oy = o.y();
     const auto& boxes = world.boxes();
+    const auto& bodies = world.bodies();
+    prepared.resize(items.size() + bodies.size());
     for (std::size_t i = 0; i < items.size(); ++i) {
       Span s;
-      s.entry.item = static_cast<std::int32_t>(i);
+      s.entry.slot = static_cast<std::int32_t>(i);
+      s.first_bin = s.last_bin = -1;
       if (items[i].is_box) {
         const Box& b = boxes[static_cast<std::size_t>(items[i].index)];
         // Origin in the box frame, clamped to the footprint: horizontal distance to the footprint.
@@ -463,29 +773,94 @@ struct RayCaster::Impl {
         s.entry.d_min = std::sqrt(ex * ex + ey * ey);
         s.entry.z_lo = b.center_W.z() - b.half_size.z();
         s.entry.z_hi = b.center_W.z() + b.half_size.z();
-        Eigen::Vector2d corners[4];
-        int k = 0;
-        for (const double sx : {-1.0, 1.0})
-          for (const double sy : {-1.0, 1.0}) {
-            const double cx = sx * b.half_size.x(), cy = sy * b.half_size.y();
-            corners[k++] = Eigen::Vector2d(b.center_W.x() + b.cos_yaw * cx - b.sin_yaw * cy,
-                                           b.center_W.y() + b.sin_yaw * cx + b.cos_yaw * cy);
-          }
-        binsOf(ox, oy, b.center_W.x(), b.center_W.y(), s.entry.d_min > 1e-6 ? 0.0 : -1.0, s, corners, 4);
+        if (with_bins) {
+          Eigen::Vector2d corners[4];
+          int k = 0;
+          for (const double sx : {-1.0, 1.0})
+            for (const double sy : {-1.0, 1.0}) {
+              const double cx = sx * b.half_size.x(), cy = sy * b.half_size.y();
+              corners[k++] = Eigen::Vector2d(b.center_W.x() + b.cos_yaw * cx - b.sin_yaw * cy,
+                                             b.center_W.y() + b.sin_yaw * cx + b.cos_yaw * cy);
+            }
+          binsOf(ox, oy, b.center_W.x(), b.center_W.y(), s.entry.d_min > 1e-6 ? 0.0 : -1.0, s, corners, 4);
+        }
+        prepareBox(b, o, prepared[i]);
       } else {
         const Cylinder& c = world.cylinders()[static_cast<std::size_t>(items[i].index)];
-        addColumn(ox, oy, c.p_W.x(), c.p_W.y(), c.radius_m, c.z_min_m, c.z_max_m, s);
+        addColumn(ox, oy, c.p_W.x(), c.p_W.y(), c.radius_m, c.z_min_m, c.z_max_m, s, with_bins);
+        prepareColumn(c.id, c.semantic_class, PreparedObject::Kind::kCylinder, c.p_W.x(), c.p_W.y(), c.radius_m,
+                      c.z_min_m, c.z_max_m, o, prepared[i]);
       }
       spans.push_back(s);
     }
-    const auto& bodies = world.bodies();
     for (std::size_t i = 0; i < bodies.size(); ++i) {
+      const Body& b = bodies[i];
       Span s;
-      s.entry.item = -static_cast<std::int32_t>(i) - 1;
-      addColumn(ox, oy, bodies[i].p_W.x(), bodies[i].p_W.y(), bodies[i].radius_m, 0.0, bodies[i].height_m, s);
+      s.entry.slot = static_cast<std::int32_t>(items.size() + i);
+      s.first_bin = s.last_bin = -1;
+      addColumn(ox, oy, b.p_W.x(), b.p_W.y(), b.radius_m, 0.0, b.height_m, s, with_bins);
+      PreparedObject& p = prepared[items.size() + i];
+      if (b.shape == BodyShape::kCylinder)
+        prepareColumn(b.id, b.semantic_class, PreparedObject::Kind::kCylinder, b.p_W.x(), b.p_W.y(), b.radius_m, 0.0,
+                      b.height_m, o, p);
+      else
+        prepareColumn(b.id, b.semantic_class, PreparedObject::Kind::kCapsule, b.p_W.x(), b.p_W.y(), b.radius_m,
+                      b.radius_m, b.height_m - b.radius_m, o, p);
       spans.push_back(s);
     }
     std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.entry.d_min < b.entry.d_min; });
+  }
+
+  static void prepareBox(const Box& b, const Eigen::Vector3d& o, PreparedObject& p) {
+    p.id = b.id;
+    p.semantic_class = b.semantic_class;
+    double ob[3];
+    if (b.sin_yaw == 0.0 && b.cos_yaw == 1.0) {
+      p.kind = PreparedObject::Kind::kAxisBox;
+      for (int k = 0; k < 3; ++k) ob[k] = o[k] - b.center_W[k];
+    } else {
+      p.kind = PreparedObject::Kind::kYawedBox;
+      p.cos_yaw = b.cos_yaw;
+      p.sin_yaw = b.sin_yaw;
+      const double dx = o[0] - b.center_W.x(), dy = o[1] - b.center_W.y(), dz = o[2] - b.center_W.z();
+      ob[0] = b.cos_yaw * dx + b.sin_yaw * dy;
+      ob[1] = -b.sin_yaw * dx + b.cos_yaw * dy;
+      ob[2] = dz;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const double h = b.half_size[k];
+      p.lo[k] = -h - ob[k];
+      p.hi[k] = h - ob[k];
+      p.inside[k] = !(ob[k] < -h || ob[k] > h);
+    }
+  }
+
+  /// A vertical column at (cx, cy) with radius rad whose side spans [z0, z1] (a capsule's: between its
+  /// sphere centres).
+  static void prepareColumn(int id, SemanticClass cls, PreparedObject::Kind kind, double cx, double cy, double rad,
+                            double z0, double z1, const Eigen::Vector3d& o, PreparedObject& p) {
+    p.kind = kind;
+    p.id = id;
+    p.semantic_class = cls;
+    p.cx = cx;
+    p.cy = cy;
+    p.rad = rad;
+    p.z0 = z0;
+    p.z1 = z1;
+    p.ox = o[0] - cx;
+    p.oy = o[1] - cy;
+    if (kind == PreparedObject::Kind::kCylinder) {
+      p.w0 = z0 - o[2];
+      p.w1 = z1 - o[2];
+    } else {
+      p.w0 = o[2] - z0;
+      p.w1 = o[2] - z1;
+    }
+  }
+
+  /// Builds the azimuth bins of every object (static and dynamic) seen from origin o.
+  void buildBins(const Eigen::Vector3d& o) {
+    buildSpans(o, true);
     std::fill(bin_start.begin(), bin_start.end(), 0);
     forEachBin([this](int b, const BinEntry&) { ++bin_start[static_cast<std::size_t>(b) + 1]; });
     for (int b = 0; b < kAzimuthBins; ++b) bin_start[static_cast<std::size_t>(b) + 1] += bin_start[static_cast<std::size_t>(b)];
@@ -493,8 +868,6 @@ struct RayCaster::Impl {
     fill_.assign(bin_start.begin(), bin_start.end() - 1);
     forEachBin([this](int b, const BinEntry& e) { bin_entries[static_cast<std::size_t>(fill_[static_cast<std::size_t>(b)]++)] = e; });
   }
-
-  std::vector<std::int32_t> fill_;
 
   template <class F>
   void forEachBin(F&& f) const {
@@ -510,41 +883,134 @@ struct RayCaster::Impl {
     }
   }
 
-  static void addColumn(double ox, double oy, double cx, double cy, double rad, double z0, double z1, Span& s) {
+  static void addColumn(double ox, double oy, double cx, double cy, double rad, double z0, double z1, Span& s,
+                        bool with_bins) {
     const double dist = std::hypot(cx - ox, cy - oy);
     s.entry.d_min = std::max(0.0, dist - rad);
     s.entry.z_lo = z0;
     s.entry.z_hi = z1;
     // Exact half angle asin(r / d) of the circle; inside (or nearly): every bin.
-    binsOf(ox, oy, cx, cy, dist > rad * (1.0 + 1e-9) + 1e-9 ? std::asin(std::min(1.0, rad / dist)) : -1.0, s, nullptr, 0);
+    if (with_bins)
+      binsOf(ox, oy, cx, cy, dist > rad * (1.0 + 1e-9) + 1e-9 ? std::asin(std::min(1.0, rad / dist)) : -1.0, s,
+             nullptr, 0);
   }
 
-  /// Binned path for rays from the origin the bins were built for (r.inv is filled lazily).
-  RayHit castBinned(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_limit) const {
-    const double hx = d.x(), hy = d.y();
-    const double h2 = hx * hx + hy * hy;
-    if (h2 < 1e-12) return castOne(prepare(o, d), t_limit);  // (near) vertical: no azimuth
-    PreparedRay r;
-    for (int k = 0; k < 3; ++k) r.o[k] = o[k], r.d[k] = d[k];
-    r.inv_ready = false;
-    int best_id = kNoHitId;
-    SemanticClass best_class = SemanticClass::kNone;
-    double t_max = groundTest(r, t_limit, best_id, best_class);
-    const double inv_h = 1.0 / std::sqrt(h2);
-    const double slope = r.d[2] * inv_h;  // height gained per metre of horizontal travel
-    int b = static_cast<int>(pseudoAngle(hx, hy) * (kAzimuthBins / 4.0));
-    b = std::min(b, kAzimuthBins - 1);
-    const BinEntry* e = bin_entries.data() + bin_start[static_cast<std::size_t>(b)];
-    const BinEntry* end = bin_entries.data() + bin_start[static_cast<std::size_t>(b) + 1];
+  /// Casts rays [0, m) of `a` (directions filled, every one with d0^2 + d1^2 >= 1e-12) from origin o
+  /// against the candidates [e, end), sorted by d_min: the same, bit for bit, as testing each ray
+  /// against the list in order with groundTest first. Leaves the hits in a.t_max / a.id / a.cls.
+  void castList(const Eigen::Vector3d& o, double t_limit, const BinEntry* e, const BinEntry* end, RaySoa& a,
+                int m) const {
+    prepareRays(a, m, o.z(), world.hasGround(), t_limit);
+    bool inverse_ready = false;
     for (; e != end; ++e) {
-      if (e->d_min * inv_h >= t_max) break;  // every later entry is farther away still
-      // Height of the ray where it first could reach the footprint: above an object while climbing,
-      // or below it while descending, it never meets it.
-      const double z = r.o[2] + e->d_min * slope;
-      if ((slope >= 0.0 && z > e->z_hi) || (slope <= 0.0 && z < e->z_lo)) continue;
-      testItem(e->item, r, t_max, best_id, best_class);
+      const PreparedObject& p = prepared[static_cast<std::size_t>(e->slot)];
+      if (p.kind == PreparedObject::Kind::kAxisBox && !inverse_ready) {
+        prepareInverse(a, 0, m);
+        inverse_ready = true;
+      }
+      testObject(*e, p, o.data(), a, 0, m);
     }
-    return makeHit(t_max, best_id, best_class);
+  }
+
+  /// The 8 corners (bit 0: x, bit 1: y, bit 2: z) of a convex volume around the object in `slot`, and a
+  /// lower bound of the object's distance from o [m]: a box's own corners; for a column, the square
+  /// prism around it with two faces perpendicular to the horizontal line of sight from o (its
+  /// silhouette is the column's but for the height of the caps).
+  void objectCorners(std::int32_t slot, const Eigen::Vector3d& o, Eigen::Vector3d corners[8], double& dist) const {
+    Aabb a;
+    if (static_cast<std::size_t>(slot) < items.size() && items[static_cast<std::size_t>(slot)].is_box) {
+      const Box& b = world.boxes()[static_cast<std::size_t>(items[static_cast<std::size_t>(slot)].index)];
+      for (int c = 0; c < 8; ++c) {
+        const double sx = (c & 1) ? b.half_size.x() : -b.half_size.x();
+        const double sy = (c & 2) ? b.half_size.y() : -b.half_size.y();
+        const double sz = (c & 4) ? b.half_size.z() : -b.half_size.z();
+        corners[c] = Eigen::Vector3d(b.center_W.x() + b.cos_yaw * sx - b.sin_yaw * sy,
+                                     b.center_W.y() + b.sin_yaw * sx + b.cos_yaw * sy, b.center_W.z() + sz);
+      }
+      a = boxBounds(b);
+    } else {
+      const PreparedObject& p = prepared[static_cast<std::size_t>(slot)];
+      const double z_lo = p.kind == PreparedObject::Kind::kCapsule ? p.z0 - p.rad : p.z0;
+      const double z_hi = p.kind == PreparedObject::Kind::kCapsule ? p.z1 + p.rad : p.z1;
+      a = columnBounds(p.cx, p.cy, p.rad, z_lo, z_hi);
+      // Unit horizontal line of sight (any direction if o is on the axis), and its normal.
+      double nx = p.cx - o.x(), ny = p.cy - o.y();
+      const double len = std::hypot(nx, ny);
+      if (len > 1e-9) {
+        nx /= len, ny /= len;
+      } else {
+        nx = 1.0, ny = 0.0;
+      }
+      // The square's half diagonal is rad sqrt(2); inflate it slightly against rounding.
+      const double r = p.rad * (1.0 + 1e-9);
+      for (int c = 0; c < 8; ++c) {
+        const double s = (c & 1) ? r : -r, t = (c & 2) ? r : -r;
+        corners[c] = Eigen::Vector3d(p.cx + s * nx - t * ny, p.cy + s * ny + t * nx, (c & 4) ? z_hi : z_lo);
+      }
+    }
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = std::max({0.0, a.lo[k] - o[k], o[k] - a.hi[k]});
+      d2 += e * e;
+    }
+    dist = std::sqrt(d2);
+  }
+
+  /// Where the object in `slot` can appear in image K seen from X_WC (R_CW = X_WC.R^T): the projection
+  /// of its bounding volume clipped at depth kClipDepthM; the whole image if the object comes within
+  /// near_m of the camera (where a pixel ray is still shallower than the clip depth).
+  void imageHull(std::int32_t slot, const Pose3& X_WC, const Eigen::Matrix3d& R_CW, const CameraIntrinsics& K,
+                 double near_m, ImageHull& hull) const {
+    Eigen::Vector3d corners[8];
+    double dist = 0.0;
+    objectCorners(slot, X_WC.p, corners, dist);
+    if (!(dist >= near_m)) {
+      hull.state = ImageHull::State::kFull;
+      hull.v0 = 0;
+      hull.v1 = K.height - 1;
+      return;
+    }
+    Eigen::Vector3d q[8];
+    for (int c = 0; c < 8; ++c) q[c] = R_CW * (corners[c] - X_WC.p);
+    double px[20], py[20];
+    int n = 0;
+    const auto add = [&](const Eigen::Vector3d& p) {
+      px[n] = K.fx * (p.x() / p.z()) + K.cx;
+      py[n] = K.fy * (p.y() / p.z()) + K.cy;
+      ++n;
+    };
+    for (int c = 0; c < 8; ++c) {
+      if (q[c].z() >= kClipDepthM) add(q[c]);
+      for (int k = 0; k < 3; ++k) {
+        const int c2 = c | (1 << k);
+        if (c2 == c) continue;  // each edge once, from its corner with bit k clear
+        if ((q[c].z() >= kClipDepthM) == (q[c2].z() >= kClipDepthM)) continue;
+        const double s = (kClipDepthM - q[c].z()) / (q[c2].z() - q[c].z());
+        Eigen::Vector3d p = q[c] + s * (q[c2] - q[c]);
+        p.z() = kClipDepthM;
+        add(p);
+      }
+    }
+    if (n == 0) {  // wholly behind the clip plane: no pixel ray reaches it
+      hull.state = ImageHull::State::kEmpty;
+      return;
+    }
+    convexHull(n, px, py, hull);
+    double y_lo = kInf, y_hi = -kInf, x_lo = kInf, x_hi = -kInf;
+    for (int i = 0; i < hull.n; ++i) {
+      y_lo = std::min(y_lo, hull.y[i]);
+      y_hi = std::max(y_hi, hull.y[i]);
+      x_lo = std::min(x_lo, hull.x[i]);
+      x_hi = std::max(x_hi, hull.x[i]);
+    }
+    const double w = K.width, h = K.height;
+    if (x_hi + kMarginPx < 0.0 || x_lo - kMarginPx > w - 1 || y_hi + kMarginPx < 0.0 || y_lo - kMarginPx > h - 1) {
+      hull.state = ImageHull::State::kEmpty;
+      return;
+    }
+    hull.state = ImageHull::State::kPolygon;
+    hull.v0 = std::max(0, static_cast<int>(std::ceil(std::max(-1.0, y_lo - kMarginPx))));
+    hull.v1 = std::min(K.height - 1, static_cast<int>(std::floor(std::min(h, y_hi + kMarginPx))));
   }
 };
 
@@ -560,7 +1026,97 @@ void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d*
     return;
   }
   impl_->buildBins(origin_W);
-  for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castBinned(origin_W, directions_W[i], t_limit);
+  RaySoa a = impl_->rays_.reserve(kRayBlock);
+  std::size_t index[kRayBlock];
+  const BinEntry* entries = impl_->bin_entries.data();
+  const std::int32_t* bin_start = impl_->bin_start.data();
+  std::size_t i = 0;
+  while (i < n) {
+    // A group: consecutive rays of one azimuth bin (a LiDAR firing column and its neighbours).
+    int m = 0;
+    std::size_t bin = 0;
+    for (; i < n && m < kRayBlock; ++i) {
+      const Eigen::Vector3d& d = directions_W[i];
+      if (d.x() * d.x() + d.y() * d.y() < 1e-12) {  // (near) vertical: no azimuth
+        hits[i] = impl_->castOne(prepare(origin_W, d), t_limit);
+        continue;
+      }
+      const auto b = static_cast<std::size_t>(
+          std::min(static_cast<int>(pseudoAngle(d.x(), d.y()) * (kAzimuthBins / 4.0)), kAzimuthBins - 1));
+      if (m > 0 && b != bin) break;
+      bin = b;
+      index[m] = i;
+      a.d0[m] = d.x();
+      a.d1[m] = d.y();
+      a.d2[m] = d.z();
+      ++m;
+    }
+    if (m == 0) continue;
+    impl_->castList(origin_W, t_limit, entries + bin_start[bin], entries + bin_start[bin + 1], a, m);
+    for (int j = 0; j < m; ++j) hits[index[j]] = Impl::makeHit(a.t_max[j], a.id[j], a.cls[j]);
+  }
+}
+
+void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_W,
+                            double max_range_m, RayHit* hits) {
+  const int width = intrinsics.width, height = intrinsics.height;
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (n < kBinnedBatchMin) {
+    castFrom(X_WC.p, directions_W, n, max_range_m, hits);
+    return;
+  }
+  Impl& im = *impl_;
+  im.refreshBodies();
+  const double t_limit = Impl::searchLimit(max_range_m);
+  const Eigen::Vector3d& o = X_WC.p;
+  im.buildSpans(o, false);
+  // The shallowest pixel ray (an image corner) has z_C = min_dirz per metre of range: a hit shallower
+  // than kClipDepthM is nearer than kClipDepthM / min_dirz.
+  const double x_max = std::max(std::abs(intrinsics.cx), std::abs(width - 1 - intrinsics.cx)) / intrinsics.fx;
+  const double y_max = std::max(std::abs(intrinsics.cy), std::abs(height - 1 - intrinsics.cy)) / intrinsics.fy;
+  const double min_dirz = 1.0 / std::sqrt(1.0 + x_max * x_max + y_max * y_max);
+  const double near_m = kClipDepthM / min_dirz * (1.0 + 1e-6) + 1e-9;
+  const Eigen::Matrix3d R_CW = X_WC.R.transpose();
+  im.hulls_.resize(im.spans.size());
+  for (std::size_t s = 0; s < im.spans.size(); ++s) im.imageHull(im.spans[s].entry.slot, X_WC, R_CW, intrinsics, near_m, im.hulls_[s]);
+
+  RaySoa a = im.rays_.reserve(static_cast<std::size_t>(width));
+  const bool ground = im.world.hasGround();
+  for (int v = 0; v < height; ++v) {
+    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(width);
+    im.vertical_.clear();
+    for (int u = 0; u < width; ++u) {
+      const Eigen::Vector3d& d = directions_W[row + static_cast<std::size_t>(u)];
+      a.d0[u] = d.x();
+      a.d1[u] = d.y();
+      a.d2[u] = d.z();
+      if (d.x() * d.x() + d.y() * d.y() < 1e-12) im.vertical_.push_back(u);
+    }
+    prepareRays(a, width, o.z(), ground, t_limit);
+    // The candidates of this row, in the order of `spans`, each with the columns it can reach.
+    im.row_.clear();
+    int box_u0 = width, box_u1 = -1;
+    for (std::size_t s = 0; s < im.spans.size(); ++s) {
+      const ImageHull& hull = im.hulls_[s];
+      if (hull.state == ImageHull::State::kEmpty || v < hull.v0 || v > hull.v1) continue;
+      int u0, u1;
+      hull.rowSpan(v, width, u0, u1);
+      if (u0 > u1) continue;
+      im.row_.push_back({s, u0, u1});
+      if (im.prepared[static_cast<std::size_t>(im.spans[s].entry.slot)].kind == PreparedObject::Kind::kAxisBox) {
+        box_u0 = std::min(box_u0, u0);
+        box_u1 = std::max(box_u1, u1);
+      }
+    }
+    prepareInverse(a, box_u0, box_u1 + 1);
+    for (const Impl::RowCandidate& c : im.row_) {
+      const BinEntry& e = im.spans[c.span].entry;
+      testObject(e, im.prepared[static_cast<std::size_t>(e.slot)], o.data(), a, c.u0, c.u1 + 1);
+    }
+    for (int u = 0; u < width; ++u) hits[row + static_cast<std::size_t>(u)] = Impl::makeHit(a.t_max[u], a.id[u], a.cls[u]);
+    for (const int u : im.vertical_)  // (near) vertical: the BVH, as castFrom does
+      hits[row + static_cast<std::size_t>(u)] = im.castOne(prepare(o, directions_W[row + static_cast<std::size_t>(u)]), t_limit);
+  }
 }
 
 void RayCaster::cast(const Ray* rays, std::size_t n, double max_range_m, RayHit* hits) {

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <set>
@@ -318,6 +320,86 @@ TEST(RayCaster, BinnedBatchMatchesSingleRays) {
   }
   EXPECT_GT(trials_run, 20);
   EXPECT_GT(object_hits, 10000);
+}
+
+// castPinhole must give castFrom's hits bit for bit (same id, class and range bits), whatever the camera
+// pose and intrinsics: objects beside, behind, straddling the camera plane, right in front of the lens,
+// around the camera, and straight-down rays (which both send to the BVH).
+TEST(RayCaster, PinholeMatchesCastFromBitForBit) {
+  Rng rng(kSeed, "test/pinhole");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 20; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.05, 3), rng.uniform(0.05, 3),
+                          rng.uniform(0.3, 3), i % 2 == 0 ? 0.0 : rng.uniform(-180, 180)));
+    g.boxes.back().z_min_m = i % 4 == 1 ? 0.7 + 0.01 * i : 0.0;  // floating table tops
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.01, 0.4),
+                                   rng.uniform(0.3, 2)));
+  }
+  // Walls around the scene: long boxes that reach behind every camera.
+  g.boxes.push_back(box(id++, 0, 6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 0, -6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 6.1, 0, 0.2, 12.4, 2.5));
+  g.boxes.push_back(box(id++, -6.1, 0, 0.2, 12.4, 2.5));
+  World world(g);
+  for (int i = 0; i < 10; ++i)
+    world.addBody(person(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), i % 3 == 0 ? BodyShape::kCylinder : BodyShape::kCapsule));
+  RayCaster caster(world);
+  int object_hits = 0, near_objects = 0, vertical_rays = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    CameraIntrinsics K;
+    K.width = static_cast<int>(rng.uniformInt(12, 72));
+    K.height = static_cast<int>(rng.uniformInt(10, 56));
+    K.fx = rng.uniform(8, 80);
+    K.fy = trial % 5 == 0 ? K.fx : rng.uniform(8, 80);
+    K.cx = (K.width - 1) / 2.0 + rng.uniform(-8, 8);
+    K.cy = (K.height - 1) / 2.0 + rng.uniform(-8, 8);
+    Eigen::Vector3d o(rng.uniform(-5.5, 5.5), rng.uniform(-5.5, 5.5), rng.uniform(0.05, 2.8));
+    if (trial % 6 == 3) {  // a lens 1 cm to 5 cm off a body's side, at its mid height
+      const Body& b = world.bodies()[static_cast<std::size_t>(trial % world.bodies().size())];
+      const double a = rng.uniform(-kPi, kPi), gap = rng.uniform(0.01, 0.05);
+      o = Eigen::Vector3d(b.p_W.x() + (b.radius_m + gap) * std::cos(a), b.p_W.y() + (b.radius_m + gap) * std::sin(a),
+                          0.5 * b.height_m);
+      ++near_objects;
+    }
+    const double yaw = rng.uniform(-kPi, kPi), roll = trial % 4 == 0 ? rng.uniform(-0.5, 0.5) : 0.0;
+    const double pitch = trial % 10 == 7 ? (trial % 20 == 7 ? kPi / 2 : -kPi / 2) : rng.uniform(-1.2, 1.2);
+    // Camera body frame K (x forward, y left, z up; positive pitch looks down) to the optical frame C.
+    Pose3 X_KC;
+    X_KC.R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    Pose3 X_WC = Pose3::fromXyzRpy(o.x(), o.y(), o.z(), roll, pitch, yaw) * X_KC;
+    if (trial % 10 == 7) {  // the optical axis exactly along -z or +z: centre pixels cast straight down/up
+      K.cx = std::clamp(std::floor(K.cx), 0.0, K.width - 1.0);
+      K.cy = std::clamp(std::floor(K.cy), 0.0, K.height - 1.0);
+      X_WC.R.col(2) = Eigen::Vector3d(0, 0, pitch > 0 ? -1.0 : 1.0);
+      X_WC.R.col(0) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+      const Eigen::Vector3d z = X_WC.R.col(2), x = X_WC.R.col(0);
+      X_WC.R.col(1) = Eigen::Vector3d(z.y() * x.z() - z.z() * x.y(), z.z() * x.x() - z.x() * x.z(),
+                                      z.x() * x.y() - z.y() * x.x());  // z cross x
+    }
+    const std::size_t n = static_cast<std::size_t>(K.width) * static_cast<std::size_t>(K.height);
+    std::vector<Eigen::Vector3d> dirs(n);
+    for (int v = 0; v < K.height; ++v)
+      for (int u = 0; u < K.width; ++u) {
+        const Eigen::Vector3d d = X_WC.R * K.pixelRay(u, v).normalized();
+        dirs[static_cast<std::size_t>(v * K.width + u)] = d;
+        vertical_rays += d.x() * d.x() + d.y() * d.y() < 1e-12;
+      }
+    const double max_range = trial % 3 == 0 ? 4.0 : 30.0;
+    std::vector<RayHit> pinhole(n), binned(n);
+    caster.castPinhole(X_WC, K, dirs.data(), max_range, pinhole.data());
+    caster.castFrom(X_WC.p, dirs.data(), n, max_range, binned.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(pinhole[i].id, binned[i].id) << "trial " << trial << " pixel " << i;
+      ASSERT_EQ(pinhole[i].semantic_class, binned[i].semantic_class) << "trial " << trial << " pixel " << i;
+      ASSERT_EQ(std::memcmp(&pinhole[i].range_m, &binned[i].range_m, sizeof(double)), 0)
+          << "trial " << trial << " pixel " << i << ": " << pinhole[i].range_m << " vs " << binned[i].range_m;
+      object_hits += pinhole[i].id > 0;
+    }
+  }
+  EXPECT_GT(object_hits, 30000);
+  EXPECT_GT(near_objects, 10);
+  EXPECT_GT(vertical_rays, 5);
 }
 
 // ---------------------------------------------------------------- LiDAR

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include "leash/core/camera_intrinsics.h"
+#include "leash/core/pose.h"
 #include "leash/sim/world.h"
 
 namespace leash::sim {
@@ -51,6 +53,14 @@ class RayCaster {
   /// writes `hits[i]`. max_range_m > 0 bounds the search. No heap allocation per ray.
   void castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* directions_W, std::size_t n,
                 double max_range_m, RayHit* hits);
+  /// Casts the rays of a pinhole image from the optical frame X_WC (frame C of camera_intrinsics.h in
+  /// W): pixel (u, v) looks along `directions_W[v * width + u]`, which must be X_WC.R times the unit ray
+  /// of that pixel's centre (to within 1e-6 rad); writes `hits[v * width + u]`. The hits are the same,
+  /// bit for bit, as castFrom(X_WC.p, directions_W, width * height, max_range_m, hits) gives; faster,
+  /// because each pixel only tests the objects whose projected bounding volume (one pixel of margin)
+  /// covers it, found per image row. No heap allocation once warmed up.
+  void castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_W,
+                   double max_range_m, RayHit* hits);
   /// Casts `n` independent rays (unit directions) and writes `hits[i]`.
   void cast(const Ray* rays, std::size_t n, double max_range_m, RayHit* hits);
   /// One ray (a batch of one; prefer the batch calls in loops).
