@@ -78,7 +78,6 @@ DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, st
   double min_cos = 1.0;
   for (double c : depth_per_range_) min_cos = std::min(min_cos, c);
   max_ray_m_ = params_.max_range_m / min_cos * (1.0 + 1e-9);
-  directions_W_.resize(n);
   hits_.resize(n);
   normals_.resize(n);
 }
@@ -87,8 +86,7 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
                          std::vector<std::int32_t>* hit_ids) {
   const Pose3 X_WC = X_WR * X_RC_;
   const std::size_t n = directions_C_.size();
-  for (std::size_t i = 0; i < n; ++i) directions_W_[i].noalias() = X_WC.R * directions_C_[i];
-  caster.castPinhole(X_WC, params_.intrinsics, directions_W_.data(), max_ray_m_, hits_.data());
+  caster.castPinhole(X_WC, params_.intrinsics, directions_C_.data(), max_ray_m_, hits_.data());
 
   image.t_ns = t_ns;
   image.width = params_.intrinsics.width;
@@ -99,18 +97,26 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
   // One standard normal per pixel for the whole image (ziggurat; a scalar Box-Muller draw per pixel
   // cost as much as the ray casting itself).
   if (k > 0.0) internal::fillStandardNormalZiggurat(rng_, normals_.data(), n);
+  // Branch-free: a pixel's validity follows object edges and is poorly predicted. Invalid pixels
+  // compute a (discarded, possibly infinite) noisy depth too.
+  const double min_z = params_.min_range_m, max_z = params_.max_range_m;
+  float* depth = image.depth_m.data();
   for (std::size_t i = 0; i < n; ++i) {
     const RayHit& h = hits_[i];
     const double z = h.range_m * depth_per_range_[i];
-    const bool valid = h.hit() && z >= params_.min_range_m && z <= params_.max_range_m;
-    if (!valid) {
-      image.depth_m[i] = 0.0f;
-      if (hit_ids) (*hit_ids)[i] = kNoHitId;
-      continue;
-    }
+    const bool valid = (h.id != kNoHitId) & (z >= min_z) & (z <= max_z);
     const double noisy = k > 0.0 ? z + k * z * z * normals_[i] : z;
-    image.depth_m[i] = static_cast<float>(noisy > 0.0 ? noisy : 0.0);
-    if (hit_ids) (*hit_ids)[i] = h.id;
+    const float f = static_cast<float>(noisy > 0.0 ? noisy : 0.0);
+    depth[i] = valid ? f : 0.0f;
+  }
+  if (hit_ids) {
+    std::int32_t* ids = hit_ids->data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const RayHit& h = hits_[i];
+      const double z = h.range_m * depth_per_range_[i];
+      const bool valid = (h.id != kNoHitId) & (z >= min_z) & (z <= max_z);
+      ids[i] = valid ? h.id : kNoHitId;
+    }
   }
 }
 

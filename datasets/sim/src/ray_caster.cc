@@ -354,9 +354,13 @@ struct RaySoa {
   double* inv1;   ///< 1 / d1
   double* inv2;   ///< 1 / d2
   double* t_max;  ///< range of the first hit so far (the search limit if none) [m]
-  int* id;        ///< its object id, kNoHitId if none
-  SemanticClass* cls;  ///< its class
+  int* winner;    ///< what it hit: kNoWinner, kGroundWinner, or the slot of a prepared object
 };
+
+/// RaySoa::winner of a ray that has hit nothing so far.
+constexpr int kNoWinner = -2;
+/// RaySoa::winner of a ray whose first hit so far is the ground.
+constexpr int kGroundWinner = -1;
 
 /// Storage of a RaySoa for up to `capacity` rays.
 class RayStore {
@@ -364,40 +368,49 @@ class RayStore {
   RaySoa reserve(std::size_t capacity) {
     if (capacity > capacity_) {
       buf_.assign(10 * capacity, 0.0);
-      id_.assign(capacity, kNoHitId);
-      cls_.assign(capacity, SemanticClass::kNone);
+      winner_.assign(capacity, kNoWinner);
       capacity_ = capacity;
     }
     double* b = buf_.data();
     const std::size_t c = capacity_;
     return {b, b + c, b + 2 * c, b + 3 * c, b + 4 * c, b + 5 * c, b + 6 * c, b + 7 * c, b + 8 * c, b + 9 * c,
-            id_.data(), cls_.data()};
+            winner_.data()};
   }
 
  private:
   std::size_t capacity_ = 0;
   std::vector<double> buf_;
-  std::vector<int> id_;
-  std::vector<SemanticClass> cls_;
+  std::vector<int> winner_;
 };
 
 using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
 
-/// Rays [0, m) of `a` (directions filled): h2, inv_h, slope, and the ground hit as the first hit
-/// (groundTest: the plane z = 0 where `ground`, at range in (0, t_limit)), else t_limit and no id.
-inline void prepareRays(RaySoa& a, int m, double o_z, bool ground, double t_limit) {
-  const Eigen::Index n = m;
-  ArrayMap d0(a.d0, n), d1(a.d1, n), d2(a.d2, n), h2(a.h2, n), inv_h(a.inv_h, n), slope(a.slope, n), t(a.t_max, n);
-  h2 = d0 * d0 + d1 * d1;
-  inv_h = h2.sqrt().inverse();
-  slope = d2 * inv_h;
-  t = Eigen::ArrayXd::Constant(n, -o_z) / d2;  // where the line meets z = 0
-  for (int j = 0; j < m; ++j) {
-    const bool on_ground = ground && std::abs(a.d2[j]) >= kParallelEps && a.t_max[j] > 0.0 && a.t_max[j] < t_limit;
-    a.t_max[j] = on_ground ? a.t_max[j] : t_limit;
-    a.id[j] = on_ground ? kGroundId : kNoHitId;
-    a.cls[j] = on_ground ? SemanticClass::kGround : SemanticClass::kNone;
+/// Rays [j0, j1) of `a` (directions filled) start with the ground hit as their first hit (groundTest:
+/// the plane z = 0 where `ground`, at range in (0, t_limit)), else t_limit and no winner.
+inline void prepareGround(RaySoa& a, int j0, int j1, double o_z, bool ground, double t_limit) {
+  const Eigen::Index n = j1 - j0;
+  if (n <= 0) return;
+  if (!ground) {
+    std::fill(a.t_max + j0, a.t_max + j1, t_limit);
+    std::fill(a.winner + j0, a.winner + j1, kNoWinner);
+    return;
   }
+  ArrayMap(a.t_max + j0, n) = Eigen::ArrayXd::Constant(n, -o_z) / ArrayMap(a.d2 + j0, n);  // where z = 0
+  for (int j = j0; j < j1; ++j) {
+    const double t = a.t_max[j];
+    const bool on_ground = (std::abs(a.d2[j]) >= kParallelEps) & (t > 0.0) & (t < t_limit);
+    a.t_max[j] = on_ground ? t : t_limit;
+    a.winner[j] = on_ground ? kGroundWinner : kNoWinner;
+  }
+}
+
+/// inv_h and slope of rays [j0, j1) of `a` (h2 filled).
+inline void prepareHorizontal(RaySoa& a, int j0, int j1) {
+  const Eigen::Index n = j1 - j0;
+  if (n <= 0) return;
+  ArrayMap inv_h(a.inv_h + j0, n);
+  inv_h = ArrayMap(a.h2 + j0, n).sqrt().inverse();
+  ArrayMap(a.slope + j0, n) = ArrayMap(a.d2 + j0, n) * inv_h;
 }
 
 /// The reciprocal directions of rays [j0, j1) of `a`.
@@ -416,7 +429,8 @@ struct SoaRay {
   double inv[3];
 };
 
-inline double preparedAxisBox(const PreparedObject& p, const SoaRay& r, double t_max) {
+/// preparedAxisBox for a ray (nearly) parallel to a face: the slab test with its early exits.
+double preparedAxisBoxParallel(const PreparedObject& p, const SoaRay& r, double t_max) {
   double t_near = -kInf, t_far = kInf;
   for (int k = 0; k < 3; ++k) {
     if (std::abs(r.d[k]) < kParallelEps) {
@@ -429,6 +443,22 @@ inline double preparedAxisBox(const PreparedObject& p, const SoaRay& r, double t
     t_far = std::min(t_far, tb);
     if (t_near > t_far) return kInf;
   }
+  return firstRoot(t_near, t_far, t_max, [](double) { return true; });
+}
+
+/// intersectBox for an axis-aligned prepared box: the same values as its slab loop, without branches
+/// but the final ones (t_near > t_far at the end iff at some axis of the loop).
+inline double preparedAxisBox(const PreparedObject& p, const SoaRay& r, double t_max) {
+  if (std::abs(r.d[0]) < kParallelEps || std::abs(r.d[1]) < kParallelEps || std::abs(r.d[2]) < kParallelEps)
+    return preparedAxisBoxParallel(p, r, t_max);
+  double t_near = -kInf, t_far = kInf;
+  for (int k = 0; k < 3; ++k) {
+    const double ta = p.lo[k] * r.inv[k], tb = p.hi[k] * r.inv[k];
+    const bool swap = ta > tb;
+    t_near = std::max(t_near, swap ? tb : ta);
+    t_far = std::min(t_far, swap ? ta : tb);
+  }
+  if (t_near > t_far) return kInf;
   return firstRoot(t_near, t_far, t_max, [](double) { return true; });
 }
 
@@ -458,10 +488,15 @@ inline double preparedSide(const PreparedObject& p, const SoaRay& r, double a, d
   const double disc = a * p.rad * p.rad - cross * cross;
   if (disc < 0.0) return kInf;
   const double sq = std::sqrt(disc);
-  return firstRoot((-b - sq) / a, (-b + sq) / a, t_max, [&](double t) {
+  // firstRoot((-b - sq) / a, (-b + sq) / a, ...), the second division only when the first root fails.
+  const auto accept = [&](double t) {
     const double z = r.o[2] + t * r.d[2];
-    return z >= p.z0 && z <= p.z1;
-  });
+    return t > 0.0 && t < t_max && z >= p.z0 && z <= p.z1;
+  };
+  const double t_lo = (-b - sq) / a;
+  if (accept(t_lo)) return t_lo;
+  const double t_hi = (-b + sq) / a;
+  return accept(t_hi) ? t_hi : kInf;
 }
 
 /// intersectDisk for a prepared cylinder's cap; w = cap height - o.z.
@@ -488,8 +523,7 @@ inline double preparedSphere(const PreparedObject& p, double oz, const SoaRay& r
 /// every later candidate of the list: the ray-by-ray loop stops there) or if the ray passes above it
 /// while climbing or below it while descending. `test(r, j, t_max)` is the exact test.
 template <class Test>
-inline void testRange(const BinEntry& e, const PreparedObject& p, const double* o, RaySoa& a, int j0, int j1,
-                      Test&& test) {
+inline void testRange(const BinEntry& e, const double* o, RaySoa& a, int j0, int j1, Test&& test) {
   SoaRay r;
   r.o = o;
   for (int j = j0; j < j1; ++j) {
@@ -504,8 +538,7 @@ inline void testRange(const BinEntry& e, const PreparedObject& p, const double* 
     const double t = test(r, j, t_max);
     if (t < t_max) {
       a.t_max[j] = t;
-      a.id[j] = p.id;
-      a.cls[j] = p.semantic_class;
+      a.winner[j] = e.slot;
     }
   }
 }
@@ -515,7 +548,7 @@ inline void testRange(const BinEntry& e, const PreparedObject& p, const double* 
 inline void testObject(const BinEntry& e, const PreparedObject& p, const double* o, RaySoa& a, int j0, int j1) {
   switch (p.kind) {
     case PreparedObject::Kind::kAxisBox:
-      testRange(e, p, o, a, j0, j1, [&](SoaRay& r, int j, double t_max) {
+      testRange(e, o, a, j0, j1, [&](SoaRay& r, int j, double t_max) {
         r.inv[0] = a.inv0[j];
         r.inv[1] = a.inv1[j];
         r.inv[2] = a.inv2[j];
@@ -523,20 +556,27 @@ inline void testObject(const BinEntry& e, const PreparedObject& p, const double*
       });
       break;
     case PreparedObject::Kind::kYawedBox:
-      testRange(e, p, o, a, j0, j1, [&](const SoaRay& r, int, double t_max) { return preparedYawedBox(p, r, t_max); });
+      testRange(e, o, a, j0, j1, [&](const SoaRay& r, int, double t_max) { return preparedYawedBox(p, r, t_max); });
       break;
     case PreparedObject::Kind::kCylinder:
-      testRange(e, p, o, a, j0, j1, [&](const SoaRay& r, int j, double t_max) {
+      testRange(e, o, a, j0, j1, [&](const SoaRay& r, int j, double t_max) {
         double t = preparedSide(p, r, a.h2[j], t_max);
         t = std::min(t, preparedDisk(p, p.w0, r, std::min(t, t_max)));
         return std::min(t, preparedDisk(p, p.w1, r, std::min(t, t_max)));
       });
       break;
     case PreparedObject::Kind::kCapsule:
-      testRange(e, p, o, a, j0, j1, [&](const SoaRay& r, int j, double t_max) {
+      testRange(e, o, a, j0, j1, [&](const SoaRay& r, int j, double t_max) {
         double t = preparedSide(p, r, a.h2[j], t_max);
-        t = std::min(t, preparedSphere(p, p.w0, r, std::min(t, t_max)));
-        return std::min(t, preparedSphere(p, p.w1, r, std::min(t, t_max)));
+        // An end sphere the ray's height range on (0, min(t, t_max)) stays clear of cannot be hit
+        // (1 nm of margin): skipping its test changes nothing.
+        const auto reachable = [&](double z_centre, double limit) {
+          const double z_end = r.o[2] + limit * r.d[2];
+          return !(std::max(r.o[2], z_end) < z_centre - p.rad - 1e-9 || std::min(r.o[2], z_end) > z_centre + p.rad + 1e-9);
+        };
+        if (reachable(p.z0, std::min(t, t_max))) t = std::min(t, preparedSphere(p, p.w0, r, std::min(t, t_max)));
+        if (reachable(p.z1, std::min(t, t_max))) t = std::min(t, preparedSphere(p, p.w1, r, std::min(t, t_max)));
+        return t;
       });
       break;
   }
@@ -635,6 +675,7 @@ struct RayCaster::Impl {
   };
   std::vector<RowCandidate> row_;
   std::vector<int> vertical_;
+  std::vector<Eigen::Vector3d> small_dirs_;
 
   explicit Impl(const World& w) : world(w) {
     std::vector<Aabb> bounds;
@@ -895,12 +936,13 @@ struct RayCaster::Impl {
              nullptr, 0);
   }
 
-  /// Casts rays [0, m) of `a` (directions filled, every one with d0^2 + d1^2 >= 1e-12) from origin o
-  /// against the candidates [e, end), sorted by d_min: the same, bit for bit, as testing each ray
-  /// against the list in order with groundTest first. Leaves the hits in a.t_max / a.id / a.cls.
+  /// Casts rays [0, m) of `a` (directions and h2 filled, every h2 >= 1e-12) from origin o against the
+  /// candidates [e, end), sorted by d_min: the same, bit for bit, as testing each ray against the list
+  /// in order with groundTest first. Leaves the hits in a.t_max / a.winner.
   void castList(const Eigen::Vector3d& o, double t_limit, const BinEntry* e, const BinEntry* end, RaySoa& a,
                 int m) const {
-    prepareRays(a, m, o.z(), world.hasGround(), t_limit);
+    prepareGround(a, 0, m, o.z(), world.hasGround(), t_limit);
+    if (e != end) prepareHorizontal(a, 0, m);
     bool inverse_ready = false;
     for (; e != end; ++e) {
       const PreparedObject& p = prepared[static_cast<std::size_t>(e->slot)];
@@ -910,6 +952,22 @@ struct RayCaster::Impl {
       }
       testObject(*e, p, o.data(), a, 0, m);
     }
+  }
+
+  /// The RayHit of a ray whose first hit is at range t [m] on `winner` (RaySoa::winner).
+  RayHit hitOf(double t, int winner) const {
+    RayHit hit;
+    if (winner == kNoWinner) return hit;
+    hit.range_m = t;
+    if (winner == kGroundWinner) {
+      hit.id = kGroundId;
+      hit.semantic_class = SemanticClass::kGround;
+    } else {
+      const PreparedObject& p = prepared[static_cast<std::size_t>(winner)];
+      hit.id = p.id;
+      hit.semantic_class = p.semantic_class;
+    }
+    return hit;
   }
 
   /// The 8 corners (bit 0: x, bit 1: y, bit 2: z) of a convex volume around the object in `slot`, and a
@@ -1037,7 +1095,8 @@ void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d*
     std::size_t bin = 0;
     for (; i < n && m < kRayBlock; ++i) {
       const Eigen::Vector3d& d = directions_W[i];
-      if (d.x() * d.x() + d.y() * d.y() < 1e-12) {  // (near) vertical: no azimuth
+      const double h2 = d.x() * d.x() + d.y() * d.y();
+      if (h2 < 1e-12) {  // (near) vertical: no azimuth
         hits[i] = impl_->castOne(prepare(origin_W, d), t_limit);
         continue;
       }
@@ -1049,20 +1108,25 @@ void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d*
       a.d0[m] = d.x();
       a.d1[m] = d.y();
       a.d2[m] = d.z();
+      a.h2[m] = h2;
       ++m;
     }
     if (m == 0) continue;
     impl_->castList(origin_W, t_limit, entries + bin_start[bin], entries + bin_start[bin + 1], a, m);
-    for (int j = 0; j < m; ++j) hits[index[j]] = Impl::makeHit(a.t_max[j], a.id[j], a.cls[j]);
+    for (int j = 0; j < m; ++j) hits[index[j]] = impl_->hitOf(a.t_max[j], a.winner[j]);
   }
 }
 
-void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_W,
+void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_C,
                             double max_range_m, RayHit* hits) {
   const int width = intrinsics.width, height = intrinsics.height;
   const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const Eigen::Matrix3d& R_WC = X_WC.R;
   if (n < kBinnedBatchMin) {
-    castFrom(X_WC.p, directions_W, n, max_range_m, hits);
+    std::vector<Eigen::Vector3d>& dirs = impl_->small_dirs_;
+    dirs.resize(n);
+    for (std::size_t i = 0; i < n; ++i) dirs[i].noalias() = R_WC * directions_C[i];
+    castFrom(X_WC.p, dirs.data(), n, max_range_m, hits);
     return;
   }
   Impl& im = *impl_;
@@ -1084,18 +1148,10 @@ void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsic
   const bool ground = im.world.hasGround();
   for (int v = 0; v < height; ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(width);
-    im.vertical_.clear();
-    for (int u = 0; u < width; ++u) {
-      const Eigen::Vector3d& d = directions_W[row + static_cast<std::size_t>(u)];
-      a.d0[u] = d.x();
-      a.d1[u] = d.y();
-      a.d2[u] = d.z();
-      if (d.x() * d.x() + d.y() * d.y() < 1e-12) im.vertical_.push_back(u);
-    }
-    prepareRays(a, width, o.z(), ground, t_limit);
-    // The candidates of this row, in the order of `spans`, each with the columns it can reach.
+    // The candidates of this row, in the order of `spans`, each with the columns it can reach; the
+    // columns any candidate reaches and those any axis-aligned box reaches.
     im.row_.clear();
-    int box_u0 = width, box_u1 = -1;
+    int any_u0 = width, any_u1 = -1, box_u0 = width, box_u1 = -1;
     for (std::size_t s = 0; s < im.spans.size(); ++s) {
       const ImageHull& hull = im.hulls_[s];
       if (hull.state == ImageHull::State::kEmpty || v < hull.v0 || v > hull.v1) continue;
@@ -1103,19 +1159,36 @@ void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsic
       hull.rowSpan(v, width, u0, u1);
       if (u0 > u1) continue;
       im.row_.push_back({s, u0, u1});
+      any_u0 = std::min(any_u0, u0);
+      any_u1 = std::max(any_u1, u1);
       if (im.prepared[static_cast<std::size_t>(im.spans[s].entry.slot)].kind == PreparedObject::Kind::kAxisBox) {
         box_u0 = std::min(box_u0, u0);
         box_u1 = std::max(box_u1, u1);
       }
     }
+    im.vertical_.clear();
+    for (int u = 0; u < width; ++u) {
+      Eigen::Vector3d d;
+      d.noalias() = R_WC * directions_C[row + static_cast<std::size_t>(u)];
+      a.d0[u] = d.x();
+      a.d1[u] = d.y();
+      a.d2[u] = d.z();
+      const double h2 = d.x() * d.x() + d.y() * d.y();
+      a.h2[u] = h2;
+      if (h2 < 1e-12) im.vertical_.push_back(u);
+    }
+    prepareGround(a, 0, width, o.z(), ground, t_limit);
+    prepareHorizontal(a, any_u0, any_u1 + 1);
     prepareInverse(a, box_u0, box_u1 + 1);
     for (const Impl::RowCandidate& c : im.row_) {
       const BinEntry& e = im.spans[c.span].entry;
       testObject(e, im.prepared[static_cast<std::size_t>(e.slot)], o.data(), a, c.u0, c.u1 + 1);
     }
-    for (int u = 0; u < width; ++u) hits[row + static_cast<std::size_t>(u)] = Impl::makeHit(a.t_max[u], a.id[u], a.cls[u]);
-    for (const int u : im.vertical_)  // (near) vertical: the BVH, as castFrom does
-      hits[row + static_cast<std::size_t>(u)] = im.castOne(prepare(o, directions_W[row + static_cast<std::size_t>(u)]), t_limit);
+    for (int u = 0; u < width; ++u) hits[row + static_cast<std::size_t>(u)] = im.hitOf(a.t_max[u], a.winner[u]);
+    for (const int u : im.vertical_) {  // (near) vertical: the BVH, as castFrom does
+      const Eigen::Vector3d d = Eigen::Vector3d(a.d0[u], a.d1[u], a.d2[u]);
+      hits[row + static_cast<std::size_t>(u)] = im.castOne(prepare(o, d), t_limit);
+    }
   }
 }
 

@@ -378,17 +378,18 @@ TEST(RayCaster, PinholeMatchesCastFromBitForBit) {
                                       z.x() * x.y() - z.y() * x.x());  // z cross x
     }
     const std::size_t n = static_cast<std::size_t>(K.width) * static_cast<std::size_t>(K.height);
-    std::vector<Eigen::Vector3d> dirs(n);
-    for (int v = 0; v < K.height; ++v)
-      for (int u = 0; u < K.width; ++u) {
-        const Eigen::Vector3d d = X_WC.R * K.pixelRay(u, v).normalized();
-        dirs[static_cast<std::size_t>(v * K.width + u)] = d;
-        vertical_rays += d.x() * d.x() + d.y() * d.y() < 1e-12;
-      }
+    std::vector<Eigen::Vector3d> dirs_C(n), dirs_W(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      dirs_C[i] = K.pixelRay(static_cast<double>(i % static_cast<std::size_t>(K.width)),
+                             static_cast<double>(i / static_cast<std::size_t>(K.width)))
+                      .normalized();
+      dirs_W[i].noalias() = X_WC.R * dirs_C[i];
+      vertical_rays += dirs_W[i].x() * dirs_W[i].x() + dirs_W[i].y() * dirs_W[i].y() < 1e-12;
+    }
     const double max_range = trial % 3 == 0 ? 4.0 : 30.0;
     std::vector<RayHit> pinhole(n), binned(n);
-    caster.castPinhole(X_WC, K, dirs.data(), max_range, pinhole.data());
-    caster.castFrom(X_WC.p, dirs.data(), n, max_range, binned.data());
+    caster.castPinhole(X_WC, K, dirs_C.data(), max_range, pinhole.data());
+    caster.castFrom(X_WC.p, dirs_W.data(), n, max_range, binned.data());
     for (std::size_t i = 0; i < n; ++i) {
       ASSERT_EQ(pinhole[i].id, binned[i].id) << "trial " << trial << " pixel " << i;
       ASSERT_EQ(pinhole[i].semantic_class, binned[i].semantic_class) << "trial " << trial << " pixel " << i;

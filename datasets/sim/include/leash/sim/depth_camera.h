@@ -98,10 +98,8 @@ class DepthCamera {
   std::vector<Eigen::Vector3d> directions_C_;  ///< unit ray per pixel in C
   std::vector<double> depth_per_range_;        ///< z component of the unit ray (depth = range * this)
   double max_ray_m_ = 0.0;                     ///< longest ray that can still give a valid depth [m]
-  std::vector<Eigen::Vector3d> directions_W_;
   std::vector<RayHit> hits_;
   std::vector<double> normals_;  ///< one standard normal per pixel, per frame
-  std::vector<float> scratch_;
 };
 
 /// The robot's four depth cameras (YAML section `depth_cameras:`).

@@ -54,12 +54,12 @@ class RayCaster {
   void castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* directions_W, std::size_t n,
                 double max_range_m, RayHit* hits);
   /// Casts the rays of a pinhole image from the optical frame X_WC (frame C of camera_intrinsics.h in
-  /// W): pixel (u, v) looks along `directions_W[v * width + u]`, which must be X_WC.R times the unit ray
-  /// of that pixel's centre (to within 1e-6 rad); writes `hits[v * width + u]`. The hits are the same,
-  /// bit for bit, as castFrom(X_WC.p, directions_W, width * height, max_range_m, hits) gives; faster,
-  /// because each pixel only tests the objects whose projected bounding volume (one pixel of margin)
-  /// covers it, found per image row. No heap allocation once warmed up.
-  void castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_W,
+  /// W): pixel (u, v) looks along X_WC.R * directions_C[v * width + u] (the Eigen product), where
+  /// directions_C[i] must be the unit ray of that pixel's centre in C (to within 1e-6 rad); writes
+  /// `hits[v * width + u]`. The hits are the same, bit for bit, as castFrom gives for X_WC.p and those
+  /// directions; faster, because each pixel only tests the objects whose projected bounding volume (one
+  /// pixel of margin) covers it, found per image row. No heap allocation once warmed up.
+  void castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_C,
                    double max_range_m, RayHit* hits);
   /// Casts `n` independent rays (unit directions) and writes `hits[i]`.
   void cast(const Ray* rays, std::size_t n, double max_range_m, RayHit* hits);
