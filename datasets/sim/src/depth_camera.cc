@@ -56,27 +56,16 @@ const DepthCameraParams& DepthCameraRigParams::at(CameraPlacement placement) con
 }
 
 DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name)
-    : params_((params.validate(), params)), rng_(seed, stream_name) {
+    : params_((params.validate(), params)), rng_(seed, stream_name), rays_(params_.intrinsics) {
   Pose3 X_KC;
   X_KC.R << 0, 0, 1,  //
       -1, 0, 0,       //
       0, -1, 0;
   X_RC_ = params_.mount.toPose3() * X_KC;
-  const CameraIntrinsics& K = params_.intrinsics;
-  const std::size_t n = static_cast<std::size_t>(K.width) * static_cast<std::size_t>(K.height);
-  directions_C_.resize(n);
-  depth_per_range_.resize(n);
-  for (int v = 0; v < K.height; ++v)
-    for (int u = 0; u < K.width; ++u) {
-      const Eigen::Vector3d ray = K.pixelRay(u, v);
-      const double norm = ray.norm();
-      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(K.width) + static_cast<std::size_t>(u);
-      directions_C_[i] = ray / norm;
-      depth_per_range_[i] = 1.0 / norm;
-    }
   // No pixel can see farther than max_range / (smallest cosine off the axis): search to that length.
+  const std::size_t n = rays_.size();
   double min_cos = 1.0;
-  for (double c : depth_per_range_) min_cos = std::min(min_cos, c);
+  for (std::size_t i = 0; i < n; ++i) min_cos = std::min(min_cos, rays_.z()[i]);
   max_ray_m_ = params_.max_range_m / min_cos * (1.0 + 1e-9);
   hits_.resize(n);
   normals_.resize(n);
@@ -85,8 +74,8 @@ DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, st
 void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, DepthImage& image,
                          std::vector<std::int32_t>* hit_ids) {
   const Pose3 X_WC = X_WR * X_RC_;
-  const std::size_t n = directions_C_.size();
-  caster.castPinhole(X_WC, params_.intrinsics, directions_C_.data(), max_ray_m_, hits_.data());
+  const std::size_t n = rays_.size();
+  caster.castPinhole(X_WC, rays_, max_ray_m_, hits_.data());
 
   image.t_ns = t_ns;
   image.width = params_.intrinsics.width;
@@ -100,10 +89,11 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
   // Branch-free: a pixel's validity follows object edges and is poorly predicted. Invalid pixels
   // compute a (discarded, possibly infinite) noisy depth too.
   const double min_z = params_.min_range_m, max_z = params_.max_range_m;
+  const double* depth_per_range = rays_.z();  // z_C of the unit ray: depth = range * this
   float* depth = image.depth_m.data();
   for (std::size_t i = 0; i < n; ++i) {
     const RayHit& h = hits_[i];
-    const double z = h.range_m * depth_per_range_[i];
+    const double z = h.range_m * depth_per_range[i];
     const bool valid = (h.id != kNoHitId) & (z >= min_z) & (z <= max_z);
     const double noisy = k > 0.0 ? z + k * z * z * normals_[i] : z;
     const float f = static_cast<float>(noisy > 0.0 ? noisy : 0.0);
@@ -113,7 +103,7 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
     std::int32_t* ids = hit_ids->data();
     for (std::size_t i = 0; i < n; ++i) {
       const RayHit& h = hits_[i];
-      const double z = h.range_m * depth_per_range_[i];
+      const double z = h.range_m * depth_per_range[i];
       const bool valid = (h.id != kNoHitId) & (z >= min_z) & (z <= max_z);
       ids[i] = valid ? h.id : kNoHitId;
     }

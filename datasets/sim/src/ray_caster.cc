@@ -388,13 +388,17 @@ using ArrayMap = Eigen::Map<Eigen::ArrayXd>;
 /// Rays [j0, j1) of `a` (directions filled) start with the ground hit as their first hit (groundTest:
 /// the plane z = 0 where `ground`, at range in (0, t_limit)), else t_limit and no winner.
 inline void prepareGround(RaySoa& a, int j0, int j1, double o_z, bool ground, double t_limit) {
+  if (j1 <= j0) return;
+  std::fill(a.t_max + j0, a.t_max + j1, t_limit);
+  std::fill(a.winner + j0, a.winner + j1, kNoWinner);
+  if (!ground) return;
+  // Only a ray heading towards the plane (d.z of the other sign than o.z) meets it at t > 0: the
+  // division is needed from the first such ray to the last one only.
+  const auto towards = [o_z](double d2) { return o_z > 0.0 ? d2 < 0.0 : (o_z < 0.0 && d2 > 0.0); };
+  while (j0 < j1 && !towards(a.d2[j0])) ++j0;
+  while (j1 > j0 && !towards(a.d2[j1 - 1])) --j1;
   const Eigen::Index n = j1 - j0;
   if (n <= 0) return;
-  if (!ground) {
-    std::fill(a.t_max + j0, a.t_max + j1, t_limit);
-    std::fill(a.winner + j0, a.winner + j1, kNoWinner);
-    return;
-  }
   ArrayMap(a.t_max + j0, n) = Eigen::ArrayXd::Constant(n, -o_z) / ArrayMap(a.d2 + j0, n);  // where z = 0
   for (int j = j0; j < j1; ++j) {
     const double t = a.t_max[j];
@@ -420,6 +424,21 @@ inline void prepareInverse(RaySoa& a, int j0, int j1) {
   ArrayMap(a.inv0 + j0, n) = ArrayMap(a.d0 + j0, n).inverse();
   ArrayMap(a.inv1 + j0, n) = ArrayMap(a.d1 + j0, n).inverse();
   ArrayMap(a.inv2 + j0, n) = ArrayMap(a.d2 + j0, n).inverse();
+}
+
+/// a.d = R (x, y, z) and a.h2 for rays [0, n) given as structure of arrays. The sums are in the order
+/// of Eigen's Matrix3d * Vector3d product (rows 0 and 1: (r0 x + r1 y) + r2 z, row 2: r0 x + (r1 y +
+/// r2 z); the bit-for-bit tests of castPinhole and castRings against castFrom check it), so these are
+/// the very rays R * v that castFrom would be given.
+inline void rotateRays(const Eigen::Matrix3d& R, const double* x, const double* y, const double* z, int n,
+                       RaySoa& a) {
+  using ConstMap = Eigen::Map<const Eigen::ArrayXd>;
+  const ConstMap X(x, n), Y(y, n), Z(z, n);
+  ArrayMap d0(a.d0, n), d1(a.d1, n);
+  d0 = (X * R(0, 0) + Y * R(0, 1)) + Z * R(0, 2);
+  d1 = (X * R(1, 0) + Y * R(1, 1)) + Z * R(1, 2);
+  ArrayMap(a.d2, n) = X * R(2, 0) + (Y * R(2, 1) + Z * R(2, 2));
+  ArrayMap(a.h2, n) = d0 * d0 + d1 * d1;
 }
 
 /// One ray as the prepared tests read it: origin, direction and (axis-aligned boxes) reciprocal direction.
@@ -624,6 +643,16 @@ struct ImageHull {
   }
 };
 
+/// Where an object can appear among the firings of a spinning LiDAR (castRings).
+struct RingExtent {
+  double el_lo = 0.0, el_hi = 0.0;  ///< elevations (sensor frame) a firing must have to reach it [rad]
+  bool all_azimuths = true;         ///< every firing column, else columns a_lo .. a_hi (modulo the turn)
+  int a_lo = 0, a_hi = -1;
+};
+
+/// castRings's margin on an object's azimuth and elevation range [rad]: far more than any rounding.
+constexpr double kAngleMarginRad = 1e-6;
+
 /// Counter-clockwise convex hull of points (x[i], y[i]), i < n (Andrew's monotone chain), into `hull`.
 void convexHull(int n, const double* px, const double* py, ImageHull& hull) {
   int order[20];
@@ -676,6 +705,28 @@ struct RayCaster::Impl {
   std::vector<RowCandidate> row_;
   std::vector<int> vertical_;
   std::vector<Eigen::Vector3d> small_dirs_;
+  std::vector<RingExtent> rings_;  ///< castRings: each span's extent among the firings
+  /// castPinhole / castRings: the RayHit of each RaySoa::winner + 2 (its range aside).
+  std::vector<RayHit> hit_of_winner_;
+
+  /// Fills hit_of_winner_ for the prepared objects.
+  void prepareHitTable() {
+    hit_of_winner_.resize(prepared.size() + 2);
+    hit_of_winner_[0] = RayHit{};
+    hit_of_winner_[1].id = kGroundId;
+    hit_of_winner_[1].semantic_class = SemanticClass::kGround;
+    for (std::size_t s = 0; s < prepared.size(); ++s) {
+      hit_of_winner_[s + 2].id = prepared[s].id;
+      hit_of_winner_[s + 2].semantic_class = prepared[s].semantic_class;
+    }
+  }
+
+  /// The RayHit of a ray whose first hit is at range t [m] on `winner` (RaySoa::winner), by table.
+  RayHit tableHit(double t, int winner) const {
+    RayHit hit = hit_of_winner_[static_cast<std::size_t>(winner + 2)];
+    hit.range_m = winner == kNoWinner ? kInf : t;
+    return hit;
+  }
 
   explicit Impl(const World& w) : world(w) {
     std::vector<Aabb> bounds;
@@ -954,22 +1005,6 @@ struct RayCaster::Impl {
     }
   }
 
-  /// The RayHit of a ray whose first hit is at range t [m] on `winner` (RaySoa::winner).
-  RayHit hitOf(double t, int winner) const {
-    RayHit hit;
-    if (winner == kNoWinner) return hit;
-    hit.range_m = t;
-    if (winner == kGroundWinner) {
-      hit.id = kGroundId;
-      hit.semantic_class = SemanticClass::kGround;
-    } else {
-      const PreparedObject& p = prepared[static_cast<std::size_t>(winner)];
-      hit.id = p.id;
-      hit.semantic_class = p.semantic_class;
-    }
-    return hit;
-  }
-
   /// The 8 corners (bit 0: x, bit 1: y, bit 2: z) of a convex volume around the object in `slot`, and a
   /// lower bound of the object's distance from o [m]: a box's own corners; for a column, the square
   /// prism around it with two faces perpendicular to the horizontal line of sight from o (its
@@ -1070,7 +1105,98 @@ struct RayCaster::Impl {
     hull.v0 = std::max(0, static_cast<int>(std::ceil(std::max(-1.0, y_lo - kMarginPx))));
     hull.v1 = std::min(K.height - 1, static_cast<int>(std::floor(std::min(h, y_hi + kMarginPx))));
   }
+
+  /// Where the object in `slot` can appear among the firings of a spinning LiDAR at X_WL (R_LW =
+  /// X_WL.R^T) with `steps` firings per turn: its elevation range seen from the sensor and the firing
+  /// columns of its azimuth range (every column if its footprint in the sensor's x-y plane comes close
+  /// to the spin axis), both conservative by kAngleMarginRad.
+  void ringExtent(std::int32_t slot, const Pose3& X_WL, const Eigen::Matrix3d& R_LW, int steps, RingExtent& ex) const {
+    Eigen::Vector3d corners[8];
+    double dist = 0.0;
+    objectCorners(slot, X_WL.p, corners, dist);
+    ex.all_azimuths = true;
+    ex.el_lo = -kInf;
+    ex.el_hi = kInf;
+    if (!(dist > 1e-6)) return;  // at (or in) the sensor: every firing
+    double px[8], py[8], pz[8], sx = 0.0, sy = 0.0;
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d q = R_LW * (corners[c] - X_WL.p);
+      px[c] = q.x(), py[c] = q.y(), pz[c] = q.z();
+      sx += q.x(), sy += q.y();
+    }
+    double rho_max = 0.0, rho_min = 0.0, z_min = kInf, z_max = -kInf, lo = kInf, hi = -kInf;
+    bool near_axis = false;
+    const double theta_c = std::atan2(sy, sx);
+    for (int c = 0; c < 8; ++c) {
+      const double rho = std::hypot(px[c], py[c]);
+      rho_max = std::max(rho_max, rho);
+      z_min = std::min(z_min, pz[c]);
+      z_max = std::max(z_max, pz[c]);
+      near_axis |= rho < 1e-9;
+      double rel = std::atan2(py[c], px[c]) - theta_c;
+      if (rel > kPi_) rel -= 2 * kPi_;
+      if (rel < -kPi_) rel += 2 * kPi_;
+      lo = std::min(lo, rel);
+      hi = std::max(hi, rel);
+    }
+    // Directions within an arc narrower than a half turn: the footprint's hull misses the axis and
+    // its azimuths are exactly that arc (extremes at corners); its nearest point is on a hull edge.
+    if (!near_axis && hi - lo < kPi_ - 1e-6) {
+      ex.all_azimuths = false;
+      const double per_rad = steps / (2 * kPi_);
+      ex.a_lo = static_cast<int>(std::ceil((theta_c + lo - kAngleMarginRad) * per_rad));
+      ex.a_hi = static_cast<int>(std::floor((theta_c + hi + kAngleMarginRad) * per_rad));
+      ImageHull hull;
+      convexHull(8, px, py, hull);
+      rho_min = kInf;
+      for (int i = 0; i < hull.n; ++i) {
+        const int k = i + 1 < hull.n ? i + 1 : 0;
+        const double ex_ = hull.x[k] - hull.x[i], ey_ = hull.y[k] - hull.y[i];
+        const double len2 = ex_ * ex_ + ey_ * ey_;
+        const double s = len2 > 0.0 ? std::clamp(-(hull.x[i] * ex_ + hull.y[i] * ey_) / len2, 0.0, 1.0) : 0.0;
+        rho_min = std::min(rho_min, std::hypot(hull.x[i] + s * ex_, hull.y[i] + s * ey_));
+      }
+      rho_min = std::max(0.0, rho_min * (1.0 - 1e-9) - 1e-12);
+    }
+    // Elevation atan2(z, rho) over the volume: at most the top's at the nearest horizontal distance (at
+    // the farthest if the top is below the sensor), at least the bottom's likewise.
+    ex.el_hi = (z_max >= 0.0 ? std::atan2(z_max, rho_min) : std::atan2(z_max, rho_max)) + kAngleMarginRad;
+    ex.el_lo = (z_min <= 0.0 ? std::atan2(z_min, rho_min) : std::atan2(z_min, rho_max)) - kAngleMarginRad;
+  }
 };
+
+PinholeRays::PinholeRays(const CameraIntrinsics& intrinsics) : intrinsics_(intrinsics) {
+  const std::size_t n = static_cast<std::size_t>(intrinsics.width) * static_cast<std::size_t>(intrinsics.height);
+  x_.resize(n);
+  y_.resize(n);
+  z_.resize(n);
+  for (int v = 0; v < intrinsics.height; ++v)
+    for (int u = 0; u < intrinsics.width; ++u) {
+      const Eigen::Vector3d ray = intrinsics.pixelRay(u, v);
+      const Eigen::Vector3d unit = ray / ray.norm();
+      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(intrinsics.width) + static_cast<std::size_t>(u);
+      x_[i] = unit.x();
+      y_[i] = unit.y();
+      z_[i] = unit.z();
+    }
+}
+
+LidarRays::LidarRays(const LidarDescription& model) : model_(model), steps_(model.azimuthSteps()) {
+  const std::size_t n = static_cast<std::size_t>(model.num_rings) * static_cast<std::size_t>(steps_);
+  x_.resize(n);
+  y_.resize(n);
+  z_.resize(n);
+  for (int r = 0; r < model.num_rings; ++r) {
+    const double el = model.ringElevationRad(r);
+    for (int a = 0; a < steps_; ++a) {
+      const double az = model.azimuthRad(a);
+      const std::size_t i = index(a, r);
+      x_[i] = std::cos(el) * std::cos(az);
+      y_[i] = std::cos(el) * std::sin(az);
+      z_[i] = std::sin(el);
+    }
+  }
+}
 
 RayCaster::RayCaster(const World& world) : impl_(std::make_unique<Impl>(world)) {}
 RayCaster::~RayCaster() = default;
@@ -1084,6 +1210,7 @@ void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d*
     return;
   }
   impl_->buildBins(origin_W);
+  impl_->prepareHitTable();
   RaySoa a = impl_->rays_.reserve(kRayBlock);
   std::size_t index[kRayBlock];
   const BinEntry* entries = impl_->bin_entries.data();
@@ -1113,19 +1240,20 @@ void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d*
     }
     if (m == 0) continue;
     impl_->castList(origin_W, t_limit, entries + bin_start[bin], entries + bin_start[bin + 1], a, m);
-    for (int j = 0; j < m; ++j) hits[index[j]] = impl_->hitOf(a.t_max[j], a.winner[j]);
+    for (int j = 0; j < m; ++j) hits[index[j]] = impl_->tableHit(a.t_max[j], a.winner[j]);
   }
 }
 
-void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_C,
-                            double max_range_m, RayHit* hits) {
+void RayCaster::castPinhole(const Pose3& X_WC, const PinholeRays& rays, double max_range_m, RayHit* hits) {
+  const CameraIntrinsics& intrinsics = rays.intrinsics();
   const int width = intrinsics.width, height = intrinsics.height;
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const std::size_t n = rays.size();
   const Eigen::Matrix3d& R_WC = X_WC.R;
   if (n < kBinnedBatchMin) {
     std::vector<Eigen::Vector3d>& dirs = impl_->small_dirs_;
     dirs.resize(n);
-    for (std::size_t i = 0; i < n; ++i) dirs[i].noalias() = R_WC * directions_C[i];
+    for (std::size_t i = 0; i < n; ++i)
+      dirs[i].noalias() = R_WC * Eigen::Vector3d(rays.x()[i], rays.y()[i], rays.z()[i]);
     castFrom(X_WC.p, dirs.data(), n, max_range_m, hits);
     return;
   }
@@ -1141,6 +1269,7 @@ void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsic
   const double min_dirz = 1.0 / std::sqrt(1.0 + x_max * x_max + y_max * y_max);
   const double near_m = kClipDepthM / min_dirz * (1.0 + 1e-6) + 1e-9;
   const Eigen::Matrix3d R_CW = X_WC.R.transpose();
+  im.prepareHitTable();
   im.hulls_.resize(im.spans.size());
   for (std::size_t s = 0; s < im.spans.size(); ++s) im.imageHull(im.spans[s].entry.slot, X_WC, R_CW, intrinsics, near_m, im.hulls_[s]);
 
@@ -1166,17 +1295,11 @@ void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsic
         box_u1 = std::max(box_u1, u1);
       }
     }
+    rotateRays(R_WC, rays.x() + row, rays.y() + row, rays.z() + row, width, a);
     im.vertical_.clear();
-    for (int u = 0; u < width; ++u) {
-      Eigen::Vector3d d;
-      d.noalias() = R_WC * directions_C[row + static_cast<std::size_t>(u)];
-      a.d0[u] = d.x();
-      a.d1[u] = d.y();
-      a.d2[u] = d.z();
-      const double h2 = d.x() * d.x() + d.y() * d.y();
-      a.h2[u] = h2;
-      if (h2 < 1e-12) im.vertical_.push_back(u);
-    }
+    if ((ArrayMap(a.h2, width) < 1e-12).any())
+      for (int u = 0; u < width; ++u)
+        if (a.h2[u] < 1e-12) im.vertical_.push_back(u);
     prepareGround(a, 0, width, o.z(), ground, t_limit);
     prepareHorizontal(a, any_u0, any_u1 + 1);
     prepareInverse(a, box_u0, box_u1 + 1);
@@ -1184,10 +1307,95 @@ void RayCaster::castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsic
       const BinEntry& e = im.spans[c.span].entry;
       testObject(e, im.prepared[static_cast<std::size_t>(e.slot)], o.data(), a, c.u0, c.u1 + 1);
     }
-    for (int u = 0; u < width; ++u) hits[row + static_cast<std::size_t>(u)] = im.hitOf(a.t_max[u], a.winner[u]);
+    for (int u = 0; u < width; ++u) hits[row + static_cast<std::size_t>(u)] = im.tableHit(a.t_max[u], a.winner[u]);
     for (const int u : im.vertical_) {  // (near) vertical: the BVH, as castFrom does
       const Eigen::Vector3d d = Eigen::Vector3d(a.d0[u], a.d1[u], a.d2[u]);
       hits[row + static_cast<std::size_t>(u)] = im.castOne(prepare(o, d), t_limit);
+    }
+  }
+}
+
+void RayCaster::castRings(const Pose3& X_WL, const LidarRays& rays, double max_range_m, RayHit* hits) {
+  const LidarDescription& model = rays.model();
+  const int rings = rays.rings(), steps = rays.steps();
+  const std::size_t n = static_cast<std::size_t>(rings) * static_cast<std::size_t>(steps);
+  const Eigen::Matrix3d& R_WL = X_WL.R;
+  Impl& im = *impl_;
+  const auto at = [rings](int step, int ring) {
+    return static_cast<std::size_t>(step) * static_cast<std::size_t>(rings) + static_cast<std::size_t>(ring);
+  };
+  if (n < kBinnedBatchMin) {
+    std::vector<Eigen::Vector3d>& dirs = im.small_dirs_;
+    dirs.resize(n);
+    for (int r = 0; r < rings; ++r)
+      for (int u = 0; u < steps; ++u) {
+        const std::size_t k = rays.index(u, r);
+        dirs[at(u, r)].noalias() = R_WL * Eigen::Vector3d(rays.x()[k], rays.y()[k], rays.z()[k]);
+      }
+    castFrom(X_WL.p, dirs.data(), n, max_range_m, hits);
+    return;
+  }
+  im.refreshBodies();
+  const double t_limit = Impl::searchLimit(max_range_m);
+  const Eigen::Vector3d& o = X_WL.p;
+  im.buildSpans(o, false);
+  const Eigen::Matrix3d R_LW = R_WL.transpose();
+  im.prepareHitTable();
+  im.rings_.resize(im.spans.size());
+  for (std::size_t s = 0; s < im.spans.size(); ++s) im.ringExtent(im.spans[s].entry.slot, X_WL, R_LW, steps, im.rings_[s]);
+
+  RaySoa a = im.rays_.reserve(static_cast<std::size_t>(steps));
+  const bool ground = im.world.hasGround();
+  for (int r = 0; r < rings; ++r) {
+    const double el = model.ringElevationRad(r);
+    // Near the spin axis a firing's azimuth is lost in rounding: no azimuth culling there.
+    const bool azimuth_culling = std::cos(el) > 1e-3;
+    // The candidates of this ring, in the order of `spans`, each with the columns it can reach (up to
+    // two ranges where its azimuths wrap).
+    im.row_.clear();
+    int any_u0 = steps, any_u1 = -1, box_u0 = steps, box_u1 = -1;
+    const auto add = [&](std::size_t s, int u0, int u1) {
+      im.row_.push_back({s, u0, u1});
+      any_u0 = std::min(any_u0, u0);
+      any_u1 = std::max(any_u1, u1);
+      if (im.prepared[static_cast<std::size_t>(im.spans[s].entry.slot)].kind == PreparedObject::Kind::kAxisBox) {
+        box_u0 = std::min(box_u0, u0);
+        box_u1 = std::max(box_u1, u1);
+      }
+    };
+    for (std::size_t s = 0; s < im.spans.size(); ++s) {
+      const RingExtent& ex = im.rings_[s];
+      if (!(el >= ex.el_lo && el <= ex.el_hi)) continue;
+      if (ex.all_azimuths || !azimuth_culling || ex.a_hi - ex.a_lo + 1 >= steps) {
+        add(s, 0, steps - 1);
+        continue;
+      }
+      const int lo = ((ex.a_lo % steps) + steps) % steps, len = ex.a_hi - ex.a_lo + 1;
+      if (len <= 0) continue;
+      if (lo + len <= steps) {
+        add(s, lo, lo + len - 1);
+      } else {
+        add(s, lo, steps - 1);
+        add(s, 0, lo + len - 1 - steps);
+      }
+    }
+    const std::size_t first = rays.index(0, r);
+    rotateRays(R_WL, rays.x() + first, rays.y() + first, rays.z() + first, steps, a);
+    im.vertical_.clear();
+    if ((ArrayMap(a.h2, steps) < 1e-12).any())
+      for (int u = 0; u < steps; ++u)
+        if (a.h2[u] < 1e-12) im.vertical_.push_back(u);
+    prepareGround(a, 0, steps, o.z(), ground, t_limit);
+    prepareHorizontal(a, any_u0, any_u1 + 1);
+    prepareInverse(a, box_u0, box_u1 + 1);
+    for (const Impl::RowCandidate& c : im.row_) {
+      const BinEntry& e = im.spans[c.span].entry;
+      testObject(e, im.prepared[static_cast<std::size_t>(e.slot)], o.data(), a, c.u0, c.u1 + 1);
+    }
+    for (int u = 0; u < steps; ++u) hits[at(u, r)] = im.tableHit(a.t_max[u], a.winner[u]);
+    for (const int u : im.vertical_) {  // (near) vertical: the BVH, as castFrom does
+      const Eigen::Vector3d d = Eigen::Vector3d(a.d0[u], a.d1[u], a.d2[u]);
+      hits[at(u, r)] = im.castOne(prepare(o, d), t_limit);
     }
   }
 }

@@ -377,18 +377,21 @@ TEST(RayCaster, PinholeMatchesCastFromBitForBit) {
       X_WC.R.col(1) = Eigen::Vector3d(z.y() * x.z() - z.z() * x.y(), z.z() * x.x() - z.x() * x.z(),
                                       z.x() * x.y() - z.y() * x.x());  // z cross x
     }
-    const std::size_t n = static_cast<std::size_t>(K.width) * static_cast<std::size_t>(K.height);
-    std::vector<Eigen::Vector3d> dirs_C(n), dirs_W(n);
+    const PinholeRays rays(K);
+    const std::size_t n = rays.size();
+    ASSERT_EQ(n, static_cast<std::size_t>(K.width * K.height));
+    std::vector<Eigen::Vector3d> dirs_W(n);
     for (std::size_t i = 0; i < n; ++i) {
-      dirs_C[i] = K.pixelRay(static_cast<double>(i % static_cast<std::size_t>(K.width)),
-                             static_cast<double>(i / static_cast<std::size_t>(K.width)))
-                      .normalized();
-      dirs_W[i].noalias() = X_WC.R * dirs_C[i];
+      const Eigen::Vector3d ray = K.pixelRay(static_cast<double>(i % static_cast<std::size_t>(K.width)),
+                                             static_cast<double>(i / static_cast<std::size_t>(K.width)));
+      const Eigen::Vector3d d_C(rays.x()[i], rays.y()[i], rays.z()[i]);
+      ASSERT_EQ(d_C, ray / ray.norm());
+      dirs_W[i].noalias() = X_WC.R * d_C;
       vertical_rays += dirs_W[i].x() * dirs_W[i].x() + dirs_W[i].y() * dirs_W[i].y() < 1e-12;
     }
     const double max_range = trial % 3 == 0 ? 4.0 : 30.0;
     std::vector<RayHit> pinhole(n), binned(n);
-    caster.castPinhole(X_WC, K, dirs_C.data(), max_range, pinhole.data());
+    caster.castPinhole(X_WC, rays, max_range, pinhole.data());
     caster.castFrom(X_WC.p, dirs_W.data(), n, max_range, binned.data());
     for (std::size_t i = 0; i < n; ++i) {
       ASSERT_EQ(pinhole[i].id, binned[i].id) << "trial " << trial << " pixel " << i;
@@ -400,6 +403,75 @@ TEST(RayCaster, PinholeMatchesCastFromBitForBit) {
   }
   EXPECT_GT(object_hits, 30000);
   EXPECT_GT(near_objects, 10);
+  EXPECT_GT(vertical_rays, 5);
+}
+
+// castRings must give castFrom's hits bit for bit for any LiDAR pattern and mount: level and tilted
+// sensors, rings up to the spin axis (+-90 deg), sensors beside, under and inside objects.
+TEST(RayCaster, RingsMatchCastFromBitForBit) {
+  Rng rng(kSeed, "test/rings");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 20; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.05, 3), rng.uniform(0.05, 3),
+                          rng.uniform(0.3, 3), i % 2 == 0 ? 0.0 : rng.uniform(-180, 180)));
+    g.boxes.back().z_min_m = i % 4 == 1 ? 0.7 + 0.01 * i : 0.0;  // floating table tops
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.01, 0.4),
+                                   rng.uniform(0.3, 2)));
+  }
+  g.boxes.push_back(box(id++, 0, 6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 0, -6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 6.1, 0, 0.2, 12.4, 2.5));
+  g.boxes.push_back(box(id++, -6.1, 0, 0.2, 12.4, 2.5));
+  World world(g);
+  for (int i = 0; i < 10; ++i)
+    world.addBody(person(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), i % 3 == 0 ? BodyShape::kCylinder : BodyShape::kCapsule));
+  RayCaster caster(world);
+  int object_hits = 0, vertical_rays = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    LidarDescription m;
+    m.num_rings = static_cast<int>(rng.uniformInt(1, 24));
+    m.min_elevation_deg = trial % 5 == 2 ? -90.0 : rng.uniform(-60, 10);
+    m.max_elevation_deg = trial % 5 == 3 ? 90.0 : rng.uniform(std::max(m.min_elevation_deg, -10.0), 60);
+    if (m.num_rings == 1) m.max_elevation_deg = m.min_elevation_deg;
+    m.azimuth_step_deg = 360.0 / static_cast<double>(rng.uniformInt(20, 900));
+    Eigen::Vector3d o(rng.uniform(-5.5, 5.5), rng.uniform(-5.5, 5.5), rng.uniform(0.05, 2.8));
+    if (trial % 6 == 1) {  // 1 cm to 5 cm off a body's side
+      const Body& b = world.bodies()[static_cast<std::size_t>(trial % world.bodies().size())];
+      const double a = rng.uniform(-kPi, kPi), gap = rng.uniform(0.01, 0.05);
+      o = Eigen::Vector3d(b.p_W.x() + (b.radius_m + gap) * std::cos(a), b.p_W.y() + (b.radius_m + gap) * std::sin(a),
+                          rng.uniform(0.1, 1.6));
+    }
+    const bool level = trial % 3 != 0;
+    const Pose3 X_WL = Pose3::fromXyzRpy(o.x(), o.y(), o.z(), level ? 0.0 : rng.uniform(-0.6, 0.6),
+                                         level ? 0.0 : rng.uniform(-0.6, 0.6), rng.uniform(-kPi, kPi));
+    const LidarRays rays(m);
+    const int rings = m.num_rings, steps = m.azimuthSteps();
+    ASSERT_EQ(rays.steps(), steps);
+    const std::size_t n = static_cast<std::size_t>(rings) * static_cast<std::size_t>(steps);
+    std::vector<Eigen::Vector3d> dirs_W(n);
+    for (int a = 0; a < steps; ++a)
+      for (int r = 0; r < rings; ++r) {
+        const double az = m.azimuthRad(a), el = m.ringElevationRad(r);
+        const std::size_t k = rays.index(a, r), i = static_cast<std::size_t>(a * rings + r);
+        const Eigen::Vector3d d_L(rays.x()[k], rays.y()[k], rays.z()[k]);
+        ASSERT_EQ(d_L, Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
+        dirs_W[i].noalias() = X_WL.R * d_L;
+        vertical_rays += dirs_W[i].x() * dirs_W[i].x() + dirs_W[i].y() * dirs_W[i].y() < 1e-12;
+      }
+    const double max_range = trial % 4 == 0 ? 3.0 : 100.0;
+    std::vector<RayHit> ringed(n), binned(n);
+    caster.castRings(X_WL, rays, max_range, ringed.data());
+    caster.castFrom(X_WL.p, dirs_W.data(), n, max_range, binned.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(ringed[i].id, binned[i].id) << "trial " << trial << " firing " << i;
+      ASSERT_EQ(ringed[i].semantic_class, binned[i].semantic_class) << "trial " << trial << " firing " << i;
+      ASSERT_EQ(std::memcmp(&ringed[i].range_m, &binned[i].range_m, sizeof(double)), 0)
+          << "trial " << trial << " firing " << i << ": " << ringed[i].range_m << " vs " << binned[i].range_m;
+      object_hits += ringed[i].id > 0;
+    }
+  }
+  EXPECT_GT(object_hits, 30000);
   EXPECT_GT(vertical_rays, 5);
 }
 

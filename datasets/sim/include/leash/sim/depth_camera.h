@@ -95,8 +95,7 @@ class DepthCamera {
   DepthCameraParams params_;
   Pose3 X_RC_;
   Rng rng_;
-  std::vector<Eigen::Vector3d> directions_C_;  ///< unit ray per pixel in C
-  std::vector<double> depth_per_range_;        ///< z component of the unit ray (depth = range * this)
+  PinholeRays rays_;                           ///< unit ray per pixel in C
   double max_ray_m_ = 0.0;                     ///< longest ray that can still give a valid depth [m]
   std::vector<RayHit> hits_;
   std::vector<double> normals_;  ///< one standard normal per pixel, per frame

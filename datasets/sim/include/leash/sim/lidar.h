@@ -70,20 +70,16 @@ class Lidar {
   /// The mount X_RL.
   const Pose3& X_RL() const { return X_RL_; }
   /// Unit direction of firing (step, ring) in frame L.
-  const Eigen::Vector3d& directionL(int step, int ring) const {
-    return directions_L_[static_cast<std::size_t>(step * params_.model.num_rings + ring)];
-  }
+  Eigen::Vector3d directionL(int step, int ring) const;
 
  private:
   LidarParams params_;
   Pose3 X_RL_;
   Rng rng_;
-  std::vector<Eigen::Vector3d> directions_L_;
+  LidarRays rays_;  ///< unit direction of every firing in L
   std::vector<float> azimuths_rad_;
-  std::vector<Eigen::Vector3d> directions_W_;
   std::vector<RayHit> hits_;
   std::vector<double> normals_;  ///< one standard normal per firing, per scan
-  std::vector<float> scratch_;
 };
 
 }  // namespace leash::sim

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "leash/core/camera_intrinsics.h"
+#include "leash/core/lidar_description.h"
 #include "leash/core/pose.h"
 #include "leash/sim/world.h"
 
@@ -38,6 +39,48 @@ struct RayHit {
   bool hit() const { return id != kNoHitId; }
 };
 
+/// The unit rays of a pinhole camera's pixel centres in its optical frame C, as structure of arrays
+/// (castPinhole's input): pixel i = v * width + u looks along (x[i], y[i], z[i]) = pixelRay(u, v) /
+/// |pixelRay(u, v)|, so z[i] is the depth along the optical axis per metre of range.
+class PinholeRays {
+ public:
+  /// The rays of `intrinsics` (assumed valid: CameraIntrinsics::validate).
+  explicit PinholeRays(const CameraIntrinsics& intrinsics);
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+  std::size_t size() const { return z_.size(); }
+  const double* x() const { return x_.data(); }
+  const double* y() const { return y_.data(); }
+  const double* z() const { return z_.data(); }
+
+ private:
+  CameraIntrinsics intrinsics_;
+  std::vector<double> x_, y_, z_;
+};
+
+/// The unit directions of a spinning LiDAR's firings in its frame L (castRings's input), ring by ring:
+/// entry r * azimuthSteps() + a is firing a of ring r, (cos el cos az, cos el sin az, sin el) with
+/// az = model.azimuthRad(a) and el = model.ringElevationRad(r).
+class LidarRays {
+ public:
+  /// The firings of `model` (assumed valid: LidarDescription::validate).
+  explicit LidarRays(const LidarDescription& model);
+  const LidarDescription& model() const { return model_; }
+  int rings() const { return model_.num_rings; }
+  int steps() const { return steps_; }
+  /// Index of firing a of ring r in x(), y(), z().
+  std::size_t index(int step, int ring) const {
+    return static_cast<std::size_t>(ring) * static_cast<std::size_t>(steps_) + static_cast<std::size_t>(step);
+  }
+  const double* x() const { return x_.data(); }
+  const double* y() const { return y_.data(); }
+  const double* z() const { return z_.data(); }
+
+ private:
+  LidarDescription model_;
+  int steps_ = 0;
+  std::vector<double> x_, y_, z_;
+};
+
 /// Ray caster over one World. Holds a reference: the world must outlive the caster. The static
 /// geometry of a World is immutable, so the static BVH stays valid; body positions are read at
 /// every batch call. Not thread-safe (it reuses internal buffers); use one caster per thread.
@@ -54,13 +97,18 @@ class RayCaster {
   void castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* directions_W, std::size_t n,
                 double max_range_m, RayHit* hits);
   /// Casts the rays of a pinhole image from the optical frame X_WC (frame C of camera_intrinsics.h in
-  /// W): pixel (u, v) looks along X_WC.R * directions_C[v * width + u] (the Eigen product), where
-  /// directions_C[i] must be the unit ray of that pixel's centre in C (to within 1e-6 rad); writes
-  /// `hits[v * width + u]`. The hits are the same, bit for bit, as castFrom gives for X_WC.p and those
-  /// directions; faster, because each pixel only tests the objects whose projected bounding volume (one
-  /// pixel of margin) covers it, found per image row. No heap allocation once warmed up.
-  void castPinhole(const Pose3& X_WC, const CameraIntrinsics& intrinsics, const Eigen::Vector3d* directions_C,
-                   double max_range_m, RayHit* hits);
+  /// W): pixel i = v * width + u looks along X_WC.R * (x[i], y[i], z[i]) of `rays` (computed as
+  /// Eigen's Matrix3d * Vector3d product computes it); writes `hits[i]`. The hits are the same, bit for
+  /// bit, as castFrom gives for X_WC.p and those directions; faster, because each pixel only tests the
+  /// objects whose projected bounding volume (one pixel of margin) covers it, found per image row.
+  /// No heap allocation once warmed up.
+  void castPinhole(const Pose3& X_WC, const PinholeRays& rays, double max_range_m, RayHit* hits);
+  /// Casts the firings of a spinning LiDAR from its frame X_WL: firing a of ring r looks along
+  /// X_WL.R * its direction in `rays` (as Eigen's product computes it); writes `hits[a * num_rings + r]`
+  /// (the order of LidarScan::points). The hits are the same, bit for bit, as castFrom gives for X_WL.p
+  /// and those directions; faster, because each ring only tests the objects its elevation can reach,
+  /// each over the firing columns of its azimuth range. No heap allocation once warmed up.
+  void castRings(const Pose3& X_WL, const LidarRays& rays, double max_range_m, RayHit* hits);
   /// Casts `n` independent rays (unit directions) and writes `hits[i]`.
   void cast(const Ray* rays, std::size_t n, double max_range_m, RayHit* hits);
   /// One ray (a batch of one; prefer the batch calls in loops).
