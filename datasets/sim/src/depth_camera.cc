@@ -3,7 +3,9 @@
 #include "gaussian_fill.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "leash/core/error.h"
 
@@ -56,16 +58,31 @@ const DepthCameraParams& DepthCameraRigParams::at(CameraPlacement placement) con
 }
 
 DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name)
-    : params_((params.validate(), params)), rng_(seed, stream_name), rays_(params_.intrinsics) {
+    : DepthCamera(params, seed, stream_name,
+                  std::make_shared<const PinholeRays>((params.validate(), params.intrinsics))) {}
+
+namespace {
+
+bool sameIntrinsics(const CameraIntrinsics& a, const CameraIntrinsics& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy;
+}
+
+}  // namespace
+
+DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name,
+                         std::shared_ptr<const PinholeRays> rays)
+    : params_((params.validate(), params)), rng_(seed, stream_name), rays_(std::move(rays)) {
+  if (!rays_ || !sameIntrinsics(rays_->intrinsics(), params_.intrinsics))
+    throw std::invalid_argument("DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
   Pose3 X_KC;
   X_KC.R << 0, 0, 1,  //
       -1, 0, 0,       //
       0, -1, 0;
   X_RC_ = params_.mount.toPose3() * X_KC;
   // No pixel can see farther than max_range / (smallest cosine off the axis): search to that length.
-  const std::size_t n = rays_.size();
+  const std::size_t n = rays_->size();
   double min_cos = 1.0;
-  for (std::size_t i = 0; i < n; ++i) min_cos = std::min(min_cos, rays_.z()[i]);
+  for (std::size_t i = 0; i < n; ++i) min_cos = std::min(min_cos, rays_->z()[i]);
   max_ray_m_ = params_.max_range_m / min_cos * (1.0 + 1e-9);
   hits_.resize(n);
   normals_.resize(n);
@@ -74,8 +91,8 @@ DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, st
 void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, DepthImage& image,
                          std::vector<std::int32_t>* hit_ids) {
   const Pose3 X_WC = X_WR * X_RC_;
-  const std::size_t n = rays_.size();
-  caster.castPinhole(X_WC, rays_, max_ray_m_, hits_.data());
+  const std::size_t n = rays_->size();
+  caster.castPinhole(X_WC, *rays_, max_ray_m_, hits_.data());
 
   image.t_ns = t_ns;
   image.width = params_.intrinsics.width;
@@ -89,7 +106,7 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
   // Branch-free: a pixel's validity follows object edges and is poorly predicted. Invalid pixels
   // compute a (discarded, possibly infinite) noisy depth too.
   const double min_z = params_.min_range_m, max_z = params_.max_range_m;
-  const double* depth_per_range = rays_.z();  // z_C of the unit ray: depth = range * this
+  const double* depth_per_range = rays_->z();  // z_C of the unit ray: depth = range * this
   float* depth = image.depth_m.data();
   for (std::size_t i = 0; i < n; ++i) {
     const RayHit& h = hits_[i];
@@ -114,11 +131,18 @@ std::vector<DepthCamera> makeDepthCameraRig(const DepthCameraRigParams& rig, std
                                             std::string_view stream_prefix) {
   std::vector<DepthCamera> cameras;
   cameras.reserve(4);
+  std::vector<std::shared_ptr<const PinholeRays>> rays;  // one per distinct intrinsics
   for (CameraPlacement p : {CameraPlacement::kFront, CameraPlacement::kLeft, CameraPlacement::kRight,
                             CameraPlacement::kBack}) {
     const std::string name = cameraPlacementName(p);
     try {
-      cameras.emplace_back(rig.at(p), seed, std::string(stream_prefix) + "/" + name);
+      const DepthCameraParams& params = rig.at(p);
+      params.validate();
+      std::shared_ptr<const PinholeRays> shared;
+      for (const auto& r : rays)
+        if (sameIntrinsics(r->intrinsics(), params.intrinsics)) shared = r;
+      if (!shared) rays.push_back(shared = std::make_shared<const PinholeRays>(params.intrinsics));
+      cameras.emplace_back(params, seed, std::string(stream_prefix) + "/" + name, shared);
     } catch (const ParamError& e) {
       throw e.prefixed(name);
     }

@@ -17,8 +17,7 @@ Lidar::Lidar(const LidarParams& params, std::uint64_t seed, std::string_view str
 }
 
 Eigen::Vector3d Lidar::directionL(int step, int ring) const {
-  const std::size_t k = rays_.index(step, ring);
-  return {rays_.x()[k], rays_.y()[k], rays_.z()[k]};
+  return {rays_.x(step, ring), rays_.y(step, ring), rays_.z(ring)};
 }
 
 void Lidar::scan(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, LidarScan& scan) {
@@ -36,7 +35,8 @@ void Lidar::scan(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, LidarScan& s
   if (sigma > 0.0) internal::fillStandardNormalZiggurat(rng_, normals_.data(), n);
   const double min_range = m.min_range_m, max_range = m.max_range_m;
   const int rings = m.num_rings;
-  const double *dx = rays_.x(), *dy = rays_.y(), *dz = rays_.z();
+  const double* cos_az = rays_.cosAzimuth();
+  const double* sin_az = rays_.sinAzimuth();
   std::size_t i = 0;
   for (int a = 0; a < scan.azimuth_steps; ++a) {
     const float azimuth = azimuths_rad_[static_cast<std::size_t>(a)];
@@ -49,11 +49,12 @@ void Lidar::scan(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, LidarScan& s
       if (pt.valid) {
         pt.hit_id = h.id;
         const double range = sigma > 0.0 ? h.range_m + sigma * normals_[i] : h.range_m;
-        const std::size_t k = rays_.index(a, r);
+        // The firing's direction as LidarRays defines it.
+        const double ce = rays_.cosElevation(r);
         pt.range_m = static_cast<float>(range);
-        pt.x = static_cast<float>(range * dx[k]);
-        pt.y = static_cast<float>(range * dy[k]);
-        pt.z = static_cast<float>(range * dz[k]);
+        pt.x = static_cast<float>(range * (ce * cos_az[a]));
+        pt.y = static_cast<float>(range * (ce * sin_az[a]));
+        pt.z = static_cast<float>(range * rays_.sinElevation(r));
       }
       scan.points[i] = pt;
     }

@@ -706,6 +706,7 @@ struct RayCaster::Impl {
   std::vector<int> vertical_;
   std::vector<Eigen::Vector3d> small_dirs_;
   std::vector<RingExtent> rings_;  ///< castRings: each span's extent among the firings
+  std::vector<double> ring_x_, ring_y_, ring_z_;  ///< castRings: one ring's directions in L
   /// castPinhole / castRings: the RayHit of each RaySoa::winner + 2 (its range aside).
   std::vector<RayHit> hit_of_winner_;
 
@@ -1181,20 +1182,17 @@ PinholeRays::PinholeRays(const CameraIntrinsics& intrinsics) : intrinsics_(intri
     }
 }
 
-LidarRays::LidarRays(const LidarDescription& model) : model_(model), steps_(model.azimuthSteps()) {
-  const std::size_t n = static_cast<std::size_t>(model.num_rings) * static_cast<std::size_t>(steps_);
-  x_.resize(n);
-  y_.resize(n);
-  z_.resize(n);
+LidarRays::LidarRays(const LidarDescription& model) : model_(model) {
+  const int steps = model.azimuthSteps();
   for (int r = 0; r < model.num_rings; ++r) {
     const double el = model.ringElevationRad(r);
-    for (int a = 0; a < steps_; ++a) {
-      const double az = model.azimuthRad(a);
-      const std::size_t i = index(a, r);
-      x_[i] = std::cos(el) * std::cos(az);
-      y_[i] = std::cos(el) * std::sin(az);
-      z_[i] = std::sin(el);
-    }
+    cos_el_.push_back(std::cos(el));
+    sin_el_.push_back(std::sin(el));
+  }
+  for (int a = 0; a < steps; ++a) {
+    const double az = model.azimuthRad(a);
+    cos_az_.push_back(std::cos(az));
+    sin_az_.push_back(std::sin(az));
   }
 }
 
@@ -1328,10 +1326,7 @@ void RayCaster::castRings(const Pose3& X_WL, const LidarRays& rays, double max_r
     std::vector<Eigen::Vector3d>& dirs = im.small_dirs_;
     dirs.resize(n);
     for (int r = 0; r < rings; ++r)
-      for (int u = 0; u < steps; ++u) {
-        const std::size_t k = rays.index(u, r);
-        dirs[at(u, r)].noalias() = R_WL * Eigen::Vector3d(rays.x()[k], rays.y()[k], rays.z()[k]);
-      }
+      for (int u = 0; u < steps; ++u) dirs[at(u, r)].noalias() = R_WL * Eigen::Vector3d(rays.x(u, r), rays.y(u, r), rays.z(r));
     castFrom(X_WL.p, dirs.data(), n, max_range_m, hits);
     return;
   }
@@ -1345,6 +1340,9 @@ void RayCaster::castRings(const Pose3& X_WL, const LidarRays& rays, double max_r
   for (std::size_t s = 0; s < im.spans.size(); ++s) im.ringExtent(im.spans[s].entry.slot, X_WL, R_LW, steps, im.rings_[s]);
 
   RaySoa a = im.rays_.reserve(static_cast<std::size_t>(steps));
+  im.ring_x_.resize(static_cast<std::size_t>(steps));
+  im.ring_y_.resize(static_cast<std::size_t>(steps));
+  im.ring_z_.resize(static_cast<std::size_t>(steps));
   const bool ground = im.world.hasGround();
   for (int r = 0; r < rings; ++r) {
     const double el = model.ringElevationRad(r);
@@ -1379,8 +1377,12 @@ void RayCaster::castRings(const Pose3& X_WL, const LidarRays& rays, double max_r
         add(s, 0, lo + len - 1 - steps);
       }
     }
-    const std::size_t first = rays.index(0, r);
-    rotateRays(R_WL, rays.x() + first, rays.y() + first, rays.z() + first, steps, a);
+    // The ring's directions in L (products as LidarRays defines them), then rotated.
+    using ConstMap = Eigen::Map<const Eigen::ArrayXd>;
+    ArrayMap(im.ring_x_.data(), steps) = ConstMap(rays.cosAzimuth(), steps) * rays.cosElevation(r);
+    ArrayMap(im.ring_y_.data(), steps) = ConstMap(rays.sinAzimuth(), steps) * rays.cosElevation(r);
+    std::fill(im.ring_z_.begin(), im.ring_z_.end(), rays.z(r));
+    rotateRays(R_WL, im.ring_x_.data(), im.ring_y_.data(), im.ring_z_.data(), steps, a);
     im.vertical_.clear();
     if ((ArrayMap(a.h2, steps) < 1e-12).any())
       for (int u = 0; u < steps; ++u)

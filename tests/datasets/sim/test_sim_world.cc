@@ -453,8 +453,8 @@ TEST(RayCaster, RingsMatchCastFromBitForBit) {
     for (int a = 0; a < steps; ++a)
       for (int r = 0; r < rings; ++r) {
         const double az = m.azimuthRad(a), el = m.ringElevationRad(r);
-        const std::size_t k = rays.index(a, r), i = static_cast<std::size_t>(a * rings + r);
-        const Eigen::Vector3d d_L(rays.x()[k], rays.y()[k], rays.z()[k]);
+        const std::size_t i = static_cast<std::size_t>(a * rings + r);
+        const Eigen::Vector3d d_L(rays.x(a, r), rays.y(a, r), rays.z(r));
         ASSERT_EQ(d_L, Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
         dirs_W[i].noalias() = X_WL.R * d_L;
         vertical_rays += dirs_W[i].x() * dirs_W[i].x() + dirs_W[i].y() * dirs_W[i].y() < 1e-12;
@@ -907,6 +907,41 @@ TEST(DepthCamera, FourCameraRigSeesFourWalls) {
     // Pitched 10 deg down: the bottom row sees the ground.
     EXPECT_EQ(ids[static_cast<std::size_t>(119 * K.width + u)], kGroundId) << "camera " << k;
   }
+}
+
+// The rig's cameras share one set of pixel rays per intrinsics; each renders what a camera of its own
+// (same seed and stream) renders, noise included, and a camera given rays of other intrinsics throws.
+TEST(DepthCamera, RigCamerasShareRaysAndRenderAsStandaloneCameras) {
+  SceneGeometryParams g;
+  g.boxes.push_back(box(1, 4, 0, 0.2, 8, 3));
+  g.boxes.push_back(box(2, 0, 4, 8, 0.2, 3));
+  g.cylinders.push_back(cylinder(3, 1.5, -1.0, 0.2, 1.5));
+  World world(g);
+  world.addBody(person(10, -2.0, 0.5));
+  RayCaster caster(world);
+  DepthCameraRigParams rig;
+  rig.back.intrinsics.width = 64;  // a camera of other intrinsics gets rays of its own
+  rig.back.intrinsics.cx = 31.5;
+  std::vector<DepthCamera> cams = makeDepthCameraRig(rig, kSeed);
+  const Pose3 X_WR = Pose2{0.2, -0.1, 0.3}.toPose3();
+  const char* names[4] = {"front", "left", "right", "back"};
+  for (std::size_t k = 0; k < 4; ++k) {
+    DepthCamera alone(cams[k].params(), kSeed, std::string("sensors/depth/") + names[k]);
+    DepthImage a, b;
+    std::vector<std::int32_t> ids_a, ids_b;
+    cams[k].render(caster, X_WR, 0, a, &ids_a);
+    alone.render(caster, X_WR, 0, b, &ids_b);
+    ASSERT_EQ(a.depth_m.size(), b.depth_m.size());
+    EXPECT_EQ(std::memcmp(a.depth_m.data(), b.depth_m.data(), a.depth_m.size() * sizeof(float)), 0) << names[k];
+    EXPECT_EQ(ids_a, ids_b) << names[k];
+  }
+  const DepthCameraParams front = rig.front;
+  EXPECT_EQ(invalidArgumentOf([&] {
+              DepthCamera(front, kSeed, "x", std::make_shared<const PinholeRays>(rig.back.intrinsics));
+            }),
+            "DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
+  EXPECT_EQ(invalidArgumentOf([&] { DepthCamera(front, kSeed, "x", nullptr); }),
+            "DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
 }
 
 // ---------------------------------------------------------------- parameters

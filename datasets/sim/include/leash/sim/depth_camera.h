@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -78,6 +79,11 @@ class DepthCamera {
  public:
   /// Throws ParamError if `params` is invalid.
   DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name = "sensors/depth");
+  /// The same, with the pixel rays of another camera of the same intrinsics (makeDepthCameraRig shares
+  /// them: one copy stays in cache for the whole rig). Throws std::invalid_argument if `rays` is null or
+  /// has other intrinsics, ParamError if `params` is invalid.
+  DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name,
+              std::shared_ptr<const PinholeRays> rays);
 
   /// Renders one image from the robot pose X_WR at time t_ns into `image` (memory reused). If
   /// `hit_ids` is given it receives the id of the surface seen by each pixel (kNoHitId where the
@@ -95,7 +101,7 @@ class DepthCamera {
   DepthCameraParams params_;
   Pose3 X_RC_;
   Rng rng_;
-  PinholeRays rays_;                           ///< unit ray per pixel in C
+  std::shared_ptr<const PinholeRays> rays_;    ///< unit ray per pixel in C (shared within a rig)
   double max_ray_m_ = 0.0;                     ///< longest ray that can still give a valid depth [m]
   std::vector<RayHit> hits_;
   std::vector<double> normals_;  ///< one standard normal per pixel, per frame

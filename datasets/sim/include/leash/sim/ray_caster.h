@@ -57,28 +57,29 @@ class PinholeRays {
   std::vector<double> x_, y_, z_;
 };
 
-/// The unit directions of a spinning LiDAR's firings in its frame L (castRings's input), ring by ring:
-/// entry r * azimuthSteps() + a is firing a of ring r, (cos el cos az, cos el sin az, sin el) with
-/// az = model.azimuthRad(a) and el = model.ringElevationRad(r).
+/// The unit directions of a spinning LiDAR's firings in its frame L (castRings's input): firing a of
+/// ring r points along (cos el cos az, cos el sin az, sin el) with az = model.azimuthRad(a) and el =
+/// model.ringElevationRad(r), each component the product of the stored sines and cosines.
 class LidarRays {
  public:
   /// The firings of `model` (assumed valid: LidarDescription::validate).
   explicit LidarRays(const LidarDescription& model);
   const LidarDescription& model() const { return model_; }
   int rings() const { return model_.num_rings; }
-  int steps() const { return steps_; }
-  /// Index of firing a of ring r in x(), y(), z().
-  std::size_t index(int step, int ring) const {
-    return static_cast<std::size_t>(ring) * static_cast<std::size_t>(steps_) + static_cast<std::size_t>(step);
-  }
-  const double* x() const { return x_.data(); }
-  const double* y() const { return y_.data(); }
-  const double* z() const { return z_.data(); }
+  int steps() const { return static_cast<int>(cos_az_.size()); }
+  /// Components of firing a of ring r.
+  double x(int step, int ring) const { return cos_el_[static_cast<std::size_t>(ring)] * cos_az_[static_cast<std::size_t>(step)]; }
+  double y(int step, int ring) const { return cos_el_[static_cast<std::size_t>(ring)] * sin_az_[static_cast<std::size_t>(step)]; }
+  double z(int ring) const { return sin_el_[static_cast<std::size_t>(ring)]; }
+  /// cos el and sin el of ring r; cos az and sin az of every firing column.
+  double cosElevation(int ring) const { return cos_el_[static_cast<std::size_t>(ring)]; }
+  double sinElevation(int ring) const { return sin_el_[static_cast<std::size_t>(ring)]; }
+  const double* cosAzimuth() const { return cos_az_.data(); }
+  const double* sinAzimuth() const { return sin_az_.data(); }
 
  private:
   LidarDescription model_;
-  int steps_ = 0;
-  std::vector<double> x_, y_, z_;
+  std::vector<double> cos_el_, sin_el_, cos_az_, sin_az_;
 };
 
 /// Ray caster over one World. Holds a reference: the world must outlive the caster. The static
