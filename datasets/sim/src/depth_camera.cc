@@ -84,7 +84,9 @@ DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, st
   double min_cos = 1.0;
   for (std::size_t i = 0; i < n; ++i) min_cos = std::min(min_cos, rays_->z()[i]);
   max_ray_m_ = params_.max_range_m / min_cos * (1.0 + 1e-9);
-  hits_.resize(n);
+  range_m_.resize(n);
+  hit_id_.resize(n);
+  depth_.resize(n);
   normals_.resize(n);
 }
 
@@ -92,7 +94,7 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
                          std::vector<std::int32_t>* hit_ids) {
   const Pose3 X_WC = X_WR * X_RC_;
   const std::size_t n = rays_->size();
-  caster.castPinhole(X_WC, *rays_, max_ray_m_, hits_.data());
+  caster.castPinhole(X_WC, *rays_, max_ray_m_, range_m_.data(), hit_id_.data());
 
   image.t_ns = t_ns;
   image.width = params_.intrinsics.width;
@@ -103,26 +105,27 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
   // One standard normal per pixel for the whole image (ziggurat; a scalar Box-Muller draw per pixel
   // cost as much as the ray casting itself).
   if (k > 0.0) internal::fillStandardNormalZiggurat(rng_, normals_.data(), n);
-  // Branch-free: a pixel's validity follows object edges and is poorly predicted. Invalid pixels
-  // compute a (discarded, possibly infinite) noisy depth too.
+  // Vectorised: a hit's range is infinite exactly where nothing was hit (id kNoHitId), so the depth
+  // range test alone marks the invalid pixels; their noisy depth (possibly NaN) is computed and discarded.
+  using ConstMap = Eigen::Map<const Eigen::ArrayXd>;
+  const Eigen::Index m = static_cast<Eigen::Index>(n);
+  const ConstMap range(range_m_.data(), m), depth_per_range(rays_->z(), m), normal(normals_.data(), m);
   const double min_z = params_.min_range_m, max_z = params_.max_range_m;
-  const double* depth_per_range = rays_->z();  // z_C of the unit ray: depth = range * this
-  float* depth = image.depth_m.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    const RayHit& h = hits_[i];
-    const double z = h.range_m * depth_per_range[i];
-    const bool valid = (h.id != kNoHitId) & (z >= min_z) & (z <= max_z);
-    const double noisy = k > 0.0 ? z + k * z * z * normals_[i] : z;
-    const float f = static_cast<float>(noisy > 0.0 ? noisy : 0.0);
-    depth[i] = valid ? f : 0.0f;
+  Eigen::Map<Eigen::ArrayXd> z(depth_.data(), m);
+  z = range * depth_per_range;
+  const auto valid = z >= min_z && z <= max_z;
+  Eigen::Map<Eigen::ArrayXf> out(image.depth_m.data(), m);
+  if (k > 0.0) {
+    const auto noisy = z + ((z * k) * z) * normal;  // z + k z^2 normal, in that order
+    out = valid.select((noisy > 0.0).select(noisy, 0.0), 0.0).cast<float>();
+  } else {
+    out = valid.select((z > 0.0).select(z, 0.0), 0.0).cast<float>();
   }
   if (hit_ids) {
     std::int32_t* ids = hit_ids->data();
     for (std::size_t i = 0; i < n; ++i) {
-      const RayHit& h = hits_[i];
-      const double z = h.range_m * depth_per_range[i];
-      const bool valid = (h.id != kNoHitId) & (z >= min_z) & (z <= max_z);
-      ids[i] = valid ? h.id : kNoHitId;
+      const bool pixel_valid = depth_[i] >= min_z && depth_[i] <= max_z;
+      ids[i] = pixel_valid ? hit_id_[i] : kNoHitId;
     }
   }
 }

@@ -419,26 +419,40 @@ inline void prepareHorizontal(RaySoa& a, int j0, int j1) {
 
 /// The reciprocal directions of rays [j0, j1) of `a`.
 inline void prepareInverse(RaySoa& a, int j0, int j1) {
-  const Eigen::Index n = j1 - j0;
-  if (n <= 0) return;
-  ArrayMap(a.inv0 + j0, n) = ArrayMap(a.d0 + j0, n).inverse();
-  ArrayMap(a.inv1 + j0, n) = ArrayMap(a.d1 + j0, n).inverse();
-  ArrayMap(a.inv2 + j0, n) = ArrayMap(a.d2 + j0, n).inverse();
+  const double* __restrict d0 = a.d0;
+  const double* __restrict d1 = a.d1;
+  const double* __restrict d2 = a.d2;
+  double* __restrict inv0 = a.inv0;
+  double* __restrict inv1 = a.inv1;
+  double* __restrict inv2 = a.inv2;
+  for (int j = j0; j < j1; ++j) {
+    inv0[j] = 1.0 / d0[j];
+    inv1[j] = 1.0 / d1[j];
+    inv2[j] = 1.0 / d2[j];
+  }
 }
 
 /// a.d = R (x, y, z) and a.h2 for rays [0, n) given as structure of arrays. The sums are in the order
 /// of Eigen's Matrix3d * Vector3d product (rows 0 and 1: (r0 x + r1 y) + r2 z, row 2: r0 x + (r1 y +
 /// r2 z); the bit-for-bit tests of castPinhole and castRings against castFrom check it), so these are
 /// the very rays R * v that castFrom would be given.
-inline void rotateRays(const Eigen::Matrix3d& R, const double* x, const double* y, const double* z, int n,
-                       RaySoa& a) {
-  using ConstMap = Eigen::Map<const Eigen::ArrayXd>;
-  const ConstMap X(x, n), Y(y, n), Z(z, n);
-  ArrayMap d0(a.d0, n), d1(a.d1, n);
-  d0 = (X * R(0, 0) + Y * R(0, 1)) + Z * R(0, 2);
-  d1 = (X * R(1, 0) + Y * R(1, 1)) + Z * R(1, 2);
-  ArrayMap(a.d2, n) = X * R(2, 0) + (Y * R(2, 1) + Z * R(2, 2));
-  ArrayMap(a.h2, n) = d0 * d0 + d1 * d1;
+inline void rotateRays(const Eigen::Matrix3d& R, const double* __restrict x, const double* __restrict y,
+                       const double* __restrict z, int n, RaySoa& a) {
+  const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const double r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  // The sensor's arrays and RayStore's are distinct (restrict lets the compiler vectorise).
+  double* __restrict d0 = a.d0;
+  double* __restrict d1 = a.d1;
+  double* __restrict d2 = a.d2;
+  double* __restrict h2 = a.h2;
+  for (int j = 0; j < n; ++j) {
+    const double e0 = (r00 * x[j] + r01 * y[j]) + r02 * z[j];
+    const double e1 = (r10 * x[j] + r11 * y[j]) + r12 * z[j];
+    d0[j] = e0;
+    d1[j] = e1;
+    d2[j] = r20 * x[j] + (r21 * y[j] + r22 * z[j]);
+    h2[j] = e0 * e0 + e1 * e1;
+  }
 }
 
 /// One ray as the prepared tests read it: origin, direction and (axis-aligned boxes) reciprocal direction.
@@ -705,6 +719,7 @@ struct RayCaster::Impl {
   std::vector<RowCandidate> row_;
   std::vector<int> vertical_;
   std::vector<Eigen::Vector3d> small_dirs_;
+  std::vector<RayHit> small_hits_;
   std::vector<RingExtent> rings_;  ///< castRings: each span's extent among the firings
   std::vector<double> ring_x_, ring_y_, ring_z_;  ///< castRings: one ring's directions in L
   /// castPinhole / castRings: the RayHit of each RaySoa::winner + 2 (its range aside).
@@ -1164,6 +1179,11 @@ struct RayCaster::Impl {
     ex.el_hi = (z_max >= 0.0 ? std::atan2(z_max, rho_min) : std::atan2(z_max, rho_max)) + kAngleMarginRad;
     ex.el_lo = (z_min <= 0.0 ? std::atan2(z_min, rho_min) : std::atan2(z_min, rho_max)) - kAngleMarginRad;
   }
+
+  /// castPinhole, writing through `out` (HitOut or RangeIdOut): out.row(im, first index, rays, count)
+  /// for a row's grid-cast rays, out.one(index, hit) for each ray cast otherwise.
+  template <class Out>
+  void castPinhole(RayCaster& caster, const Pose3& X_WC, const PinholeRays& rays, double max_range_m, Out& out);
 };
 
 PinholeRays::PinholeRays(const CameraIntrinsics& intrinsics) : intrinsics_(intrinsics) {
@@ -1242,20 +1262,24 @@ void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d*
   }
 }
 
-void RayCaster::castPinhole(const Pose3& X_WC, const PinholeRays& rays, double max_range_m, RayHit* hits) {
+template <class Out>
+void RayCaster::Impl::castPinhole(RayCaster& caster, const Pose3& X_WC, const PinholeRays& rays, double max_range_m,
+                                  Out& out) {
   const CameraIntrinsics& intrinsics = rays.intrinsics();
   const int width = intrinsics.width, height = intrinsics.height;
   const std::size_t n = rays.size();
   const Eigen::Matrix3d& R_WC = X_WC.R;
+  Impl& im = *this;
   if (n < kBinnedBatchMin) {
-    std::vector<Eigen::Vector3d>& dirs = impl_->small_dirs_;
+    std::vector<Eigen::Vector3d>& dirs = im.small_dirs_;
     dirs.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       dirs[i].noalias() = R_WC * Eigen::Vector3d(rays.x()[i], rays.y()[i], rays.z()[i]);
-    castFrom(X_WC.p, dirs.data(), n, max_range_m, hits);
+    im.small_hits_.resize(n);
+    caster.castFrom(X_WC.p, dirs.data(), n, max_range_m, im.small_hits_.data());
+    for (std::size_t i = 0; i < n; ++i) out.one(i, im.small_hits_[i]);
     return;
   }
-  Impl& im = *impl_;
   im.refreshBodies();
   const double t_limit = Impl::searchLimit(max_range_m);
   const Eigen::Vector3d& o = X_WC.p;
@@ -1305,12 +1329,56 @@ void RayCaster::castPinhole(const Pose3& X_WC, const PinholeRays& rays, double m
       const BinEntry& e = im.spans[c.span].entry;
       testObject(e, im.prepared[static_cast<std::size_t>(e.slot)], o.data(), a, c.u0, c.u1 + 1);
     }
-    for (int u = 0; u < width; ++u) hits[row + static_cast<std::size_t>(u)] = im.tableHit(a.t_max[u], a.winner[u]);
+    out.row(im, row, a, width);
     for (const int u : im.vertical_) {  // (near) vertical: the BVH, as castFrom does
       const Eigen::Vector3d d = Eigen::Vector3d(a.d0[u], a.d1[u], a.d2[u]);
-      hits[row + static_cast<std::size_t>(u)] = im.castOne(prepare(o, d), t_limit);
+      out.one(row + static_cast<std::size_t>(u), im.castOne(prepare(o, d), t_limit));
     }
   }
+}
+
+namespace {
+
+/// castPinhole's output as RayHits.
+struct HitOut {
+  RayHit* hits;
+  void one(std::size_t i, const RayHit& h) { hits[i] = h; }
+  template <class Im>
+  void row(const Im& im, std::size_t first, const RaySoa& a, int n) {
+    for (int u = 0; u < n; ++u) hits[first + static_cast<std::size_t>(u)] = im.tableHit(a.t_max[u], a.winner[u]);
+  }
+};
+
+/// castPinhole's output as ranges and ids.
+struct RangeIdOut {
+  double* range_m;
+  std::int32_t* id;
+  void one(std::size_t i, const RayHit& h) {
+    range_m[i] = h.range_m;
+    id[i] = h.id;
+  }
+  template <class Im>
+  void row(const Im& im, std::size_t first, const RaySoa& a, int n) {
+    const RayHit* table = im.hit_of_winner_.data() + 2;
+    for (int u = 0; u < n; ++u) {
+      const int w = a.winner[u];
+      range_m[first + static_cast<std::size_t>(u)] = w == kNoWinner ? kInf : a.t_max[u];
+      id[first + static_cast<std::size_t>(u)] = table[w].id;
+    }
+  }
+};
+
+}  // namespace
+
+void RayCaster::castPinhole(const Pose3& X_WC, const PinholeRays& rays, double max_range_m, RayHit* hits) {
+  HitOut out{hits};
+  impl_->castPinhole(*this, X_WC, rays, max_range_m, out);
+}
+
+void RayCaster::castPinhole(const Pose3& X_WC, const PinholeRays& rays, double max_range_m, double* range_m,
+                            std::int32_t* id) {
+  RangeIdOut out{range_m, id};
+  impl_->castPinhole(*this, X_WC, rays, max_range_m, out);
 }
 
 void RayCaster::castRings(const Pose3& X_WL, const LidarRays& rays, double max_range_m, RayHit* hits) {

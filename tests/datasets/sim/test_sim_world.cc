@@ -23,6 +23,8 @@
 #include "leash/sim/ray_caster.h"
 #include "leash/sim/world.h"
 
+#include "../../../datasets/sim/src/gaussian_fill.h"
+
 namespace leash::sim {
 namespace {
 
@@ -391,13 +393,20 @@ TEST(RayCaster, PinholeMatchesCastFromBitForBit) {
     }
     const double max_range = trial % 3 == 0 ? 4.0 : 30.0;
     std::vector<RayHit> pinhole(n), binned(n);
+    std::vector<double> range_m(n, -1.0);
+    std::vector<std::int32_t> ids(n, -7);
     caster.castPinhole(X_WC, rays, max_range, pinhole.data());
+    caster.castPinhole(X_WC, rays, max_range, range_m.data(), ids.data());
     caster.castFrom(X_WC.p, dirs_W.data(), n, max_range, binned.data());
     for (std::size_t i = 0; i < n; ++i) {
       ASSERT_EQ(pinhole[i].id, binned[i].id) << "trial " << trial << " pixel " << i;
       ASSERT_EQ(pinhole[i].semantic_class, binned[i].semantic_class) << "trial " << trial << " pixel " << i;
       ASSERT_EQ(std::memcmp(&pinhole[i].range_m, &binned[i].range_m, sizeof(double)), 0)
           << "trial " << trial << " pixel " << i << ": " << pinhole[i].range_m << " vs " << binned[i].range_m;
+      // The range-and-id overload (what DepthCamera uses): the same id and range bits.
+      ASSERT_EQ(ids[i], binned[i].id) << "trial " << trial << " pixel " << i;
+      ASSERT_EQ(std::memcmp(&range_m[i], &binned[i].range_m, sizeof(double)), 0)
+          << "trial " << trial << " pixel " << i << ": " << range_m[i] << " vs " << binned[i].range_m;
       object_hits += pinhole[i].id > 0;
     }
   }
@@ -942,6 +951,90 @@ TEST(DepthCamera, RigCamerasShareRaysAndRenderAsStandaloneCameras) {
             "DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
   EXPECT_EQ(invalidArgumentOf([&] { DepthCamera(front, kSeed, "x", nullptr); }),
             "DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
+}
+
+// render's pixels, bit for bit, from castFrom's hit along each pixel ray: true depth z = range * z_C of
+// the unit ray; valid iff something is hit and min_range_m <= z <= max_range_m; a valid pixel is
+// float(max(z + k z^2 n, 0)) with n the pixel's standard normal of the camera's stream (ziggurat, one per
+// pixel, row-major), an invalid one 0 with id kNoHitId. A strong k makes some noisy depths negative; bodies
+// right in front of the lens give depths below min_range_m, the open side no hit, walls beyond max range.
+TEST(DepthCamera, RenderFollowsThePixelContractBitForBit) {
+  Rng rng(kSeed, "test/depth_contract");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 12; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(0.05, 2), rng.uniform(0.05, 2),
+                          rng.uniform(0.3, 2.5), rng.uniform(-180, 180)));
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(0.02, 0.4),
+                                   rng.uniform(0.3, 2)));
+  }
+  g.boxes.push_back(box(id++, 0, 9.1, 18.4, 0.2, 2.5));  // walls on three sides only
+  g.boxes.push_back(box(id++, 9.1, 0, 0.2, 18.4, 2.5));
+  g.boxes.push_back(box(id++, -9.1, 0, 0.2, 18.4, 2.5));
+  World world(g);
+  for (int i = 0; i < 8; ++i)
+    world.addBody(person(id++, rng.uniform(-7, 7), rng.uniform(-7, 7), i % 3 == 0 ? BodyShape::kCylinder : BodyShape::kCapsule));
+  world.addBody(person(id++, 0.55, 0.0));  // 0.1 m in front of a lens at the origin looking along +x
+  RayCaster caster(world);
+  int valid = 0, clamped = 0, too_close = 0, no_hit = 0, too_far = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    DepthCameraParams p;
+    p.mount = PoseParams{};
+    p.mount.z_m = rng.uniform(0.3, 1.5);
+    p.mount.pitch_deg = rng.uniform(-20, 30);
+    p.depth_noise_per_m = trial % 4 == 0 ? 0.0 : rng.uniform(0.05, 0.6);
+    p.min_range_m = rng.uniform(0.0, 0.5);
+    p.max_range_m = rng.uniform(2.0, 12.0);
+    if (trial % 3 == 1) {  // small images take castPinhole's per-ray path
+      p.intrinsics.width = 16;
+      p.intrinsics.height = 12;
+      p.intrinsics.fx = p.intrinsics.fy = 14.0;
+      p.intrinsics.cx = 7.5;
+      p.intrinsics.cy = 5.5;
+    }
+    const std::string stream = "sensors/depth/" + std::to_string(trial);
+    DepthCamera cam(p, kSeed, stream);
+    const Pose3 X_WR = trial == 0 ? Pose3::identity()
+                                  : Pose2{rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(-kPi, kPi)}.toPose3();
+    DepthImage img;
+    std::vector<std::int32_t> ids;
+    Rng noise(kSeed, stream);
+    for (int frame = 0; frame < 2; ++frame) {  // the second frame draws the stream's next normals
+      cam.render(caster, X_WR, frame, img, &ids);
+      const PinholeRays rays(p.intrinsics);
+      const std::size_t n = rays.size();
+      ASSERT_EQ(img.depth_m.size(), n);
+      ASSERT_EQ(ids.size(), n);
+      const Pose3 X_WC = X_WR * cam.X_RC();
+      std::vector<Eigen::Vector3d> dirs_W(n);
+      for (std::size_t i = 0; i < n; ++i)
+        dirs_W[i].noalias() = X_WC.R * Eigen::Vector3d(rays.x()[i], rays.y()[i], rays.z()[i]);
+      std::vector<RayHit> hits(n);
+      caster.castFrom(X_WC.p, dirs_W.data(), n, 1e3, hits.data());
+      std::vector<double> normals(n, 0.0);
+      const double k = p.depth_noise_per_m;
+      if (k > 0.0) internal::fillStandardNormalZiggurat(noise, normals.data(), n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double z = hits[i].range_m * rays.z()[i];
+        const bool ok = hits[i].id != kNoHitId && z >= p.min_range_m && z <= p.max_range_m;
+        const double noisy = z + k * z * z * normals[i];
+        const float want = ok ? static_cast<float>(noisy > 0.0 ? noisy : 0.0) : 0.0f;
+        ASSERT_EQ(std::memcmp(&img.depth_m[i], &want, sizeof(float)), 0)
+            << "trial " << trial << " frame " << frame << " pixel " << i << ": " << img.depth_m[i] << " vs " << want;
+        ASSERT_EQ(ids[i], ok ? hits[i].id : kNoHitId) << "trial " << trial << " frame " << frame << " pixel " << i;
+        valid += ok;
+        clamped += ok && !(noisy > 0.0);
+        too_close += hits[i].id != kNoHitId && z < p.min_range_m;
+        no_hit += hits[i].id == kNoHitId;
+        too_far += hits[i].id != kNoHitId && z > p.max_range_m;
+      }
+    }
+  }
+  EXPECT_GT(valid, 100000);
+  EXPECT_GT(clamped, 10);
+  EXPECT_GT(too_close, 10);
+  EXPECT_GT(no_hit, 1000);
+  EXPECT_GT(too_far, 1000);
 }
 
 // ---------------------------------------------------------------- parameters

@@ -103,7 +103,9 @@ class DepthCamera {
   Rng rng_;
   std::shared_ptr<const PinholeRays> rays_;    ///< unit ray per pixel in C (shared within a rig)
   double max_ray_m_ = 0.0;                     ///< longest ray that can still give a valid depth [m]
-  std::vector<RayHit> hits_;
+  std::vector<double> range_m_;     ///< range of each pixel's hit [m], per frame
+  std::vector<std::int32_t> hit_id_;  ///< id of each pixel's hit, per frame
+  std::vector<double> depth_;         ///< true depth of each pixel's hit [m], per frame
   std::vector<double> normals_;  ///< one standard normal per pixel, per frame
 };
 

@@ -10,6 +10,7 @@
 /// object report its exit face (sensors are not expected to sit inside obstacles).
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -104,6 +105,9 @@ class RayCaster {
   /// objects whose projected bounding volume (one pixel of margin) covers it, found per image row.
   /// No heap allocation once warmed up.
   void castPinhole(const Pose3& X_WC, const PinholeRays& rays, double max_range_m, RayHit* hits);
+  /// castPinhole writing each hit's range_m and id only (infinity and kNoHitId where nothing is hit):
+  /// what a depth image needs, in half the memory.
+  void castPinhole(const Pose3& X_WC, const PinholeRays& rays, double max_range_m, double* range_m, std::int32_t* id);
   /// Casts the firings of a spinning LiDAR from its frame X_WL: firing a of ring r looks along
   /// X_WL.R * its direction in `rays` (as Eigen's product computes it); writes `hits[a * num_rings + r]`
   /// (the order of LidarScan::points). The hits are the same, bit for bit, as castFrom gives for X_WL.p
