@@ -720,6 +720,10 @@ struct RayCaster::Impl {
   std::vector<int> vertical_;
   std::vector<Eigen::Vector3d> small_dirs_;
   std::vector<RayHit> small_hits_;
+  /// castFrom's binned path: each ray's azimuth bin (-1: cast alone), the start of each bin's rays in
+  /// `by_bin_`, and the ray indices ordered by bin (in their given order within a bin).
+  std::vector<std::int32_t> ray_bin_, bin_first_;
+  std::vector<std::uint32_t> by_bin_;
   std::vector<RingExtent> rings_;  ///< castRings: each span's extent among the firings
   std::vector<double> ring_x_, ring_y_, ring_z_;  ///< castRings: one ring's directions in L
   /// castPinhole / castRings: the RayHit of each RaySoa::winner + 2 (its range aside).
@@ -1227,38 +1231,58 @@ void RayCaster::castFrom(const Eigen::Vector3d& origin_W, const Eigen::Vector3d*
     for (std::size_t i = 0; i < n; ++i) hits[i] = impl_->castOne(prepare(origin_W, directions_W[i]), t_limit);
     return;
   }
-  impl_->buildBins(origin_W);
-  impl_->prepareHitTable();
-  RaySoa a = impl_->rays_.reserve(kRayBlock);
+  Impl& im = *impl_;
+  im.buildBins(origin_W);
+  im.prepareHitTable();
+  // The rays grouped by azimuth bin (a stable counting sort): a group is up to kRayBlock rays of one
+  // bin, however the caller ordered them (a detector's sample grid crosses bins along its rows). Each
+  // ray's hit does not depend on its group.
+  im.ray_bin_.resize(n);
+  im.by_bin_.resize(n);
+  im.bin_first_.assign(kAzimuthBins + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& d = directions_W[i];
+    if (d.x() * d.x() + d.y() * d.y() < 1e-12) {  // (near) vertical: no azimuth
+      hits[i] = im.castOne(prepare(origin_W, d), t_limit);
+      im.ray_bin_[i] = -1;
+      continue;
+    }
+    const int b = std::min(static_cast<int>(pseudoAngle(d.x(), d.y()) * (kAzimuthBins / 4.0)), kAzimuthBins - 1);
+    im.ray_bin_[i] = b;
+    ++im.bin_first_[static_cast<std::size_t>(b) + 1];
+  }
+  for (int b = 0; b < kAzimuthBins; ++b) im.bin_first_[b + 1] += im.bin_first_[b];
+  const std::size_t binned = static_cast<std::size_t>(im.bin_first_[kAzimuthBins]);
+  {
+    std::int32_t* next = im.bin_first_.data();  // advanced to each bin's end, then restored below
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t b = im.ray_bin_[i];
+      if (b >= 0) im.by_bin_[static_cast<std::size_t>(next[b]++)] = static_cast<std::uint32_t>(i);
+    }
+    for (int b = kAzimuthBins; b > 0; --b) next[b] = next[b - 1];
+    next[0] = 0;
+  }
+  RaySoa a = im.rays_.reserve(kRayBlock);
   std::size_t index[kRayBlock];
-  const BinEntry* entries = impl_->bin_entries.data();
-  const std::int32_t* bin_start = impl_->bin_start.data();
-  std::size_t i = 0;
-  while (i < n) {
-    // A group: consecutive rays of one azimuth bin (a LiDAR firing column and its neighbours).
+  const BinEntry* entries = im.bin_entries.data();
+  const std::int32_t* bin_start = im.bin_start.data();
+  std::size_t k = 0;
+  while (k < binned) {
+    const std::size_t bin = static_cast<std::size_t>(im.ray_bin_[im.by_bin_[k]]);
+    const std::size_t group_end =
+        std::min(static_cast<std::size_t>(im.bin_first_[bin + 1]), k + static_cast<std::size_t>(kRayBlock));
     int m = 0;
-    std::size_t bin = 0;
-    for (; i < n && m < kRayBlock; ++i) {
+    for (; k < group_end; ++k, ++m) {
+      const std::size_t i = im.by_bin_[k];
       const Eigen::Vector3d& d = directions_W[i];
-      const double h2 = d.x() * d.x() + d.y() * d.y();
-      if (h2 < 1e-12) {  // (near) vertical: no azimuth
-        hits[i] = impl_->castOne(prepare(origin_W, d), t_limit);
-        continue;
-      }
-      const auto b = static_cast<std::size_t>(
-          std::min(static_cast<int>(pseudoAngle(d.x(), d.y()) * (kAzimuthBins / 4.0)), kAzimuthBins - 1));
-      if (m > 0 && b != bin) break;
-      bin = b;
       index[m] = i;
       a.d0[m] = d.x();
       a.d1[m] = d.y();
       a.d2[m] = d.z();
-      a.h2[m] = h2;
-      ++m;
+      a.h2[m] = d.x() * d.x() + d.y() * d.y();
     }
-    if (m == 0) continue;
-    impl_->castList(origin_W, t_limit, entries + bin_start[bin], entries + bin_start[bin + 1], a, m);
-    for (int j = 0; j < m; ++j) hits[index[j]] = impl_->tableHit(a.t_max[j], a.winner[j]);
+    im.castList(origin_W, t_limit, entries + bin_start[bin], entries + bin_start[bin + 1], a, m);
+    for (int j = 0; j < m; ++j) hits[index[j]] = im.tableHit(a.t_max[j], a.winner[j]);
   }
 }
 

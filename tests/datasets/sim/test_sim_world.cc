@@ -308,6 +308,14 @@ TEST(RayCaster, BinnedBatchMatchesSingleRays) {
     dirs[0] = Eigen::Vector3d(0, 0, 1);   // vertical rays have no azimuth bin
     dirs[1] = Eigen::Vector3d(1, 0, 0);   // axis-aligned rays hit bin boundaries
     dirs[2] = Eigen::Vector3d(0, -1, 0);
+    // A detector-like grid, row by row over a few degrees of azimuth: each row crosses bins and each bin
+    // holds more rays than one group.
+    const double az0 = rng.uniform(-kPi, kPi);
+    for (int row = 0; row < 150; ++row)
+      for (int col = 0; col < 12; ++col) {
+        const double az = az0 + 0.0012 * col, el = -0.5 + 0.006 * row;
+        dirs.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      }
     std::vector<RayHit> hits(dirs.size());
     caster.castFrom(o, dirs.data(), dirs.size(), 30.0, hits.data());
     for (std::size_t i = 0; i < dirs.size(); ++i) {
