@@ -3,7 +3,9 @@
 #include "gaussian_fill.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "leash/core/error.h"
 
@@ -56,39 +58,43 @@ const DepthCameraParams& DepthCameraRigParams::at(CameraPlacement placement) con
 }
 
 DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name)
-    : params_((params.validate(), params)), rng_(seed, stream_name) {
+    : DepthCamera(params, seed, stream_name,
+                  std::make_shared<const PinholeRays>((params.validate(), params.intrinsics))) {}
+
+namespace {
+
+bool sameIntrinsics(const CameraIntrinsics& a, const CameraIntrinsics& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy;
+}
+
+}  // namespace
+
+DepthCamera::DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name,
+                         std::shared_ptr<const PinholeRays> rays)
+    : params_((params.validate(), params)), rng_(seed, stream_name), rays_(std::move(rays)) {
+  if (!rays_ || !sameIntrinsics(rays_->intrinsics(), params_.intrinsics))
+    throw std::invalid_argument("DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
   Pose3 X_KC;
   X_KC.R << 0, 0, 1,  //
       -1, 0, 0,       //
       0, -1, 0;
   X_RC_ = params_.mount.toPose3() * X_KC;
-  const CameraIntrinsics& K = params_.intrinsics;
-  const std::size_t n = static_cast<std::size_t>(K.width) * static_cast<std::size_t>(K.height);
-  directions_C_.resize(n);
-  depth_per_range_.resize(n);
-  for (int v = 0; v < K.height; ++v)
-    for (int u = 0; u < K.width; ++u) {
-      const Eigen::Vector3d ray = K.pixelRay(u, v);
-      const double norm = ray.norm();
-      const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(K.width) + static_cast<std::size_t>(u);
-      directions_C_[i] = ray / norm;
-      depth_per_range_[i] = 1.0 / norm;
-    }
   // No pixel can see farther than max_range / (smallest cosine off the axis): search to that length.
+  const std::size_t n = rays_->size();
   double min_cos = 1.0;
-  for (double c : depth_per_range_) min_cos = std::min(min_cos, c);
+  for (std::size_t i = 0; i < n; ++i) min_cos = std::min(min_cos, rays_->z()[i]);
   max_ray_m_ = params_.max_range_m / min_cos * (1.0 + 1e-9);
-  directions_W_.resize(n);
-  hits_.resize(n);
+  range_m_.resize(n);
+  hit_id_.resize(n);
+  depth_.resize(n);
   normals_.resize(n);
 }
 
 void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, DepthImage& image,
                          std::vector<std::int32_t>* hit_ids) {
   const Pose3 X_WC = X_WR * X_RC_;
-  const std::size_t n = directions_C_.size();
-  for (std::size_t i = 0; i < n; ++i) directions_W_[i].noalias() = X_WC.R * directions_C_[i];
-  caster.castFrom(X_WC.p, directions_W_.data(), n, max_ray_m_, hits_.data());
+  const std::size_t n = rays_->size();
+  caster.castPinhole(X_WC, *rays_, max_ray_m_, range_m_.data(), hit_id_.data());
 
   image.t_ns = t_ns;
   image.width = params_.intrinsics.width;
@@ -99,18 +105,28 @@ void DepthCamera::render(RayCaster& caster, const Pose3& X_WR, TimeNs t_ns, Dept
   // One standard normal per pixel for the whole image (ziggurat; a scalar Box-Muller draw per pixel
   // cost as much as the ray casting itself).
   if (k > 0.0) internal::fillStandardNormalZiggurat(rng_, normals_.data(), n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const RayHit& h = hits_[i];
-    const double z = h.range_m * depth_per_range_[i];
-    const bool valid = h.hit() && z >= params_.min_range_m && z <= params_.max_range_m;
-    if (!valid) {
-      image.depth_m[i] = 0.0f;
-      if (hit_ids) (*hit_ids)[i] = kNoHitId;
-      continue;
+  // Vectorised: a hit's range is infinite exactly where nothing was hit (id kNoHitId), so the depth
+  // range test alone marks the invalid pixels; their noisy depth (possibly NaN) is computed and discarded.
+  using ConstMap = Eigen::Map<const Eigen::ArrayXd>;
+  const Eigen::Index m = static_cast<Eigen::Index>(n);
+  const ConstMap range(range_m_.data(), m), depth_per_range(rays_->z(), m), normal(normals_.data(), m);
+  const double min_z = params_.min_range_m, max_z = params_.max_range_m;
+  Eigen::Map<Eigen::ArrayXd> z(depth_.data(), m);
+  z = range * depth_per_range;
+  const auto valid = z >= min_z && z <= max_z;
+  Eigen::Map<Eigen::ArrayXf> out(image.depth_m.data(), m);
+  if (k > 0.0) {
+    const auto noisy = z + ((z * k) * z) * normal;  // z + k z^2 normal, in that order
+    out = valid.select((noisy > 0.0).select(noisy, 0.0), 0.0).cast<float>();
+  } else {
+    out = valid.select((z > 0.0).select(z, 0.0), 0.0).cast<float>();
+  }
+  if (hit_ids) {
+    std::int32_t* ids = hit_ids->data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool pixel_valid = depth_[i] >= min_z && depth_[i] <= max_z;
+      ids[i] = pixel_valid ? hit_id_[i] : kNoHitId;
     }
-    const double noisy = k > 0.0 ? z + k * z * z * normals_[i] : z;
-    image.depth_m[i] = static_cast<float>(noisy > 0.0 ? noisy : 0.0);
-    if (hit_ids) (*hit_ids)[i] = h.id;
   }
 }
 
@@ -118,11 +134,18 @@ std::vector<DepthCamera> makeDepthCameraRig(const DepthCameraRigParams& rig, std
                                             std::string_view stream_prefix) {
   std::vector<DepthCamera> cameras;
   cameras.reserve(4);
+  std::vector<std::shared_ptr<const PinholeRays>> rays;  // one per distinct intrinsics
   for (CameraPlacement p : {CameraPlacement::kFront, CameraPlacement::kLeft, CameraPlacement::kRight,
                             CameraPlacement::kBack}) {
     const std::string name = cameraPlacementName(p);
     try {
-      cameras.emplace_back(rig.at(p), seed, std::string(stream_prefix) + "/" + name);
+      const DepthCameraParams& params = rig.at(p);
+      params.validate();
+      std::shared_ptr<const PinholeRays> shared;
+      for (const auto& r : rays)
+        if (sameIntrinsics(r->intrinsics(), params.intrinsics)) shared = r;
+      if (!shared) rays.push_back(shared = std::make_shared<const PinholeRays>(params.intrinsics));
+      cameras.emplace_back(params, seed, std::string(stream_prefix) + "/" + name, shared);
     } catch (const ParamError& e) {
       throw e.prefixed(name);
     }

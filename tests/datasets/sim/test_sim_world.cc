@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <set>
@@ -20,6 +22,8 @@
 #include "leash/sim/lidar.h"
 #include "leash/sim/ray_caster.h"
 #include "leash/sim/world.h"
+
+#include "../../../datasets/sim/src/gaussian_fill.h"
 
 namespace leash::sim {
 namespace {
@@ -304,6 +308,14 @@ TEST(RayCaster, BinnedBatchMatchesSingleRays) {
     dirs[0] = Eigen::Vector3d(0, 0, 1);   // vertical rays have no azimuth bin
     dirs[1] = Eigen::Vector3d(1, 0, 0);   // axis-aligned rays hit bin boundaries
     dirs[2] = Eigen::Vector3d(0, -1, 0);
+    // A detector-like grid, row by row over a few degrees of azimuth: each row crosses bins and each bin
+    // holds more rays than one group.
+    const double az0 = rng.uniform(-kPi, kPi);
+    for (int row = 0; row < 150; ++row)
+      for (int col = 0; col < 12; ++col) {
+        const double az = az0 + 0.0012 * col, el = -0.5 + 0.006 * row;
+        dirs.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      }
     std::vector<RayHit> hits(dirs.size());
     caster.castFrom(o, dirs.data(), dirs.size(), 30.0, hits.data());
     for (std::size_t i = 0; i < dirs.size(); ++i) {
@@ -318,6 +330,166 @@ TEST(RayCaster, BinnedBatchMatchesSingleRays) {
   }
   EXPECT_GT(trials_run, 20);
   EXPECT_GT(object_hits, 10000);
+}
+
+// castPinhole must give castFrom's hits bit for bit (same id, class and range bits), whatever the camera
+// pose and intrinsics: objects beside, behind, straddling the camera plane, right in front of the lens,
+// around the camera, and straight-down rays (which both send to the BVH).
+TEST(RayCaster, PinholeMatchesCastFromBitForBit) {
+  Rng rng(kSeed, "test/pinhole");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 20; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.05, 3), rng.uniform(0.05, 3),
+                          rng.uniform(0.3, 3), i % 2 == 0 ? 0.0 : rng.uniform(-180, 180)));
+    g.boxes.back().z_min_m = i % 4 == 1 ? 0.7 + 0.01 * i : 0.0;  // floating table tops
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.01, 0.4),
+                                   rng.uniform(0.3, 2)));
+  }
+  // Walls around the scene: long boxes that reach behind every camera.
+  g.boxes.push_back(box(id++, 0, 6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 0, -6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 6.1, 0, 0.2, 12.4, 2.5));
+  g.boxes.push_back(box(id++, -6.1, 0, 0.2, 12.4, 2.5));
+  World world(g);
+  for (int i = 0; i < 10; ++i)
+    world.addBody(person(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), i % 3 == 0 ? BodyShape::kCylinder : BodyShape::kCapsule));
+  RayCaster caster(world);
+  int object_hits = 0, near_objects = 0, vertical_rays = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    CameraIntrinsics K;
+    K.width = static_cast<int>(rng.uniformInt(12, 72));
+    K.height = static_cast<int>(rng.uniformInt(10, 56));
+    K.fx = rng.uniform(8, 80);
+    K.fy = trial % 5 == 0 ? K.fx : rng.uniform(8, 80);
+    K.cx = (K.width - 1) / 2.0 + rng.uniform(-8, 8);
+    K.cy = (K.height - 1) / 2.0 + rng.uniform(-8, 8);
+    Eigen::Vector3d o(rng.uniform(-5.5, 5.5), rng.uniform(-5.5, 5.5), rng.uniform(0.05, 2.8));
+    if (trial % 6 == 3) {  // a lens 1 cm to 5 cm off a body's side, at its mid height
+      const Body& b = world.bodies()[static_cast<std::size_t>(trial % world.bodies().size())];
+      const double a = rng.uniform(-kPi, kPi), gap = rng.uniform(0.01, 0.05);
+      o = Eigen::Vector3d(b.p_W.x() + (b.radius_m + gap) * std::cos(a), b.p_W.y() + (b.radius_m + gap) * std::sin(a),
+                          0.5 * b.height_m);
+      ++near_objects;
+    }
+    const double yaw = rng.uniform(-kPi, kPi), roll = trial % 4 == 0 ? rng.uniform(-0.5, 0.5) : 0.0;
+    const double pitch = trial % 10 == 7 ? (trial % 20 == 7 ? kPi / 2 : -kPi / 2) : rng.uniform(-1.2, 1.2);
+    // Camera body frame K (x forward, y left, z up; positive pitch looks down) to the optical frame C.
+    Pose3 X_KC;
+    X_KC.R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+    Pose3 X_WC = Pose3::fromXyzRpy(o.x(), o.y(), o.z(), roll, pitch, yaw) * X_KC;
+    if (trial % 10 == 7) {  // the optical axis exactly along -z or +z: centre pixels cast straight down/up
+      K.cx = std::clamp(std::floor(K.cx), 0.0, K.width - 1.0);
+      K.cy = std::clamp(std::floor(K.cy), 0.0, K.height - 1.0);
+      X_WC.R.col(2) = Eigen::Vector3d(0, 0, pitch > 0 ? -1.0 : 1.0);
+      X_WC.R.col(0) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+      const Eigen::Vector3d z = X_WC.R.col(2), x = X_WC.R.col(0);
+      X_WC.R.col(1) = Eigen::Vector3d(z.y() * x.z() - z.z() * x.y(), z.z() * x.x() - z.x() * x.z(),
+                                      z.x() * x.y() - z.y() * x.x());  // z cross x
+    }
+    const PinholeRays rays(K);
+    const std::size_t n = rays.size();
+    ASSERT_EQ(n, static_cast<std::size_t>(K.width * K.height));
+    std::vector<Eigen::Vector3d> dirs_W(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d ray = K.pixelRay(static_cast<double>(i % static_cast<std::size_t>(K.width)),
+                                             static_cast<double>(i / static_cast<std::size_t>(K.width)));
+      const Eigen::Vector3d d_C(rays.x()[i], rays.y()[i], rays.z()[i]);
+      ASSERT_EQ(d_C, ray / ray.norm());
+      dirs_W[i].noalias() = X_WC.R * d_C;
+      vertical_rays += dirs_W[i].x() * dirs_W[i].x() + dirs_W[i].y() * dirs_W[i].y() < 1e-12;
+    }
+    const double max_range = trial % 3 == 0 ? 4.0 : 30.0;
+    std::vector<RayHit> pinhole(n), binned(n);
+    std::vector<double> range_m(n, -1.0);
+    std::vector<std::int32_t> ids(n, -7);
+    caster.castPinhole(X_WC, rays, max_range, pinhole.data());
+    caster.castPinhole(X_WC, rays, max_range, range_m.data(), ids.data());
+    caster.castFrom(X_WC.p, dirs_W.data(), n, max_range, binned.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(pinhole[i].id, binned[i].id) << "trial " << trial << " pixel " << i;
+      ASSERT_EQ(pinhole[i].semantic_class, binned[i].semantic_class) << "trial " << trial << " pixel " << i;
+      ASSERT_EQ(std::memcmp(&pinhole[i].range_m, &binned[i].range_m, sizeof(double)), 0)
+          << "trial " << trial << " pixel " << i << ": " << pinhole[i].range_m << " vs " << binned[i].range_m;
+      // The range-and-id overload (what DepthCamera uses): the same id and range bits.
+      ASSERT_EQ(ids[i], binned[i].id) << "trial " << trial << " pixel " << i;
+      ASSERT_EQ(std::memcmp(&range_m[i], &binned[i].range_m, sizeof(double)), 0)
+          << "trial " << trial << " pixel " << i << ": " << range_m[i] << " vs " << binned[i].range_m;
+      object_hits += pinhole[i].id > 0;
+    }
+  }
+  EXPECT_GT(object_hits, 30000);
+  EXPECT_GT(near_objects, 10);
+  EXPECT_GT(vertical_rays, 5);
+}
+
+// castRings must give castFrom's hits bit for bit for any LiDAR pattern and mount: level and tilted
+// sensors, rings up to the spin axis (+-90 deg), sensors beside, under and inside objects.
+TEST(RayCaster, RingsMatchCastFromBitForBit) {
+  Rng rng(kSeed, "test/rings");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 20; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.05, 3), rng.uniform(0.05, 3),
+                          rng.uniform(0.3, 3), i % 2 == 0 ? 0.0 : rng.uniform(-180, 180)));
+    g.boxes.back().z_min_m = i % 4 == 1 ? 0.7 + 0.01 * i : 0.0;  // floating table tops
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(0.01, 0.4),
+                                   rng.uniform(0.3, 2)));
+  }
+  g.boxes.push_back(box(id++, 0, 6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 0, -6.1, 12.4, 0.2, 2.5));
+  g.boxes.push_back(box(id++, 6.1, 0, 0.2, 12.4, 2.5));
+  g.boxes.push_back(box(id++, -6.1, 0, 0.2, 12.4, 2.5));
+  World world(g);
+  for (int i = 0; i < 10; ++i)
+    world.addBody(person(id++, rng.uniform(-5, 5), rng.uniform(-5, 5), i % 3 == 0 ? BodyShape::kCylinder : BodyShape::kCapsule));
+  RayCaster caster(world);
+  int object_hits = 0, vertical_rays = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    LidarDescription m;
+    m.num_rings = static_cast<int>(rng.uniformInt(1, 24));
+    m.min_elevation_deg = trial % 5 == 2 ? -90.0 : rng.uniform(-60, 10);
+    m.max_elevation_deg = trial % 5 == 3 ? 90.0 : rng.uniform(std::max(m.min_elevation_deg, -10.0), 60);
+    if (m.num_rings == 1) m.max_elevation_deg = m.min_elevation_deg;
+    m.azimuth_step_deg = 360.0 / static_cast<double>(rng.uniformInt(20, 900));
+    Eigen::Vector3d o(rng.uniform(-5.5, 5.5), rng.uniform(-5.5, 5.5), rng.uniform(0.05, 2.8));
+    if (trial % 6 == 1) {  // 1 cm to 5 cm off a body's side
+      const Body& b = world.bodies()[static_cast<std::size_t>(trial % world.bodies().size())];
+      const double a = rng.uniform(-kPi, kPi), gap = rng.uniform(0.01, 0.05);
+      o = Eigen::Vector3d(b.p_W.x() + (b.radius_m + gap) * std::cos(a), b.p_W.y() + (b.radius_m + gap) * std::sin(a),
+                          rng.uniform(0.1, 1.6));
+    }
+    const bool level = trial % 3 != 0;
+    const Pose3 X_WL = Pose3::fromXyzRpy(o.x(), o.y(), o.z(), level ? 0.0 : rng.uniform(-0.6, 0.6),
+                                         level ? 0.0 : rng.uniform(-0.6, 0.6), rng.uniform(-kPi, kPi));
+    const LidarRays rays(m);
+    const int rings = m.num_rings, steps = m.azimuthSteps();
+    ASSERT_EQ(rays.steps(), steps);
+    const std::size_t n = static_cast<std::size_t>(rings) * static_cast<std::size_t>(steps);
+    std::vector<Eigen::Vector3d> dirs_W(n);
+    for (int a = 0; a < steps; ++a)
+      for (int r = 0; r < rings; ++r) {
+        const double az = m.azimuthRad(a), el = m.ringElevationRad(r);
+        const std::size_t i = static_cast<std::size_t>(a * rings + r);
+        const Eigen::Vector3d d_L(rays.x(a, r), rays.y(a, r), rays.z(r));
+        ASSERT_EQ(d_L, Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
+        dirs_W[i].noalias() = X_WL.R * d_L;
+        vertical_rays += dirs_W[i].x() * dirs_W[i].x() + dirs_W[i].y() * dirs_W[i].y() < 1e-12;
+      }
+    const double max_range = trial % 4 == 0 ? 3.0 : 100.0;
+    std::vector<RayHit> ringed(n), binned(n);
+    caster.castRings(X_WL, rays, max_range, ringed.data());
+    caster.castFrom(X_WL.p, dirs_W.data(), n, max_range, binned.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(ringed[i].id, binned[i].id) << "trial " << trial << " firing " << i;
+      ASSERT_EQ(ringed[i].semantic_class, binned[i].semantic_class) << "trial " << trial << " firing " << i;
+      ASSERT_EQ(std::memcmp(&ringed[i].range_m, &binned[i].range_m, sizeof(double)), 0)
+          << "trial " << trial << " firing " << i << ": " << ringed[i].range_m << " vs " << binned[i].range_m;
+      object_hits += ringed[i].id > 0;
+    }
+  }
+  EXPECT_GT(object_hits, 30000);
+  EXPECT_GT(vertical_rays, 5);
 }
 
 // ---------------------------------------------------------------- LiDAR
@@ -752,6 +924,125 @@ TEST(DepthCamera, FourCameraRigSeesFourWalls) {
     // Pitched 10 deg down: the bottom row sees the ground.
     EXPECT_EQ(ids[static_cast<std::size_t>(119 * K.width + u)], kGroundId) << "camera " << k;
   }
+}
+
+// The rig's cameras share one set of pixel rays per intrinsics; each renders what a camera of its own
+// (same seed and stream) renders, noise included, and a camera given rays of other intrinsics throws.
+TEST(DepthCamera, RigCamerasShareRaysAndRenderAsStandaloneCameras) {
+  SceneGeometryParams g;
+  g.boxes.push_back(box(1, 4, 0, 0.2, 8, 3));
+  g.boxes.push_back(box(2, 0, 4, 8, 0.2, 3));
+  g.cylinders.push_back(cylinder(3, 1.5, -1.0, 0.2, 1.5));
+  World world(g);
+  world.addBody(person(10, -2.0, 0.5));
+  RayCaster caster(world);
+  DepthCameraRigParams rig;
+  rig.back.intrinsics.width = 64;  // a camera of other intrinsics gets rays of its own
+  rig.back.intrinsics.cx = 31.5;
+  std::vector<DepthCamera> cams = makeDepthCameraRig(rig, kSeed);
+  const Pose3 X_WR = Pose2{0.2, -0.1, 0.3}.toPose3();
+  const char* names[4] = {"front", "left", "right", "back"};
+  for (std::size_t k = 0; k < 4; ++k) {
+    DepthCamera alone(cams[k].params(), kSeed, std::string("sensors/depth/") + names[k]);
+    DepthImage a, b;
+    std::vector<std::int32_t> ids_a, ids_b;
+    cams[k].render(caster, X_WR, 0, a, &ids_a);
+    alone.render(caster, X_WR, 0, b, &ids_b);
+    ASSERT_EQ(a.depth_m.size(), b.depth_m.size());
+    EXPECT_EQ(std::memcmp(a.depth_m.data(), b.depth_m.data(), a.depth_m.size() * sizeof(float)), 0) << names[k];
+    EXPECT_EQ(ids_a, ids_b) << names[k];
+  }
+  const DepthCameraParams front = rig.front;
+  EXPECT_EQ(invalidArgumentOf([&] {
+              DepthCamera(front, kSeed, "x", std::make_shared<const PinholeRays>(rig.back.intrinsics));
+            }),
+            "DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
+  EXPECT_EQ(invalidArgumentOf([&] { DepthCamera(front, kSeed, "x", nullptr); }),
+            "DepthCamera: the shared pixel rays must be PinholeRays of the camera's intrinsics");
+}
+
+// render's pixels, bit for bit, from castFrom's hit along each pixel ray: true depth z = range * z_C of
+// the unit ray; valid iff something is hit and min_range_m <= z <= max_range_m; a valid pixel is
+// float(max(z + k z^2 n, 0)) with n the pixel's standard normal of the camera's stream (ziggurat, one per
+// pixel, row-major), an invalid one 0 with id kNoHitId. A strong k makes some noisy depths negative; bodies
+// right in front of the lens give depths below min_range_m, the open side no hit, walls beyond max range.
+TEST(DepthCamera, RenderFollowsThePixelContractBitForBit) {
+  Rng rng(kSeed, "test/depth_contract");
+  SceneGeometryParams g;
+  int id = 1;
+  for (int i = 0; i < 12; ++i) {
+    g.boxes.push_back(box(id++, rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(0.05, 2), rng.uniform(0.05, 2),
+                          rng.uniform(0.3, 2.5), rng.uniform(-180, 180)));
+    g.cylinders.push_back(cylinder(id++, rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(0.02, 0.4),
+                                   rng.uniform(0.3, 2)));
+  }
+  g.boxes.push_back(box(id++, 0, 9.1, 18.4, 0.2, 2.5));  // walls on three sides only
+  g.boxes.push_back(box(id++, 9.1, 0, 0.2, 18.4, 2.5));
+  g.boxes.push_back(box(id++, -9.1, 0, 0.2, 18.4, 2.5));
+  World world(g);
+  for (int i = 0; i < 8; ++i)
+    world.addBody(person(id++, rng.uniform(-7, 7), rng.uniform(-7, 7), i % 3 == 0 ? BodyShape::kCylinder : BodyShape::kCapsule));
+  world.addBody(person(id++, 0.55, 0.0));  // 0.1 m in front of a lens at the origin looking along +x
+  RayCaster caster(world);
+  int valid = 0, clamped = 0, too_close = 0, no_hit = 0, too_far = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    DepthCameraParams p;
+    p.mount = PoseParams{};
+    p.mount.z_m = rng.uniform(0.3, 1.5);
+    p.mount.pitch_deg = rng.uniform(-20, 30);
+    p.depth_noise_per_m = trial % 4 == 0 ? 0.0 : rng.uniform(0.05, 0.6);
+    p.min_range_m = rng.uniform(0.0, 0.5);
+    p.max_range_m = rng.uniform(2.0, 12.0);
+    if (trial % 3 == 1) {  // small images take castPinhole's per-ray path
+      p.intrinsics.width = 16;
+      p.intrinsics.height = 12;
+      p.intrinsics.fx = p.intrinsics.fy = 14.0;
+      p.intrinsics.cx = 7.5;
+      p.intrinsics.cy = 5.5;
+    }
+    const std::string stream = "sensors/depth/" + std::to_string(trial);
+    DepthCamera cam(p, kSeed, stream);
+    const Pose3 X_WR = trial == 0 ? Pose3::identity()
+                                  : Pose2{rng.uniform(-6, 6), rng.uniform(-6, 6), rng.uniform(-kPi, kPi)}.toPose3();
+    DepthImage img;
+    std::vector<std::int32_t> ids;
+    Rng noise(kSeed, stream);
+    for (int frame = 0; frame < 2; ++frame) {  // the second frame draws the stream's next normals
+      cam.render(caster, X_WR, frame, img, &ids);
+      const PinholeRays rays(p.intrinsics);
+      const std::size_t n = rays.size();
+      ASSERT_EQ(img.depth_m.size(), n);
+      ASSERT_EQ(ids.size(), n);
+      const Pose3 X_WC = X_WR * cam.X_RC();
+      std::vector<Eigen::Vector3d> dirs_W(n);
+      for (std::size_t i = 0; i < n; ++i)
+        dirs_W[i].noalias() = X_WC.R * Eigen::Vector3d(rays.x()[i], rays.y()[i], rays.z()[i]);
+      std::vector<RayHit> hits(n);
+      caster.castFrom(X_WC.p, dirs_W.data(), n, 1e3, hits.data());
+      std::vector<double> normals(n, 0.0);
+      const double k = p.depth_noise_per_m;
+      if (k > 0.0) internal::fillStandardNormalZiggurat(noise, normals.data(), n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double z = hits[i].range_m * rays.z()[i];
+        const bool ok = hits[i].id != kNoHitId && z >= p.min_range_m && z <= p.max_range_m;
+        const double noisy = z + k * z * z * normals[i];
+        const float want = ok ? static_cast<float>(noisy > 0.0 ? noisy : 0.0) : 0.0f;
+        ASSERT_EQ(std::memcmp(&img.depth_m[i], &want, sizeof(float)), 0)
+            << "trial " << trial << " frame " << frame << " pixel " << i << ": " << img.depth_m[i] << " vs " << want;
+        ASSERT_EQ(ids[i], ok ? hits[i].id : kNoHitId) << "trial " << trial << " frame " << frame << " pixel " << i;
+        valid += ok;
+        clamped += ok && !(noisy > 0.0);
+        too_close += hits[i].id != kNoHitId && z < p.min_range_m;
+        no_hit += hits[i].id == kNoHitId;
+        too_far += hits[i].id != kNoHitId && z > p.max_range_m;
+      }
+    }
+  }
+  EXPECT_GT(valid, 100000);
+  EXPECT_GT(clamped, 10);
+  EXPECT_GT(too_close, 10);
+  EXPECT_GT(no_hit, 1000);
+  EXPECT_GT(too_far, 1000);
 }
 
 // ---------------------------------------------------------------- parameters

@@ -18,6 +18,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -78,6 +79,11 @@ class DepthCamera {
  public:
   /// Throws ParamError if `params` is invalid.
   DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name = "sensors/depth");
+  /// The same, with the pixel rays of another camera of the same intrinsics (makeDepthCameraRig shares
+  /// them: one copy stays in cache for the whole rig). Throws std::invalid_argument if `rays` is null or
+  /// has other intrinsics, ParamError if `params` is invalid.
+  DepthCamera(const DepthCameraParams& params, std::uint64_t seed, std::string_view stream_name,
+              std::shared_ptr<const PinholeRays> rays);
 
   /// Renders one image from the robot pose X_WR at time t_ns into `image` (memory reused). If
   /// `hit_ids` is given it receives the id of the surface seen by each pixel (kNoHitId where the
@@ -95,13 +101,12 @@ class DepthCamera {
   DepthCameraParams params_;
   Pose3 X_RC_;
   Rng rng_;
-  std::vector<Eigen::Vector3d> directions_C_;  ///< unit ray per pixel in C
-  std::vector<double> depth_per_range_;        ///< z component of the unit ray (depth = range * this)
+  std::shared_ptr<const PinholeRays> rays_;    ///< unit ray per pixel in C (shared within a rig)
   double max_ray_m_ = 0.0;                     ///< longest ray that can still give a valid depth [m]
-  std::vector<Eigen::Vector3d> directions_W_;
-  std::vector<RayHit> hits_;
+  std::vector<double> range_m_;     ///< range of each pixel's hit [m], per frame
+  std::vector<std::int32_t> hit_id_;  ///< id of each pixel's hit, per frame
+  std::vector<double> depth_;         ///< true depth of each pixel's hit [m], per frame
   std::vector<double> normals_;  ///< one standard normal per pixel, per frame
-  std::vector<float> scratch_;
 };
 
 /// The robot's four depth cameras (YAML section `depth_cameras:`).
