@@ -29,7 +29,27 @@ namespace {
 /// Largest scan / image the reader accepts (points or pixels); guards allocations from corrupt indexes.
 constexpr std::int64_t kMaxElements = std::int64_t{1} << 28;
 
+/// What a non-regular file is, for messages ("a folder").
+std::string fileKind(fs::file_type type) {
+  switch (type) {
+    case fs::file_type::directory: return "a folder";
+    case fs::file_type::fifo: return "a FIFO";
+    case fs::file_type::character:
+    case fs::file_type::block: return "a device";
+    case fs::file_type::socket: return "a socket";
+    default: return "of an unknown type";
+  }
+}
+
+/// The bytes of the regular file `path` (symbolic links followed). Throws InputError naming `path` if it
+/// is missing, unreadable or anything but a regular file: a folder made the stream buffer throw
+/// std::ios_base::failure, a FIFO or device blocks or never ends.
 std::string readWholeFile(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec) throw InputError(path + ": cannot open: " + ec.message());
+  if (status.type() != fs::file_type::regular)
+    throw InputError(path + ": is " + fileKind(status.type()) + ", expected a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
   std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

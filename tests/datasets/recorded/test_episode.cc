@@ -2,6 +2,7 @@
 // kind, ground truth with people), the same seed writes byte-identical folders, the Source contract,
 // and every missing / truncated / corrupt file is an InputError naming it (fuzzed), never a crash.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cfloat>
@@ -515,6 +516,36 @@ TEST_F(EpisodeTest, MissingEpisodeJsonIsAnIncompleteEpisode) {
   EXPECT_EQ(errorOf(u), u + ": not a complete episode: episode.json is missing (the writer did not finish)");
 }
 
+// episode.json and the files it does not list are read whole, so each must be a regular file: a folder
+// as episode.json escaped as std::ios_base::failure ("internal error" on the command line), a FIFO
+// blocked the reader and /dev/zero filled memory.
+TEST_F(EpisodeTest, FilesThatAreNotRegularAreBadInput) {
+  const std::string d = dir("ep");
+  writeEpisode(d, 5, 6, true);
+  const fs::path json = fs::path(d) / "episode.json";
+  const fs::path steps = fs::path(d) / "steps.csv";
+  const std::string saved_json = readFile(json);
+  fs::remove(json);
+  fs::create_directory(json);
+  EXPECT_EQ(errorOf(d), json.string() + ": is a folder, expected a regular file");
+  fs::remove(json);
+  writeFile(json, saved_json);
+
+  unlistFile(d, "steps.csv");
+  fs::remove(steps);
+  fs::create_directory(steps);
+  EXPECT_EQ(errorOf(d), steps.string() + ": is a folder, expected a regular file");
+  fs::remove(steps);
+  ASSERT_EQ(::mkfifo(steps.c_str(), 0600), 0);
+  EXPECT_EQ(errorOf(d), steps.string() + ": is a FIFO, expected a regular file");
+  fs::remove(steps);
+  fs::create_symlink("/dev/zero", steps);
+  EXPECT_EQ(errorOf(d), steps.string() + ": is a device, expected a regular file");
+  fs::remove(steps);
+  fs::create_symlink("no_such_file.csv", steps);
+  EXPECT_EQ(errorOf(d), steps.string() + ": cannot open: No such file or directory");
+}
+
 TEST_F(EpisodeTest, TruncatedFilesAreNamedBySizeCheck) {
   const std::string d = dir("ep");
   writeEpisode(d, 6, 30, true);
@@ -650,8 +681,8 @@ TEST_F(EpisodeTest, FormatVersionsAndTheFieldsVersionTwoAdded) {
 }
 
 // The shared reproducers of the episode format (tests/datasets/recorded/reproducers/*.episode.json),
-// each as the episode.json of a folder: an InputError naming it, no crash. No leash command opens a
-// user's episode folder, so this is the reproducers' test (the CLI walk covers the other readers).
+// each as the episode.json of a folder: an InputError naming it, no crash (the CLI walk,
+// test_reproducers_cli.py, checks the same files through `leash validate`, exit 2).
 TEST_F(EpisodeTest, ReproducersAreInputErrors) {
   const fs::path folder = fs::path(LEASH_SOURCE_DIR) / "tests/datasets/recorded/reproducers";
   int seen = 0;

@@ -5,8 +5,9 @@ generated ones (empty, random bytes, a folder, a missing file) must end in exit 
 the file, never "internal error", within a time and memory limit.
 
 The reader is chosen by the file name (the rules in READERS); a reproducer no rule takes fails the test,
-so a new one cannot be skipped by accident. Episode folders are not opened by any leash command, so
-the episode reproducers (`*.episode.json`, `*.pcd`) are the business of test_recorded_episode
+so a new one cannot be skipped by accident. An episode's `episode.json` is read when a `kind: follow`
+spec with a recorded source is validated; its PCD scans are read only while a run replays the episode
+(a failed run, exit 1), so `*.pcd` reproducers are the business of test_recorded_episode
 (HANDLED_ELSEWHERE).
 
 Usage: test_reproducers_cli.py LEASH_EXE SOURCE_DIR
@@ -25,6 +26,8 @@ REPRODUCERS = os.path.join(SRC, "tests", "datasets", "recorded", "reproducers")
 SIGMF_DATA = os.path.join(SRC, "datasets", "recorded", "data", "aoa_demo_open_space.sigmf-data")
 AOA_SPEC = os.path.join(SRC, "experiments", "specs", "aoa_recorded.yaml")
 CROWD_SPEC = os.path.join(SRC, "experiments", "specs", "scenes", "crowd_ethucy.yaml")
+FOLLOW_SPEC = os.path.join(SRC, "experiments", "specs", "follow_beacon.yaml")
+SEED_EPISODE = os.path.join(SRC, "tests", "fuzz", "episode")  # a valid episode folder (README.md there)
 TIME_LIMIT_S = 60  # each command; the sanitizer build is the slow one (a few seconds)
 MEMORY_LIMIT_KB = 1536 * 1024  # peak resident set of each command (ASan included)
 
@@ -54,14 +57,30 @@ def ethucy_command(path, work):
             "--set", "scene.people.replay.file.time_window_end_s=-1"], path
 
 
+def episode_json_command(path, work):
+    """An episode's episode.json: in place of that of a copy of the fuzz seed episode, which is validated
+    as the recorded source of the follow spec (without an episode.json, the message names the folder)."""
+    episode = os.path.join(work, "episode")
+    shutil.copytree(SEED_EPISODE, episode)
+    meta = os.path.join(episode, "episode.json")
+    os.remove(meta)
+    if os.path.isdir(path):
+        os.mkdir(meta)
+    elif os.path.exists(path):
+        shutil.copyfile(path, meta)
+    else:
+        meta = episode
+    return [LEASH, "validate", FOLLOW_SPEC, "--set", "source.type=recorded", "--set", "source.path=" + episode], meta
+
+
 # (file name suffix, what it is, command builder); the first matching suffix wins.
 READERS = [
     (".bag", "ROS1 bag", bag_command),
+    (".episode.json", "episode", episode_json_command),
     (".sigmf-meta", "SigMF", sigmf_command),
     (".txt", "ETH/UCY", ethucy_command),
 ]
 HANDLED_ELSEWHERE = {
-    ".episode.json": "test_recorded_episode EpisodeTest.ReproducersAreInputErrors",
     ".pcd": "test_recorded_episode EpisodeTest.FuzzedPcdFilesAreReadByTheReaderNotPcl",
     ".md": "documentation",
 }
