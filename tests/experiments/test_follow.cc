@@ -10,6 +10,7 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,10 +42,11 @@ fs::path tempDir(const std::string& name) {
 
 std::string specFile(const std::string& name) { return std::string(LEASH_SOURCE_DIR) + "/experiments/specs/" + name; }
 
-/// Runs case `case_name`, variant `variant` of `spec` with `sets`, first seed, in this process.
-MetricValues runCase(const std::string& spec_path, const std::string& case_name, const std::string& variant,
-                     const std::vector<std::string>& sets, const fs::path& dir, std::vector<std::string>* warnings = nullptr) {
+/// The request of case `case_name`, variant `variant` of `spec` with `sets`, first seed; its kind in `kind`.
+RunRequest requestFor(const std::string& spec_path, const std::string& case_name, const std::string& variant,
+                      const std::vector<std::string>& sets, std::string* kind) {
   const Spec spec = loadSpec(spec_path, sets);
+  *kind = spec.kind;
   for (const ResolvedCase& c : resolveCases(spec)) {
     if (c.case_name != case_name || c.variant != variant) continue;
     RunRequest req;
@@ -54,12 +56,19 @@ MetricValues runCase(const std::string& spec_path, const std::string& case_name,
     req.seed = spec.seeds.start;
     req.body = c.body;
     req.origins = c.origins;
-    req.run_dir = dir.string();
-    req.warnings = warnings;
-    return KindRegistry::builtin().get(spec.kind, "test").run(req);
+    return req;
   }
-  ADD_FAILURE() << "no case " << case_name << "/" << variant;
-  return {};
+  throw std::invalid_argument("no case " + case_name + "/" + variant + " in " + spec_path);
+}
+
+/// Runs case `case_name`, variant `variant` of `spec` with `sets`, first seed, in this process.
+MetricValues runCase(const std::string& spec_path, const std::string& case_name, const std::string& variant,
+                     const std::vector<std::string>& sets, const fs::path& dir, std::vector<std::string>* warnings = nullptr) {
+  std::string kind;
+  RunRequest req = requestFor(spec_path, case_name, variant, sets, &kind);
+  req.run_dir = dir.string();
+  req.warnings = warnings;
+  return KindRegistry::builtin().get(kind, "test").run(req);
 }
 
 TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
@@ -90,20 +99,10 @@ TEST(FollowKind, ARecordedRunReplaysToTheSameEstimatesCommandsAndScores) {
                                       "scene.robot.yaw_deg=10"};
   const fs::path live = tempDir("live"), replay = tempDir("replay"), episodes = tempDir("episodes");
   const MetricValues a = runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only", sets, live);
-  {
-    const Spec spec = loadSpec(specFile("follow_beacon.yaml"), sets);
-    for (const ResolvedCase& c : resolveCases(spec)) {
-      if (c.case_name != "open_field" || c.variant != "beacon_only") continue;
-      RunRequest req;
-      req.experiment = spec.experiment;
-      req.case_name = c.case_name;
-      req.variant = c.variant;
-      req.seed = spec.seeds.start;
-      req.body = c.body;
-      req.origins = c.origins;
-      KindRegistry::builtin().get("follow", "test").record(req, episodes.string());
-    }
-  }
+  std::string kind;
+  KindRegistry::builtin()
+      .get("follow", "test")
+      .record(requestFor(specFile("follow_beacon.yaml"), "open_field", "beacon_only", sets, &kind), episodes.string());
   std::vector<std::string> replay_sets = sets;
   replay_sets.push_back("source.type=recorded");
   replay_sets.push_back("source.path=" + (episodes / "open_field").string());
