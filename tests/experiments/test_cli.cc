@@ -214,6 +214,20 @@ TEST(Cli, OverridesAndSeedsBeyondTheirRanges) {
                    "1e-300 (case free, variant paper)\n");
 }
 
+// AddressSanitizer's shadow memory and quarantine raise a process's peak memory (the alias bomb: 447 MB
+// under ASan against a 400 MB bound), so the memory bounds below scale by this in a sanitizer build.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr long kAsanMemoryFactor = 3;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr long kAsanMemoryFactor = 3;
+#else
+constexpr long kAsanMemoryFactor = 1;
+#endif
+#else
+constexpr long kAsanMemoryFactor = 1;
+#endif
+
 // The reproducers of ../shared/reproducers: a "billion laughs" of nested aliases is refused after
 // counting at most the node limit; a sweep of 10,000 distinct values validates in linear time and memory, and
 // the reproducer's own 20,000 values (0..39 repeated) name the same cases many times over.
@@ -222,7 +236,7 @@ TEST(Cli, SpecLimitsHoldForHostileAndLargeSpecs) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: " + fixture("spec_alias_bomb.yaml") +
                        ": more than 500000 YAML nodes with its aliases expanded, the limit for a spec\n");
-  EXPECT_LT(r.max_rss_kb, 400 * 1024);  // (before: 2.4 GB and more than 120 s)
+  EXPECT_LT(r.max_rss_kb, kAsanMemoryFactor * 400 * 1024);  // (before: 2.4 GB and more than 120 s)
   r = leash({"validate", fixture("spec_sweep_20000.yaml")});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: " + fixture("spec_sweep_20000.yaml") +
@@ -238,7 +252,7 @@ TEST(Cli, SpecLimitsHoldForHostileAndLargeSpecs) {
   r = leash({"validate", distinct});
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(r.out, distinct + ": valid (10000 cases x variants, 1 seeds from 1)\n");
-  EXPECT_LT(r.max_rss_kb, 1024 * 1024);
+  EXPECT_LT(r.max_rss_kb, kAsanMemoryFactor * 1024 * 1024);
 
   const fs::path big = tempDir("big.yaml");
   {
