@@ -63,40 +63,40 @@ copy_seeds() {
   echo "fuzz.sh: $1: $n seed files"
 }
 
-# Runs one target; its log, corpus and findings are under $work/<name>/.
+# Runs one target; its log, corpus and findings are under $work/<name>/, the fuzzer's exit status in
+# $work/<name>/exit_status. (The status is kept in a file, not taken from `wait PID`: bash forgets a
+# finished job's status when a later child reuses its PID, and the polling loop below forks about
+# three processes a second, so 10-minute runs wrapped the PID space and a clean run failed with
+# "wait: pid N is not a child of this shell".)
 run_target() {
-  local name=$1 dir="$work/$1"
+  local name=$1 dir="$work/$1" rc=0
   rm -rf "$dir"
   mkdir -p "$dir/findings"
   copy_seeds "${name#fuzz_}" "$dir/corpus"
   "$build/fuzz/$name" -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -max_len=65536 \
-    -close_fd_mask=3 -print_final_stats=1 -artifact_prefix="$dir/findings/" "$dir/corpus" > "$dir/log.txt" 2>&1
+    -close_fd_mask=3 -print_final_stats=1 -artifact_prefix="$dir/findings/" "$dir/corpus" > "$dir/log.txt" 2>&1 \
+    || rc=$?
+  echo "$rc" > "$dir/exit_status"
 }
 
-pids=()
 names=()
-status=0
-wait_one() {
-  local i=$1
-  if ! wait "${pids[$i]}"; then status=1; fi
-}
 for name in "${targets[@]}"; do
   while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 1; done
   echo "fuzz.sh: $name for ${seconds} s"
   run_target "$name" &
-  pids+=($!)
   names+=("$name")
 done
-for i in "${!pids[@]}"; do wait_one "$i"; done
+wait
 
 failed=0
 for name in "${names[@]}"; do
   dir="$work/$name"
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/log.txt" | tail -1)
   findings=$(find "$dir/findings" -maxdepth 1 -type f ! -name 'slow-unit-*' | sort)
-  if [ -n "$findings" ] || ! grep -q '^stat::number_of_executed_units' "$dir/log.txt"; then
+  rc=$(cat "$dir/exit_status" 2>/dev/null || echo "none")
+  if [ -n "$findings" ] || [ "$rc" != 0 ] || ! grep -q '^stat::number_of_executed_units' "$dir/log.txt"; then
     failed=1
-    echo "fuzz.sh: $name: FINDING after ${execs:-?} executions; log $dir/log.txt"
+    echo "fuzz.sh: $name: FINDING after ${execs:-?} executions (exit status $rc); log $dir/log.txt"
     tail -n 30 "$dir/log.txt" | sed 's/^/    /'
     for f in $findings; do
       echo "fuzz.sh: $name: input saved as $f; reproduce: $build/fuzz/$name $f"
@@ -106,7 +106,7 @@ for name in "${names[@]}"; do
     echo "fuzz.sh: $name: ${execs} executions in ${seconds} s, no finding"
   fi
 done
-if [ "$failed" -ne 0 ] || [ "$status" -ne 0 ]; then
+if [ "$failed" -ne 0 ]; then
   echo "fuzz.sh: findings (see above)" >&2
   exit 1
 fi
