@@ -155,21 +155,26 @@ void registerRuntimeMetrics(MetricRegistry& r) {
   r.add(std::move(m));
 }
 
+namespace {
+/// Registers one metric from its fields (the sim and follow families share this form).
+void addMetric(MetricRegistry& r, const char* name, const char* unit, const char* description, const char* family,
+               Better better, Aggregation aggregation, bool runtime, double tolerance, double abs_tolerance) {
+  MetricInfo m;
+  m.name = name;
+  m.unit = unit;
+  m.description = description;
+  m.family = family;
+  m.better = better;
+  m.aggregation = aggregation;
+  m.runtime = runtime;
+  m.gate_tolerance = tolerance;
+  m.gate_abs_tolerance = abs_tolerance;
+  r.add(std::move(m));
+}
+}  // namespace
+
 void registerSimMetrics(MetricRegistry& r) {
-  auto add = [&r](const char* name, const char* unit, const char* description, const char* family, Better better,
-                  Aggregation aggregation, bool runtime, double tolerance, double abs_tolerance) {
-    MetricInfo m;
-    m.name = name;
-    m.unit = unit;
-    m.description = description;
-    m.family = family;
-    m.better = better;
-    m.aggregation = aggregation;
-    m.runtime = runtime;
-    m.gate_tolerance = tolerance;
-    m.gate_abs_tolerance = abs_tolerance;
-    r.add(std::move(m));
-  };
+  auto add = [&r](auto&&... args) { addMetric(r, args...); };
   add("realtime_factor", "x",
       "simulated seconds per CPU second of the closed loop on one core: the whole simulator (physics, people, every "
       "sensor) and, in follow runs, the pipeline",
@@ -207,20 +212,7 @@ void registerSimMetrics(MetricRegistry& r) {
 }
 
 void registerFollowMetrics(MetricRegistry& r) {
-  auto add = [&r](const char* name, const char* unit, const char* description, const char* family, Better better,
-                  Aggregation aggregation, bool runtime, double tolerance, double abs_tolerance) {
-    MetricInfo m;
-    m.name = name;
-    m.unit = unit;
-    m.description = description;
-    m.family = family;
-    m.better = better;
-    m.aggregation = aggregation;
-    m.runtime = runtime;
-    m.gate_tolerance = tolerance;
-    m.gate_abs_tolerance = abs_tolerance;
-    r.add(std::move(m));
-  };
+  auto add = [&r](auto&&... args) { addMetric(r, args...); };
   add("follow_distance_error_mean_m", "m",
       "mean over the episode of | |robot - leader| - set distance | (true positions, horizontal)", "following",
       Better::kLower, Aggregation::kMean, false, 0.1, 0.05);
