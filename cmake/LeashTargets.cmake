@@ -13,8 +13,10 @@ function(leash_target_properties target)
     $<$<BOOL:${LEASH_WERROR}>:-Werror>)
   if(LEASH_SANITIZE)
     # Line tables only: sanitizer reports name file:line at a fraction of full debug info's build time.
+    # -O1 (after the build type's -O3, so it wins): ASan's recommended level, and it compiles faster;
+    # the sanitizer build is CI's longest step.
     target_compile_options(${target} PRIVATE
-      -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+      -O1 -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
       $<$<CXX_COMPILER_ID:Clang>:-gline-tables-only> $<$<CXX_COMPILER_ID:GNU>:-g1>)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()

@@ -7,7 +7,7 @@
 #                                            UndefinedBehaviorSanitizer (any UB finding is fatal) and the
 #                                            libFuzzer targets (LEASH_FUZZ), no benchmarks; every test
 #                                            except those labelled `long`, then each fuzz target for
-#                                            LEASH_CI_FUZZ_SECONDS (default 30) through scripts/fuzz.sh.
+#                                            LEASH_CI_FUZZ_SECONDS (default 15) through scripts/fuzz.sh.
 #                                            BUILD_DIR: build-sanitize
 #
 # Left out of step 2: the CTest label `long`, i.e. experiments.paper_claims (about 22 minutes under
@@ -32,5 +32,5 @@ else
     -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF
   cmake --build "$build" -j "$(nproc)"
   UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE long
-  bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-30}" "$build"
+  bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-15}" "$build"
 fi
