@@ -3,5 +3,6 @@
 leash_add_library(navigation
   SOURCES
     src/local_planner.cc
+    src/rmp.cc
     src/set_point.cc
   PUBLIC_DEPS leash::core leash::tracking)

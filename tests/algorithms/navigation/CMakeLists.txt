@@ -1,1 +1,1 @@
-leash_add_test(test_navigation SOURCES test_set_point.cc DEPS leash::navigation)
+leash_add_test(test_navigation SOURCES test_set_point.cc test_rmp.cc DEPS leash::navigation)
