@@ -1,8 +1,10 @@
-# leash_navigation: the follow set-point and the local planner interface (and, with the navigation issue,
-# the RMP algebra, policies and planner).
+# leash_navigation: the follow set-point, the local planner interface, and the paper's RMP planner (the RMP
+# algebra, its four policies, the obstacle and people sources it reads).
 leash_add_library(navigation
   SOURCES
+    src/footprint_contact.cc
     src/local_planner.cc
     src/rmp.cc
+    src/rmp_policies.cc
     src/set_point.cc
   PUBLIC_DEPS leash::core leash::tracking)

@@ -1,1 +1,3 @@
-leash_add_test(test_navigation SOURCES test_set_point.cc test_rmp.cc DEPS leash::navigation)
+leash_add_test(test_navigation
+  SOURCES test_set_point.cc test_rmp.cc test_footprint_contact.cc test_rmp_policies.cc
+  DEPS leash::navigation leash::sim)
