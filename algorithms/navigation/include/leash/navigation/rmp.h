@@ -55,6 +55,12 @@ class RmpSum {
   template <int M>
   void addPulledBack(const Rmp<M>& rmp, const Eigen::Matrix<double, M, N>& J_x_q,
                      const Eigen::Matrix<double, M, 1>& Jdot_qdot = Eigen::Matrix<double, M, 1>::Zero());
+  /// Adds everything `other` holds.
+  RmpSum& operator+=(const RmpSum& other) {
+    M_ += other.M_;
+    h_ += other.h_;
+    return *this;
+  }
   /// The combination: A = M, f = pinv(M) h.
   Rmp<N> resolve() const;
   /// Sum of the metrics so far.

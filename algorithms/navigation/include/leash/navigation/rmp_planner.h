@@ -1,0 +1,154 @@
+#pragma once
+/// @file rmp_planner.h
+/// The paper's local planner ("Local Navigation"; waverider adapted to a legged base): the four
+/// policies of rmp_policies.h combined by their metric-weighted average into one SE(2) acceleration,
+/// integrated over the control period and sent as a body-frame velocity command.
+///
+/// Configuration space q = (x, y, yaw) of the base in O. Each cycle (one plan() call, 50 Hz in the paper):
+/// 1. new person boxes from the PeopleSource enter the rolling buffer, which drops boxes older than
+///    people.buffer_s (and the oldest beyond people.max_boxes);
+/// 2. the ObstacleSource integrates the messages (with the buffer's boxes) and returns the cells around
+///    the base; cells that cannot come within their activation radius during the cycle are left out;
+/// 3. from the base's odometry pose and the initial velocity (the previous command, or the measured
+///    twist: initial_velocity), `substeps` sub-steps of control_period_s / substeps: the policies are
+///    evaluated at the propagated state and resolved, the acceleration is clamped to the base's
+///    acceleration limits (planar magnitude and yaw, when given), v += a dt (then clamped to the
+///    velocity limits in the propagated body frame), q += (v_old + v_new) / 2 dt (trapezoidal);
+/// 4. the final velocity, rotated into the body frame at the measured yaw and clamped to the limits
+///    (clampToLimits), is the command, and the next cycle's initial velocity.
+/// Without a valid goal the command is zero (the sources still integrate).
+///
+/// Where the obstacle policies act (the pull-back from R^3). Each obstacle's distance d, direction n
+/// and nearest points are those between the footprint box and the obstacle's box (footprint_contact.h),
+/// so d is the true surface-to-surface clearance of the rectangular base (0.93 x 0.53 m on ANYmal, far
+/// from a disc), not the distance from its centre. The policy is then pulled back (obstacle_pullback):
+/// - base (default): through the base position, x = (q_x, q_y, z), J = [[1, 0, 0], [0, 1, 0], [0, 0, 0]]
+///   constant (the reference's pull-back; the z row is 0 since the base's height is not controlled),
+///   with the base's velocity in the damping: obstacles push the base, they do not turn it;
+/// - footprint_point: through the footprint's nearest point p = (q_x, q_y) + R(yaw) b, b fixed in the
+///   body for the instant: J = [[1, 0, -(R b)_y], [0, 1, (R b)_x], [0, 0, 0]], curvature term
+///   Jdot qdot = -yawdot^2 (R b, 0), the point's velocity in the damping: obstacles also turn the base.
+///   At a door frame the corners' torques turn the base; the yaw attractor's pull vanishes at rest,
+///   so the base stays turned, wider than the opening, and stops (tests/algorithms/navigation:
+///   a 0.9 m door with the goal 0.1 m off its axis), which is why it is not the default.
+/// On overlap the policy acts on the centre, pushing the centres apart.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "leash/core/messages.h"
+#include "leash/core/params.h"
+#include "leash/navigation/local_planner.h"
+#include "leash/navigation/obstacle_source.h"
+#include "leash/navigation/rmp_policies.h"
+
+namespace leash::navigation {
+
+/// Through which map the obstacle policies are pulled back into SE(2) (see the file comment).
+enum class ObstaclePullback {
+  kBase,            ///< the base position (constant Jacobian)
+  kFootprintPoint,  ///< the footprint's point nearest to each obstacle (rigid-body Jacobian)
+};
+
+/// The spellings of ObstaclePullback in a spec.
+const params::Choices<ObstaclePullback>& obstaclePullbackChoices();
+
+/// Where each cycle's integration starts from.
+enum class InitialVelocity {
+  kCommand,   ///< the previous command (a velocity reference the base tracks with its lag)
+  kMeasured,  ///< the odometry's twist (waverider's choice on ANYmal)
+};
+
+/// The spellings of InitialVelocity in a spec.
+const params::Choices<InitialVelocity>& initialVelocityChoices();
+
+/// `planner: {type: rmp, rmp: {...}}`.
+struct RmpPlannerParams {
+  GoalPolicyParams goal;                         ///< goal attractor
+  YawPolicyParams yaw;                           ///< yaw attractor
+  StaticObstaclePolicyParams static_obstacles;   ///< map cells
+  PeoplePolicyParams people;                     ///< person boxes
+  double control_period_s = 0.02;                ///< integration horizon per cycle [s]
+  int substeps = 4;                              ///< trapezoidal sub-steps per cycle
+  InitialVelocity initial_velocity = InitialVelocity::kCommand;  ///< start of each integration
+  ObstaclePullback obstacle_pullback = ObstaclePullback::kBase;  ///< how obstacles act on the base
+
+  template <class V>
+  void visit(V& v) {
+    v.field("goal", goal, "the goal attractor in R^2 (towards the follow set point)");
+    v.field("yaw", yaw, "the yaw attractor in SO(2)");
+    v.field("static_obstacles", static_obstacles, "the static obstacle policy on the map's cells");
+    v.field("people", people, "the dynamic obstacle policy on people's 3D boxes, and their rolling buffer");
+    v.field("control_period_s", control_period_s,
+            "time integrated per cycle [s]: the planner's period (0.02 s at the paper's 50 Hz)",
+            params::inHalfOpenRange(0, 1));
+    v.field("substeps", substeps, "trapezoidal integration sub-steps per cycle (4: 5 ms each at 50 Hz)",
+            params::inRange(1, 1000));
+    v.choice("initial_velocity", initial_velocity, initialVelocityChoices(),
+             "where each cycle's integration starts: command = the previous command (a reference the base tracks "
+             "with its lag), measured = the odometry's twist (waverider on ANYmal; with a lagging base it slows "
+             "every acceleration, braking included)");
+    v.choice("obstacle_pullback", obstacle_pullback, obstaclePullbackChoices(),
+             "how the obstacle policies, at the footprint's clearance, act on the base: base = they push its position "
+             "(the reference's constant Jacobian), footprint_point = they act on the footprint's nearest point, so "
+             "they also turn the base (a base turned at a door frame can stall there)");
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// What one cycle used and produced (for figures and statistics). Accelerations are of the SE(2)
+/// configuration (x, y [m/s^2], yaw [rad/s^2], in O), each policy group resolved on its own, at the
+/// cycle's first sub-step; zero for a group without a say.
+struct RmpCycle {
+  bool planned = false;              ///< a valid goal existed and the policies ran
+  int static_cells = 0;              ///< cells the source returned
+  int static_cells_active = 0;       ///< of those, the ones within reach of their activation radius
+  int people_boxes = 0;              ///< boxes in the buffer
+  Eigen::Vector3d a_goal = Eigen::Vector3d::Zero();    ///< goal attractor
+  Eigen::Vector3d a_yaw = Eigen::Vector3d::Zero();     ///< yaw attractor
+  Eigen::Vector3d a_static = Eigen::Vector3d::Zero();  ///< static obstacles combined
+  Eigen::Vector3d a_people = Eigen::Vector3d::Zero();  ///< people combined
+  Eigen::Vector3d a_total = Eigen::Vector3d::Zero();   ///< all four, before the acceleration limits
+};
+
+/// The RMP planner. One per run; stateful (the command reference and the people buffer).
+class RmpPlanner final : public LocalPlanner {
+ public:
+  /// `suite` gives the footprint and the base's limits. Throws ParamError for invalid params and
+  /// std::invalid_argument "RmpPlanner: ..." for a missing source.
+  RmpPlanner(const RmpPlannerParams& params, const SensorSuite& suite, std::unique_ptr<ObstacleSource> obstacles,
+             std::unique_ptr<PeopleSource> people);
+  ~RmpPlanner() override;
+  VelocityCommand plan(const PlannerInput& input) override;
+  /// The last cycle's record.
+  const RmpCycle& lastCycle() const { return cycle_; }
+  /// The cells the last cycle received from the obstacle source.
+  const std::vector<Obstacle>& lastCells() const { return cells_; }
+  /// The person boxes the last cycle used.
+  const std::vector<PersonBox>& peopleBuffer() const { return people_buffer_; }
+
+ private:
+  struct ActiveCell;
+  /// The combined SE(2) acceleration at state (q, qdot); fills the group accelerations of cycle_ if
+  /// `record`.
+  Eigen::Vector3d acceleration(const Eigen::Vector3d& q, const Eigen::Vector3d& qdot, const FollowGoal& goal,
+                               bool record);
+  /// Clamps the planar velocity of qdot (in O) to the velocity limits in the body frame at `yaw`.
+  Eigen::Vector3d clampVelocity(const Eigen::Vector3d& qdot, double yaw) const;
+
+  RmpPlannerParams p_;
+  FootprintInfo footprint_;
+  BaseLimits limits_;
+  std::unique_ptr<ObstacleSource> obstacles_;
+  std::unique_ptr<PeopleSource> people_;
+  std::vector<PersonBox> people_buffer_, fresh_;
+  std::vector<Obstacle> cells_;
+  std::vector<ActiveCell> active_;
+  ObstacleTuning people_tuning_;
+  Eigen::Vector3d reference_ = Eigen::Vector3d::Zero();  // the last command's (vx, vy) in O and yaw rate
+  RmpCycle cycle_;
+};
+
+}  // namespace leash::navigation

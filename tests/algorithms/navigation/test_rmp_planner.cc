@@ -1,0 +1,497 @@
+// The RMP planner (navigation/rmp_planner.h) in closed loop with the simulated base (sim::RobotBase:
+// lag and acceleration limits) among synthetic obstacles: map cells from boxes voxelised at 0.1 m,
+// people as the boxes of the world's bodies, clearances from FCL (sim::CollisionWorld).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <set>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "leash/core/angles.h"
+#include "leash/core/error.h"
+#include "leash/navigation/rmp_planner.h"
+#include "leash/sim/collision.h"
+#include "leash/sim/robot.h"
+#include "leash/sim/world.h"
+
+namespace leash::navigation {
+namespace {
+
+constexpr double kStepS = 0.005;  // physics
+constexpr int kStepsPerPlan = 4;  // planner at 50 Hz
+
+/// Static boxes (axis-aligned, standing on the ground) and the map cells a 0.1 m map would return
+/// for them: every cell the box touches, from 0.1 m above the ground up.
+struct Scene {
+  sim::SceneGeometryParams geometry;
+  std::vector<Obstacle> cells;
+
+  void addBox(double x0, double x1, double y0, double y1, double height) {
+    const int id = static_cast<int>(geometry.boxes.size()) + 1;
+    geometry.boxes.push_back(sim::BoxParams::standing(id, sim::SemanticClass::kObstacle, 0.5 * (x0 + x1),
+                                                      0.5 * (y0 + y1), x1 - x0, y1 - y0, height));
+    const double s = 0.1;
+    for (int ix = static_cast<int>(std::floor(x0 / s + 1e-9)); ix < static_cast<int>(std::ceil(x1 / s - 1e-9)); ++ix)
+      for (int iy = static_cast<int>(std::floor(y0 / s + 1e-9)); iy < static_cast<int>(std::ceil(y1 / s - 1e-9)); ++iy)
+        for (int iz = 1; iz < static_cast<int>(std::ceil(height / s - 1e-9)); ++iz)
+          cells.push_back({Eigen::Vector3d((ix + 0.5) * s, (iy + 0.5) * s, (iz + 0.5) * s), s});
+  }
+};
+
+/// The multi-resolution query of issue 10 on a scene's 0.1 m cells (a test double of the map's): a
+/// node of tree height h (edge 0.1 * 2^h, aligned to its grid) with an occupied cell inside is one
+/// obstacle when its centre is farther than R(h) from the query point, else its children are looked at.
+class MultiResolutionCells final : public ObstacleSource {
+ public:
+  explicit MultiResolutionCells(const std::vector<Obstacle>& fine, int top_height = 6) : top_(top_height) {
+    levels_.resize(static_cast<std::size_t>(top_ + 1));
+    for (const Obstacle& c : fine) {
+      const Key k{static_cast<long>(std::floor(c.center.x() / 0.1)), static_cast<long>(std::floor(c.center.y() / 0.1)),
+                  static_cast<long>(std::floor(c.center.z() / 0.1))};
+      for (int h = 0; h <= top_; ++h) levels_[static_cast<std::size_t>(h)].insert({k.x >> h, k.y >> h, k.z >> h});
+    }
+  }
+  void integrate(const PlannerInput&, const std::vector<PersonBox>&) override {}
+  void cellsAround(const Eigen::Vector3d& p, std::vector<Obstacle>& cells) override {
+    cells.clear();
+    for (const Key& k : levels_[static_cast<std::size_t>(top_)]) visit(k, top_, p, cells);
+  }
+
+ private:
+  struct Key {
+    long x, y, z;
+    bool operator<(const Key& o) const { return std::tie(x, y, z) < std::tie(o.x, o.y, o.z); }
+  };
+  void visit(const Key& k, int h, const Eigen::Vector3d& p, std::vector<Obstacle>& cells) const {
+    const double size = 0.1 * std::ldexp(1.0, h);
+    const Eigen::Vector3d centre((static_cast<double>(k.x) + 0.5) * size, (static_cast<double>(k.y) + 0.5) * size,
+                                 (static_cast<double>(k.z) + 0.5) * size);
+    if (h == 0 || (centre - p).norm() > multiResolutionRange(h)) {
+      cells.push_back({centre, size});
+      return;
+    }
+    for (int i = 0; i < 8; ++i) {
+      const Key child{2 * k.x + (i & 1), 2 * k.y + ((i >> 1) & 1), 2 * k.z + ((i >> 2) & 1)};
+      if (levels_[static_cast<std::size_t>(h - 1)].count(child)) visit(child, h - 1, p, cells);
+    }
+  }
+  int top_;
+  std::vector<std::set<Key>> levels_;
+};
+
+/// A person walking at constant velocity from `start` after `t_start_s` (standing before).
+struct Walker {
+  Eigen::Vector2d start;
+  Eigen::Vector2d velocity;
+  double t_start_s = 0.0;
+  Eigen::Vector2d at(double t_s) const { return start + std::max(0.0, t_s - t_start_s) * velocity; }
+};
+
+/// A perfect detector: the box of every body of the world at each call.
+class WorldPeople final : public PeopleSource {
+ public:
+  explicit WorldPeople(const sim::World* world) : world_(world) {}
+  void boxes(const PlannerInput& input, std::vector<PersonBox>& out) override {
+    for (const sim::Body& b : world_->bodies())
+      out.push_back({Eigen::Vector3d(b.p_W.x(), b.p_W.y(), 0.5 * b.height_m),
+                     Eigen::Vector3d(b.radius_m, b.radius_m, 0.5 * b.height_m), input.t_ns});
+  }
+
+ private:
+  const sim::World* world_;
+};
+
+sim::RobotParams robotParams() {
+  sim::RobotParams p;
+  p.odometry.scale_error_std = 0;
+  p.odometry.yaw_drift_std_radps = 0;
+  p.odometry.position_noise_std_m_per_sqrt_m = 0;
+  p.odometry.yaw_noise_std_rad_per_sqrt_rad = 0;
+  return p;
+}
+
+SensorSuite suiteOf(const sim::RobotParams& r) {
+  SensorSuite s;
+  s.footprint = {r.length_m, r.width_m, r.height_m};
+  s.limits = {r.max_vx_mps, r.max_vy_mps, r.max_yaw_rate_radps, r.max_accel_mps2, r.max_yaw_accel_radps2};
+  return s;
+}
+
+struct Outcome {
+  double min_static_m = std::numeric_limits<double>::infinity();
+  double min_people_m = std::numeric_limits<double>::infinity();
+  bool collided = false;
+  bool within_limits = true;
+  Pose2 final;
+  double final_speed_mps = 0.0;
+  double max_x_m = -1e9;
+  double min_progress_speed_mps = 1e9;  // slowest forward speed after 2 s, farther than 1 m from the goal
+  double cells_sum = 0.0;                // cells the source returned, summed over the cycles
+  long plans = 0;                        // planner cycles
+};
+
+/// Which cells the planner gets: all of the scene's 0.1 m cells (the flat variant), or the
+/// multi-resolution query's.
+enum class Cells { kFlat, kMultiResolution };
+
+/// Drives the base from the origin towards `goal` for duration_s among `scene` and `walkers`.
+Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
+              Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true) {
+  sim::World world(scene.geometry);
+  for (std::size_t i = 0; i < walkers.size(); ++i) {
+    const Eigen::Vector2d p = walkers[i].at(0);
+    world.addBody(sim::Body::standing(static_cast<int>(i) + 1, p.x(), p.y(), sim::BodyShape::kCylinder, 0.25, 1.75));
+  }
+  const sim::RobotParams rp = robotParams();
+  sim::RobotBase robot(rp, 1);
+  sim::CollisionWorld collision(world, robot.footprint());
+  const SensorSuite suite = suiteOf(rp);
+  std::unique_ptr<PeopleSource> people;
+  if (see_people) people = std::make_unique<WorldPeople>(&world);
+  else people = std::make_unique<NoPeopleSource>();
+  std::unique_ptr<ObstacleSource> cells;
+  if (which == Cells::kMultiResolution) cells = std::make_unique<MultiResolutionCells>(scene.cells);
+  else cells = std::make_unique<FixedObstacleSource>(scene.cells);
+  RmpPlanner planner(params, suite, std::move(cells), std::move(people));
+
+  FollowGoal g;
+  g.valid = true;
+  g.p_OG = goal;
+  const tracking::LeaderEstimate leader;
+  const SensorFrame frame;
+  Outcome out;
+  VelocityCommand cmd;
+  const auto steps = static_cast<long>(std::llround(duration_s / kStepS));
+  for (long k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * kStepS;
+    if (k % kStepsPerPlan == 0) {
+      const Odometry odo = robot.odometry(secondsToNs(t));
+      cmd = planner.plan({secondsToNs(t), odo.X_OR, {odo.vx_mps, odo.vy_mps, odo.yaw_rate_radps}, g, leader, frame});
+      out.cells_sum += planner.lastCycle().static_cells;
+      ++out.plans;
+      out.within_limits &= std::abs(cmd.vx_mps) <= suite.limits.max_vx_mps &&
+                           std::abs(cmd.vy_mps) <= suite.limits.max_vy_mps &&
+                           std::abs(cmd.yaw_rate_radps) <= suite.limits.max_yaw_rate_radps;
+    }
+    robot.step(cmd, kStepS);
+    for (std::size_t i = 0; i < walkers.size(); ++i)
+      world.setBodyPosition(static_cast<int>(i), walkers[i].at(t + kStepS));
+    const sim::Clearance c = collision.query(robot.X_WR());
+    out.min_static_m = std::min(out.min_static_m, c.static_m);
+    out.min_people_m = std::min(out.min_people_m, c.people_m);
+    out.collided |= c.collision_static || c.collision_people;
+    out.max_x_m = std::max(out.max_x_m, robot.X_WR().x);
+    if (t > 2.0 && (goal - Eigen::Vector2d(robot.X_WR().x, robot.X_WR().y)).norm() > 1.0)
+      out.min_progress_speed_mps = std::min(out.min_progress_speed_mps, robot.velocity().vx_mps);
+  }
+  out.final = robot.X_WR();
+  out.final_speed_mps = std::hypot(robot.velocity().vx_mps, robot.velocity().vy_mps);
+  return out;
+}
+
+double distanceTo(const Pose2& X, const Eigen::Vector2d& p) { return std::hypot(X.x - p.x(), X.y - p.y()); }
+
+Scene door() {
+  Scene s;  // a 0.9 m opening (the door scene's) in a 2 m high wall at x = 2.5 m
+  s.addBox(2.5, 2.6, -3.0, -0.45, 2.0);
+  s.addBox(2.5, 2.6, 0.45, 3.0, 2.0);
+  return s;
+}
+
+class ClosedLoop : public ::testing::TestWithParam<Cells> {};
+
+TEST_P(ClosedLoop, ReachesAGoalInFreeSpaceWithinTheLimits) {
+  const Outcome o = drive(Scene{}, {}, {5.0, 1.0}, 15.0, GetParam());
+  EXPECT_LT(distanceTo(o.final, {5.0, 1.0}), 0.1);
+  EXPECT_LT(o.final_speed_mps, 0.05);
+  EXPECT_TRUE(o.within_limits);
+  EXPECT_FALSE(o.collided);
+  EXPECT_NEAR(o.min_progress_speed_mps, 25.0 / 35.0, 0.1);  // alpha / beta once under way
+}
+
+TEST_P(ClosedLoop, StopsShortOfAWall) {
+  Scene s;  // 4 m wide, 1 m high, across the way to the goal
+  s.addBox(2.5, 2.6, -2.0, 2.0, 1.0);
+  const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
+  EXPECT_FALSE(o.collided);
+  EXPECT_GT(o.min_static_m, 0.3);
+  EXPECT_LT(o.min_static_m, 0.6);  // it went up to the wall
+  EXPECT_LT(o.final_speed_mps, 0.01);
+  EXPECT_TRUE(o.within_limits);
+}
+
+TEST_P(ClosedLoop, PassesThroughADoorway) {
+  for (const double goal_y : {0.0, 0.25}) {
+    SCOPED_TRACE(goal_y);
+    const Outcome o = drive(door(), {}, {5.0, goal_y}, 20.0, GetParam());
+    EXPECT_FALSE(o.collided);
+    EXPECT_GT(o.min_static_m, 0.1);
+    EXPECT_LT(distanceTo(o.final, {5.0, goal_y}), 0.25);
+  }
+}
+
+TEST_P(ClosedLoop, AvoidsAThinLegJustOffTheWay) {
+  Scene s;  // a 2.5 cm chair leg, 0.45 m high, 0.1 m beside the straight line
+  s.addBox(2.4875, 2.5125, 0.0875, 0.1125, 0.45);
+  const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
+  EXPECT_FALSE(o.collided);
+  EXPECT_GT(o.min_static_m, 0.02);
+  EXPECT_LT(distanceTo(o.final, {5.0, 0.0}), 0.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(RmpPlanner, ClosedLoop, ::testing::Values(Cells::kFlat, Cells::kMultiResolution),
+                         [](const ::testing::TestParamInfo<Cells>& p) { return p.param == Cells::kFlat ? "Flat" : "MultiResolution"; });
+
+TEST(RmpPlanner, TheMultiResolutionQueryReturnsFarFewerCells) {
+  const Outcome flat = drive(door(), {}, {5.0, 0.0}, 20.0, Cells::kFlat);
+  const Outcome multi = drive(door(), {}, {5.0, 0.0}, 20.0, Cells::kMultiResolution);
+  EXPECT_LT(multi.cells_sum, 0.25 * flat.cells_sum);
+}
+
+TEST(RmpPlanner, YieldsToAPersonCrossingAhead) {
+  // A person walks across the straight line at x = 3 m at 1 m/s, reaching it 3.5-4.1 s after the
+  // start: the base going straight would meet them.
+  for (const double t_start : {0.5, 0.8, 1.1}) {
+    SCOPED_TRACE(t_start);
+    const std::vector<Walker> crosser{{{3.0, -3.0}, {0.0, 1.0}, t_start}};
+    const Outcome blind = drive(Scene{}, crosser, {6.0, 0.0}, 15.0, Cells::kFlat, {}, false);
+    const Outcome o = drive(Scene{}, crosser, {6.0, 0.0}, 15.0);
+    EXPECT_TRUE(blind.collided);
+    EXPECT_FALSE(o.collided);
+    EXPECT_GT(o.min_people_m, 0.15);
+    EXPECT_LT(o.min_progress_speed_mps, 0.5 * blind.min_progress_speed_mps);  // it slowed down to let them pass
+    EXPECT_LT(distanceTo(o.final, {6.0, 0.0}), 0.2);
+  }
+}
+
+TEST(RmpPlanner, FootprintPointPullbackTurnsTheBaseAndStallsAtADoorFrame) {
+  RmpPlannerParams p;
+  p.obstacle_pullback = ObstaclePullback::kFootprintPoint;
+  const Outcome o = drive(door(), {}, {5.0, 0.1}, 20.0, Cells::kFlat, p);
+  EXPECT_FALSE(o.collided);
+  EXPECT_LT(o.max_x_m, 2.5);  // never through the door
+  EXPECT_GT(std::abs(o.final.yaw), 0.6);  // turned across the opening
+  const Outcome base = drive(door(), {}, {5.0, 0.1}, 20.0, Cells::kFlat);
+  EXPECT_LT(distanceTo(base.final, {5.0, 0.1}), 0.25);
+}
+
+/// Counts the calls and hands out scripted boxes.
+class ScriptedPeople final : public PeopleSource {
+ public:
+  std::vector<std::vector<PersonBox>> script;  // boxes of call k
+  int calls = 0;
+  void boxes(const PlannerInput&, std::vector<PersonBox>& out) override {
+    if (static_cast<std::size_t>(calls) < script.size())
+      out.insert(out.end(), script[static_cast<std::size_t>(calls)].begin(), script[static_cast<std::size_t>(calls)].end());
+    ++calls;
+  }
+};
+
+/// Counts integrate calls and remembers the people it was given.
+class CountingCells final : public ObstacleSource {
+ public:
+  explicit CountingCells(std::vector<Obstacle> cells) : cells_(std::move(cells)) {}
+  int* integrations = nullptr;
+  std::size_t* people_seen = nullptr;
+  void integrate(const PlannerInput&, const std::vector<PersonBox>& people) override {
+    ++*integrations;
+    *people_seen = people.size();
+  }
+  void cellsAround(const Eigen::Vector3d&, std::vector<Obstacle>& out) override { out = cells_; }
+
+ private:
+  std::vector<Obstacle> cells_;
+};
+
+SensorSuite anymalSuite() { return suiteOf(robotParams()); }
+
+VelocityCommand planAt(RmpPlanner& planner, double t_s, const Pose2& X_OR, const FollowGoal& goal,
+                       const VelocityCommand& v_R = {}) {
+  const tracking::LeaderEstimate leader;
+  const SensorFrame frame;
+  return planner.plan({secondsToNs(t_s), X_OR, v_R, goal, leader, frame});
+}
+
+FollowGoal goalAt(double x, double y) {
+  FollowGoal g;
+  g.valid = true;
+  g.p_OG = {x, y};
+  return g;
+}
+
+TEST(RmpPlanner, WithoutAGoalItStandsAndTheSourcesStillRun) {
+  int integrations = 0;
+  std::size_t people_seen = 0;
+  auto cells = std::make_unique<CountingCells>(std::vector<Obstacle>{});
+  cells->integrations = &integrations;
+  cells->people_seen = &people_seen;
+  auto people = std::make_unique<ScriptedPeople>();
+  people->script = {{{Eigen::Vector3d(3, 0, 0.9), Eigen::Vector3d(0.25, 0.25, 0.9), 0}}};
+  RmpPlanner planner(RmpPlannerParams{}, anymalSuite(), std::move(cells), std::move(people));
+  for (int k = 0; k < 20; ++k) planAt(planner, 0.02 * k, Pose2{}, goalAt(5, 0));
+  const VelocityCommand moving = planAt(planner, 0.4, Pose2{}, goalAt(5, 0));
+  EXPECT_GT(moving.vx_mps, 0.3);
+  const VelocityCommand none = planAt(planner, 0.42, Pose2{}, FollowGoal{});
+  EXPECT_EQ(none.vx_mps, 0.0);
+  EXPECT_EQ(none.vy_mps, 0.0);
+  EXPECT_EQ(none.yaw_rate_radps, 0.0);
+  EXPECT_FALSE(planner.lastCycle().planned);
+  EXPECT_EQ(integrations, 22);
+  EXPECT_EQ(people_seen, 1u);
+  // The next goal starts from rest, not from the old command: at most max_accel * period.
+  const VelocityCommand again = planAt(planner, 0.44, Pose2{}, goalAt(5, 0));
+  EXPECT_LE(std::hypot(again.vx_mps, again.vy_mps), 1.0 * 0.02 + 1e-12);
+}
+
+TEST(RmpPlanner, TheCommandChangesWithinTheAccelerationLimits) {
+  RmpPlanner planner(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                     std::make_unique<NoPeopleSource>());
+  VelocityCommand prev;
+  for (int k = 0; k < 50; ++k) {
+    const VelocityCommand c = planAt(planner, 0.02 * k, Pose2{}, goalAt(0, 5));  // to the left: turn and go
+    EXPECT_LE(std::hypot(c.vx_mps - prev.vx_mps, c.vy_mps - prev.vy_mps), 1.0 * 0.02 + 1e-9);
+    EXPECT_LE(std::abs(c.yaw_rate_radps - prev.yaw_rate_radps), 2.0 * 0.02 + 1e-9);
+    EXPECT_LE(std::abs(c.vy_mps), 0.5);
+    prev = c;
+  }
+  EXPECT_NEAR(prev.vy_mps, 0.5, 1e-12);  // sideways at the limit (the base stands still, so it does not turn)
+}
+
+TEST(RmpPlanner, MeasuredInitialVelocityStartsFromTheOdometry) {
+  RmpPlannerParams p;
+  p.initial_velocity = InitialVelocity::kMeasured;
+  RmpPlanner measured(p, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                      std::make_unique<NoPeopleSource>());
+  RmpPlanner command(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                     std::make_unique<NoPeopleSource>());
+  const VelocityCommand v{0.6, 0.0, 0.0};
+  EXPECT_NEAR(planAt(measured, 0, Pose2{}, goalAt(5, 0), v).vx_mps, 0.6, 0.02 + 1e-12);
+  EXPECT_LE(planAt(command, 0, Pose2{}, goalAt(5, 0), v).vx_mps, 0.02 + 1e-12);
+}
+
+TEST(RmpPlanner, PeopleBufferForgetsOldBoxesAndReplacesOverlappedOnes) {
+  RmpPlannerParams p;
+  p.people.buffer_s = 0.1;
+  p.people.max_boxes = 3;
+  auto people = std::make_unique<ScriptedPeople>();
+  const Eigen::Vector3d half(0.25, 0.25, 0.9);
+  auto box = [&](double x, double y, double t) { return PersonBox{Eigen::Vector3d(x, y, 0.9), half, secondsToNs(t)}; };
+  people->script = {{box(3, 0, 0.0), box(3, 2, 0.0)},  // two people
+                    {box(3.1, 0, 0.02)},                // the first one again, moved: replaces its old box
+                    {},
+                    {box(6, 0, 0.06), box(7, 0, 0.06), box(8, 0, 0.06)}};
+  RmpPlanner planner(p, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                     std::move(people));
+  planAt(planner, 0.0, Pose2{}, goalAt(5, 0));
+  EXPECT_EQ(planner.peopleBuffer().size(), 2u);
+  planAt(planner, 0.02, Pose2{}, goalAt(5, 0));
+  ASSERT_EQ(planner.peopleBuffer().size(), 2u);
+  EXPECT_EQ(planner.peopleBuffer()[0].center.y(), 2.0);
+  EXPECT_EQ(planner.peopleBuffer()[1].center.x(), 3.1);
+  planAt(planner, 0.11, Pose2{}, goalAt(5, 0));  // the boxes of t = 0 are older than 0.1 s
+  ASSERT_EQ(planner.peopleBuffer().size(), 1u);
+  EXPECT_EQ(planner.peopleBuffer()[0].center.x(), 3.1);
+  planAt(planner, 0.12, Pose2{}, goalAt(5, 0));  // four boxes, three kept: the newest
+  ASSERT_EQ(planner.peopleBuffer().size(), 3u);
+  for (const PersonBox& b : planner.peopleBuffer()) EXPECT_EQ(b.t_ns, secondsToNs(0.06));
+  EXPECT_EQ(planner.lastCycle().people_boxes, 3);
+}
+
+TEST(RmpPlanner, OnlyTheFootprintPointPullbackTurnsTheBase) {
+  const std::vector<Obstacle> beside_nose{{Eigen::Vector3d(0.45, 0.45, 0.35), 0.1}};
+  for (const ObstaclePullback mode : {ObstaclePullback::kBase, ObstaclePullback::kFootprintPoint}) {
+    RmpPlannerParams p;
+    p.obstacle_pullback = mode;
+    RmpPlanner planner(p, anymalSuite(), std::make_unique<FixedObstacleSource>(beside_nose),
+                       std::make_unique<NoPeopleSource>());
+    planAt(planner, 0, Pose2{}, goalAt(5, 0));
+    const RmpCycle& c = planner.lastCycle();
+    EXPECT_LT(c.a_static.y(), -1.0);  // pushed away, to the right
+    if (mode == ObstaclePullback::kBase) EXPECT_EQ(c.a_static.z(), 0.0);
+    else EXPECT_LT(c.a_static.z(), -1.0);  // the nose is pushed right: turn clockwise
+    EXPECT_EQ(c.static_cells, 1);
+    EXPECT_EQ(c.static_cells_active, 1);
+  }
+}
+
+TEST(RmpPlanner, CellsOutOfReachAreLeftOutWithoutChangingTheCommand) {
+  Scene s;
+  s.addBox(1.5, 1.6, -1.0, 1.0, 1.0);
+  std::vector<Obstacle> with_far = s.cells;
+  for (int i = 0; i < 50; ++i) with_far.push_back({Eigen::Vector3d(-4.0 - 0.1 * i, 3.0, 0.5), 0.1});
+  RmpPlanner near_only(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(s.cells),
+                       std::make_unique<NoPeopleSource>());
+  RmpPlanner all(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(with_far),
+                 std::make_unique<NoPeopleSource>());
+  for (int k = 0; k < 30; ++k) {
+    const Pose2 X{0.02 * k, 0.0, 0.0};
+    const VelocityCommand a = planAt(near_only, 0.02 * k, X, goalAt(5, 0));
+    const VelocityCommand b = planAt(all, 0.02 * k, X, goalAt(5, 0));
+    EXPECT_EQ(a.vx_mps, b.vx_mps);
+    EXPECT_EQ(a.vy_mps, b.vy_mps);
+    EXPECT_EQ(a.yaw_rate_radps, b.yaw_rate_radps);
+  }
+  EXPECT_EQ(all.lastCycle().static_cells, static_cast<int>(with_far.size()));
+  EXPECT_EQ(all.lastCycle().static_cells_active, near_only.lastCycle().static_cells_active);
+  EXPECT_GT(all.lastCycle().static_cells_active, 0);
+}
+
+TEST(RmpPlannerParams, DefaultsAreTheReferencesAndBadValuesNameTheField) {
+  RmpPlannerParams p;
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_EQ(p.goal.alpha, 25.0);
+  EXPECT_EQ(p.yaw.beta, 20.0);
+  EXPECT_EQ(p.people.r, 160.0);
+  EXPECT_EQ(p.substeps, 4);
+  EXPECT_EQ(p.control_period_s, 0.02);
+  auto message = [](const RmpPlannerParams& bad) {
+    try {
+      bad.validate();
+    } catch (const ParamError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  RmpPlannerParams bad = p;
+  bad.goal.c = 0.0;
+  EXPECT_EQ(message(bad), "goal.c: expected a number in (0, 100], got 0");
+  bad = p;
+  bad.people.max_boxes = 0;
+  EXPECT_EQ(message(bad), "people.max_boxes: expected an integer in [1, 100000], got 0");
+  bad = p;
+  bad.substeps = 0;
+  EXPECT_EQ(message(bad), "substeps: expected an integer in [1, 1000], got 0");
+  bad = p;
+  bad.static_obstacles.finest_cell_m = 0.001;
+  EXPECT_EQ(message(bad), "static_obstacles.finest_cell_m: expected a number in [0.005, 10], got 0.001");
+  bad = p;
+  bad.control_period_s = std::nan("");
+  EXPECT_EQ(message(bad), "control_period_s: expected a number in (0, 1], got nan");
+}
+
+TEST(RmpPlanner, NeedsBothSources) {
+  auto message = [](std::unique_ptr<ObstacleSource> o, std::unique_ptr<PeopleSource> p) {
+    try {
+      RmpPlanner planner(RmpPlannerParams{}, SensorSuite{}, std::move(o), std::move(p));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(nullptr, std::make_unique<NoPeopleSource>()), "RmpPlanner: no obstacle source");
+  EXPECT_EQ(message(std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}), nullptr),
+            "RmpPlanner: no people source");
+  try {
+    FixedObstacleSource bad({{Eigen::Vector3d::Zero(), 0.0}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "FixedObstacleSource: cell 0 needs a finite centre and a size > 0, got size 0");
+  }
+}
+
+}  // namespace
+}  // namespace leash::navigation
