@@ -88,6 +88,10 @@ metrics::FollowScoring scoringOf(const FollowExperimentParams& p, const navigati
   s.out_of_range_m = p.scoring.out_of_range_m;
   s.success_radius_m = p.scoring.success_radius_m;
   s.aoa_gate_deg = p.scoring.aoa_gate_deg;
+  s.intimate_distance_m = p.scoring.intimate_distance_m;
+  s.stuck_speed_mps = p.scoring.stuck_speed_mps;
+  s.stuck_distance_m = p.scoring.stuck_distance_m;
+  s.jerk_period_s = p.scoring.jerk_period_s;
   return s;
 }
 

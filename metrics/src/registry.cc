@@ -193,8 +193,8 @@ void registerSimMetrics(MetricRegistry& r) {
   add("min_clearance_people_m", "m",
       "smallest surface-to-surface distance between the footprint and any person over the episode", "navigation",
       Better::kHigher, Aggregation::kMin, false, 0.1, 0.02);
-  add("sim_path_length_m", "m", "length of the robot's true path", "sim", Better::kNone, Aggregation::kMean, false, 0,
-      0);
+  add("path_length_m", "m", "length of the robot's true path (horizontal, base centre); shorter is better at equal success",
+      "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 0.2);
   add("sim_people_max", "count", "largest number of people present at once", "sim", Better::kNone, Aggregation::kMax,
       false, 0, 0);
   add("sim_leader_distance_mean_m", "m", "mean horizontal distance from the robot to the leader", "sim",
@@ -228,6 +228,18 @@ void registerFollowMetrics(MetricRegistry& r) {
       "1 if the robot touched nothing and ended within the success radius (3 m) of the true set point, else 0; "
       "the mean over seeds is the success rate",
       "following", Better::kHigher, Aggregation::kMean, false, 0, 0.05);
+  add("stuck_time_s", "s",
+      "time the robot moved slower than the stuck speed (0.05 m/s) while the true set point was farther than the stuck "
+      "distance (0.5 m)",
+      "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 0.5);
+  add("intimate_time_s", "s",
+      "time a bystander (a person other than the leader) was within the intimate distance (0.45 m) of the robot "
+      "footprint, surface to surface",
+      "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 0.2);
+  add("jerk_rms", "m/s^3",
+      "root mean square of the robot's planar jerk, from its true velocity sampled every jerk period (0.1 s) "
+      "(second difference)",
+      "navigation", Better::kLower, Aggregation::kMean, false, 0.15, 0.05);
   add("aoa_in_gate_rate", kFractionUnit,
       "share of the AoA cycles the pipeline used whose bearing lies within the fusion gate (20 deg) of the beacon's "
       "true bearing in the array frame",

@@ -96,7 +96,7 @@ std::vector<std::pair<std::string, double>> SceneStatistics::toNamedValues() con
   m.emplace_back("collisions_people", collisions_people_);
   if (std::isfinite(min_static_)) m.emplace_back("min_clearance_static_m", min_static_);
   if (std::isfinite(min_people_)) m.emplace_back("min_clearance_people_m", min_people_);
-  m.emplace_back("sim_path_length_m", path_m_);
+  m.emplace_back("path_length_m", path_m_);
   m.emplace_back("sim_people_max", people_max_);
   if (leader_dist_n_ > 0) m.emplace_back("sim_leader_distance_mean_m", leader_dist_sum_ / leader_dist_n_);
   if (firings_ > 0) m.emplace_back("sim_lidar_valid_rate", static_cast<double>(valid_returns_) / firings_);
@@ -114,7 +114,7 @@ std::vector<std::string> SceneStatistics::names() {
           "collisions_people",
           "min_clearance_static_m",
           "min_clearance_people_m",
-          "sim_path_length_m",
+          "path_length_m",
           "sim_people_max",
           "sim_leader_distance_mean_m",
           "sim_lidar_valid_rate",

@@ -78,7 +78,8 @@ TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
                            "success", "collisions_static", "collisions_people", "min_clearance_people_m",
                            "aoa_in_gate_rate", "aoa_abs_error_median_deg", "aoa_abs_error_p95_deg",
                            "runtime_pipeline_cores", "realtime_factor", "runtime_tracker_p50_ms", "runtime_planner_p95_ms",
-                           "runtime_follow_max_ms", "runtime_depth_p50_ms"})
+                           "runtime_follow_max_ms", "runtime_depth_p50_ms", "path_length_m", "intimate_time_s",
+                           "stuck_time_s", "jerk_rms"})
     EXPECT_EQ(m.count(name), 1u) << name;
   EXPECT_LT(m.at("follow_distance_error_mean_m"), 1.0);
   EXPECT_GT(m.at("aoa_in_gate_rate"), 0.9);
@@ -152,7 +153,7 @@ TEST(FollowKind, APlannerRegisteredFromATestFileRunsFromASpecByName) {
       runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only",
               {"scene.duration_s=6", "pipeline.planner.type=test_spin", "pipeline.planner.test_spin.yaw_rate_radps=0.4"},
               dir);
-  EXPECT_EQ(m.at("sim_path_length_m"), 0.0);  // it never drove
+  EXPECT_EQ(m.at("path_length_m"), 0.0);  // it never drove
   // The last pose: the base turned at 0.4 rad/s (after its lag) for most of the 6 s.
   std::ifstream in(dir / "trajectories.csv");
   std::string line, last;

@@ -26,7 +26,8 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 TEST(Registry, EveryNameIsSnakeCaseWithItsUnitLast) {
   const std::regex pattern("^[a-z][a-z0-9_]*$");
-  const std::set<std::string> units{"deg", "ratio", kFractionUnit, "ms", "count", "dB", "x", "m", "s", "cores"};
+  // m/s^3: jerk_rms only, a name the navigation issue fixes without its unit.
+  const std::set<std::string> units{"deg", "ratio", kFractionUnit, "ms", "count", "dB", "x", "m", "s", "cores", "m/s^3"};
   const MetricRegistry r = defaultRegistry();
   ASSERT_FALSE(r.all().empty());
   for (const MetricInfo& m : r.all()) {
@@ -44,6 +45,9 @@ TEST(Registry, EveryNameIsSnakeCaseWithItsUnitLast) {
     }
     if (m.unit == "m") {
       EXPECT_TRUE(endsWith(m.name, "_m")) << m.name;
+    }
+    if (m.unit == "m/s^3") {
+      EXPECT_EQ(m.name, "jerk_rms");
     }
     if (m.unit == "dB") {
       EXPECT_TRUE(endsWith(m.name, "_db")) << m.name;

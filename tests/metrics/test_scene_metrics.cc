@@ -51,7 +51,7 @@ TEST(SceneStatistics, CollisionsCountOverlapStartsAndClearanceIsTheMinimum) {
   EXPECT_EQ(m.at("collisions_people"), 0.0);
   EXPECT_EQ(m.at("min_clearance_static_m"), 0.0);
   EXPECT_EQ(m.at("min_clearance_people_m"), 2.0);
-  EXPECT_NEAR(m.at("sim_path_length_m"), 0.5, 1e-12);
+  EXPECT_NEAR(m.at("path_length_m"), 0.5, 1e-12);
   EXPECT_EQ(m.count("sim_lidar_valid_rate"), 0u);  // no LiDAR data: absent, not 0
   EXPECT_EQ(m.count("sim_leader_detected_rate"), 0u);
 }

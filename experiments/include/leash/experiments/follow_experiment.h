@@ -65,6 +65,10 @@ struct FollowScoringParams {
   double out_of_range_m = 5.0;    ///< leader_out_of_range_time_s counts beyond this distance [m]
   double success_radius_m = 3.0;  ///< `success` needs the final distance to the set point within this [m]
   double aoa_gate_deg = 20.0;     ///< aoa_in_gate_rate: the fusion gate (paper: 20 deg) [deg]
+  double intimate_distance_m = 0.45;  ///< intimate_time_s: a bystander within this of the footprint [m]
+  double stuck_speed_mps = 0.05;  ///< stuck_time_s: slower than this [m/s] ...
+  double stuck_distance_m = 0.5;  ///< ... with the set point farther than this [m]
+  double jerk_period_s = 0.1;     ///< jerk_rms: velocity sample period [s]
 
   template <class V>
   void visit(V& v) {
@@ -76,6 +80,19 @@ struct FollowScoringParams {
     v.field("aoa_gate_deg", aoa_gate_deg,
             "aoa_in_gate_rate counts the AoA cycles within this angle of the true bearing (paper's gate: 20) [deg]",
             params::inHalfOpenRange(0, 180));
+    v.field("intimate_distance_m", intimate_distance_m,
+            "intimate_time_s counts the time a bystander (not the leader) is within this distance of the robot's "
+            "footprint, surface to surface (proxemics' intimate zone: 0.45) [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("stuck_speed_mps", stuck_speed_mps,
+            "stuck_time_s counts the time the robot is slower than this while the set point is farther than "
+            "stuck_distance_m [m/s]",
+            params::inHalfOpenRange(0, 10));
+    v.field("stuck_distance_m", stuck_distance_m, "see stuck_speed_mps [m]", params::inHalfOpenRange(0, 1e3));
+    v.field("jerk_period_s", jerk_period_s,
+            "jerk_rms samples the robot's true velocity at this period (not at every physics step, which would set "
+            "its value) [s]",
+            params::inHalfOpenRange(0, 10));
   }
   void validate() const { params::checkFields(*this); }
 };

@@ -16,11 +16,20 @@
 /// - follow_goal_distance_final_m: |p_R - p_G| at the last step;
 /// - success: 1 if no collision started (static or people, counted by the caller) and the final
 ///   |p_R - p_G| <= success_radius_m, else 0;
+/// - intimate_time_s: time with a bystander (a person who is not the leader) within intimate_distance_m
+///   (0.45 m, the intimate zone of proxemics) of the footprint, surface to surface (footprintToPersonM);
+/// - stuck_time_s: time the base's planar speed is below stuck_speed_mps while the true set point is
+///   farther than stuck_distance_m;
+/// - jerk_rms: root mean square of the planar jerk |d^3 p_R / dt^3| [m/s^3], from the true velocity in W
+///   sampled every jerk_period_s (at the first step at or after each sample time; the second difference
+///   over the actual sample times), so that the physics step does not set its value; absent with
+///   fewer than three samples;
 /// - AoA, per cycle the pipeline used: the error of its bearing (after the tracker's filter) against
 ///   the true bearing of the beacon in frame A at the cycle's capture time: aoa_abs_error_median_deg and
 ///   aoa_abs_error_p95_deg over the valid cycles, aoa_in_gate_rate = share of the cycles with a known
 ///   truth whose bearing was valid and within aoa_gate_deg, aoa_estimates = cycles used.
-/// Positions are the base's origin (R) and the leader's ground position, horizontal.
+/// Positions are the base's origin (R) and the leader's ground position, horizontal. intimate_time_s
+/// is counted in every step, the others need a leader.
 
 #include <cstdint>
 #include <optional>
@@ -43,7 +52,17 @@ struct FollowScoring {
   double out_of_range_m = 5.0;     ///< leader_out_of_range_time_s counts beyond this distance [m]
   double success_radius_m = 3.0;   ///< success needs the final |p_R - p_G| within this [m]
   double aoa_gate_deg = 20.0;      ///< aoa_in_gate_rate counts |error| within this [deg] (the paper's gate)
+  double intimate_distance_m = 0.45;  ///< intimate_time_s counts a bystander within this [m]
+  double stuck_speed_mps = 0.05;   ///< stuck_time_s: the base is slower than this [m/s] ...
+  double stuck_distance_m = 0.5;   ///< ... while the set point is farther than this [m]
+  double jerk_period_s = 0.1;      ///< jerk_rms samples the velocity at this period [s]
 };
+
+/// Surface-to-surface distance from the footprint (a box centred on R, FootprintInfo) at X_WR to an
+/// upright person (a vertical cylinder of radius_m around p_W, standing on the ground) [m]: the
+/// horizontal gap, 0 on overlap. Equal to FCL's 3D distance for a cylinder, and for a capsule whenever
+/// the footprint is at least as tall as the capsule's radius (the simulator's people and base).
+double footprintToPersonM(const FootprintInfo& footprint, const Pose2& X_WR, const PersonTruth& person);
 
 /// Accumulates the metrics of one episode. Truth must be added in time order, every step.
 class FollowStatistics {
@@ -51,7 +70,8 @@ class FollowStatistics {
   /// `suite` gives the array mount (for the AoA truth, scene_metrics.h beaconBearingA), `history_steps`
   /// how many truth states are kept to find the state at a cycle's capture time
   /// (SceneStatistics::historyStepsFor).
-  /// Throws std::invalid_argument "FollowStatistics: ..." for a non-positive distance, radius or gate.
+  /// Throws std::invalid_argument "FollowStatistics: NAME must be > 0" for a non-positive distance,
+  /// radius, gate, speed or period of `scoring`.
   FollowStatistics(const SensorSuite& suite, std::size_t history_steps, const FollowScoring& scoring);
   /// One step's true state; `step_s` the step length [s].
   void addStep(const GroundTruth& truth, double step_s);
@@ -66,6 +86,9 @@ class FollowStatistics {
   static std::vector<std::string> names();
 
  private:
+  /// Takes g's velocity as a jerk sample if a sample time has come, and scores the jerk.
+  void addJerkSample(const GroundTruth& g);
+
   SensorSuite suite_;
   FollowScoring s_;
   TruthHistory history_;
@@ -75,6 +98,16 @@ class FollowStatistics {
   std::optional<double> final_goal_distance_m_;
   int bearings_ = 0, scorable_ = 0, in_gate_ = 0;
   std::vector<double> bearing_abs_errors_deg_;
+  double intimate_s_ = 0, stuck_s_ = 0;
+  /// Velocity samples for the jerk: the last three (time, planar velocity in W).
+  struct VelocitySample {
+    TimeNs t_ns = 0;
+    Eigen::Vector2d v_W = Eigen::Vector2d::Zero();
+  };
+  std::vector<VelocitySample> samples_;
+  std::optional<TimeNs> next_sample_ns_;
+  double jerk_squared_sum_ = 0;
+  long jerks_ = 0;
 };
 
 }  // namespace leash::metrics
