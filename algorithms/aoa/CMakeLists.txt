@@ -1,7 +1,8 @@
 # leash_aoa: the paper's AoA estimator (tone front end, dual-channel cyclic correlation, phase-mode
-# forward-backward smoothing, MUSIC) and its building blocks, the estimator registry, the median filter.
+# forward-backward smoothing, MUSIC) and its building blocks, azimuth-elevation MUSIC, the estimator registry, the median filter.
 leash_add_library(aoa
   SOURCES
+    src/azel_music.cc
     src/bias_table.cc
     src/covariance.cc
     src/estimator.cc

@@ -1,5 +1,6 @@
-// The built-in AoA estimators (components.h): the paper's MUSIC pipeline and the classic baselines, each
-// with its own Params, built for the AoA sensor of the run's suite.
+// The built-in AoA estimators (components.h): the paper's MUSIC pipeline, azimuth-elevation MUSIC and the
+// classic baselines, each with its own Params, built for the AoA sensor of the run's suite.
+#include "leash/aoa/azel_music.h"
 #include "leash/aoa/music_estimator.h"
 #include "leash/baselines/aoa/classic_estimators.h"
 #include "leash/experiments/components.h"
@@ -15,6 +16,13 @@ ComponentRegistry<aoa::Estimator>& registryOf(const aoa::Estimator*) {
         "dual-channel cyclic correlation, phase-mode forward-backward smoothing)",
         [](const aoa::MusicParams& p, const ComponentContext& c) {
           return std::make_unique<aoa::MusicEstimator>(p, aoa::setupOf(c.suite.aoa), "music");
+        });
+    reg.add<aoa::AzelMusicParams>(
+        "azel_music",
+        "azimuth-elevation MUSIC: element-space manifold with elevation, joint coarse grid then refinement, on the "
+        "tone front end with the cyclic correlation; reports the elevation (beyond the paper)",
+        [](const aoa::AzelMusicParams& p, const ComponentContext& c) {
+          return std::make_unique<aoa::AzelMusicEstimator>(p, aoa::setupOf(c.suite.aoa));
         });
     reg.add<baselines::aoa::PlainMusicParams>(
         "plain_music", "the paper's baseline: element-space MUSIC, product front end (eq. 1), sample covariance",

@@ -1,5 +1,6 @@
 #include "leash/aoa/estimator.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "leash/aoa/music_estimator.h"
@@ -33,6 +34,16 @@ void MusicParams::validate() const {
 }
 
 Estimator::~Estimator() = default;
+
+void sortCandidatesAfterFirst(Estimate& e) {
+  const int n = std::min(e.num_candidates, kMaxBearingCandidates);
+  for (int i = 2; i < n; ++i) {
+    const BearingCandidate c = e.candidates[i];
+    int j = i;
+    for (; j > 1 && e.candidates[j - 1].relative_power < c.relative_power; --j) e.candidates[j] = e.candidates[j - 1];
+    e.candidates[j] = c;
+  }
+}
 
 SensorSetup setupOf(const AoaSensorInfo& info) {
   SensorSetup s;

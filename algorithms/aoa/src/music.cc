@@ -1,6 +1,7 @@
 #include "leash/aoa/music.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -62,6 +63,8 @@ NoiseSubspace::NoiseSubspace(int dim, int num_sources, bool hermitian)
                                 std::to_string(num_sources));
   en_ = Eigen::MatrixXcd::Zero(dim, dim - num_sources);
   for (int i = 0; i < dim - num_sources; ++i) en_(num_sources + i, i) = 1.0;
+  es_ = Eigen::MatrixXcd::Zero(dim, num_sources);
+  for (int i = 0; i < num_sources; ++i) es_(i, i) = 1.0;
 }
 
 bool NoiseSubspace::compute(const Eigen::MatrixXcd& m) {
@@ -71,9 +74,11 @@ bool NoiseSubspace::compute(const Eigen::MatrixXcd& m) {
     eig_.compute(m, Eigen::ComputeEigenvectors);
     if (eig_.info() != Eigen::Success) return false;
     en_ = eig_.eigenvectors().leftCols(dim_ - k_);
+    es_ = eig_.eigenvectors().rightCols(k_);
   } else {
     svd_.compute(m, Eigen::ComputeFullU);
     en_ = svd_.matrixU().rightCols(dim_ - k_);
+    es_ = svd_.matrixU().leftCols(k_);
   }
   return true;
 }
@@ -100,6 +105,32 @@ void musicSpectrumDb(const Eigen::MatrixXcd& en, const Eigen::MatrixXcd& a_grid,
 int argmax(const std::vector<double>& v) {
   if (v.empty()) return -1;
   return static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+}
+
+int strongestSeparatedPeaks(const std::vector<double>& spectrum, int min_separation_bins, int max_peaks, int* out) {
+  const int g = static_cast<int>(spectrum.size());
+  if (g == 0 || max_peaks < 1) return 0;
+  out[0] = argmax(spectrum);
+  int count = 1;
+  auto far_enough = [&](int i) {
+    for (int k = 0; k < count; ++k) {
+      const int d = std::abs(i - out[k]);
+      if (std::min(d, g - d) < min_separation_bins) return false;
+    }
+    return true;
+  };
+  while (count < max_peaks) {
+    int best = -1;
+    for (int i = 0; i < g; ++i) {
+      const double s = spectrum[i];
+      if (!(s > spectrum[(i + g - 1) % g] && s >= spectrum[(i + 1) % g])) continue;
+      if (best >= 0 && !(s > spectrum[best])) continue;
+      if (far_enough(i)) best = i;
+    }
+    if (best < 0) break;
+    out[count++] = best;
+  }
+  return count;
 }
 
 }  // namespace leash::aoa

@@ -1,5 +1,6 @@
 #include "leash/aoa/music_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -88,6 +89,8 @@ MusicEstimator::MusicEstimator(const MusicParams& params, const SensorSetup& set
   }
   work_.resize(dim_ - params_.num_sources, g);
   spectrum_db_.assign(g, 0.0);
+  separation_bins_ =
+      std::max(1, static_cast<int>(std::lround(deg2rad(params_.candidate_separation_deg) / grid_.stepRad())));
 
   if (fb_ && params_.bias_correction) {
     Eigen::VectorXcd a_el(n);
@@ -172,20 +175,34 @@ Estimate MusicEstimator::fromCorrelation(bool apply_bias_correction) {
   if (!subspace_->compute(*m)) return Estimate{};
   const Eigen::MatrixXcd& en = subspace_->basis();
   musicSpectrumDb(en, a_grid_, a_norm2_, work_, spectrum_db_);
-  const int best = argmax(spectrum_db_);
+  int peaks[kMaxBearingCandidates];
+  const int num_peaks = strongestSeparatedPeaks(spectrum_db_, separation_bins_,
+                                                apply_bias_correction ? params_.max_candidates : 1, peaks);
   const double step = grid_.stepRad();
-  const double center = grid_.angle(best);
   auto score = [&](double phi) {
     steer(phi, a_);
     return -musicCost(en, a_, proj_);
   };
-  const double phi = goldenSectionMaximize(score, center - step, center + step, kRefineTolRad);
-  const double cost = std::max(-score(phi), 1e-30);
   Estimate e;
+  double first_cost = 1.0;
+  for (int k = 0; k < num_peaks; ++k) {
+    const double center = grid_.angle(peaks[k]);
+    const double phi = goldenSectionMaximize(score, center - step, center + step, kRefineTolRad);
+    const double cost = std::max(-score(phi), 1e-30);
+    BearingCandidate& c = e.candidates[k];
+    c.bearing_rad = wrapToPi(phi);
+    if (apply_bias_correction && bias_) c.bearing_rad = bias_->correct(c.bearing_rad);
+    c.quality = std::max(0.0, 1.0 - cost);
+    if (k == 0) {
+      first_cost = cost;
+      e.peak_db = -10.0 * std::log10(cost);
+    }
+    c.relative_power = first_cost / cost;
+  }
+  e.num_candidates = num_peaks;
+  sortCandidatesAfterFirst(e);
   e.valid = true;
-  e.bearing_rad = wrapToPi(phi);
-  e.peak_db = -10.0 * std::log10(cost);
-  if (apply_bias_correction && bias_) e.bearing_rad = bias_->correct(e.bearing_rad);
+  e.bearing_rad = e.candidates[0].bearing_rad;
   return e;
 }
 

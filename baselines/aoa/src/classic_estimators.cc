@@ -1,5 +1,6 @@
 #include "leash/baselines/aoa/classic_estimators.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -41,6 +42,9 @@ class BeamformerEstimator : public leash::aoa::Estimator {
     a_.resize(n);
     x_.resize(n);
     m_.resize(n, n);
+    r_unloaded_.resize(n, n);
+    separation_bins_ = std::max(
+        1, static_cast<int>(std::lround(leash::deg2rad(params.candidate_separation_deg) / grid_.stepRad())));
     work_.resize(n, grid_.size());
     a_grid_.resize(n, grid_.size());
     for (int i = 0; i < grid_.size(); ++i) {
@@ -55,6 +59,8 @@ class BeamformerEstimator : public leash::aoa::Estimator {
     leash::aoa::productSnapshots(cycle, layout_, y_);
     leash::aoa::sampleCovariance(y_, r_);
     if (!r_.allFinite() || !(r_.trace().real() > 0)) return Estimate{};
+    r_unloaded_ = r_;
+    const double power_total = r_.trace().real();
     if (kind_ == Kind::kMvdr) {
       const double load = params_.diagonal_loading * r_.trace().real() / r_.rows();
       r_.diagonal().array() += load;
@@ -75,18 +81,34 @@ class BeamformerEstimator : public leash::aoa::Estimator {
       const double p = kind_ == Kind::kBartlett ? q / n2 : n2 / std::max(q, 1e-300);
       spectrum_db_[i] = 10.0 * std::log10(std::max(p, 1e-300));
     }
-    const int best = leash::aoa::argmax(spectrum_db_);
+    int peaks[leash::aoa::kMaxBearingCandidates];
+    const int num_peaks = leash::aoa::strongestSeparatedPeaks(spectrum_db_, separation_bins_, params_.max_candidates,
+                                                              peaks);
     const double step = grid_.stepRad();
     auto f = [&](double phi) {
       uca_.steering(phi, a_);
       return power();
     };
-    const double phi = leash::aoa::goldenSectionMaximize(f, grid_.angle(best) - step, grid_.angle(best) + step,
-                                                         kRefineTolRad);
     Estimate e;
+    double first_power = 1.0;
+    for (int k = 0; k < num_peaks; ++k) {
+      const double center = grid_.angle(peaks[k]);
+      const double phi = leash::aoa::goldenSectionMaximize(f, center - step, center + step, kRefineTolRad);
+      const double p = std::max(f(phi), 1e-300);
+      leash::aoa::BearingCandidate& c = e.candidates[k];
+      c.bearing_rad = wrapToPi(phi);
+      x_.noalias() = r_unloaded_ * a_;
+      c.quality = std::clamp(a_.dot(x_).real() / (a_.squaredNorm() * power_total), 0.0, 1.0);
+      if (k == 0) {
+        first_power = p;
+        e.peak_db = 10.0 * std::log10(p);
+      }
+      c.relative_power = p / first_power;
+    }
+    e.num_candidates = num_peaks;
+    leash::aoa::sortCandidatesAfterFirst(e);
     e.valid = true;
-    e.bearing_rad = wrapToPi(phi);
-    e.peak_db = 10.0 * std::log10(std::max(f(phi), 1e-300));
+    e.bearing_rad = e.candidates[0].bearing_rad;
     return e;
   }
 
@@ -110,7 +132,8 @@ class BeamformerEstimator : public leash::aoa::Estimator {
   leash::aoa::BearingGrid grid_;
   leash::aoa::UcaManifold uca_;
   Eigen::LDLT<Eigen::MatrixXcd> ldlt_;
-  Eigen::MatrixXcd y_, r_, m_, work_, a_grid_;
+  Eigen::MatrixXcd y_, r_, r_unloaded_, m_, work_, a_grid_;
+  int separation_bins_ = 1;
   Eigen::VectorXcd a_, x_;
   std::vector<double> spectrum_db_;
 };
@@ -127,6 +150,8 @@ std::unique_ptr<leash::aoa::Estimator> makePlainMusic(const PlainMusicParams& pa
   music.snapshots_per_slot = params.snapshots_per_slot;
   music.num_sources = params.num_sources;
   music.grid_step_deg = params.grid_step_deg;
+  music.max_candidates = params.max_candidates;
+  music.candidate_separation_deg = params.candidate_separation_deg;
   return std::make_unique<leash::aoa::MusicEstimator>(music, setup, "plain_music");
 }
 
@@ -135,6 +160,8 @@ std::unique_ptr<leash::aoa::Estimator> makeBartlett(const BartlettParams& params
   MvdrParams shared;
   shared.snapshots_per_slot = params.snapshots_per_slot;
   shared.grid_step_deg = params.grid_step_deg;
+  shared.max_candidates = params.max_candidates;
+  shared.candidate_separation_deg = params.candidate_separation_deg;
   return std::make_unique<BeamformerEstimator>(shared, setup, BeamformerEstimator::Kind::kBartlett);
 }
 

@@ -2,6 +2,7 @@ leash_add_test(test_aoa
   SOURCES
     alloc_counter.cc
     synth.cc
+    test_candidates.cc
     test_estimator_params.cc
     test_median_filter.cc
     test_phase_mode.cc

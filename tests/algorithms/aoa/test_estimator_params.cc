@@ -74,7 +74,7 @@ TEST(MusicParams, EveryFieldIsVisitedWithADocLine) {
   MusicParams p;
   CountFields c;
   p.visit(c);
-  EXPECT_EQ(c.n, 16);
+  EXPECT_EQ(c.n, 18);
 }
 
 TEST(MusicEstimator, BuildsWithTheDefaultsAndSaysWhatItIs) {

@@ -14,6 +14,8 @@
 /// `front_end: product`, `correlation: sample`, `smoothing: none` (or `type: plain_music` from
 /// leash_baselines_aoa).
 
+#include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,13 +56,50 @@ struct SensorSetup {
   double carrier_frequency_hz = 2.4e9;
 };
 
-/// One bearing estimate.
+/// One direction a cycle's spectrum supports: a refined peak of the estimator's (azimuth) spectrum.
+struct BearingCandidate {
+  double bearing_rad = 0.0;       ///< CCW from +x_A, in [-pi, pi) (bias-corrected like the estimate)
+  double relative_power = 1.0;    ///< linear spectrum value at this peak / at the first candidate's (1 for it)
+  double quality = 0.0;           ///< in [0, 1], 1 = a plane wave from here explains the signal; per family:
+                                  ///< MUSIC 1 - ||E_n^H a||^2 / ||a||^2, beamformers a^H R a / (||a||^2 tr R)
+  double elevation_rad = std::numeric_limits<double>::quiet_NaN();  ///< above the array plane; NaN: not estimated
+};
+
+/// Most candidates an Estimate carries (the capacity of Estimate::candidates; estimate() stays
+/// allocation-free). Each estimator's Params choose how many it fills (max_candidates <= this).
+inline constexpr int kMaxBearingCandidates = 8;
+
+/// One bearing estimate and the candidates behind it.
 struct Estimate {
   bool valid = false;           ///< false when the cycle carries no usable signal (e.g. all zeros)
   double bearing_rad = 0.0;     ///< CCW from +x_A, in [-pi, pi)
   double peak_db = 0.0;         ///< 10 log10 of the pseudo-spectrum at the refined peak
   double tone_offset_hz = 0.0;  ///< beacon tone offset from the LO found by the tone front end (0 otherwise)
+  /// Elevation of the estimate above the array plane [rad]; NaN for estimators that assume the plane.
+  /// A planar ring cannot tell above from below: azel_music reports the magnitude, in [0, pi / 2].
+  double elevation_rad = std::numeric_limits<double>::quiet_NaN();
+  /// The spectrum's strongest peaks separated by the estimator's candidate_separation_deg, strongest
+  /// first; candidates[0] is the estimate itself (bearing_rad, elevation_rad). Valid entries: the first
+  /// num_candidates (>= 1 when valid, 0 otherwise).
+  std::array<BearingCandidate, kMaxBearingCandidates> candidates{};
+  int num_candidates = 0;
 };
+
+/// Orders e.candidates[1 .. num_candidates) by decreasing relative_power (stable; candidates[0], the
+/// estimate, stays first). No allocation.
+void sortCandidatesAfterFirst(Estimate& e);
+
+/// The candidate fields every estimator's Params has (`max_candidates`, `candidate_separation_deg`).
+template <class V>
+void visitCandidateFields(V& v, int& max_candidates, double& candidate_separation_deg) {
+  v.field("max_candidates", max_candidates,
+          "bearing candidates reported per estimate K: the spectrum's strongest peaks, strongest first (the first "
+          "is the estimate)",
+          params::inRange(1, kMaxBearingCandidates));
+  v.field("candidate_separation_deg", candidate_separation_deg,
+          "a spectrum peak closer than this (in azimuth) to a stronger candidate is not a candidate [deg]",
+          params::inRange(1, 180));
+}
 
 /// An AoA estimator: one TDM cycle in, one bearing out. Implementations preallocate in their
 /// constructor (which validates the params and the setup, throwing ParamError or

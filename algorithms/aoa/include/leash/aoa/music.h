@@ -61,6 +61,9 @@ class NoiseSubspace {
   bool compute(const Eigen::MatrixXcd& m);
   /// dim x (dim - K), orthonormal columns.
   const Eigen::MatrixXcd& basis() const { return en_; }
+  /// dim x K, orthonormal columns spanning the complement of basis() (the signal subspace), so that
+  /// ||E_n^H a||^2 = ||a||^2 - ||E_s^H a||^2.
+  const Eigen::MatrixXcd& signalBasis() const { return es_; }
   /// Eigenvalues (ascending) or singular values (descending) of the last compute().
   Eigen::VectorXd values() const;
 
@@ -69,7 +72,7 @@ class NoiseSubspace {
   bool hermitian_;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> eig_;
   Eigen::JacobiSVD<Eigen::MatrixXcd> svd_;
-  Eigen::MatrixXcd en_;
+  Eigen::MatrixXcd en_, es_;
 };
 
 /// ||E^H a||^2 / ||a||^2: 0 on the signal subspace, 1 orthogonal to it. `work` has E.cols() entries.
@@ -83,6 +86,13 @@ void musicSpectrumDb(const Eigen::MatrixXcd& en, const Eigen::MatrixXcd& a_grid,
 
 /// Index of the largest entry (the first one on ties); -1 for an empty vector.
 int argmax(const std::vector<double>& v);
+
+/// Grid indices of the strongest separated peaks of a circular spectrum (index G wraps to 0): first the
+/// global maximum (argmax), then, in decreasing value, the local maxima (s[i] > s[i - 1] and
+/// s[i] >= s[i + 1]) whose circular distance to every index already taken is at least
+/// `min_separation_bins`. Writes at most `max_peaks` indices to `out` (which holds that many) and
+/// returns how many; 0 for an empty spectrum. O(max_peaks G), no allocation.
+int strongestSeparatedPeaks(const std::vector<double>& spectrum, int min_separation_bins, int max_peaks, int* out);
 
 /// Golden-section search for the maximum of a unimodal f on [lo, hi], to an interval below `tol`.
 /// Returns the argument. Used to refine a grid peak between its two neighbours: with a 1 deg grid and

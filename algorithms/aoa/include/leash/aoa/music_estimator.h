@@ -55,6 +55,8 @@ struct MusicParams {
   int tone_fft_samples = 2048;
   double min_bessel_magnitude = 0.05;
   double bias_table_step_deg = 0.5;
+  int max_candidates = 3;
+  double candidate_separation_deg = 20.0;
 
   template <class V>
   void visit(V& v) {
@@ -103,6 +105,7 @@ struct MusicParams {
             params::inHalfOpenRange(0, 1));
     v.field("bias_table_step_deg", bias_table_step_deg, "bearing step of the bias_correction table [deg]",
             params::inRange(0.01, 5));
+    visitCandidateFields(v, max_candidates, candidate_separation_deg);
   }
   /// Field bounds, then: tone_search_min_hz < tone_search_max_hz; cyclic needs
   /// snapshots_per_slot > cyclic_lag. Throws ParamError naming the field.
@@ -120,6 +123,11 @@ struct MusicParams {
 /// - none: element-space MUSIC with the UCA manifold of the actual element positions.
 /// - bias_correction (phase_mode_fb only): the noise-free estimate of the model R = a(phi) a(phi)^H
 ///   is tabulated every bias_table_step_deg at construction and inverted (BearingBiasTable).
+/// - candidates: strongestSeparatedPeaks of the grid spectrum (max_candidates, candidate_separation_deg
+///   rounded to grid steps), each refined like the estimate (golden section within one grid step) and
+///   bias-corrected; quality = 1 - the MUSIC cost ||E_n^H a||^2 / ||a||^2 at the refined peak,
+///   relative_power = cost of the first / cost of this one. The first candidate is the estimate; the
+///   others follow in decreasing refined power.
 class MusicEstimator : public Estimator {
  public:
   /// Validates `params` and `setup` (ParamError naming the field, e.g. num_modes for a bad phase-mode
@@ -152,6 +160,7 @@ class MusicEstimator : public Estimator {
   const PhaseModeTransform* transform() const { return transform_ ? &*transform_ : nullptr; }
 
  private:
+  // The bias table's noise-free estimates (apply_bias_correction false) skip the candidates.
   Estimate fromCorrelation(bool apply_bias_correction);
   double frontEnd(const AoaCycle& cycle);  // fills y_ and r_, returns the tone offset [Hz] (NaN: none)
   void steer(double phi, Eigen::VectorXcd& a);
@@ -181,6 +190,7 @@ class MusicEstimator : public Estimator {
   Eigen::MatrixXcd work_;     // (dim - K) x G
   Eigen::VectorXcd v_, a_, proj_;
   std::vector<double> spectrum_db_;
+  int separation_bins_ = 1;  // candidate_separation_deg in grid steps
 };
 
 }  // namespace leash::aoa

@@ -11,6 +11,10 @@
 ///   with d = diagonal_loading * trace(R) / N.
 /// Both spectra use the unit-norm steering vector a / ||a||, so for R = P a0 a0^H the peaks are P N
 /// (Bartlett) and P N + d (MVDR); peak_db = 10 log10 of the refined peak.
+/// Candidates (every estimator): the strongest separated peaks of the grid spectrum, each refined;
+/// plain_music's as leash::aoa::MusicEstimator's; the beamformers' quality is a^H R a / (||a||^2 tr R)
+/// (R before loading), the share of the received power a plane wave from there explains, and their
+/// relative_power the refined spectrum ratio to the first candidate.
 
 #include <memory>
 
@@ -34,12 +38,15 @@ struct PlainMusicParams {
   int snapshots_per_slot = 8;   ///< sub-blocks per slot = snapshots per element per cycle
   int num_sources = 1;          ///< signal subspace dimension K
   double grid_step_deg = 1.0;   ///< coarse spectrum grid [deg], refined below 1e-5 deg
+  int max_candidates = 3;                  ///< bearing candidates per estimate (aoa::visitCandidateFields)
+  double candidate_separation_deg = 20.0;  ///< least azimuth between two candidates [deg]
 
   template <class V>
   void visit(V& v) {
     visitSnapshotFields(v, snapshots_per_slot, grid_step_deg);
     v.field("num_sources", num_sources, "signal subspace dimension K (coherent paths count as one)",
             params::atLeast(1));
+    leash::aoa::visitCandidateFields(v, max_candidates, candidate_separation_deg);
   }
   void validate() const { params::checkFields(*this); }
 };
@@ -48,10 +55,13 @@ struct PlainMusicParams {
 struct BartlettParams {
   int snapshots_per_slot = 8;  ///< sub-blocks per slot = snapshots per element per cycle
   double grid_step_deg = 1.0;  ///< coarse spectrum grid [deg]
+  int max_candidates = 3;                  ///< bearing candidates per estimate (aoa::visitCandidateFields)
+  double candidate_separation_deg = 20.0;  ///< least azimuth between two candidates [deg]
 
   template <class V>
   void visit(V& v) {
     visitSnapshotFields(v, snapshots_per_slot, grid_step_deg);
+    leash::aoa::visitCandidateFields(v, max_candidates, candidate_separation_deg);
   }
   void validate() const { params::checkFields(*this); }
 };
@@ -61,10 +71,13 @@ struct MvdrParams {
   int snapshots_per_slot = 8;     ///< sub-blocks per slot = snapshots per element per cycle
   double grid_step_deg = 1.0;     ///< coarse spectrum grid [deg]
   double diagonal_loading = 1e-3; ///< loading added to the covariance diagonal, relative to trace / N
+  int max_candidates = 3;                  ///< bearing candidates per estimate (aoa::visitCandidateFields)
+  double candidate_separation_deg = 20.0;  ///< least azimuth between two candidates [deg]
 
   template <class V>
   void visit(V& v) {
     visitSnapshotFields(v, snapshots_per_slot, grid_step_deg);
+    leash::aoa::visitCandidateFields(v, max_candidates, candidate_separation_deg);
     v.field("diagonal_loading", diagonal_loading, "loading added to the covariance diagonal, relative to trace / N",
             params::atLeast(0));
   }
