@@ -47,6 +47,11 @@ variants:
   plain_music:
     description: the paper's baseline, element-space MUSIC on the reference product X_i * conj(X_r) (eq. 1)
     set: {estimator.type: plain_music}
+  azel_music:
+    description: >-
+      beyond the paper: azimuth-elevation MUSIC (element-space manifold with elevation, joint search) on the
+      tone front end with the cyclic correlation
+    set: {estimator.type: azel_music}
 
 cases:
   open_space:

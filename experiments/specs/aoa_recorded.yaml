@@ -1,4 +1,4 @@
-# Both estimators on a SigMF recording of the switched array (format: DESIGN.md "AoA recordings";
+# The estimators on a SigMF recording of the switched array (format: DESIGN.md "AoA recordings";
 # extension: datasets/recorded/leash_tdm.sigmf-ext.md), scored per capture segment against the
 # recording's spatial:emitter_bearing. Any recording in that layout works, also one made with your own
 # hardware and tools:
@@ -11,7 +11,7 @@
 experiment: aoa_recorded
 kind: aoa
 description: >-
-  The paper's method and plain MUSIC on a SigMF recording of the 8+1 switched array, scored against the
+  The paper's method, plain MUSIC and azimuth-elevation MUSIC on a SigMF recording of the 8+1 switched array, scored against the
   recording's ground-truth bearing per capture segment (default: the recording shipped with leash).
 seeds: {start: 1, count: 1}
 
@@ -22,6 +22,9 @@ variants:
   plain_music:
     description: element-space MUSIC on the reference product (eq. 1)
     set: {estimator.type: plain_music}
+  azel_music:
+    description: azimuth-elevation MUSIC on the tone front end with the cyclic correlation (beyond the paper)
+    set: {estimator.type: azel_music}
 
 cases:
   recording:

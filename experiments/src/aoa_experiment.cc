@@ -87,29 +87,43 @@ class Scorer {
       : score_(protocol.outlier_threshold_deg) {
     if (protocol.write_estimates) {
       csv_.open(run_dir + "/aoa_estimates.csv");
-      csv_ << "t_s,true_bearing_deg,estimate_deg,filtered_deg,error_deg,valid,runtime_ms\n";
+      csv_ << "t_s,true_bearing_deg,estimate_deg,filtered_deg,error_deg,valid,runtime_ms,elevation_deg,candidates_deg\n";
     }
   }
   /// One estimate; `truth_rad` NaN when unknown; `filtered_rad` the median filter's output (ignored
-  /// when the estimate is invalid).
-  void add(double t_s, double truth_rad, const aoa::Estimate& raw, double filtered_rad, double runtime_s) {
+  /// when the estimate is invalid); `truth_elevation_rad` the true elevation above the array plane (NaN
+  /// when unknown). The candidates and the elevation are scored raw (no median filter).
+  void add(double t_s, double truth_rad, double truth_elevation_rad, const aoa::Estimate& raw, double filtered_rad,
+           double runtime_s) {
     runtimes_.push_back(runtime_s);
     score_.add(raw.valid, filtered_rad, truth_rad);
+    if (raw.valid) {
+      double bearings[aoa::kMaxBearingCandidates];
+      for (int k = 0; k < raw.num_candidates; ++k) bearings[k] = raw.candidates[k].bearing_rad;
+      candidates_.add(bearings, raw.num_candidates, truth_rad);
+      elevation_.add(raw.elevation_rad, truth_elevation_rad);
+    }
     const bool scored = raw.valid && std::isfinite(truth_rad);
     if (scored) squared_error_deg2_ += std::pow(rad2deg(angleDiff(filtered_rad, truth_rad)), 2);
     if (csv_.is_open()) {
       char line[256];
-      std::snprintf(line, sizeof line, "%.3f,%s,%.4f,%s,%s,%d,%.4f\n", t_s,
+      std::snprintf(line, sizeof line, "%.3f,%s,%.4f,%s,%s,%d,%.4f,%s,", t_s,
                     std::isfinite(truth_rad) ? fmt(rad2deg(truth_rad)).c_str() : "",
                     rad2deg(raw.bearing_rad), raw.valid ? fmt(rad2deg(filtered_rad)).c_str() : "",
                     scored ? fmt(rad2deg(angleDiff(filtered_rad, truth_rad))).c_str() : "", raw.valid ? 1 : 0,
-                    runtime_s * 1e3);
+                    runtime_s * 1e3,
+                    raw.valid && std::isfinite(raw.elevation_rad) ? fmt(rad2deg(raw.elevation_rad)).c_str() : "");
       csv_ << line;
+      for (int k = 0; raw.valid && k < raw.num_candidates; ++k)
+        csv_ << (k > 0 ? ";" : "") << fmt(rad2deg(raw.candidates[k].bearing_rad));
+      csv_ << "\n";
     }
   }
   MetricValues metrics() const {
     MetricValues m;
     for (const auto& [k, v] : score_.toNamedValues()) m[k] = v;
+    for (const auto& [k, v] : candidates_.toNamedValues()) m[k] = v;
+    for (const auto& [k, v] : elevation_.toNamedValues()) m[k] = v;
     if (!runtimes_.empty())
       for (const auto& [k, v] : metrics::toNamedValues(metrics::runtimeSummary(runtimes_), "aoa")) m[k] = v;
     return m;
@@ -124,6 +138,8 @@ class Scorer {
     return b;
   }
   metrics::AoaScore score_;
+  metrics::AoaCandidateScore candidates_;
+  metrics::AoaElevationScore elevation_;
   std::ofstream csv_;
   std::vector<double> runtimes_;
   double squared_error_deg2_ = 0;
@@ -225,6 +241,7 @@ MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req
   for (const double bearing_deg : bearings) {
     const double truth = wrapToPi(deg2rad(bearing_deg));
     const Eigen::Vector3d p_AB = sim.beaconPosition(truth);
+    const double truth_elevation = std::atan2(p_AB.z(), p_AB.head<2>().norm());
     median.reset();
     for (long k = 0; k < frames; ++k, t += period) {
       const AoaCycle cycle = sim.simulateCycle(p_AB, t);
@@ -233,7 +250,7 @@ MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req
       const double cpu = sw.elapsedCpuS();
       estimator_cpu_s += cpu;
       const double filtered = e.valid ? median.push(e.bearing_rad) : 0.0;
-      scorer.add(nsToSeconds(t), truth, e, filtered, cpu);
+      scorer.add(nsToSeconds(t), truth, truth_elevation, e, filtered, cpu);
     }
   }
   MetricValues m = scorer.metrics();
@@ -311,8 +328,10 @@ MetricValues AoaKind::runRecorded(const AoaExperimentParams& p, const RunRequest
     const aoa::Estimate e = estimator->estimate(cycle);
     const double cpu = sw.elapsedCpuS();
     const auto& truth = info.captures[ref.capture].bearing_rad;
+    const auto& truth_elevation = info.captures[ref.capture].elevation_rad;
     const double filtered = e.valid ? median.push(e.bearing_rad) : 0.0;
-    scorer.add(nsToSeconds(ref.t_ns), truth ? *truth : NAN, e, filtered, cpu);
+    scorer.add(nsToSeconds(ref.t_ns), truth ? *truth : NAN, truth_elevation ? *truth_elevation : NAN, e, filtered,
+               cpu);
     ++used;
   }
   if (used > 0 && scorer.scored() == 0)

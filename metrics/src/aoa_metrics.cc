@@ -132,6 +132,53 @@ std::vector<std::pair<std::string, double>> AoaScore::toNamedValues() const {
   return out;
 }
 
+AoaCandidateScore::AoaCandidateScore(double hit_threshold_deg) {
+  if (!(hit_threshold_deg > 0 && hit_threshold_deg <= 180))
+    throw std::invalid_argument("AoaCandidateScore: hit_threshold_deg must be in (0, 180], got " +
+                                internal::str(hit_threshold_deg));
+  threshold_rad_ = hit_threshold_deg * kPi / 180.0;
+}
+
+void AoaCandidateScore::add(const double* candidates_rad, int count, double truth_rad) {
+  if (!std::isfinite(truth_rad)) return;
+  ++scored_;
+  for (int k = 0; k < count; ++k) {
+    const double c = candidates_rad[k];
+    if (!std::isfinite(c)) continue;
+    const double d = std::remainder(c - truth_rad, 2.0 * kPi);
+    if (std::abs(d) <= threshold_rad_) {
+      ++hits_;
+      return;
+    }
+  }
+}
+
+double AoaCandidateScore::hitRate() const { return scored_ > 0 ? static_cast<double>(hits_) / scored_ : kNaN; }
+
+std::vector<std::pair<std::string, double>> AoaCandidateScore::toNamedValues() const {
+  if (scored_ == 0) return {};
+  return {{names()[0], hitRate()}};
+}
+
+std::vector<std::string> AoaCandidateScore::names() { return {"aoa_candidate_hit_rate"}; }
+
+std::vector<std::string> AoaElevationScore::names() {
+  return {"aoa_elevation_abs_error_mean_deg", "aoa_elevation_abs_error_p95_deg"};
+}
+
+void AoaElevationScore::add(double estimate_rad, double truth_rad) {
+  if (!std::isfinite(estimate_rad) || !std::isfinite(truth_rad)) return;
+  abs_error_deg_.push_back(std::abs(std::abs(estimate_rad) - std::abs(truth_rad)) * 180.0 / kPi);
+}
+
+std::vector<std::pair<std::string, double>> AoaElevationScore::toNamedValues() const {
+  if (abs_error_deg_.empty()) return {};
+  double sum = 0;
+  for (double e : abs_error_deg_) sum += e;
+  const std::vector<std::string> n = names();
+  return {{n[0], sum / abs_error_deg_.size()}, {n[1], percentile(abs_error_deg_, 95.0)}};
+}
+
 AoaBiasFloor aoaBiasFloor(const std::vector<double>& estimate_rad, const std::vector<double>& truth_rad) {
   const std::vector<double> e = wrappedErrorsDeg("aoaBiasFloor", estimate_rad, truth_rad);
   AoaBiasFloor f;

@@ -78,6 +78,17 @@ void registerAoaMetrics(MetricRegistry& r) {
             B::kLower, A::kMean, 0.25, 0.01));
   r.add(aoa("aoa_valid_rate", kFractionUnit, "share of estimates for which the estimator returned a bearing",
             B::kHigher, A::kMean, 0.02, 0.01));
+  r.add(aoa("aoa_candidate_hit_rate", kFractionUnit,
+            "share of scored estimates with the true bearing within 10 deg of any of the estimator's bearing "
+            "candidates (its spectrum's strongest separated peaks; raw, no median filter)",
+            B::kHigher, A::kMean, 0.02, 0.01));
+  r.add(aoa("aoa_elevation_abs_error_mean_deg", "deg",
+            "mean of ||estimated elevation| - |true elevation|| over the estimates of an estimator that reports an "
+            "elevation (a planar ring cannot tell above from below)",
+            B::kLower, A::kMean, 0.10, 0.05));
+  r.add(aoa("aoa_elevation_abs_error_p95_deg", "deg",
+            "95th percentile (linear interpolation) of ||estimated elevation| - |true elevation||", B::kLower,
+            A::kMean, 0.15, 0.05));
   r.add(aoa("aoa_crb_deg", "deg",
             "square root of the noise-only deterministic Cramer-Rao bound of one estimate (ideal coherent UCA, "
             "in-plane source, no multipath; aoa_snapshots effective snapshots at aoa_snapshot_snr_db); reported only "

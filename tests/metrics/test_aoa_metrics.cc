@@ -153,5 +153,48 @@ TEST(AoaScore, WithoutTruthOnlyCountsAreReported) {
   expectInvalidArgument([] { AoaScore bad(0.0); }, "aoaErrorSummary: outlier_threshold_deg must be in (0, 180], got 0");
 }
 
+TEST(AoaCandidateScore, AHitOnAnyCandidateWithin10DegCountsAndMovingTheTruthOutMisses) {
+  AoaCandidateScore s;
+  EXPECT_TRUE(s.toNamedValues().empty());
+  const std::vector<double> c = rad({40, -100, 175});
+  s.add(c.data(), 3, deg2rad(-91));  // second candidate, 9 deg
+  s.add(c.data(), 3, deg2rad(-174));  // third candidate across the wrap, 11 deg: miss
+  s.add(c.data(), 3, deg2rad(-176));  // 9 deg across the wrap: hit
+  s.add(c.data(), 1, deg2rad(-100));  // only the first candidate counts: miss
+  s.add(c.data(), 3, kNaN);           // no truth: not scored
+  s.add(c.data(), 0, deg2rad(40));    // a valid call without candidates: miss
+  EXPECT_EQ(s.scored(), 5);
+  EXPECT_NEAR(s.hitRate(), 2.0 / 5.0, 1e-12);
+  const auto named = s.toNamedValues();
+  ASSERT_EQ(named.size(), 1u);
+  EXPECT_EQ(named[0].first, "aoa_candidate_hit_rate");
+  EXPECT_NEAR(named[0].second, 0.4, 1e-12);
+  AoaCandidateScore wide(12.0);
+  wide.add(c.data(), 3, deg2rad(-174));
+  EXPECT_EQ(wide.hitRate(), 1.0);
+  const double nan_candidate[] = {kNaN};
+  wide.add(nan_candidate, 1, 0.0);
+  EXPECT_EQ(wide.hitRate(), 0.5);
+  expectInvalidArgument([] { AoaCandidateScore bad(0.0); }, "AoaCandidateScore: hit_threshold_deg must be in (0, 180], got 0");
+}
+
+TEST(AoaElevationScore, MagnitudesAreComparedAndOnlyFinitePairsScored) {
+  AoaElevationScore s;
+  EXPECT_TRUE(s.toNamedValues().empty());
+  s.add(deg2rad(12), deg2rad(10));   // 2
+  s.add(deg2rad(18), deg2rad(-20));  // |18| - |-20|: 2
+  s.add(deg2rad(0), deg2rad(6));     // 6
+  s.add(kNaN, deg2rad(6));           // in-plane estimator: not scored
+  s.add(deg2rad(3), kNaN);           // no truth: not scored
+  s.add(deg2rad(30), deg2rad(10));   // 20
+  EXPECT_EQ(s.scored(), 4);
+  const auto named = s.toNamedValues();
+  const std::map<std::string, double> m(named.begin(), named.end());
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_NEAR(m.at("aoa_elevation_abs_error_mean_deg"), 7.5, 1e-9);
+  // {2, 2, 6, 20}: h = 3 * 0.95 = 2.85, 6 + 0.85 * 14 = 17.9
+  EXPECT_NEAR(m.at("aoa_elevation_abs_error_p95_deg"), 17.9, 1e-9);
+}
+
 }  // namespace
 }  // namespace leash::metrics

@@ -66,6 +66,7 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
   std::vector<std::string> expected{
       "aoa_error_mean_deg",      "aoa_error_std_deg",      "aoa_abs_error_mean_deg", "aoa_abs_error_median_deg",
       "aoa_abs_error_p95_deg",   "aoa_rmse_deg",           "aoa_outlier_rate",       "aoa_valid_rate",
+      "aoa_candidate_hit_rate",  "aoa_elevation_abs_error_mean_deg", "aoa_elevation_abs_error_p95_deg",
       "aoa_crb_deg",             "aoa_rmse_over_crb",      "aoa_bias_floor_mean_deg", "aoa_bias_floor_max_deg",
       "aoa_snapshots",           "aoa_snapshot_snr_db",    "aoa_estimates",          "aoa_realtime_factor"};
   expected.push_back("realtime_factor");
@@ -85,6 +86,8 @@ TEST(Registry, NamedValuesCoverTheRegistry) {
   std::set<std::string> emitted;
   for (const auto& kv : toNamedValues(AoaErrorSummary{}, AoaBound{1.0, 1.0, 0.0})) emitted.insert(kv.first);
   for (const auto& kv : toNamedValues(AoaBiasFloor{})) emitted.insert(kv.first);
+  for (const auto& n : AoaCandidateScore::names()) emitted.insert(n);
+  for (const auto& n : AoaElevationScore::names()) emitted.insert(n);
   emitted.insert("aoa_realtime_factor");  // a single value: realtimeFactor()
   emitted.insert("realtime_factor");           // single values computed by the scene kind
   emitted.insert("runtime_sim_step_mean_ms");

@@ -74,6 +74,51 @@ class AoaScore {
   std::vector<double> scored_rad_, truth_rad_;
 };
 
+/// How often one of an estimator's bearing candidates (its spectrum's strongest separated peaks, the
+/// estimate first) is near the truth: aoa_candidate_hit_rate, the share of scored calls with the truth
+/// within `hit_threshold_deg` (10 deg) of any candidate. Candidates are the raw ones of each call (no
+/// median filter); a call without a truth is not scored; a valid call without candidates is a miss.
+class AoaCandidateScore {
+ public:
+  /// Throws std::invalid_argument "AoaCandidateScore: hit_threshold_deg must be in (0, 180], got X".
+  explicit AoaCandidateScore(double hit_threshold_deg = 10.0);
+  /// One valid estimator call: `count` candidate bearings at `candidates_rad` (count >= 0), `truth_rad`
+  /// the true bearing in the same frame (NaN: unknown, not scored). Non-finite candidates never hit.
+  void add(const double* candidates_rad, int count, double truth_rad);
+  /// Calls scored so far.
+  int scored() const { return scored_; }
+  /// Share of scored calls with a hit; NaN before the first.
+  double hitRate() const;
+  /// aoa_candidate_hit_rate once a call was scored, else nothing.
+  std::vector<std::pair<std::string, double>> toNamedValues() const;
+  /// The names toNamedValues emits: aoa_candidate_hit_rate.
+  static std::vector<std::string> names();
+
+ private:
+  double threshold_rad_;
+  int scored_ = 0, hits_ = 0;
+};
+
+/// Elevation error of the estimators that estimate one, where the truth has one. A planar ring sees a
+/// source at +e and -e alike, so magnitudes are compared: error = |estimate| - |truth| [deg].
+/// aoa_elevation_abs_error_mean_deg and aoa_elevation_abs_error_p95_deg (linear interpolation, as
+/// seed_stats.h `percentile`) are over the calls where both are finite.
+class AoaElevationScore {
+ public:
+  /// One valid estimator call: `estimate_rad` NaN when the estimator reports no elevation,
+  /// `truth_rad` NaN when unknown; scored only when both are finite.
+  void add(double estimate_rad, double truth_rad);
+  /// Calls scored so far.
+  int scored() const { return static_cast<int>(abs_error_deg_.size()); }
+  /// The two metrics above once a call was scored, else nothing.
+  std::vector<std::pair<std::string, double>> toNamedValues() const;
+  /// The names toNamedValues emits, in its order.
+  static std::vector<std::string> names();
+
+ private:
+  std::vector<double> abs_error_deg_;
+};
+
 /// The noise-free bias floor of an estimator: |error| statistics of noise-free estimates over the
 /// full circle of true bearings (e.g. at `fullCircleBearingsRad`). For phase-mode smoothing with
 /// M = 3 on the paper's array, about 0.9 deg mean and 1.4 deg max (reference/aoa.md).
