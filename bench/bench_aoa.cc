@@ -1,7 +1,8 @@
 // Micro-benchmarks of the AoA hot path: the paper's estimator, azimuth-elevation MUSIC and the baselines
 // on one TDM cycle (8 slots x 1024 samples, both channels), and each building block on its own.
-// Issue 12's target: azel_music at most 0.5 ms per cycle on one core (compare with AoaPaperEstimate of the
-// same run: `build/bin/leash_bench --benchmark_filter='AoaPaperEstimate|AoaAzelMusic'`).
+// Issue 12's targets: azel_music at most 0.5 ms and candidates at most 0.7 ms per cycle on one core
+// (compare with AoaPaperEstimate of the same run:
+// `taskset -c 0 build/bin/leash_bench --benchmark_filter='AoaPaperEstimate|AoaAzelMusic|AoaCandidates'`).
 // Run in a Release build: `build/bin/leash_bench --benchmark_filter=Aoa`.
 #include <benchmark/benchmark.h>
 
@@ -10,6 +11,7 @@
 #include <memory>
 
 #include "leash/aoa/azel_music.h"
+#include "leash/aoa/candidates.h"
 #include "leash/aoa/covariance.h"
 #include "leash/aoa/estimator.h"
 #include "leash/aoa/median_filter.h"
@@ -66,6 +68,7 @@ std::unique_ptr<Estimator> makeEstimator(const std::string& type) {
   if (type == "music") return std::make_unique<MusicEstimator>(MusicParams{}, paperSetup());
   if (type == "plain_music") return baselines::aoa::makePlainMusic({}, paperSetup());
   if (type == "azel_music") return std::make_unique<AzelMusicEstimator>(AzelMusicParams{}, paperSetup());
+  if (type == "candidates") return std::make_unique<CandidatesEstimator>(CandidatesParams{}, paperSetup());
   if (type == "bartlett") return baselines::aoa::makeBartlett({}, paperSetup());
   return baselines::aoa::makeMvdr({}, paperSetup());
 }
@@ -83,11 +86,13 @@ void runEstimator(benchmark::State& state, const std::string& type) {
 void BM_AoaPaperEstimate(benchmark::State& state) { runEstimator(state, "music"); }
 void BM_AoaPlainMusicEstimate(benchmark::State& state) { runEstimator(state, "plain_music"); }
 void BM_AoaAzelMusicEstimate(benchmark::State& state) { runEstimator(state, "azel_music"); }
+void BM_AoaCandidatesEstimate(benchmark::State& state) { runEstimator(state, "candidates"); }
 void BM_AoaBartlettEstimate(benchmark::State& state) { runEstimator(state, "bartlett"); }
 void BM_AoaMvdrEstimate(benchmark::State& state) { runEstimator(state, "mvdr"); }
 BENCHMARK(BM_AoaPaperEstimate);
 BENCHMARK(BM_AoaPlainMusicEstimate);
 BENCHMARK(BM_AoaAzelMusicEstimate);
+BENCHMARK(BM_AoaCandidatesEstimate);
 BENCHMARK(BM_AoaBartlettEstimate);
 BENCHMARK(BM_AoaMvdrEstimate);
 

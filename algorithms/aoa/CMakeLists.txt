@@ -3,6 +3,7 @@
 leash_add_library(aoa
   SOURCES
     src/azel_music.cc
+    src/candidates.cc
     src/bias_table.cc
     src/covariance.cc
     src/estimator.cc

@@ -231,6 +231,12 @@ MetricValues AoaKind::runSim(const AoaExperimentParams& p, const RunRequest& req
   sim::RfSimulator sim(p.scenario, static_cast<std::uint64_t>(req.seed));
   const aoa::SensorSetup setup = setupOf(sim);
   auto estimator = makeEstimator(p, setup);
+  if (p.protocol.scenario_walls_known) {
+    std::vector<aoa::KnownWall> walls;
+    for (const sim::RfWallParams& w : p.scenario.walls)  // robot frame -> frame A (turned by the mount's yaw)
+      walls.push_back({w.distance_m, w.azimuth_deg - p.scenario.array.yaw_offset_deg});
+    estimator->setKnownWalls(walls);
+  }
   aoa::CircularMedianFilter median(p.protocol.median_window);
   Scorer scorer(p.protocol, req.run_dir);
   const auto frames = static_cast<long>(std::floor(p.protocol.duration_s * p.protocol.rate_hz + 1e-9));

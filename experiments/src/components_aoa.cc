@@ -1,6 +1,7 @@
 // The built-in AoA estimators (components.h): the paper's MUSIC pipeline, azimuth-elevation MUSIC and the
 // classic baselines, each with its own Params, built for the AoA sensor of the run's suite.
 #include "leash/aoa/azel_music.h"
+#include "leash/aoa/candidates.h"
 #include "leash/aoa/music_estimator.h"
 #include "leash/baselines/aoa/classic_estimators.h"
 #include "leash/experiments/components.h"
@@ -23,6 +24,13 @@ ComponentRegistry<aoa::Estimator>& registryOf(const aoa::Estimator*) {
         "tone front end with the cyclic correlation; reports the elevation (beyond the paper)",
         [](const aoa::AzelMusicParams& p, const ComponentContext& c) {
           return std::make_unique<aoa::AzelMusicEstimator>(p, aoa::setupOf(c.suite.aoa));
+        });
+    reg.add<aoa::CandidatesParams>(
+        "candidates",
+        "azimuth-elevation MUSIC and the paper's smoothed MUSIC merged into one candidate list, the first chosen by "
+        "a two-elevation fit and the known walls (beyond the paper)",
+        [](const aoa::CandidatesParams& p, const ComponentContext& c) {
+          return std::make_unique<aoa::CandidatesEstimator>(p, aoa::setupOf(c.suite.aoa));
         });
     reg.add<baselines::aoa::PlainMusicParams>(
         "plain_music", "the paper's baseline: element-space MUSIC, product front end (eq. 1), sample covariance",

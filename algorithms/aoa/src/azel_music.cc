@@ -136,8 +136,31 @@ Estimate AzelMusicEstimator::estimateFromCorrelation(const Eigen::MatrixXcd& r) 
   return fromCorrelation();
 }
 
+double AzelMusicEstimator::bestFractionAt(double az_rad, double& elevation_rad) {
+  elevation_rad = 0.0;
+  if (!have_subspace_) return 0.0;
+  double best = -1.0;
+  for (double el : elevations_) {
+    const double f = signalFraction(az_rad, el);
+    if (f > best) {
+      best = f;
+      elevation_rad = el;
+    }
+  }
+  const double step = elevations_.size() > 1 ? elevations_[1] - elevations_[0] : 0.0;
+  const double lo = std::max(elevations_.front(), elevation_rad - step);
+  const double hi = std::min(elevations_.back(), elevation_rad + step);
+  if (hi > lo) {
+    elevation_rad = goldenSectionMaximize([&](double x) { return signalFraction(az_rad, x); }, lo, hi, kRefineTolRad);
+    best = signalFraction(az_rad, elevation_rad);
+  }
+  return best;
+}
+
 Estimate AzelMusicEstimator::fromCorrelation() {
+  have_subspace_ = false;
   if (!subspace_->compute(r_)) return Estimate{};
+  have_subspace_ = true;
   // Coarse grid through the signal subspace (K x N times N x G instead of (N - K) x N): the MUSIC cost
   // is 1 - ||E_s^H a||^2 / ||a||^2.
   work_.noalias() = subspace_->signalBasis().adjoint() * a_grid_;

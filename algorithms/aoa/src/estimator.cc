@@ -35,6 +35,8 @@ void MusicParams::validate() const {
 
 Estimator::~Estimator() = default;
 
+void Estimator::setKnownWalls(const std::vector<KnownWall>& /*walls*/) {}
+
 void sortCandidatesAfterFirst(Estimate& e) {
   const int n = std::min(e.num_candidates, kMaxBearingCandidates);
   for (int i = 2; i < n; ++i) {

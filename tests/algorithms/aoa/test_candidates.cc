@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "leash/aoa/azel_music.h"
+#include "leash/aoa/candidates.h"
 #include "leash/aoa/estimator.h"
 #include "leash/aoa/music.h"
 #include "leash/aoa/music_estimator.h"
@@ -211,6 +212,103 @@ TEST(AzelMusic, EstimateDoesNotAllocateAndSilenceIsInvalid) {
   zero.ch1.assign(cyc.ch1.size(), {});
   EXPECT_FALSE(est.estimate(zero).valid);
   EXPECT_THROW(est.estimateFromCorrelation(Eigen::MatrixXcd::Identity(3, 3)), std::invalid_argument);
+}
+
+TEST(CandidatesEstimator, ElevatedBeaconKeepsAzelMusicsBearingAndListsThePapersFlip) {
+  // 30 deg above the plane the paper's method is ~180 deg off (previous test); azel_music's spectrum
+  // hardly supports that direction, so the combined estimate is azel_music's and the flip is a later
+  // candidate.
+  test::SynthConfig c = test::paperConfig();
+  c.snr_db = 10;
+  const double az = deg2rad(-75.0);
+  c.paths = {test::Path{sourceAtAzEl(az, deg2rad(30.0)), {1.0, 0.0}}};
+  Rng rng(7, "azel_flip");
+  const AoaCycle cyc = test::synthesize(c, rng);
+  MusicEstimator paper(CandidatesParams::paperMusicDefaults(), test::setupOf(c));
+  const double paper_bearing = paper.estimate(cyc).bearing_rad;
+  ASSERT_GT(errDeg(paper_bearing, az), 90.0);
+  CandidatesEstimator est(CandidatesParams{}, test::setupOf(c));
+  const Estimate e = est.estimate(cyc);
+  ASSERT_TRUE(e.valid);
+  EXPECT_LT(errDeg(e.bearing_rad, az), 1.0);
+  EXPECT_NEAR(rad2deg(e.elevation_rad), 30.0, 2.0);
+  bool listed = false;
+  for (int i = 1; i < e.num_candidates; ++i) listed |= errDeg(e.candidates[i].bearing_rad, paper_bearing) < 10.0;
+  EXPECT_TRUE(listed);
+  for (int i = 0; i < e.num_candidates; ++i) {
+    EXPECT_GE(e.candidates[i].quality, 0.0);
+    EXPECT_LE(e.candidates[i].quality, 1.0);
+    EXPECT_LE(e.candidates[i].relative_power, 1.0);
+    for (int j = 0; j < i; ++j) EXPECT_GE(errDeg(e.candidates[i].bearing_rad, e.candidates[j].bearing_rad), 10.0);
+  }
+  EXPECT_EQ(e.candidates[0].relative_power, 1.0);
+}
+
+TEST(CandidatesEstimator, WallWeightIsTheShareOfThePlausibleRangeInFrontOfTheWall) {
+  CandidatesParams p;  // range 0.5 .. 8 m, behind_wall_weight 0.2
+  p.walls = {KnownWall{1.0, 90.0}};
+  CandidatesEstimator est(p, test::setupOf(test::paperConfig()));
+  EXPECT_DOUBLE_EQ(est.wallWeight(deg2rad(-90.0)), 1.0);                                 // away from the wall
+  EXPECT_NEAR(est.wallWeight(deg2rad(90.0)), 0.2 + 0.8 * (1.0 - 0.5) / 7.5, 1e-12);     // meets it at 1 m
+  EXPECT_NEAR(est.wallWeight(deg2rad(30.0)), 0.2 + 0.8 * (2.0 - 0.5) / 7.5, 1e-12);     // at 2 m
+  // A wall the caller passes counts with the params' walls; the nearer one decides.
+  est.setKnownWalls({KnownWall{0.3, 0.0}});
+  EXPECT_DOUBLE_EQ(est.wallWeight(deg2rad(0.0)), 0.2);  // meets it at 0.3 m < range_min_m
+  EXPECT_NEAR(est.wallWeight(deg2rad(90.0)), 0.2 + 0.8 * (1.0 - 0.5) / 7.5, 1e-12);
+  est.setKnownWalls({});
+  EXPECT_DOUBLE_EQ(est.wallWeight(deg2rad(0.0)), 1.0);
+}
+
+TEST(CandidatesEstimator, AKnownWallPutsTheDirectPathBeforeItsStrongerLookingReflection) {
+  // Beacon at -60 deg, 2 m, its direct path attenuated (a body in the way: gain 0.4); a metal wall
+  // 0.3 m to the left gives an image source mirrored across y = 0.3 m with gain 0.95, which both
+  // spectra prefer. The image lies behind the known wall.
+  test::SynthConfig c = test::paperConfig();
+  c.snr_db = 20;
+  const Eigen::Vector3d beacon(2.0 * std::cos(deg2rad(-60.0)), 2.0 * std::sin(deg2rad(-60.0)), 0.0);
+  const Eigen::Vector3d image(beacon.x(), 0.6 - beacon.y(), 0.0);
+  c.paths = {test::Path{beacon, {0.4, 0.0}}, test::Path{image, {-0.95, 0.0}}};
+  CandidatesParams p;
+  p.walls = {KnownWall{0.3, 90.0}};
+  CandidatesEstimator est(p, test::setupOf(c));
+  for (int i = 0; i < 5; ++i) {
+    Rng rng(40 + i, "wall");
+    const Estimate e = est.estimate(test::synthesize(c, rng, i));
+    ASSERT_TRUE(e.valid);
+    EXPECT_LT(errDeg(e.bearing_rad, deg2rad(-60.0)), 15.0) << "cycle " << i;
+    EXPECT_LT(std::sin(e.bearing_rad), 0.0);  // on the open side
+  }
+}
+
+TEST(CandidatesEstimator, EstimateDoesNotAllocate) {
+  test::SynthConfig c = test::paperConfig();
+  c.snr_db = 5;
+  Rng rng(9, "cand_alloc");
+  const AoaCycle cyc = test::synthesize(c, rng);
+  CandidatesEstimator est(CandidatesParams{}, test::setupOf(c));
+  est.setKnownWalls({KnownWall{2.0, 45.0}});
+  est.estimate(cyc);
+  const long before = test::allocationCount();
+  const Estimate e = est.estimate(cyc);
+  EXPECT_EQ(test::allocationCount() - before, 0);
+  EXPECT_TRUE(e.valid);
+  EXPECT_LE(e.num_candidates, CandidatesParams{}.max_candidates);
+}
+
+TEST(CandidatesParams, Messages) {
+  CandidatesParams p;
+  EXPECT_EQ(validateError(p), "");
+  p.range_max_m = 0.5;
+  EXPECT_EQ(validateError(p), "range_max_m: expected a number > range_min_m = 0.5, got 0.5");
+  p = CandidatesParams();
+  p.azel_music.max_candidates = 0;
+  EXPECT_EQ(validateError(p), "azel_music.max_candidates: expected an integer in [1, 8], got 0");
+  p = CandidatesParams();
+  p.walls = {KnownWall{0.0, 90.0}};
+  EXPECT_EQ(validateError(p), "walls[0].distance_m: expected a number > 0, got 0");
+  p = CandidatesParams();
+  p.paper_support_ratio = 0;
+  EXPECT_EQ(validateError(p), "paper_support_ratio: expected a number in (0, 1], got 0");
 }
 
 TEST(AzelMusicParams, Messages) {

@@ -50,6 +50,7 @@ struct AoaProtocolParams {
   double outlier_threshold_deg = 20.0;  ///< |error| above this counts as an outlier [deg]
   double bias_floor_step_deg = 1.0;     ///< noise-free sweep step for the bias floor metrics; 0 disables [deg]
   bool write_estimates = true;          ///< write runs/.../aoa_estimates.csv and aoa_bias.csv
+  bool scenario_walls_known = true;     ///< pass the scenario's walls to the estimator as its map
 
   template <class V>
   void visit(V& v) {
@@ -71,6 +72,9 @@ struct AoaProtocolParams {
             "step of the noise-free sweep over the full circle for aoa_bias_floor_*; 0 disables [deg]",
             params::inRange(0, 90));
     v.field("write_estimates", write_estimates, "write per-estimate CSV logs for the report");
+    v.field("scenario_walls_known", scenario_walls_known,
+            "source sim: pass scenario.walls to the estimator as the known map of reflectors (used by estimators "
+            "with a map, e.g. candidates; the others ignore it)");
   }
   void validate() const;
 };

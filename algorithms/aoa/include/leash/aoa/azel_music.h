@@ -115,6 +115,10 @@ class AzelMusicEstimator : public Estimator {
   /// The estimate from an N x N element-space correlation matrix (skips the front end).
   /// Throws std::invalid_argument if `r` is not N x N.
   Estimate estimateFromCorrelation(const Eigen::MatrixXcd& r);
+  /// The largest signal fraction ||E_s^H a(az, e)||^2 / ||a||^2 over the elevation band at azimuth
+  /// `az_rad` (grid, then golden section) with the last estimate's subspace; its elevation in
+  /// `elevation_rad`. 0 before any estimate.
+  double bestFractionAt(double az_rad, double& elevation_rad);
   /// The elevations of the coarse grid [rad], ascending.
   const std::vector<double>& elevationGridRad() const { return elevations_; }
 
@@ -139,6 +143,7 @@ class AzelMusicEstimator : public Estimator {
   Eigen::VectorXcd a_, proj_s_, proj_n_;
   std::vector<double> spectrum_db_;
   std::vector<int> best_elevation_;  // per azimuth: elevation index of the largest value
+  bool have_subspace_ = false;
 };
 
 }  // namespace leash::aoa

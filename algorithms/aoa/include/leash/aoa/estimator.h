@@ -89,6 +89,23 @@ struct Estimate {
 /// estimate, stays first). No allocation.
 void sortCandidatesAfterFirst(Estimate& e);
 
+/// A known vertical wall in frame A: the infinite plane at `distance_m` from the array centre along
+/// the horizontal normal at `azimuth_deg` (CCW from +x_A). Same fields as the RF scenario's walls.
+struct KnownWall {
+  double distance_m = 1.0;
+  double azimuth_deg = 90.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("distance_m", distance_m, "perpendicular distance of the wall from the array centre [m]",
+            params::greaterThan(0));
+    v.field("azimuth_deg", azimuth_deg,
+            "direction of the wall's normal seen from the array, CCW from +x_A [deg]; 90 = wall on the left",
+            params::inRange(-360, 360));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
 /// The candidate fields every estimator's Params has (`max_candidates`, `candidate_separation_deg`).
 template <class V>
 void visitCandidateFields(V& v, int& max_candidates, double& candidate_separation_deg) {
@@ -119,6 +136,10 @@ class Estimator {
   /// Sub-blocks each slot's usable samples are split into (snapshots per element per cycle), what the
   /// Cramer-Rao bound of the configuration counts (metrics/aoa_metrics.h switchedArrayCrb).
   virtual int snapshotsPerSlot() const = 0;
+  /// Walls around the array (frame A) that the caller knows, replacing those of the previous call:
+  /// the aoa kind passes the scenario's walls, a tracker those its LiDAR sees. Estimators that use a
+  /// map of reflectors (candidates) weigh directions with it; the default ignores it.
+  virtual void setKnownWalls(const std::vector<KnownWall>& walls);
 };
 
 /// What an estimator knows of the sensor `info` describes (as the pipeline sees it).
