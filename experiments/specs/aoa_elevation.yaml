@@ -28,6 +28,9 @@ variants:
   azel_music:
     description: azimuth-elevation MUSIC on the tone front end with the cyclic correlation (beyond the paper)
     set: {estimator.type: azel_music}
+  candidates:
+    description: azel_music and the paper's method merged, the first chosen by azel_music's spectrum (beyond the paper)
+    set: {estimator.type: candidates}
 
 cases:
   e0_r1.2:

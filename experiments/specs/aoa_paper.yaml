@@ -52,6 +52,11 @@ variants:
       beyond the paper: azimuth-elevation MUSIC (element-space manifold with elevation, joint search) on the
       tone front end with the cyclic correlation
     set: {estimator.type: azel_music}
+  candidates:
+    description: >-
+      beyond the paper: azel_music and the paper's method merged into one candidate list, the first chosen by
+      azel_music's spectrum at each direction, with the scenario's walls as the known map
+    set: {estimator.type: candidates}
 
 cases:
   open_space:

@@ -25,6 +25,9 @@ variants:
   azel_music:
     description: azimuth-elevation MUSIC on the tone front end with the cyclic correlation (beyond the paper)
     set: {estimator.type: azel_music}
+  candidates:
+    description: azel_music and the paper's method merged into one candidate list (beyond the paper); no known walls
+    set: {estimator.type: candidates}
 
 cases:
   recording:

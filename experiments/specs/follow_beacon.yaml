@@ -23,6 +23,10 @@ variants:
   beacon_only:
     description: beacon-only tracker (plain MUSIC bearing + LiDAR sector range) and the no-avoidance follower
     set: {pipeline.tracker.type: beacon_only, pipeline.planner.type: beacon_only}
+  beacon_only_candidates:
+    description: the beacon-only tracker fed the combined candidates estimator (azel_music + the paper's method)
+    set: {pipeline.tracker.type: beacon_only, pipeline.planner.type: beacon_only,
+          pipeline.tracker.beacon_only.estimator.type: candidates}
   oracle_straight:
     description: the same no-avoidance follower fed the true leader (oracle_leader)
     set: {pipeline.tracker.type: oracle_leader, pipeline.planner.type: beacon_only}
