@@ -14,6 +14,8 @@
 /// `front_end: product`, `correlation: sample`, `smoothing: none` (or `type: plain_music` from
 /// leash_baselines_aoa).
 
+#include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,13 +56,67 @@ struct SensorSetup {
   double carrier_frequency_hz = 2.4e9;
 };
 
-/// One bearing estimate.
+/// One direction a cycle's spectrum supports: a refined peak of the estimator's (azimuth) spectrum.
+struct BearingCandidate {
+  double bearing_rad = 0.0;       ///< CCW from +x_A, in [-pi, pi) (bias-corrected like the estimate)
+  double relative_power = 1.0;    ///< linear spectrum value at this peak / at the first candidate's (1 for it)
+  double quality = 0.0;           ///< in [0, 1], 1 = a plane wave from here explains the signal; per family:
+                                  ///< MUSIC 1 - ||E_n^H a||^2 / ||a||^2, beamformers a^H R a / (||a||^2 tr R)
+  double elevation_rad = std::numeric_limits<double>::quiet_NaN();  ///< above the array plane; NaN: not estimated
+};
+
+/// Most candidates an Estimate carries (the capacity of Estimate::candidates; estimate() stays
+/// allocation-free). Each estimator's Params choose how many it fills (max_candidates <= this).
+inline constexpr int kMaxBearingCandidates = 8;
+
+/// One bearing estimate and the candidates behind it.
 struct Estimate {
   bool valid = false;           ///< false when the cycle carries no usable signal (e.g. all zeros)
   double bearing_rad = 0.0;     ///< CCW from +x_A, in [-pi, pi)
   double peak_db = 0.0;         ///< 10 log10 of the pseudo-spectrum at the refined peak
   double tone_offset_hz = 0.0;  ///< beacon tone offset from the LO found by the tone front end (0 otherwise)
+  /// Elevation of the estimate above the array plane [rad]; NaN for estimators that assume the plane.
+  /// A planar ring cannot tell above from below: azel_music reports the magnitude, in [0, pi / 2].
+  double elevation_rad = std::numeric_limits<double>::quiet_NaN();
+  /// The spectrum's strongest peaks separated by the estimator's candidate_separation_deg, strongest
+  /// first; candidates[0] is the estimate itself (bearing_rad, elevation_rad). Valid entries: the first
+  /// num_candidates (>= 1 when valid, 0 otherwise).
+  std::array<BearingCandidate, kMaxBearingCandidates> candidates{};
+  int num_candidates = 0;
 };
+
+/// Orders e.candidates[1 .. num_candidates) by decreasing relative_power (stable; candidates[0], the
+/// estimate, stays first). No allocation.
+void sortCandidatesAfterFirst(Estimate& e);
+
+/// A known vertical wall in frame A: the infinite plane at `distance_m` from the array centre along
+/// the horizontal normal at `azimuth_deg` (CCW from +x_A). Same fields as the RF scenario's walls.
+struct KnownWall {
+  double distance_m = 1.0;
+  double azimuth_deg = 90.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.field("distance_m", distance_m, "perpendicular distance of the wall from the array centre [m]",
+            params::greaterThan(0));
+    v.field("azimuth_deg", azimuth_deg,
+            "direction of the wall's normal seen from the array, CCW from +x_A [deg]; 90 = wall on the left",
+            params::inRange(-360, 360));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// The candidate fields every estimator's Params has (`max_candidates`, `candidate_separation_deg`).
+template <class V>
+void visitCandidateFields(V& v, int& max_candidates, double& candidate_separation_deg) {
+  v.field("max_candidates", max_candidates,
+          "bearing candidates reported per estimate K: the spectrum's strongest peaks, strongest first (the first "
+          "is the estimate)",
+          params::inRange(1, kMaxBearingCandidates));
+  v.field("candidate_separation_deg", candidate_separation_deg,
+          "a spectrum peak closer than this (in azimuth) to a stronger candidate is not a candidate [deg]",
+          params::inRange(1, 180));
+}
 
 /// An AoA estimator: one TDM cycle in, one bearing out. Implementations preallocate in their
 /// constructor (which validates the params and the setup, throwing ParamError or
@@ -80,6 +136,10 @@ class Estimator {
   /// Sub-blocks each slot's usable samples are split into (snapshots per element per cycle), what the
   /// Cramer-Rao bound of the configuration counts (metrics/aoa_metrics.h switchedArrayCrb).
   virtual int snapshotsPerSlot() const = 0;
+  /// Walls around the array (frame A) that the caller knows, replacing those of the previous call:
+  /// the aoa kind passes the scenario's walls, a tracker those its LiDAR sees. Estimators that use a
+  /// map of reflectors (candidates) weigh directions with it; the default ignores it.
+  virtual void setKnownWalls(const std::vector<KnownWall>& walls);
 };
 
 /// What an estimator knows of the sensor `info` describes (as the pipeline sees it).
