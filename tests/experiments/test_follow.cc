@@ -42,6 +42,16 @@ fs::path tempDir(const std::string& name) {
 
 std::string specFile(const std::string& name) { return std::string(LEASH_SOURCE_DIR) + "/experiments/specs/" + name; }
 
+// The 1-based line of `file` that starts with `prefix` ("" if none), so a message's file:line follows the
+// spec as it grows.
+std::string lineStartingWith(const std::string& file, const std::string& prefix) {
+  std::ifstream in(file);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (line.rfind(prefix, 0) == 0) return std::to_string(n);
+  return "";
+}
+
 /// The request of case `case_name`, variant `variant` of `spec` with `sets`, first seed; its kind in `kind`.
 RunRequest requestFor(const std::string& spec_path, const std::string& case_name, const std::string& variant,
                       const std::vector<std::string>& sets, std::string* kind) {
@@ -375,8 +385,8 @@ TEST(FollowSpec, PerTypeErrorsNameTheField) {
   EXPECT_EQ(validateError({"pipeline.rates.tracker_hz=0"}),
             "--set pipeline.rates.tracker_hz: expected a number in (0, 2000], got 0");
   EXPECT_EQ(validateError({"scene.aoa.enabled=false"}),
-            specFile("follow_beacon.yaml") +
-                ":47: pipeline.tracker: the beacon-only tracker needs an AoA sensor, and the robot has none");
+            specFile("follow_beacon.yaml") + ":" + lineStartingWith(specFile("follow_beacon.yaml"), "pipeline:") +
+                ": pipeline.tracker: the beacon-only tracker needs an AoA sensor, and the robot has none");
 }
 
 }  // namespace
