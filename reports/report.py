@@ -68,6 +68,7 @@ def build_report(results_dir, out_dir=None, paper_values_path=None):
     if results.has_csv(TRAJECTORIES_CSV):
         figures += maker.follow_paths()
     figures += maker.snr_sweep()
+    figures += maker.elevation_sweep()
     figures += maker.realtime_factor()
     figures += maker.runtime()
 

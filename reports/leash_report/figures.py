@@ -493,6 +493,83 @@ class FigureMaker:
                           + ("; ".join(sentences) + "." if sentences else ""))]
         return figures
 
+    def elevation_axis(self):
+        """{case: (elevation_deg, range_m)} when cases place the beacon at two or more elevations above
+        the array, else None. The heights and the distance (scenario.beacon.height_m,
+        scenario.array.height_m, scenario.beacon.distance_m) come from the case's params, else from the
+        spec's scenario section."""
+        scenario = self.results.spec.get("scenario") if isinstance(self.results.spec, dict) else None
+        scenario = scenario if isinstance(scenario, dict) else {}
+
+        def spec_value(section, key):
+            sec = scenario.get(section)
+            return sec.get(key) if isinstance(sec, dict) else None
+
+        out = {}
+        for c in self.results.cases:
+            p = c.params
+            hb = p.get("scenario.beacon.height_m", spec_value("beacon", "height_m"))
+            ha = p.get("scenario.array.height_m", spec_value("array", "height_m"))
+            d = p.get("scenario.beacon.distance_m", spec_value("beacon", "distance_m"))
+            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (hb, ha, d)) or d <= 0:
+                continue
+            out[c.case] = (math.degrees(math.atan2(hb - ha, d)), float(d))
+        if len({round(e, 1) for e, _ in out.values()}) < 2:
+            return None
+        return out
+
+    def elevation_sweep(self):
+        """Outlier share, median p95 and candidate hit rate against the beacon's elevation, one line per
+        variant and range; empty unless the cases sweep the elevation."""
+        axis = self.elevation_axis()
+        if axis is None:
+            return []
+        r = self.results
+        ranges = sorted({rng for _, rng in axis.values()})
+        styles = ["-", "--", ":", "-."]
+        panels = [("aoa_outlier_rate", "mean", 100.0, "share of estimates beyond the outlier threshold [%]"),
+                  ("aoa_abs_error_p95_deg", "median", 1.0, "p95 of |error|, median over seeds [deg]"),
+                  ("aoa_candidate_hit_rate", "mean", 1.0, "candidate hit rate (truth within 10\u00b0) [-]")]
+        panels = [pn for pn in panels if pn[0] in r.metric_names()]
+        if not panels:
+            return []
+        fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.4), squeeze=False)
+        for ax, (metric, stat, scale, label) in zip(axes[0], panels):
+            for variant in r.variant_names:
+                colour = self.colours[variant]
+                for k, rng in enumerate(ranges):
+                    pts = []
+                    for case, (el, d) in axis.items():
+                        if d != rng:
+                            continue
+                        e = r.entry(case, variant)
+                        v = e.stat(metric, stat) if e is not None else None
+                        if v is not None:
+                            pts.append((el, scale * v))
+                    if not pts:
+                        continue
+                    pts.sort()
+                    ax.plot([p[0] for p in pts], [p[1] for p in pts], color=colour, ls=styles[k % len(styles)],
+                            marker="o", lw=1.6, label=f"{variant}, {rng:g} m")
+            ax.set_xlabel("beacon elevation above the array plane [deg]")
+            ax.set_ylabel(label)
+            if metric == "aoa_outlier_rate":
+                ax.set_yscale("symlog", linthresh=1.0)
+                ax.axhline(1.0, color="k", ls=":", lw=1)
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), framealpha=0.9,
+                   bbox_to_anchor=(0.5, -0.02))
+        fig.suptitle("bearing error against the beacon's elevation, per estimator and range")
+        fig.tight_layout(rect=(0, 0.1 + 0.04 * ((len(labels) - 1) // 4), 1, 1))
+        name = self._save(fig, "aoa_elevation_sweep.png")
+        return [Figure(name, "error against elevation",
+                       "Per variant (colour) and horizontal range (line style): the share of filtered estimates "
+                       "beyond the outlier threshold (mean over seeds; symlog axis, dotted line at 1 %), the p95 of "
+                       "|error| (median over seeds: one flipped beacon position moves a seed's p95 by tens of "
+                       "degrees) and the share of cycles with the truth within 10\u00b0 of any candidate, against "
+                       "the beacon's elevation above the array plane, from each case's beacon and array heights and "
+                       "distance.")]
+
     def realtime_factor(self, target=20.0):
         """Bars of the simulator's realtime_factor per case and variant (min-max over seeds as error
         bars), with the `target` line; empty if no case has the metric."""

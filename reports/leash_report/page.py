@@ -161,9 +161,13 @@ def paper_section(page, comparison):
         return
     page.section("paper", "Paper comparison")
     page.add(f"<p>{esc(comparison.source)} The harness value is the mean over seeds of variant "
-             f"<code>{esc(comparison.variant)}</code> (the paper's method); ratio = harness / paper.</p>")
+             f"<code>{esc(comparison.variant)}</code> (the paper's method); ratio = harness / paper."
+             + (" The last columns show the same metric for the other estimators on the same seeds."
+                if comparison.rows and comparison.rows[0].beside else "") + "</p>")
+    beside = [v for v, _ in comparison.rows[0].beside] if comparison.rows else []
     head = ("<tr><th>case</th><th>condition</th><th>quantity</th><th>harness metric</th><th>paper</th>"
-            "<th>harness (mean over seeds)</th><th>ratio</th><th>within factor</th></tr>")
+            "<th>harness (mean over seeds)</th><th>ratio</th><th>within factor</th>"
+            + "".join(f"<th><code>{esc(v)}</code> (mean over seeds)</th>" for v in beside) + "</tr>")
     rows = []
     for r in comparison.rows:
         unit = f" {r.unit}" if r.unit else ""
@@ -181,7 +185,10 @@ def paper_section(page, comparison):
                     f"<td>{esc(r.condition)}</td><td>{esc(r.label)}</td><td><code>{esc(r.metric)}</code></td>"
                     f'<td class="num paper-value">{esc(f"{r.paper:g}" + unit)}</td>'
                     f'<td class="num harness-value">{harness}</td>'
-                    f'<td class="num">{esc(fmt_ratio(r.ratio))}</td><td>{within}</td></tr>')
+                    f'<td class="num">{esc(fmt_ratio(r.ratio))}</td><td>{within}</td>'
+                    + "".join(f'<td class="num beside-value" data-variant="{esc(v)}">'
+                              f'{"&mdash;" if x is None else esc(fmt_number(x) + unit)}</td>' for v, x in r.beside)
+                    + "</tr>")
     page.add(f'<table id="paper-table">{head}{"".join(rows)}</table>')
     notes = []
     seen = set()

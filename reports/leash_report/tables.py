@@ -87,6 +87,7 @@ class PaperRow:
     within_factor: float  # None when the row asks for no factor check
     within: bool  # None when not checked or not computable
     notes: str
+    beside: list = field(default_factory=list)  # [(variant, mean over seeds or None)] of the entry's `beside`
 
 
 @dataclass
@@ -127,6 +128,7 @@ def paper_comparison(results, paper_values):
     if not isinstance(entry, dict):
         return None
     variant = entry.get("variant", "paper")
+    beside = [v for v in entry.get("beside", []) if isinstance(v, str) and v != variant and v in results.variant_names]
     rows, missing = [], []
     for case, spec in (entry.get("cases") or {}).items():
         result = results.entry(case, variant)
@@ -146,7 +148,9 @@ def paper_comparison(results, paper_values):
             unit = value.get("unit", metric_info(metric, results.metrics_info).unit)
             rows.append(PaperRow(case, spec.get("condition", ""), value.get("label", metric), metric,
                                  unit, paper, harness, harness_std, n if isinstance(n, int) else 0,
-                                 ratio, factor, within, spec.get("notes", "")))
+                                 ratio, factor, within, spec.get("notes", ""),
+                                 [(v, results.entry(case, v).stat(metric, "mean") if results.entry(case, v) else None)
+                                  for v in beside]))
     notes = entry.get("notes", [])
     notes = [notes] if isinstance(notes, str) else list(notes)
     return PaperComparison(results.experiment, variant, entry.get("source", ""), rows, notes, missing)

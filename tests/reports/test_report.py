@@ -216,6 +216,13 @@ class AoaPaperReport(unittest.TestCase):
             shown = first_number(harness_cell.norm_text())
             self.assertAlmostEqual(shown, harness, delta=0.006 * abs(harness) + 1e-9,
                                    msg=f"{key}: shown {shown}, expected {harness}")
+            # paper_values.json's `beside` variants present in the results get a column each
+            beside = {c.attrs.get("data-variant"): c for c in row.iter("td") if c.attrs.get("data-variant")}
+            self.assertEqual(set(beside), {"plain_music"})
+            if case == "open_space":
+                plain = mean(per_seed_metric(self.root, case, "plain_music", metric))
+                self.assertAlmostEqual(first_number(beside["plain_music"].norm_text()), plain,
+                                       delta=0.006 * abs(plain) + 1e-9)
             row_text = row.norm_text()
             if metric == "aoa_error_std_deg":
                 ratio = harness / expected_paper[key]
@@ -298,6 +305,45 @@ class SnrSweepReport(unittest.TestCase):
         self.assertIn("plain_music is within 2\u00d7\u221aCRB from 0 dB up", text)
         self.assertIn("paper stays above 2\u00d7\u221aCRB even at 20 dB", text)
         self.assertIn("T = 100 effective snapshots", text)
+
+
+class ElevationSweepReport(unittest.TestCase):
+    """Cases that move the beacon's height (array height from the spec): one elevation figure; a plain
+    sweep without heights draws none (SnrSweepReport's images)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="leash-report-elev-")
+        cls.root = os.path.join(cls.tmp, "elev")
+        os.makedirs(cls.root)
+        cases = []
+        for height, name in ((0.7, "e0_r1.2"), (0.9116, "e10_r1.2")):
+            for variant, outliers in (("paper", [0.3, 0.4]), ("azel_music", [0.0, 0.0])):
+                cases.append({"case": name, "variant": variant, "seeds": 2, "seed_values": [1, 2],
+                              "params": {"scenario.beacon.distance_m": 1.2, "scenario.beacon.height_m": height},
+                              "metrics": {"aoa_outlier_rate": stats(outliers),
+                                          "aoa_abs_error_p95_deg": stats([170.0, 160.0] if variant == "paper"
+                                                                         else [5.0, 6.0]),
+                                          "aoa_candidate_hit_rate": stats([0.5, 0.6] if variant == "paper"
+                                                                          else [1.0, 1.0])}})
+        make_fixture.write_summary(cls.root, {"schema_version": 1, "experiment": "aoa_elevation_fixture",
+                                              "spec": {"scenario": {"array": {"height_m": 0.7}}},
+                                              "context": make_fixture.context("Release"), "cases": cases})
+        cls.proc = run_report(cls.root)
+        cls.index = os.path.join(cls.root, "report", "index.html")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_one_elevation_figure(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        doc = parse_html(self.index)
+        images = sorted(img.attrs["src"] for img in doc.iter("img"))
+        self.assertEqual(images, ["aoa_elevation_sweep.png"])
+        with open(os.path.join(self.root, "report", "aoa_elevation_sweep.png"), "rb") as handle:
+            self.assertEqual(handle.read(8), b"\x89PNG\r\n\x1a\n")
+        self.assertIn("against the beacon's elevation above the array plane", doc.norm_text())
 
 
 def stats(values):
