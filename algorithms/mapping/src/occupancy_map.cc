@@ -26,13 +26,33 @@ constexpr std::uint8_t kSaturated = 4;
 
 /// Block indices lie in (-kKeyHalfRange, kKeyHalfRange) per axis, packed in 21 bits each.
 constexpr std::int64_t kKeyHalfRange = std::int64_t{1} << 20;
+/// Nodes below this height that may reach out of the image are not split (a free update needs the
+/// whole node in view); 2 leaves the outermost 1-2 leaves of the view to other images.
+constexpr int kMinPartialHeight = 2;
 /// Depths closer than this to the optical centre's plane cannot be projected [m].
 constexpr double kMinProjectableZ = 1e-3;
 /// The free pass starts from cells at least this wide [m], so that occluded and unseen space is
-/// skipped wholesale before single blocks are looked up.
+/// skipped wholesale before single blocks are looked up, and at most kFreePassStartCells of them
+/// per axis span the frustum (whatever the range), at most kMaxFreePassLevels above the blocks.
 constexpr double kFreePassStartEdgeM = 1.0;
+constexpr double kFreePassStartCells = 16.0;
+constexpr int kMaxFreePassLevels = 16;
 
-std::int64_t floorShift(std::int64_t a, int s) { return a >= 0 ? a >> s : -((-a - 1) >> s) - 1; }
+/// floor(a / 2^s): C++17 leaves >> of a negative number to the implementation; g++ and clang shift
+/// arithmetically (the floor), which the static_assert checks.
+constexpr std::int64_t floorShift(std::int64_t a, int s) { return a >> s; }
+static_assert(floorShift(-1, 3) == -1 && floorShift(-9, 3) == -2, "arithmetic right shift expected");
+
+/// floor and ceil of a double in (-kFastRoundRange, kFastRoundRange), inline (std::floor is a libm
+/// call without SSE4.1): truncation of x shifted positive. Values within kFastRoundRange * 2^-52 of
+/// an integer may round to it.
+constexpr double kFastRoundRange = 134217728.0;  // 2^27
+inline std::int64_t fastFloor(double x) {
+  return static_cast<std::int64_t>(x + kFastRoundRange) - static_cast<std::int64_t>(kFastRoundRange);
+}
+inline std::int64_t fastCeil(double x) {
+  return static_cast<std::int64_t>(kFastRoundRange) - static_cast<std::int64_t>(kFastRoundRange - x);
+}
 
 bool inKeyRange(const Eigen::Matrix<std::int64_t, 3, 1>& b) {
   return (b.array() > -kKeyHalfRange).all() && (b.array() < kKeyHalfRange).all();
@@ -91,6 +111,19 @@ enum class NodeClass {
   kMixed,  ///< its children decide
 };
 
+/// A node's classification with the depth bounds over the pixels that can see it (a superset of
+/// those of each child, so a child's test can start from them).
+struct Classification {
+  NodeClass node = NodeClass::kSkip;
+  DepthBounds depth{0.0f, 0.0f, std::numeric_limits<float>::infinity()};  ///< unknown: decides nothing
+  bool partial = true;  ///< part of the node may lie outside the image
+  /// The same bounds with another class.
+  Classification withNode(NodeClass n) const { return {n, depth, partial}; }
+};
+
+/// What the free pass starts from: no bounds known.
+const Classification kUnknownParent{NodeClass::kMixed, {0.0f, 0.0f, std::numeric_limits<float>::infinity()}, true};
+
 /// A hashed block: a dense tree of height block_height, leaves and summaries in Morton order.
 struct Block {
   Eigen::Vector3i index = Eigen::Vector3i::Zero();  ///< block coordinates
@@ -111,6 +144,8 @@ struct VirtualCounts {
 }  // namespace internal
 
 using internal::Block;
+using internal::Classification;
+using internal::kUnknownParent;
 using internal::NodeClass;
 using internal::VirtualCounts;
 
@@ -136,6 +171,13 @@ struct OccupancyMap::Impl {
   std::vector<double> radius_for_height;  ///< R(h), h = 0 .. top_height
 
   BlockMap blocks;
+  /// Direct-mapped cache of recently written blocks in front of `blocks` (integrate only; the
+  /// pointers stay valid until clear(), which resets it, and a copy starts with it empty).
+  struct CachedBlock {
+    std::uint64_t key = ~std::uint64_t{0};
+    Block* block = nullptr;
+  };
+  std::array<CachedBlock, 256> block_cache{};
   std::vector<VirtualMap> virtual_levels;  ///< heights bh + 1 .. query_height
 
   // Per-image state of integrate (scratch, memory reused).
@@ -146,13 +188,22 @@ struct OccupancyMap::Impl {
     int width = 0, height = 0;
     float d_top = 0.0f;
     std::vector<std::array<Eigen::Vector3d, 8>> child_offset_C;  ///< per height: children's centres from the parent's
-    std::vector<double> bounding_radius;                         ///< per height: half the node's diagonal
+    std::vector<Eigen::Vector3d> half_extent_C;  ///< per height: half extents of a node's bounding box in C
+    std::array<Eigen::Vector3d, 4> side_normals_C;  ///< inward normals of the planes through the outer pixel centres
   };
   Frame frame;
   std::vector<float> depth;
   DepthPyramid pyramid;
   std::vector<Block*> touched;
   std::vector<std::uint32_t> dirty, dirty_next;
+  std::array<std::uint32_t, 64> spread_{};  ///< spreadBits3 of every local coordinate (block_height <= 6)
+  /// An exclusion box in leaf units and the pixel rectangle its image lies in.
+  struct ExclusionRect {
+    int u0, u1, v0, v1;
+    Eigen::Vector3d lo, hi;
+  };
+  std::vector<ExclusionRect> boxes;
+  std::vector<const ExclusionRect*> active_boxes;
 
   explicit Impl(const MapParams& p) {
     bh = p.block_height;
@@ -182,23 +233,35 @@ struct OccupancyMap::Impl {
     for (int h = 0; h <= top_height; ++h)
       radius_for_height.push_back(std::pow(p.coarsen_base, h / p.coarsen_levels) - p.coarsen_offset_m);
     virtual_levels.resize(static_cast<std::size_t>(std::max(0, query_height - bh)));
+    for (std::uint32_t i = 0; i < spread_.size(); ++i) spread_[i] = internal::spreadBits3(i);
   }
 
   double cellSize(int h) const { return res * std::ldexp(1.0, h); }
 
   // ---- Blocks and summaries -------------------------------------------------------------------
 
-  Block* findBlock(std::int64_t x, std::int64_t y, std::int64_t z) {
-    const auto it = blocks.find(packKey(x, y, z));
-    return it == blocks.end() ? nullptr : &it->second;
-  }
   const Block* findBlock(std::int64_t x, std::int64_t y, std::int64_t z) const {
     const auto it = blocks.find(packKey(x, y, z));
     return it == blocks.end() ? nullptr : &it->second;
   }
 
+  /// The block at (x, y, z) for writing, nullptr if it does not exist; through the cache.
+  Block* writableBlock(std::int64_t x, std::int64_t y, std::int64_t z) {
+    const std::uint64_t key = packKey(x, y, z);
+    CachedBlock& c = block_cache[KeyHash{}(key) & (block_cache.size() - 1)];
+    if (c.key == key) return c.block;
+    const auto it = blocks.find(key);
+    if (it == blocks.end()) return nullptr;
+    c = {key, &it->second};
+    return c.block;
+  }
+
+  void resetCache() { block_cache.fill(CachedBlock{}); }
+
   Block& createBlock(const Eigen::Vector3i& index) {
-    Block& b = blocks[packKey(index.x(), index.y(), index.z())];
+    const std::uint64_t key = packKey(index.x(), index.y(), index.z());
+    Block& b = blocks[key];
+    block_cache[KeyHash{}(key) & (block_cache.size() - 1)] = {key, &b};
     b.index = index;
     const std::int64_t cut = ground_cut_leaf_z - static_cast<std::int64_t>(index.z()) * edge_leaves;
     b.z_cut = static_cast<int>(std::clamp<std::int64_t>(cut, 0, edge_leaves));
@@ -282,9 +345,10 @@ struct OccupancyMap::Impl {
   void maskAndMarkHits(const DepthImage& image, const CameraInfo& camera, const Pose3& X_MC,
                        const std::vector<Box3>& exclusions);
   void freePass(const Pose3& X_MC);
-  void freeVirtual(int l, const Eigen::Vector3i& index, const Eigen::Vector3d& q);
-  bool freeDescend(Block*& b, const Eigen::Vector3i& block_index, int l, std::uint32_t j, const Eigen::Vector3d& q);
-  NodeClass classify(const Eigen::Vector3d& q, int l) const;
+  void freeVirtual(int l, const Eigen::Vector3i& index, const Eigen::Vector3d& q, const Classification& parent);
+  bool freeDescend(Block*& b, const Eigen::Vector3i& block_index, int l, std::uint32_t j, const Eigen::Vector3d& q,
+                   const Classification& parent);
+  Classification classify(const Eigen::Vector3d& q, int l, const Classification& parent) const;
   void applyHits();
 
   // ---- Queries --------------------------------------------------------------------------------
@@ -312,7 +376,8 @@ void OccupancyMap::Impl::integrate(const DepthImage& image, const CameraInfo& ca
     throw std::invalid_argument("OccupancyMap::integrate: depth image of " + std::to_string(image.width) + " x " +
                                 std::to_string(image.height) + " pixels holds " +
                                 std::to_string(image.depth_m.size()) + " values");
-  if (image.width < 1 || image.height < 1) return;
+  if (!X_MC.R.allFinite() || !X_MC.p.allFinite())
+    throw std::invalid_argument("OccupancyMap::integrate: the camera pose X_MC is not finite");
   maskAndMarkHits(image, camera, X_MC, exclusions);
   pyramid.build(depth.data(), image.width, image.height);
   freePass(X_MC);
@@ -323,19 +388,15 @@ void OccupancyMap::Impl::maskAndMarkHits(const DepthImage& image, const CameraIn
                                          const std::vector<Box3>& exclusions) {
   const CameraIntrinsics& in = camera.intrinsics;
   const int w = image.width, h = image.height;
-  const std::size_t n = image.depth_m.size();
   const float z_lo = static_cast<float>(std::max(camera.min_range_m, kMinProjectableZ));
   const double camera_max = camera.max_range_m > 0.0 ? camera.max_range_m : max_range;
   const float z_hi = static_cast<float>(std::min(max_range, camera_max));
-  depth.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const float d = image.depth_m[i];
-    depth[i] = (d >= z_lo && d <= z_hi) ? d : 0.0f;  // also NaN -> 0
-  }
+  depth.resize(image.depth_m.size());
+  const double inv_res = 1.0 / res;
+
+  // The exclusion boxes in leaf units, each with the pixels its image can cover.
+  boxes.clear();
   const Pose3 X_CM = X_MC.inverse();
-  const auto pointOf = [&](int u, int v, float d) {
-    return X_MC * Eigen::Vector3d((u - in.cx) / in.fx * d, (v - in.cy) / in.fy * d, d);
-  };
   for (const Box3& box : exclusions) {
     double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
     int in_front = 0;
@@ -350,47 +411,60 @@ void OccupancyMap::Impl::maskAndMarkHits(const DepthImage& image, const CameraIn
       v_lo = std::min(v_lo, in.cy + in.fy * c.y() / c.z());
       v_hi = std::max(v_hi, in.cy + in.fy * c.y() / c.z());
     }
-    if (in_front == 0) continue;
-    int u0 = 0, u1 = w - 1, v0 = 0, v1 = h - 1;
+    if (in_front == 0) continue;  // wholly behind the camera
+    ExclusionRect r{0, w - 1, 0, h - 1, box.min_M * inv_res, box.max_M * inv_res};
     if (in_front == 8) {  // the hull of the projected corners bounds the box's image
-      u0 = static_cast<int>(std::max(0.0, std::ceil(u_lo)));
-      u1 = static_cast<int>(std::min<double>(w - 1, std::floor(u_hi)));
-      v0 = static_cast<int>(std::max(0.0, std::ceil(v_lo)));
-      v1 = static_cast<int>(std::min<double>(h - 1, std::floor(v_hi)));
+      r.u0 = static_cast<int>(std::max(0.0, std::ceil(u_lo)));
+      r.u1 = static_cast<int>(std::min<double>(w - 1, std::floor(u_hi)));
+      r.v0 = static_cast<int>(std::max(0.0, std::ceil(v_lo)));
+      r.v1 = static_cast<int>(std::min<double>(h - 1, std::floor(v_hi)));
     }
-    for (int v = v0; v <= v1; ++v)
-      for (int u = u0; u <= u1; ++u) {
-        float& d = depth[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u)];
-        if (d > 0.0f && box.contains(pointOf(u, v, d))) d = 0.0f;
-      }
+    if (r.u0 <= r.u1 && r.v0 <= r.v1) boxes.push_back(r);
   }
 
-  // Returns: one bit per leaf and image; applied after the free pass so a return always wins.
-  const double inv_res = 1.0 / res;
-  const double limit = static_cast<double>(kKeyHalfRange - 1) * block_edge;
+  // One pass: range check, removal of points inside a box, and the returns: one bit per leaf and
+  // image, applied after the free pass so a return always wins. In leaf units p / res = o + d *
+  // ray(u, v) with ray = R (x_u, y_v, 1) / res.
+  const double limit = static_cast<double>(kKeyHalfRange - 1) * edge_leaves;  // < kFastRoundRange
+  static_assert(kKeyHalfRange * 64 < static_cast<std::int64_t>(kFastRoundRange), "leaf indices exceed fastFloor");
+  const Eigen::Vector3d o = X_MC.p * inv_res;
+  const Eigen::Vector3d ax = X_MC.R.col(0) * (inv_res / in.fx), ay = X_MC.R.col(1) * (inv_res / in.fy);
+  const Eigen::Vector3d az = X_MC.R.col(2) * inv_res - ax * in.cx - ay * in.cy;
   Block* last = nullptr;
-  Eigen::Matrix<std::int64_t, 3, 1> last_index(std::numeric_limits<std::int64_t>::min(), 0, 0);
+  Eigen::Matrix<std::int64_t, 3, 1> last_block(std::numeric_limits<std::int64_t>::min(), 0, 0);
+  Eigen::Matrix<std::int64_t, 3, 1> last_leaf(std::numeric_limits<std::int64_t>::min(), 0, 0);
   const std::int64_t mask = edge_leaves - 1;
   for (int v = 0; v < h; ++v) {
-    const float* row = &depth[static_cast<std::size_t>(v) * static_cast<std::size_t>(w)];
+    const std::size_t row_start = static_cast<std::size_t>(v) * static_cast<std::size_t>(w);
+    const float* in_row = &image.depth_m[row_start];
+    float* row = &depth[row_start];
+    active_boxes.clear();
+    for (const ExclusionRect& r : boxes)
+      if (v >= r.v0 && v <= r.v1) active_boxes.push_back(&r);
+    const Eigen::Vector3d row_ray = az + ay * v;
     for (int u = 0; u < w; ++u) {
-      const float d = row[u];
-      if (d <= 0.0f) continue;
-      const Eigen::Vector3d p = pointOf(u, v, d);
+      const float d = in_row[u];
+      row[u] = 0.0f;
+      if (!(d >= z_lo && d <= z_hi)) continue;  // also NaN
+      const Eigen::Vector3d p = o + (row_ray + ax * u) * static_cast<double>(d);
+      bool excluded = false;
+      for (const ExclusionRect* r : active_boxes)
+        excluded |= u >= r->u0 && u <= r->u1 && (p.array() >= r->lo.array()).all() && (p.array() <= r->hi.array()).all();
+      if (excluded) continue;
+      row[u] = d;
       if (!(std::abs(p.x()) < limit && std::abs(p.y()) < limit && std::abs(p.z()) < limit)) continue;
-      const Eigen::Matrix<std::int64_t, 3, 1> leaf(static_cast<std::int64_t>(std::floor(p.x() * inv_res)),
-                                                   static_cast<std::int64_t>(std::floor(p.y() * inv_res)),
-                                                   static_cast<std::int64_t>(std::floor(p.z() * inv_res)));
-      const Eigen::Matrix<std::int64_t, 3, 1> bi(floorShift(leaf.x(), bh), floorShift(leaf.y(), bh),
-                                                 floorShift(leaf.z(), bh));
-      if (bi != last_index) {
-        last_index = bi;
-        last = findBlock(bi.x(), bi.y(), bi.z());
+      const std::int64_t lx = fastFloor(p.x()), ly = fastFloor(p.y()), lz = fastFloor(p.z());
+      if (lx == last_leaf.x() && ly == last_leaf.y() && lz == last_leaf.z()) continue;  // its bit is set
+      last_leaf = {lx, ly, lz};
+      const Eigen::Matrix<std::int64_t, 3, 1> bi(lx >> bh, ly >> bh, lz >> bh);
+      if (bi != last_block) {
+        last_block = bi;
+        last = writableBlock(bi.x(), bi.y(), bi.z());
         if (!last) last = &createBlock(bi.cast<int>());
       }
-      const std::uint32_t m = mortonEncode(static_cast<std::uint32_t>(leaf.x() & mask),
-                                           static_cast<std::uint32_t>(leaf.y() & mask),
-                                           static_cast<std::uint32_t>(leaf.z() & mask));
+      const std::uint32_t m = spread_[static_cast<std::size_t>(lx & mask)] |
+                              (spread_[static_cast<std::size_t>(ly & mask)] << 1) |
+                              (spread_[static_cast<std::size_t>(lz & mask)] << 2);
       last->hits[m >> 6] |= std::uint64_t{1} << (m & 63);
       if (!last->hit_pending) {
         last->hit_pending = true;
@@ -400,39 +474,64 @@ void OccupancyMap::Impl::maskAndMarkHits(const DepthImage& image, const CameraIn
   }
 }
 
-NodeClass OccupancyMap::Impl::classify(const Eigen::Vector3d& q, int l) const {
+Classification OccupancyMap::Impl::classify(const Eigen::Vector3d& q, int l, const Classification& parent) const {
   const Frame& f = frame;
-  const double r = f.bounding_radius[static_cast<std::size_t>(l)];
-  const double z_near = q.z() - r, z_far = q.z() + r;
-  if (z_far <= kMinProjectableZ || z_near + margin >= f.d_top) return NodeClass::kSkip;
-  if (z_near <= kMinProjectableZ) return NodeClass::kMixed;
-  // Pixel centres whose rays can pass through the bounding sphere (x / z and y / z bounds).
-  const double x_lo = (q.x() - r) / (q.x() - r < 0 ? z_near : z_far);
-  const double x_hi = (q.x() + r) / (q.x() + r > 0 ? z_near : z_far);
-  const double y_lo = (q.y() - r) / (q.y() - r < 0 ? z_near : z_far);
-  const double y_hi = (q.y() + r) / (q.y() + r > 0 ? z_near : z_far);
+  const Eigen::Vector3d& r = f.half_extent_C[static_cast<std::size_t>(l)];
+  const double z_near = q.z() - r.z(), z_far = q.z() + r.z();
+  if (z_far <= kMinProjectableZ || z_near + margin >= f.d_top) return {};
+  if (z_near <= kMinProjectableZ) {
+    // Across the optical centre's plane: outside the field of view if beyond one of its side planes;
+    // a leaf can never be freed (part of it is behind the camera).
+    for (const Eigen::Vector3d& n : f.side_normals_C)
+      if (n.dot(q) + n.cwiseAbs().dot(r) < 0.0) return {};
+    return kUnknownParent.withNode(l == 0 ? NodeClass::kSkip : NodeClass::kMixed);
+  }
+  // A node is free if every pixel that can see it measured a depth beyond it; a leaf also if some of
+  // them have no depth (no return, out of range, a person removed) while the others, at least one,
+  // see beyond it, as a ray caster frees every cell a return's ray crosses. The parent's pixels are
+  // a superset of this node's, so its bounds may already decide (all valid, all beyond; or all in
+  // front of the node).
+  const float free_beyond = static_cast<float>(z_far + margin);
+  if (parent.depth.max <= z_near + margin) return {};
+  if (!parent.partial && parent.depth.min > free_beyond) return parent.withNode(NodeClass::kFree);
+  // Pixel centres whose rays can pass through the node's bounding box in C (x / z and y / z bounds).
+  const double inv_near = 1.0 / z_near, inv_far = 1.0 / z_far;
+  const double x_lo = (q.x() - r.x()) * (q.x() - r.x() < 0 ? inv_near : inv_far);
+  const double x_hi = (q.x() + r.x()) * (q.x() + r.x() > 0 ? inv_near : inv_far);
+  const double y_lo = (q.y() - r.y()) * (q.y() - r.y() < 0 ? inv_near : inv_far);
+  const double y_hi = (q.y() + r.y()) * (q.y() + r.y() > 0 ? inv_near : inv_far);
   const double w = f.width, h = f.height;
-  const int u0 = static_cast<int>(std::ceil(std::clamp(f.cx + f.fx * x_lo, -2.0, w + 1)));
-  const int u1 = static_cast<int>(std::floor(std::clamp(f.cx + f.fx * x_hi, -2.0, w + 1)));
-  const int v0 = static_cast<int>(std::ceil(std::clamp(f.cy + f.fy * y_lo, -2.0, h + 1)));
-  const int v1 = static_cast<int>(std::floor(std::clamp(f.cy + f.fy * y_hi, -2.0, h + 1)));
+  const int u0 = static_cast<int>(fastCeil(std::clamp(f.cx + f.fx * x_lo, -2.0, w + 1)));
+  const int u1 = static_cast<int>(fastFloor(std::clamp(f.cx + f.fx * x_hi, -2.0, w + 1)));
+  const int v0 = static_cast<int>(fastCeil(std::clamp(f.cy + f.fy * y_lo, -2.0, h + 1)));
+  const int v1 = static_cast<int>(fastFloor(std::clamp(f.cy + f.fy * y_hi, -2.0, h + 1)));
   const int cu0 = std::max(u0, 0), cu1 = std::min(u1, f.width - 1);
   const int cv0 = std::max(v0, 0), cv1 = std::min(v1, f.height - 1);
-  if (cu0 > cu1 || cv0 > cv1) return NodeClass::kSkip;  // no pixel sees it
-  const bool partial = cu0 != u0 || cu1 != u1 || cv0 != v0 || cv1 != v1;
-  const DepthBounds d = pyramid.query(cu0, cu1, cv0, cv1);
-  if (d.max <= z_near + margin) return NodeClass::kSkip;
-  if (!partial && d.min > z_far + margin) return NodeClass::kFree;
-  return NodeClass::kMixed;
+  if (cu0 > cu1 || cv0 > cv1) return {};  // no pixel sees it
+  Classification c;
+  c.partial = cu0 != u0 || cu1 != u1 || cv0 != v0 || cv1 != v1;
+  // A node that may reach out of the image cannot be freed whole; below kMinPartialHeight it is left
+  // alone rather than split further (the next images see that sliver from inside their view).
+  if (c.partial && l < kMinPartialHeight) return {};
+  if (l == 0) {  // a leaf is free or stays as it is: only the free test matters (some pixel must be valid)
+    const float m = pyramid.queryMinValid(cu0, cu1, cv0, cv1);
+    c.node = m > free_beyond && m < std::numeric_limits<float>::infinity() ? NodeClass::kFree : NodeClass::kSkip;
+    return c;
+  }
+  c.depth = pyramid.query(cu0, cu1, cv0, cv1);
+  if (c.depth.max <= z_near + margin) c.node = NodeClass::kSkip;
+  else if (!c.partial && c.depth.min > free_beyond) c.node = NodeClass::kFree;
+  else c.node = NodeClass::kMixed;
+  return c;
 }
 
 bool OccupancyMap::Impl::freeDescend(Block*& b, const Eigen::Vector3i& block_index, int l, std::uint32_t j,
-                                     const Eigen::Vector3d& q) {
+                                     const Eigen::Vector3d& q, const Classification& parent) {
   // Only misses happen here, and they cannot change a saturated leaf.
   if (b && (nodeFlags(*b, l, j) & kSaturated)) return false;
-  const NodeClass c = classify(q, l);
-  if (c == NodeClass::kSkip) return false;
-  if (c == NodeClass::kFree) {
+  const Classification c = classify(q, l, parent);
+  if (c.node == NodeClass::kSkip) return false;
+  if (c.node == NodeClass::kFree) {
     if (!b) b = &createBlock(block_index);
     if (l == 0) {
       b->log_odds[j] = static_cast<std::int16_t>(std::max<int>(b->log_odds[j] + miss_q, min_q));
@@ -444,24 +543,28 @@ bool OccupancyMap::Impl::freeDescend(Block*& b, const Eigen::Vector3i& block_ind
   if (l == 0) return false;
   bool changed = false;
   const auto& offsets = frame.child_offset_C[static_cast<std::size_t>(l)];
-  for (std::uint32_t k = 0; k < 8; ++k) changed |= freeDescend(b, block_index, l - 1, 8 * j + k, q + offsets[k]);
+  for (std::uint32_t k = 0; k < 8; ++k) changed |= freeDescend(b, block_index, l - 1, 8 * j + k, q + offsets[k], c);
   if (changed) recomputeNode(*b, l, j);
   return changed;
 }
 
-void OccupancyMap::Impl::freeVirtual(int l, const Eigen::Vector3i& index, const Eigen::Vector3d& q) {
+void OccupancyMap::Impl::freeVirtual(int l, const Eigen::Vector3i& index, const Eigen::Vector3d& q,
+                                     const Classification& parent) {
   if (l == bh) {
     const Eigen::Matrix<std::int64_t, 3, 1> i64 = index.cast<std::int64_t>();
     if (!inKeyRange(i64)) return;
-    Block* b = findBlock(i64.x(), i64.y(), i64.z());
+    Block* b = writableBlock(i64.x(), i64.y(), i64.z());
     const std::uint8_t before = b ? rootFlags(*b) : 0;
-    if (freeDescend(b, index, bh, 0, q)) rootChanged(*b, before);
+    if (freeDescend(b, index, bh, 0, q, parent)) rootChanged(*b, before);
     return;
   }
-  if (classify(q, l) == NodeClass::kSkip) return;
+  Classification c = classify(q, l, parent);
+  if (c.node == NodeClass::kSkip) return;
+  // Above the blocks every block is visited (a free cell here would have to create all of them).
   const auto& offsets = frame.child_offset_C[static_cast<std::size_t>(l)];
   for (int k = 0; k < 8; ++k)
-    freeVirtual(l - 1, 2 * index + Eigen::Vector3i(k & 1, (k >> 1) & 1, k >> 2), q + offsets[static_cast<std::size_t>(k)]);
+    freeVirtual(l - 1, 2 * index + Eigen::Vector3i(k & 1, (k >> 1) & 1, k >> 2), q + offsets[static_cast<std::size_t>(k)],
+                c);
 }
 
 void OccupancyMap::Impl::freePass(const Pose3& X_MC) {
@@ -470,17 +573,8 @@ void OccupancyMap::Impl::freePass(const Pose3& X_MC) {
   if (f.d_top <= 0.0f) return;
   f.R_CM = X_MC.R.transpose();
   f.p_CM = -(f.R_CM * X_MC.p);
-  int start = bh;
-  while (cellSize(start) < kFreePassStartEdgeM && start < bh + 8) ++start;
-  f.child_offset_C.resize(static_cast<std::size_t>(start) + 1);
-  f.bounding_radius.resize(static_cast<std::size_t>(start) + 1);
-  for (int l = 0; l <= start; ++l) {
-    const double e = cellSize(l);
-    f.bounding_radius[static_cast<std::size_t>(l)] = 0.5 * std::sqrt(3.0) * e;
-    for (int k = 0; k < 8; ++k)
-      f.child_offset_C[static_cast<std::size_t>(l)][static_cast<std::size_t>(k)] = f.R_CM * (childSign(k) * (0.25 * e));
-  }
-  // Cells of height `start` that meet the bounding box of the viewing frustum up to the deepest return.
+  // The bounding box of the viewing frustum up to the deepest return, covered by cells of a height
+  // `start` at least kFreePassStartEdgeM wide and at most kFreePassStartCells per axis.
   const Eigen::Vector3d& o = X_MC.p;
   Eigen::Vector3d lo = o, hi = o;
   for (const double u : {-0.5, f.width - 0.5})
@@ -490,6 +584,22 @@ void OccupancyMap::Impl::freePass(const Pose3& X_MC) {
       lo = lo.cwiseMin(c);
       hi = hi.cwiseMax(c);
     }
+  const double extent = (hi - lo).maxCoeff();
+  int start = bh;
+  while (start < bh + kMaxFreePassLevels &&
+         (cellSize(start) < kFreePassStartEdgeM || extent > kFreePassStartCells * cellSize(start)))
+    ++start;
+  f.child_offset_C.resize(static_cast<std::size_t>(start) + 1);
+  f.half_extent_C.resize(static_cast<std::size_t>(start) + 1);
+  f.side_normals_C = {Eigen::Vector3d(1, 0, f.cx / f.fx), Eigen::Vector3d(-1, 0, (f.width - 1 - f.cx) / f.fx),
+                      Eigen::Vector3d(0, 1, f.cy / f.fy), Eigen::Vector3d(0, -1, (f.height - 1 - f.cy) / f.fy)};
+  const Eigen::Vector3d abs_row_sums = f.R_CM.cwiseAbs().rowwise().sum();
+  for (int l = 0; l <= start; ++l) {
+    const double e = cellSize(l);
+    f.half_extent_C[static_cast<std::size_t>(l)] = 0.5 * e * abs_row_sums;
+    for (int k = 0; k < 8; ++k)
+      f.child_offset_C[static_cast<std::size_t>(l)][static_cast<std::size_t>(k)] = f.R_CM * (childSign(k) * (0.25 * e));
+  }
   const double e = cellSize(start);
   const double limit = static_cast<double>(kKeyHalfRange >> (start - bh)) - 1;
   Eigen::Vector3i i_lo, i_hi;
@@ -501,7 +611,7 @@ void OccupancyMap::Impl::freePass(const Pose3& X_MC) {
     for (int y = i_lo.y(); y <= i_hi.y(); ++y)
       for (int x = i_lo.x(); x <= i_hi.x(); ++x) {
         const Eigen::Vector3d c_M = (Eigen::Vector3d(x, y, z).array() + 0.5) * e;
-        freeVirtual(start, {x, y, z}, f.R_CM * c_M + f.p_CM);
+        freeVirtual(start, {x, y, z}, f.R_CM * c_M + f.p_CM, kUnknownParent);
       }
 }
 
@@ -614,7 +724,9 @@ OccupancyMap::OccupancyMap(const MapParams& params) : params_((params.validate()
 OccupancyMap::~OccupancyMap() = default;
 OccupancyMap::OccupancyMap(const OccupancyMap& other)
     : params_(other.params_), occupied_threshold_(other.occupied_threshold_),
-      impl_(std::make_unique<Impl>(*other.impl_)) {}
+      impl_(std::make_unique<Impl>(*other.impl_)) {
+  impl_->resetCache();
+}
 OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
   if (this != &other) *this = OccupancyMap(other);
   return *this;
@@ -758,6 +870,7 @@ std::size_t OccupancyMap::memoryBytes() const {
 
 void OccupancyMap::clear() {
   impl_->blocks.clear();
+  impl_->resetCache();
   for (auto& level : impl_->virtual_levels) level.clear();
 }
 

@@ -48,7 +48,7 @@ TEST(OccupancyMap, PlaneFreeInFrontOccupiedAtTheSurfaceUnknownBehind) {
   map.integrate(render(wallScene(), cam, X_MC), cam, X_MC);
   const double res = map.params().resolution_m, margin = map.params().surface_margin_m;
   // Along the optical axis: free up to the wall, occupied in the leaf of the surface, unknown behind.
-  for (double x = 0.35; x < 2.9; x += res) EXPECT_LT(map.logOdds({x, 0.01, 0.01}), 0.0) << "x = " << x;
+  for (double x = 0.45; x < 2.9; x += res) EXPECT_LT(map.logOdds({x, 0.01, 0.01}), 0.0) << "x = " << x;
   EXPECT_NEAR(map.logOdds({3.07, 0.01, 0.01}), map.params().log_odds_hit, 1e-3);
   for (double x = 3.15; x < 6.0; x += res) EXPECT_EQ(map.logOdds({x, 0.01, 0.01}), 0.0) << "x = " << x;
 
@@ -65,11 +65,15 @@ TEST(OccupancyMap, PlaneFreeInFrontOccupiedAtTheSurfaceUnknownBehind) {
       ++occupied;
       EXPECT_TRUE(x_lo <= 3.05 && x_hi >= 3.05) << "an occupied leaf off the surface: " << i.transpose();
     }
-    // A leaf well inside the field of view and clear of the surface must be free.
-    const double r = 0.5 * std::sqrt(3.0) * res;
-    const bool inside_fov = std::abs(std::atan2(std::abs(c.y()) + r, c.x() - r)) < half_fov_x - 0.02 &&
-                            std::abs(std::atan2(std::abs(c.z()) + r, c.x() - r)) < half_fov_y - 0.02;
-    if (inside_fov && c.x() > 0.4 && x_hi + r < 3.05 - margin) { EXPECT_LT(l, 0.0) << "not freed: " << i.transpose(); }
+    // A leaf clear of the surface whose parent (its 2 x 2 x 2 leaves, 0.2 m) lies wholly in view must
+    // be free (leaves in parents that reach out of the image are left to other images).
+    const Eigen::Vector3d parent = ((i.cast<double>() / 2).array().floor() + 0.5) * 2 * res;
+    const double h = res;  // the parent's half edge
+    const bool in_view = std::atan2(std::abs(parent.y()) + h, parent.x() - h) < half_fov_x &&
+                         std::atan2(std::abs(parent.z()) + h, parent.x() - h) < half_fov_y;
+    if (in_view && parent.x() - h > 0.0 && x_hi < 3.05 - margin) {
+      EXPECT_LT(l, 0.0) << "not freed: " << i.transpose();
+    }
   });
   EXPECT_GT(free, 10000);
   EXPECT_GT(occupied, 500);
@@ -145,6 +149,27 @@ TEST(OccupancyMap, ImageOfTheWrongSizeIsRejected) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "OccupancyMap::integrate: depth image of 160 x 120 pixels holds 4800 values");
   }
+}
+
+TEST(OccupancyMap, PosesOutsideTheMapAreHandled) {
+  OccupancyMap map;
+  const CameraInfo cam = defaultCamera();
+  const DepthImage image = render(wallScene(), cam, cameraPose({0, 0, 0}, 0.0));
+  // Returns beyond the map's extent (2^20 blocks of 1.6 m) are dropped, in bounded time.
+  map.integrate(image, cam, cameraPose({1e9, -1e9, 1e9}, 0.3));
+  map.integrate(image, cam, cameraPose({1.6777e6, 0, 0}, 0.0));
+  EXPECT_LT(map.blockCount(), 100u);
+  Pose3 nan_pose = cameraPose({0, 0, 0}, 0.0);
+  nan_pose.p.x() = std::nan("");
+  try {
+    map.integrate(image, cam, nan_pose);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "OccupancyMap::integrate: the camera pose X_MC is not finite");
+  }
+  CameraInfo bad = cam;
+  bad.intrinsics.fx = 0.0;
+  EXPECT_THROW(map.integrate(image, bad, cameraPose({0, 0, 0}, 0.0)), ParamError);
 }
 
 /// A furnished scene seen by a camera rig at random poses, with noise (fixed seed).

@@ -26,7 +26,7 @@ struct MapParams {
   double log_odds_max = 4.0;           ///< upper clamp
   double occupied_threshold_log_odds = 0.0;  ///< a leaf above this is occupied
   double max_range_m = 6.0;            ///< depths beyond (along the optical axis) are not integrated [m]
-  double surface_margin_m = 0.05;      ///< free space ends this far in front of a measured depth [m]
+  double surface_margin_m = 0.0;       ///< free space ends this far in front of a measured depth [m]
   double ground_height_m = 0.0;        ///< z of the ground in the map frame [m]
   double ground_clearance_m = 0.10;    ///< leaves whose centre is below ground + this are not obstacles [m]
   int query_max_height = 6;            ///< coarsest cell height the multi-resolution query returns
@@ -64,7 +64,9 @@ struct MapParams {
             "reaches 5 cm",
             params::inHalfOpenRange(0, 1000));
     v.field("surface_margin_m", surface_margin_m,
-            "free space ends this far in front of a measured depth, so depth noise does not erase surfaces [m]",
+            "free space ends this far in front of a measured depth [m]; 0 frees a cell when every ray through it "
+            "ends beyond it, as a ray caster does (a wider margin keeps noisy surfaces thicker and stale cells "
+            "longer)",
             params::inRange(0, 10));
     v.field("ground_height_m", ground_height_m, "z of the ground plane in the map frame [m]; 0 in the odometry frame",
             params::inRange(-1e4, 1e4));

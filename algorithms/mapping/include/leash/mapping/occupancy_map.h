@@ -10,12 +10,15 @@
 /// times resolution_m; a node of height h with index (i, j, k) covers the leaves whose index is
 /// (i, j, k) * 2^h + [0, 2^h)^3, its edge is resolution_m * 2^h.
 ///
-/// Sensor model of integrate (README.md in this folder): a leaf holding a depth return gains
-/// log_odds_hit once per image; a node every point of which lies more than surface_margin_m in front
-/// of the depths of all pixels that can see it gains log_odds_miss in each of its leaves; nothing
-/// else changes. Pixels with depth 0,
-/// a non-finite depth, a depth outside the camera's [min_range_m, max_range_m] or beyond the map's
-/// max_range_m, or a 3D point inside an exclusion box, tell nothing.
+/// Sensor model of integrate (README.md in this folder), once per image: a leaf holding a depth
+/// return gains log_odds_hit; every other leaf gains log_odds_miss if it is seen through: every
+/// pixel that can see it (its centre's ray meets the bounding box, in the optical frame, of the node
+/// being tested) measured a depth more than surface_margin_m beyond the node. Nodes are tested coarse
+/// to fine; a node of height >= 1 seen through needs all those pixels valid and inside the image, a
+/// leaf needs one valid pixel and the others valid or without depth, and its 2 x 2 x 2 parent inside
+/// the image (leaves at the image's border are left to other images). Invalid pixels (depth 0, a
+/// non-finite depth, a depth outside the camera's [min_range_m, max_range_m] or beyond the map's
+/// max_range_m) and pixels whose 3D point lies in an exclusion box give no return.
 ///
 /// The map covers |x|, |y|, |z| below 2^20 blocks (1.6e6 m at the defaults); returns outside are
 /// dropped. Not thread-safe for writes; the const queries may run concurrently with each other.
@@ -64,7 +67,7 @@ class OccupancyMap {
   /// sits at X_MC in the map frame. Pixels whose 3D point lies in one of `exclusions` (people's
   /// boxes, personBoxes) are removed first: they neither free nor occupy anything. Throws
   /// ParamError if camera.intrinsics is invalid, std::invalid_argument if the image's size differs
-  /// from the intrinsics' or it does not hold width * height values.
+  /// from the intrinsics' or it does not hold width * height values, or X_MC is not finite.
   void integrate(const DepthImage& image, const CameraInfo& camera, const Pose3& X_MC,
                  const std::vector<Box3>& exclusions = {});
 
