@@ -1,6 +1,8 @@
 # leash_bench: one Google Benchmark executable with the hot paths of every area (<build>/bin/leash_bench).
 # Run it in a Release build: `build/bin/leash_bench --benchmark_filter=Aoa`.
 find_package(benchmark REQUIRED)
+# OctoMap (Debian liboctomap-dev), the peer bench_mapping.cc compares the map with; only the bench links it.
+find_package(octomap 1.9 REQUIRED)
 set(LEASH_BENCH_DEPS)
 # Every bench_<part>.cc in this folder is part of it.
 file(GLOB LEASH_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cc)
@@ -9,6 +11,9 @@ if(TARGET leash_aoa)
 endif()
 if(TARGET leash_baselines_aoa)
   list(APPEND LEASH_BENCH_DEPS leash::baselines_aoa)
+endif()
+if(TARGET leash_mapping)
+  list(APPEND LEASH_BENCH_DEPS leash::mapping)
 endif()
 if(TARGET leash_sim)
   list(APPEND LEASH_BENCH_DEPS leash::sim)
@@ -21,7 +26,8 @@ if(TARGET leash_recorded)
 endif()
 if(LEASH_BENCH_SOURCES)
   add_executable(leash_bench ${LEASH_BENCH_SOURCES})
-  target_link_libraries(leash_bench PRIVATE ${LEASH_BENCH_DEPS} leash::core benchmark::benchmark benchmark::benchmark_main)
+  target_link_libraries(leash_bench PRIVATE ${LEASH_BENCH_DEPS} leash::core benchmark::benchmark benchmark::benchmark_main
+                        octomap)
   target_compile_definitions(leash_bench PRIVATE LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   leash_target_properties(leash_bench)
 endif()

@@ -7,7 +7,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake git pkg-config
-  libeigen3-dev libopencv-dev libpcl-dev libopenmpi-dev libompl-dev libfcl-dev
+  libeigen3-dev libopencv-dev libpcl-dev libopenmpi-dev libompl-dev libfcl-dev liboctomap-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libsqlite3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libboost-dev
   python3 python3-matplotlib python3-numpy python3-jsonschema
