@@ -109,7 +109,8 @@ class OccupancyMap {
   double cellSize(int height) const;
   /// Number of allocated blocks.
   std::size_t blockCount() const;
-  /// Bytes the map holds on the heap (blocks, block index, summaries above the blocks).
+  /// Bytes the map holds on the heap for its content (blocks, block index, summaries above the
+  /// blocks; hash nodes counted as value + two pointers, allocator overhead and scratch left out).
   std::size_t memoryBytes() const;
   /// Forgets everything (parameters kept).
   void clear();
