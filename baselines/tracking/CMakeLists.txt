@@ -2,4 +2,5 @@
 leash_add_library(baselines_tracking
   SOURCES
     src/beacon_only.cc
+    src/lidar_walls.cc
   PUBLIC_DEPS leash::tracking leash::aoa)

@@ -45,12 +45,7 @@ CandidatesEstimator::CandidatesEstimator(const CandidatesParams& params, const S
 
 double CandidatesEstimator::wallWeightFor(double bearing_rad, const std::vector<KnownWall>& walls,
                                           double& nearest_hit) const {
-  for (const KnownWall& w : walls) {
-    // The ray (cos b, sin b) meets the plane {x . n = d} at t = d / (u . n) when u . n > 0.
-    const double un = std::cos(bearing_rad - deg2rad(w.azimuth_deg));
-    if (un <= 1e-12) continue;
-    nearest_hit = std::min(nearest_hit, w.distance_m / un);
-  }
+  for (const KnownWall& w : walls) nearest_hit = std::min(nearest_hit, w.rayDistance(bearing_rad));
   const double lo = params_.range_min_m, hi = params_.range_max_m;
   const double f = std::clamp((std::min(nearest_hit, hi) - lo) / (hi - lo), 0.0, 1.0);
   return params_.behind_wall_weight + (1.0 - params_.behind_wall_weight) * f;

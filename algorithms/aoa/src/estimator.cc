@@ -1,9 +1,12 @@
 #include "leash/aoa/estimator.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "leash/aoa/music_estimator.h"
+#include "leash/core/angles.h"
 #include "leash/core/error.h"
 
 namespace leash::aoa {
@@ -36,6 +39,18 @@ void MusicParams::validate() const {
 Estimator::~Estimator() = default;
 
 void Estimator::setKnownWalls(const std::vector<KnownWall>& /*walls*/) {}
+
+double KnownWall::rayDistance(double bearing_rad) const {
+  const double az = deg2rad(azimuth_deg);
+  const double un = std::cos(bearing_rad - az);  // ray direction . normal
+  if (un <= 1e-12) return std::numeric_limits<double>::infinity();
+  const double t = distance_m / un;
+  if (half_length_m > 0) {
+    const double along = t * std::sin(bearing_rad - az);  // hit point . tangent
+    if (std::abs(along - offset_m) > half_length_m) return std::numeric_limits<double>::infinity();
+  }
+  return t;
+}
 
 void sortCandidatesAfterFirst(Estimate& e) {
   const int n = std::min(e.num_candidates, kMaxBearingCandidates);

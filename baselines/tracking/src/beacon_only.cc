@@ -67,6 +67,9 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
   bearings_.clear();
   const Eigen::Matrix3d& R_RA = suite_.aoa.X_RA.R;
   const double yaw_RA = std::atan2(R_RA(1, 0), R_RA(0, 0));
+  if (p_.lidar_walls && suite_.has_lidar && !messages.lidar.empty() && !messages.aoa.empty() &&
+      estimator_->usesKnownWalls())
+    estimator_->setKnownWalls(wallsFromScan(messages.lidar.back(), suite_.lidar.X_RL, suite_.aoa.X_RA, p_.walls, wall_rng_));
   for (const AoaCycle& cycle : messages.aoa) {
     const aoa::Estimate e = estimator_->estimate(cycle);
     AoaBearing b;

@@ -20,6 +20,14 @@ class ScriptedEstimator final : public aoa::Estimator {
  public:
   std::vector<double> bearings;
   std::size_t next = 0, invalid_from = 1000;
+  bool uses_walls = false;
+  int wall_calls = 0;
+  std::vector<aoa::KnownWall> walls;
+  void setKnownWalls(const std::vector<aoa::KnownWall>& w) override {
+    ++wall_calls;
+    walls = w;
+  }
+  bool usesKnownWalls() const override { return uses_walls; }
   aoa::Estimate estimate(const AoaCycle&) override {
     aoa::Estimate e;
     e.valid = next < invalid_from;
@@ -122,6 +130,27 @@ TEST(BeaconOnly, PlacesTheLeaderThroughTheMountsAndTheOdometryAndGoesThroughItsS
   EXPECT_EQ(lost.state, TrackState::kLost);
   EXPECT_NEAR(lost.p_OL.y(), 0.2 + r, 1e-6);
   EXPECT_FALSE(t->lastBearings()[0].valid);
+}
+
+TEST(BeaconOnly, PassesTheScansWallsOnlyToAnEstimatorThatUsesThem) {
+  for (const bool uses : {false, true}) {
+    ScriptedEstimator* est = nullptr;
+    auto t = tracker(&est);
+    est->bearings = {deg2rad(-90)};
+    est->uses_walls = uses;
+    SensorFrame f;
+    f.aoa.resize(1);
+    LidarScan scan = scene();
+    for (double x = -1.0; x <= 3.0 + 1e-9; x += 0.02) scan.points.push_back(at(x, 2.0, 1.0));  // a 4 m wall
+    f.lidar = {scan};
+    f.t_ns = 100'000'000;
+    t->update(f);
+    EXPECT_EQ(est->wall_calls, uses ? 1 : 0);
+    if (uses) {
+      ASSERT_EQ(est->walls.size(), 1u);  // the body and the short strays are no walls
+      EXPECT_NEAR(est->walls[0].distance_m, 2.0, 0.01);  // y_R = 2 seen from the array at y_R = 0
+    }
+  }
 }
 
 // Something that steps between the robot and the leader is not taken for the leader: a group far from

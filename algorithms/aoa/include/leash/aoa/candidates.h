@@ -128,6 +128,7 @@ class CandidatesEstimator : public Estimator {
   /// Walls seen by the caller (frame A), used with params.walls from the next estimate() on until
   /// replaced.
   void setKnownWalls(const std::vector<KnownWall>& walls) override { extra_walls_ = walls; }
+  bool usesKnownWalls() const override { return true; }
   /// The weight a direction gets from the known walls (params and setKnownWalls), in
   /// [behind_wall_weight, 1]; see the file comment.
   double wallWeight(double bearing_rad) const;

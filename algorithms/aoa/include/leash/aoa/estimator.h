@@ -89,11 +89,15 @@ struct Estimate {
 /// estimate, stays first). No allocation.
 void sortCandidatesAfterFirst(Estimate& e);
 
-/// A known vertical wall in frame A: the infinite plane at `distance_m` from the array centre along
-/// the horizontal normal at `azimuth_deg` (CCW from +x_A). Same fields as the RF scenario's walls.
+/// A known vertical wall in frame A: the plane at `distance_m` from the array centre along the
+/// horizontal normal at `azimuth_deg` (CCW from +x_A); infinite when half_length_m is 0, else the
+/// segment of that plane whose centre lies `offset_m` from the foot of the normal, along the tangent
+/// (normal turned +90 deg), and which extends half_length_m either side.
 struct KnownWall {
   double distance_m = 1.0;
   double azimuth_deg = 90.0;
+  double half_length_m = 0.0;
+  double offset_m = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -102,8 +106,14 @@ struct KnownWall {
     v.field("azimuth_deg", azimuth_deg,
             "direction of the wall's normal seen from the array, CCW from +x_A [deg]; 90 = wall on the left",
             params::inRange(-360, 360));
+    v.field("half_length_m", half_length_m, "half the wall's length; 0 = infinite [m]", params::atLeast(0));
+    v.field("offset_m", offset_m,
+            "centre of a finite wall along its tangent (the normal turned +90 deg), from the foot of the normal [m]");
   }
   void validate() const { params::checkFields(*this); }
+  /// Distance along the horizontal ray at `bearing_rad` (frame A, from the array centre) to this wall,
+  /// or +infinity if the ray does not meet it.
+  double rayDistance(double bearing_rad) const;
 };
 
 /// The candidate fields every estimator's Params has (`max_candidates`, `candidate_separation_deg`).
@@ -140,6 +150,8 @@ class Estimator {
   /// the aoa kind passes the scenario's walls, a tracker those its LiDAR sees. Estimators that use a
   /// map of reflectors (candidates) weigh directions with it; the default ignores it.
   virtual void setKnownWalls(const std::vector<KnownWall>& walls);
+  /// True if setKnownWalls changes this estimator's output (callers may skip finding walls otherwise).
+  virtual bool usesKnownWalls() const { return false; }
 };
 
 /// What an estimator knows of the sensor `info` describes (as the pipeline sees it).

@@ -27,6 +27,7 @@
 #include "leash/aoa/median_filter.h"
 #include "leash/core/component_choice.h"
 #include "leash/core/params.h"
+#include "leash/baselines/tracking/lidar_walls.h"
 #include "leash/tracking/leader_tracker.h"
 
 namespace leash::baselines::tracking {
@@ -49,6 +50,8 @@ struct BeaconOnlyParams {
   double max_range_rate_mps = 3.0;       ///< the gate widens by this per second without an accepted range [m/s]
   double lost_after_s = 2.0;             ///< no valid bearing for this long: state lost [s]
   double velocity_time_constant_s = 0.5; ///< low-pass of the finite-difference velocity [s]
+  bool lidar_walls = true;               ///< pass the walls of the latest scan to an estimator that uses a map
+  LidarWallParams walls;                 ///< how walls are found in the scan
 
   template <class V>
   void visit(V& v) {
@@ -90,6 +93,10 @@ struct BeaconOnlyParams {
     v.field("velocity_time_constant_s", velocity_time_constant_s,
             "time constant of the low-pass on the position's finite differences that gives the velocity [s]",
             params::inHalfOpenRange(0, 100));
+    v.field("lidar_walls", lidar_walls,
+            "find walls in the latest LiDAR scan and pass them to the estimator as its map of reflectors, when the "
+            "estimator uses one (candidates; the others ignore walls and none are searched)");
+    v.field("walls", walls, "the wall search in the LiDAR scan (lidar_walls)");
   }
   /// Field bounds, then min_height_m < max_height_m and min_range_m < max_range_m.
   void validate() const;
@@ -127,6 +134,7 @@ class BeaconOnlyTracker final : public leash::tracking::LeaderTracker {
   leash::tracking::LeaderEstimate estimate_;
   std::optional<Eigen::Vector2d> last_p_OL_;
   TimeNs last_p_t_ns_ = 0;
+  Rng wall_rng_{0, "tracking/beacon_only/lidar_walls"};  // RANSAC pairs: same draws in every run
 };
 
 }  // namespace leash::baselines::tracking
