@@ -46,7 +46,8 @@ CandidatesEstimator::CandidatesEstimator(const CandidatesParams& params, const S
 double CandidatesEstimator::wallWeightFor(double bearing_rad, const std::vector<KnownWall>& walls,
                                           double& nearest_hit) const {
   for (const KnownWall& w : walls) nearest_hit = std::min(nearest_hit, w.rayDistance(bearing_rad));
-  const double lo = params_.range_min_m, hi = params_.range_max_m;
+  const bool hinted = hint_min_m_ < hint_max_m_;
+  const double lo = hinted ? hint_min_m_ : params_.range_min_m, hi = hinted ? hint_max_m_ : params_.range_max_m;
   const double f = std::clamp((std::min(nearest_hit, hi) - lo) / (hi - lo), 0.0, 1.0);
   return params_.behind_wall_weight + (1.0 - params_.behind_wall_weight) * f;
 }

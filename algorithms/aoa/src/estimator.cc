@@ -40,6 +40,8 @@ Estimator::~Estimator() = default;
 
 void Estimator::setKnownWalls(const std::vector<KnownWall>& /*walls*/) {}
 
+void Estimator::setRangeHint(double /*min_m*/, double /*max_m*/) {}
+
 double KnownWall::rayDistance(double bearing_rad) const {
   const double az = deg2rad(azimuth_deg);
   const double un = std::cos(bearing_rad - az);  // ray direction . normal

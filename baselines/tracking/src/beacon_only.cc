@@ -68,8 +68,11 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
   const Eigen::Matrix3d& R_RA = suite_.aoa.X_RA.R;
   const double yaw_RA = std::atan2(R_RA(1, 0), R_RA(0, 0));
   if (p_.lidar_walls && suite_.has_lidar && !messages.lidar.empty() && !messages.aoa.empty() &&
-      estimator_->usesKnownWalls())
+      estimator_->usesKnownWalls()) {
     estimator_->setKnownWalls(wallsFromScan(messages.lidar.back(), suite_.lidar.X_RL, suite_.aoa.X_RA, p_.walls, wall_rng_));
+    // A leader standing in front of a wall is not behind it: the wall test looks near the known range.
+    if (range_m_) estimator_->setRangeHint(std::max(0.0, *range_m_ - p_.wall_range_margin_m), *range_m_ + p_.wall_range_margin_m);
+  }
   for (const AoaCycle& cycle : messages.aoa) {
     const aoa::Estimate e = estimator_->estimate(cycle);
     AoaBearing b;

@@ -257,6 +257,13 @@ TEST(CandidatesEstimator, WallWeightIsTheShareOfThePlausibleRangeInFrontOfTheWal
   EXPECT_NEAR(est.wallWeight(deg2rad(90.0)), 0.2 + 0.8 * (1.0 - 0.5) / 7.5, 1e-12);
   est.setKnownWalls({});
   EXPECT_DOUBLE_EQ(est.wallWeight(deg2rad(0.0)), 1.0);
+  // The caller's range window replaces range_min_m .. range_max_m: a beacon within 3 m in front of a
+  // wall 2 m away along the ray is mostly not behind it.
+  est.setRangeHint(0.5, 3.0);
+  EXPECT_NEAR(est.wallWeight(deg2rad(90.0)), 0.2 + 0.8 * (1.0 - 0.5) / 2.5, 1e-12);
+  EXPECT_NEAR(est.wallWeight(deg2rad(30.0)), 0.2 + 0.8 * (2.0 - 0.5) / 2.5, 1e-12);
+  est.setRangeHint(0.0, 0.0);
+  EXPECT_NEAR(est.wallWeight(deg2rad(30.0)), 0.2 + 0.8 * (2.0 - 0.5) / 7.5, 1e-12);
 }
 
 TEST(CandidatesEstimator, AKnownWallPutsTheDirectPathBeforeItsStrongerLookingReflection) {

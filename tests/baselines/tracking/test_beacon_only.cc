@@ -28,6 +28,11 @@ class ScriptedEstimator final : public aoa::Estimator {
     walls = w;
   }
   bool usesKnownWalls() const override { return uses_walls; }
+  double hint_min = -1, hint_max = -1;
+  void setRangeHint(double lo, double hi) override {
+    hint_min = lo;
+    hint_max = hi;
+  }
   aoa::Estimate estimate(const AoaCycle&) override {
     aoa::Estimate e;
     e.valid = next < invalid_from;
@@ -146,9 +151,16 @@ TEST(BeaconOnly, PassesTheScansWallsOnlyToAnEstimatorThatUsesThem) {
     f.t_ns = 100'000'000;
     t->update(f);
     EXPECT_EQ(est->wall_calls, uses ? 1 : 0);
+    EXPECT_EQ(est->hint_min, -1);  // no range before the first scan's group
     if (uses) {
       ASSERT_EQ(est->walls.size(), 1u);  // the body and the short strays are no walls
       EXPECT_NEAR(est->walls[0].distance_m, 2.0, 0.01);  // y_R = 2 seen from the array at y_R = 0
+      // The next update knows the leader's range: the wall test looks within 1 m of it.
+      f.t_ns = 200'000'000;
+      t->update(f);
+      const double r = std::hypot(3.06, 0.1) + 0.15;
+      EXPECT_NEAR(est->hint_min, r - 1.0, 1e-6);
+      EXPECT_NEAR(est->hint_max, r + 1.0, 1e-6);
     }
   }
 }

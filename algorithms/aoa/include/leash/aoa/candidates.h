@@ -30,7 +30,8 @@
 /// Known walls (the map of reflectors): a direction whose ray meets a known wall before the beacon
 /// could be there is a reflection. Its score is multiplied by
 ///   behind_wall_weight + (1 - behind_wall_weight) * f,
-/// f = the share of the plausible range [range_min_m, range_max_m] along the ray in front of the
+/// f = the share of the plausible range [range_min_m, range_max_m] (or the caller's setRangeHint window)
+/// along the ray in front of the
 /// nearest wall it meets (1: meets none there). Walls are infinite vertical planes in frame A, given in
 /// the params (`walls`) or per cycle by the caller (setKnownWalls: the follow pipeline's LiDAR walls;
 /// the aoa kind's scenario walls).
@@ -129,6 +130,12 @@ class CandidatesEstimator : public Estimator {
   /// replaced.
   void setKnownWalls(const std::vector<KnownWall>& walls) override { extra_walls_ = walls; }
   bool usesKnownWalls() const override { return true; }
+  /// The plausible range of the wall test becomes [min_m, max_m] (instead of range_min_m..range_max_m)
+  /// until replaced; min_m >= max_m goes back to the params'.
+  void setRangeHint(double min_m, double max_m) override {
+    hint_min_m_ = min_m;
+    hint_max_m_ = max_m;
+  }
   /// The weight a direction gets from the known walls (params and setKnownWalls), in
   /// [behind_wall_weight, 1]; see the file comment.
   double wallWeight(double bearing_rad) const;
@@ -140,6 +147,7 @@ class CandidatesEstimator : public Estimator {
   AzelMusicEstimator azel_;
   MusicEstimator paper_;
   std::vector<KnownWall> extra_walls_;
+  double hint_min_m_ = 0.0, hint_max_m_ = 0.0;
 };
 
 }  // namespace leash::aoa

@@ -150,6 +150,10 @@ class Estimator {
   /// the aoa kind passes the scenario's walls, a tracker those its LiDAR sees. Estimators that use a
   /// map of reflectors (candidates) weigh directions with it; the default ignores it.
   virtual void setKnownWalls(const std::vector<KnownWall>& walls);
+  /// Where the caller believes the beacon is, as a range window from the array [m] (a tracker's range
+  /// to the leader, widened), until replaced; min_m >= max_m clears it. Estimators with a map use it
+  /// to judge what lies behind a wall; the default ignores it.
+  virtual void setRangeHint(double min_m, double max_m);
   /// True if setKnownWalls changes this estimator's output (callers may skip finding walls otherwise).
   virtual bool usesKnownWalls() const { return false; }
 };

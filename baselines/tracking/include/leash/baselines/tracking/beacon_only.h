@@ -51,6 +51,7 @@ struct BeaconOnlyParams {
   double lost_after_s = 2.0;             ///< no valid bearing for this long: state lost [s]
   double velocity_time_constant_s = 0.5; ///< low-pass of the finite-difference velocity [s]
   bool lidar_walls = true;               ///< pass the walls of the latest scan to an estimator that uses a map
+  double wall_range_margin_m = 1.0;      ///< with walls: the leader's range +- this is where the beacon can be [m]
   LidarWallParams walls;                 ///< how walls are found in the scan
 
   template <class V>
@@ -96,6 +97,10 @@ struct BeaconOnlyParams {
     v.field("lidar_walls", lidar_walls,
             "find walls in the latest LiDAR scan and pass them to the estimator as its map of reflectors, when the "
             "estimator uses one (candidates; the others ignore walls and none are searched)");
+    v.field("wall_range_margin_m", wall_range_margin_m,
+            "lidar_walls: once the leader's range is known, the estimator judges what lies behind a wall for a "
+            "beacon within this of that range [m]",
+            params::inHalfOpenRange(0, 100));
     v.field("walls", walls, "the wall search in the LiDAR scan (lidar_walls)");
   }
   /// Field bounds, then min_height_m < max_height_m and min_range_m < max_range_m.
