@@ -49,14 +49,7 @@ void AzelMusicParams::validate() const {
     throw ParamError("elevation_max_deg", "expected a number > elevation_min_deg = " +
                                               params::formatNumber(elevation_min_deg) + ", got " +
                                               params::formatNumber(elevation_max_deg));
-  if (!(tone_search_min_hz < tone_search_max_hz))
-    throw ParamError("tone_search_max_hz", "expected a number > tone_search_min_hz = " +
-                                               params::formatNumber(tone_search_min_hz) + ", got " +
-                                               params::formatNumber(tone_search_max_hz));
-  if (correlation == Correlation::kCyclic && snapshots_per_slot <= cyclic_lag)
-    throw ParamError("snapshots_per_slot", "correlation cyclic needs snapshots_per_slot > cyclic_lag = " +
-                                               std::to_string(cyclic_lag) + ", got " +
-                                               std::to_string(snapshots_per_slot));
+  validateFrontEndFields(correlation, snapshots_per_slot, cyclic_lag, tone_search_min_hz, tone_search_max_hz);
 }
 
 AzelMusicEstimator::AzelMusicEstimator(const AzelMusicParams& params, const SensorSetup& setup)

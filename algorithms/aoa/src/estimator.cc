@@ -24,8 +24,8 @@ const params::Choices<Smoothing>& smoothingChoices() {
   return c;
 }
 
-void MusicParams::validate() const {
-  params::checkFields(*this);
+void validateFrontEndFields(Correlation correlation, int snapshots_per_slot, int cyclic_lag, double tone_search_min_hz,
+                            double tone_search_max_hz) {
   if (!(tone_search_min_hz < tone_search_max_hz))
     throw ParamError("tone_search_max_hz", "expected a number > tone_search_min_hz = " +
                                                params::formatNumber(tone_search_min_hz) + ", got " +
@@ -34,6 +34,11 @@ void MusicParams::validate() const {
     throw ParamError("snapshots_per_slot", "correlation cyclic needs snapshots_per_slot > cyclic_lag = " +
                                                std::to_string(cyclic_lag) + ", got " +
                                                std::to_string(snapshots_per_slot));
+}
+
+void MusicParams::validate() const {
+  params::checkFields(*this);
+  validateFrontEndFields(correlation, snapshots_per_slot, cyclic_lag, tone_search_min_hz, tone_search_max_hz);
 }
 
 Estimator::~Estimator() = default;

@@ -51,12 +51,7 @@ struct AzelMusicParams {
 
   template <class V>
   void visit(V& v) {
-    v.choice("front_end", front_end, frontEndChoices(),
-             "snapshot front end: product (mean of ch0 * conj(ch1), paper eq. 1) or tone (mix down by the beacon "
-             "tone estimated on the reference channel, then z_A * conj(z_B); rejects a wideband interferer)");
-    v.choice("correlation", correlation, correlationChoices(),
-             "sample (Hermitian covariance, eigen-decomposition) or cyclic (lag correlation of adjacent sub-blocks, "
-             "SVD)");
+    visitFrontEndChoices(v, front_end, correlation);
     v.field("snapshots_per_slot", snapshots_per_slot,
             "sub-blocks each slot's usable samples are split into = snapshots per element per cycle",
             params::atLeast(1));
@@ -74,21 +69,7 @@ struct AzelMusicParams {
     v.field("elevation_step_deg", elevation_step_deg,
             "elevation step of the coarse joint grid (the band is split into equal steps no larger) [deg]",
             params::inRange(0.1, 30));
-    v.field("tone_search_min_hz", tone_search_min_hz,
-            "lower end of the |offset from the LO| band searched for the beacon tone (tone front end) [Hz]",
-            params::atLeast(0));
-    v.field("tone_search_max_hz", tone_search_max_hz,
-            "upper end of the |offset| band searched for the beacon tone, clipped to Nyquist [Hz]",
-            params::greaterThan(0));
-    v.field("cyclic_lag", cyclic_lag, "lag of the cyclic correlation in sub-blocks (cyclic only)",
-            params::atLeast(1));
-    v.field("tone_slot_reference", tone_slot_reference,
-            "tone front end: one reference value per slot (mean over its usable samples) instead of one per "
-            "sub-block");
-    v.field("tone_fft_samples", tone_fft_samples,
-            "tone front end: reference samples whose FFT locates the tone (rounded down to a power of two, at most "
-            "the cycle)",
-            params::atLeast(16));
+    visitToneFields(v, tone_search_min_hz, tone_search_max_hz, tone_slot_reference, tone_fft_samples, cyclic_lag);
     visitCandidateFields(v, max_candidates, candidate_separation_deg);
   }
   /// Field bounds, then: elevation_min_deg < elevation_max_deg, tone_search_min_hz <

@@ -23,6 +23,44 @@
 
 namespace leash::aoa {
 
+/// The front end's `front_end` and `correlation` fields, shared by every MUSIC-family Params (one
+/// definition of their keys and docs).
+template <class V>
+void visitFrontEndChoices(V& v, FrontEnd& front_end, Correlation& correlation) {
+  v.choice("front_end", front_end, frontEndChoices(),
+           "snapshot front end: product (mean of ch0 * conj(ch1), paper eq. 1) or tone (mix down by the "
+           "beacon tone estimated on the reference channel, then z_A * conj(z_B); rejects a wideband interferer)");
+  v.choice("correlation", correlation, correlationChoices(),
+           "sample (Hermitian covariance, eigen-decomposition) or cyclic (lag correlation of adjacent "
+           "sub-blocks whose noise terms have zero mean, SVD): dual-channel cyclic MUSIC");
+}
+
+/// The tone front end's and the cyclic correlation's fields, shared like visitFrontEndChoices.
+template <class V>
+void visitToneFields(V& v, double& tone_search_min_hz, double& tone_search_max_hz, bool& tone_slot_reference,
+                     int& tone_fft_samples, int& cyclic_lag) {
+  v.field("tone_search_min_hz", tone_search_min_hz,
+          "lower end of the |offset from the LO| band searched for the beacon tone (tone front end) [Hz]",
+          params::atLeast(0));
+  v.field("tone_search_max_hz", tone_search_max_hz,
+          "upper end of the |offset| band searched for the beacon tone, clipped to Nyquist [Hz]",
+          params::greaterThan(0));
+  v.field("tone_slot_reference", tone_slot_reference,
+          "tone front end: one reference value per slot (mean over its usable samples) instead of one per "
+          "sub-block; cuts the interferer term common to both channels and the reference noise by "
+          "snapshots_per_slot");
+  v.field("tone_fft_samples", tone_fft_samples,
+          "tone front end: reference samples (from the cycle start; rounded down to a power of two, at most "
+          "the cycle) whose FFT locates the tone; 2048 gives ~0.5 kHz bins at 1 MS/s, refined far below",
+          params::atLeast(16));
+  v.field("cyclic_lag", cyclic_lag, "lag of the cyclic correlation in sub-blocks (cyclic only)", params::atLeast(1));
+}
+
+/// The cross-field checks of those fields: tone_search_min_hz < tone_search_max_hz, and the cyclic
+/// correlation needs snapshots_per_slot > cyclic_lag. Throws ParamError naming the field.
+void validateFrontEndFields(Correlation correlation, int snapshots_per_slot, int cyclic_lag, double tone_search_min_hz,
+                            double tone_search_max_hz);
+
 /// Parameters of the MUSIC pipeline (`estimator: {type: music, music: {...}}`; the keys are the field names).
 ///
 /// Defaults of whiten and bias_correction, from the noise-free bias of the paper method over every
@@ -60,12 +98,7 @@ struct MusicParams {
 
   template <class V>
   void visit(V& v) {
-    v.choice("front_end", front_end, frontEndChoices(),
-             "snapshot front end: product (mean of ch0 * conj(ch1), paper eq. 1) or tone (mix down by the "
-             "beacon tone estimated on the reference channel, then z_A * conj(z_B))");
-    v.choice("correlation", correlation, correlationChoices(),
-             "sample (Hermitian covariance, eigen-decomposition) or cyclic (lag correlation of adjacent "
-             "sub-blocks whose noise terms have zero mean, SVD): dual-channel cyclic MUSIC");
+    visitFrontEndChoices(v, front_end, correlation);
     v.choice("smoothing", smoothing, smoothingChoices(),
              "none (element-space MUSIC, UCA manifold) or phase_mode_fb (beamspace transform, "
              "forward-backward averaging over 3 sub-arrays of 2 num_modes - 1 modes)");
@@ -83,22 +116,7 @@ struct MusicParams {
     v.field("grid_step_deg", grid_step_deg,
             "coarse spectrum grid over 0..360 deg (rounded to divide 360); the peak is refined below 1e-5 deg",
             params::inRange(0.01, 10));
-    v.field("tone_search_min_hz", tone_search_min_hz,
-            "lower end of the |offset from the LO| band searched for the beacon tone (tone front end) [Hz]",
-            params::atLeast(0));
-    v.field("tone_search_max_hz", tone_search_max_hz,
-            "upper end of the |offset| band searched for the beacon tone, clipped to Nyquist [Hz]",
-            params::greaterThan(0));
-    v.field("tone_slot_reference", tone_slot_reference,
-            "tone front end: one reference value per slot (mean over its usable samples) instead of one per "
-            "sub-block; cuts the interferer term common to both channels and the reference noise by "
-            "snapshots_per_slot");
-    v.field("tone_fft_samples", tone_fft_samples,
-            "tone front end: reference samples (from the cycle start; rounded down to a power of two, at most "
-            "the cycle) whose FFT locates the tone; 2048 gives ~0.5 kHz bins at 1 MS/s, refined far below",
-            params::atLeast(16));
-    v.field("cyclic_lag", cyclic_lag, "lag of the cyclic correlation in sub-blocks (cyclic only)",
-            params::atLeast(1));
+    visitToneFields(v, tone_search_min_hz, tone_search_max_hz, tone_slot_reference, tone_fft_samples, cyclic_lag);
     v.field("min_bessel_magnitude", min_bessel_magnitude,
             "smallest |J_m(k r)|, |m| <= num_modes, accepted (1 / it = the mode's noise gain; "
             "0.05 rejects the carrier 6 % below nominal where J_1 vanishes)",
