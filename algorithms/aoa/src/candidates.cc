@@ -43,19 +43,14 @@ void CandidatesParams::validate() const {
 CandidatesEstimator::CandidatesEstimator(const CandidatesParams& params, const SensorSetup& setup)
     : params_(validated(params)), azel_(params.azel_music, setup), paper_(params.music, setup, "candidates/music") {}
 
-double CandidatesEstimator::wallWeightFor(double bearing_rad, const std::vector<KnownWall>& walls,
-                                          double& nearest_hit) const {
-  for (const KnownWall& w : walls) nearest_hit = std::min(nearest_hit, w.rayDistance(bearing_rad));
+double CandidatesEstimator::wallWeight(double bearing_rad) const {
+  double hit = std::numeric_limits<double>::infinity();  // nearest known wall along the ray
+  for (const KnownWall& w : params_.walls) hit = std::min(hit, w.rayDistance(bearing_rad));
+  for (const KnownWall& w : extra_walls_) hit = std::min(hit, w.rayDistance(bearing_rad));
   const bool hinted = hint_min_m_ < hint_max_m_;
   const double lo = hinted ? hint_min_m_ : params_.range_min_m, hi = hinted ? hint_max_m_ : params_.range_max_m;
-  const double f = std::clamp((std::min(nearest_hit, hi) - lo) / (hi - lo), 0.0, 1.0);
+  const double f = std::clamp((std::min(hit, hi) - lo) / (hi - lo), 0.0, 1.0);
   return params_.behind_wall_weight + (1.0 - params_.behind_wall_weight) * f;
-}
-
-double CandidatesEstimator::wallWeight(double bearing_rad) const {
-  double hit = std::numeric_limits<double>::infinity();
-  wallWeightFor(bearing_rad, params_.walls, hit);
-  return wallWeightFor(bearing_rad, extra_walls_, hit);
 }
 
 Estimate CandidatesEstimator::estimate(const AoaCycle& cycle) {
@@ -137,7 +132,9 @@ Estimate CandidatesEstimator::estimate(const AoaCycle& cycle) {
   }
   e.bearing_rad = e.candidates[0].bearing_rad;
   e.elevation_rad = e.candidates[0].elevation_rad;
-  e.peak_db = best > 0 && best < 1 ? -10.0 * std::log10(1.0 - best) : 0.0;
+  // The pseudo-spectrum at the first direction, 1 / (1 - F) (the azel_first selector: its source's).
+  const double f0 = e.candidates[0].quality;
+  e.peak_db = f0 > 0 && f0 < 1 ? -10.0 * std::log10(1.0 - f0) : 0.0;
   return e;
 }
 

@@ -141,8 +141,6 @@ class CandidatesEstimator : public Estimator {
   double wallWeight(double bearing_rad) const;
 
  private:
-  double wallWeightFor(double bearing_rad, const std::vector<KnownWall>& walls, double& nearest_hit) const;
-
   CandidatesParams params_;
   AzelMusicEstimator azel_;
   MusicEstimator paper_;
