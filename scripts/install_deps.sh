@@ -10,7 +10,7 @@ PACKAGES=(
   libeigen3-dev libopencv-dev libpcl-dev libopenmpi-dev libompl-dev libfcl-dev liboctomap-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libsqlite3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libboost-dev
-  python3 python3-matplotlib python3-numpy python3-jsonschema
+  python3 python3-matplotlib python3-numpy python3-jsonschema python3-yaml
   librosbag-dev libsensor-msgs-dev libnav-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev libbz2-dev libroslz4-dev
   librcutils-dev libament-index-cpp-dev
   clang libclang-rt-dev llvm

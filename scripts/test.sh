@@ -6,13 +6,13 @@
 #   scripts/test.sh --sanitize [BUILD_DIR]   step 2: one clang build with AddressSanitizer and
 #                                            UndefinedBehaviorSanitizer (any UB finding is fatal) and the
 #                                            libFuzzer targets (LEASH_FUZZ), no benchmarks; every test
-#                                            except those labelled `long`, then each fuzz target for
+#                                            except those labelled `long` or `reports`, then each fuzz target for
 #                                            LEASH_CI_FUZZ_SECONDS (default 15) through scripts/fuzz.sh.
 #                                            BUILD_DIR: build-sanitize
 #
 # Left out of step 2: the CTest label `long`, i.e. experiments.paper_claims (about 22 minutes under
-# ASan; it runs the AoA experiments end to end and reaches no reader the other tests miss). It runs in
-# step 1.
+# ASan; it runs the AoA experiments end to end and reaches no reader the other tests miss), and the
+# label `reports` (Python on fixture folders: no leash code to sanitize). Both run in step 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitize=0
@@ -31,6 +31,6 @@ else
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLEASH_WERROR=ON \
     -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF
   cmake --build "$build" -j "$(nproc)"
-  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE long
+  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports"
   bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-15}" "$build"
 fi

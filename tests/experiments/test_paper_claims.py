@@ -14,13 +14,31 @@ import sys
 import tempfile
 import unittest
 
+import yaml
+
 LEASH, SRC = sys.argv[1], sys.argv[2]
 SPECS = os.path.join(SRC, "experiments", "specs")
 
 
-def run(spec, *extra):
+def only_variants(spec, variants):
+    """A copy of the shipped `spec` with only `variants` (the ones the claims are about), so the test's
+    time does not grow with every estimator added beside them. The variants' own definitions and
+    everything else stay as shipped."""
+    with open(os.path.join(SPECS, spec)) as f:
+        doc = yaml.safe_load(f)
+    missing = [v for v in variants if v not in doc.get("variants", {})]
+    if missing:
+        raise AssertionError(f"{spec} has no variant(s) {missing}")
+    doc["variants"] = {v: doc["variants"][v] for v in variants}
+    path = os.path.join(tempfile.mkdtemp(prefix="leash_claims_spec_"), spec)
+    with open(path, "w") as f:
+        yaml.safe_dump(doc, f, sort_keys=False)
+    return path
+
+
+def run(spec, *extra, variants=("paper", "plain_music")):
     out = tempfile.mkdtemp(prefix="leash_claims_")
-    r = subprocess.run([LEASH, "run", os.path.join(SPECS, spec), "--out", out, "--no-progress", *extra],
+    r = subprocess.run([LEASH, "run", only_variants(spec, variants), "--out", out, "--no-progress", *extra],
                        capture_output=True, text=True)
     if r.returncode != 0:
         raise AssertionError(r.stdout + r.stderr)
