@@ -10,7 +10,7 @@
 # Everything else is aoa_paper.yaml's open_space scenario (ground, scatterers, hardware defaults), with
 # 10 s per bearing instead of 60 (the error of a position is mostly static: scatterers and calibration
 # are drawn per seed, so 20 seeds x 12 bearings = 240 sites per case count, not the cycles) and no bias
-# floor: 840 runs of 600 cycles, about 25 CPU minutes.
+# floor: 1,120 runs of 600 cycles (four estimators), 12 minutes on 2 cores of a loaded VM.
 experiment: aoa_elevation
 kind: aoa
 description: >-
