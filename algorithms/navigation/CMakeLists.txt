@@ -4,9 +4,10 @@ leash_add_library(navigation
   SOURCES
     src/footprint_contact.cc
     src/local_planner.cc
+    src/map_sources.cc
     src/obstacle_source.cc
     src/rmp.cc
     src/rmp_planner.cc
     src/rmp_policies.cc
     src/set_point.cc
-  PUBLIC_DEPS leash::core leash::tracking)
+  PUBLIC_DEPS leash::core leash::tracking leash::mapping)

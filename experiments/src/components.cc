@@ -7,6 +7,7 @@
 #include "leash/aoa/estimator.h"
 #include "leash/baselines/navigation/beacon_follower.h"
 #include "leash/baselines/tracking/beacon_only.h"
+#include "leash/navigation/map_sources.h"
 #include "leash/navigation/set_point.h"
 #include "leash/pipeline/oracles.h"
 
@@ -59,6 +60,18 @@ ComponentRegistry<LocalPlanner>& registryOf(const LocalPlanner*) {
         "beacon_only", "the related work's follower: turn to the leader and hold the set distance, no avoidance",
         [](const baselines::navigation::BeaconFollowerParams& p, const ComponentContext& c) {
           return std::make_unique<baselines::navigation::BeaconFollower>(p, c.suite.limits);
+        });
+    reg.add<navigation::RmpMapPlannerParams>(
+        "rmp",
+        "the paper's planner: RMPs on the multi-resolution occupancy map fused from the depth images and on "
+        "people's 3D boxes lifted from the detections",
+        [](const navigation::RmpMapPlannerParams& p, const ComponentContext& c) {
+          return navigation::makeRmpMapPlanner(p, c.suite, navigation::MapQuery::kMultiResolution);
+        });
+    reg.add<navigation::RmpMapPlannerParams>(
+        "rmp_flat", "the ablation: the RMP planner with the map's single-resolution obstacle query",
+        [](const navigation::RmpMapPlannerParams& p, const ComponentContext& c) {
+          return navigation::makeRmpMapPlanner(p, c.suite, navigation::MapQuery::kFlat);
         });
     reg.add<pipeline::OraclePathParams>(
         "oracle_path", "a scripted pure-pursuit drive along fixed world waypoints on the true pose (a test driver)",

@@ -96,6 +96,43 @@ TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
   for (const char* log : {"trajectories.csv", "estimates.csv", "aoa_bearings.csv"}) EXPECT_TRUE(fs::exists(dir / log)) << log;
 }
 
+// The paper's planner and its flat-map ablation are registered with their own Params and build on the
+// simulated robot's sensors.
+TEST(FollowKind, TheRmpPlannersAreRegisteredAndBuild) {
+  auto& planners = registry<navigation::LocalPlanner>();
+  const SceneExperimentParams p = readSceneSpec(specFile("scenes/open_field.yaml"), "", {"scene.duration_s=1"});
+  sim::SceneSimulator sim(p.scene, 1);
+  ComponentContext context;
+  context.suite = sim.sensors();
+  for (const char* name : {"rmp", "rmp_flat"}) {
+    ASSERT_TRUE(planners.has(name)) << name;
+    EXPECT_FALSE(planners.readsTruth(name)) << name;
+    EXPECT_NE(planners.make(ComponentChoice<navigation::LocalPlanner>(name), context), nullptr) << name;
+    bool map_documented = false, perception_documented = false;
+    for (const FieldDoc& f : planners.fields("pipeline.planner", "beacon_only", "the planner")) {
+      map_documented |= f.path == std::string("pipeline.planner.") + name + ".map.resolution_m";
+      perception_documented |= f.path == std::string("pipeline.planner.") + name + ".perception.leader_radius_m";
+    }
+    EXPECT_TRUE(map_documented && perception_documented) << name;
+  }
+}
+
+// In the obstacle course, where the leader turns around a chair so that the straight line to the follow
+// point cuts it, the RMP planner on its own map (no truth) passes without touching the chair or anyone;
+// the no-avoidance follower walks into the chair.
+TEST(FollowKind, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
+  const MetricValues rmp = runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "rmp", {}, tempDir("rmp_chair"));
+  EXPECT_EQ(rmp.at("collisions_static"), 0.0);
+  EXPECT_EQ(rmp.at("collisions_people"), 0.0);
+  EXPECT_EQ(rmp.at("success"), 1.0);
+  const MetricValues flat =
+      runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "rmp_flat", {}, tempDir("rmp_flat_chair"));
+  EXPECT_EQ(flat.at("collisions_static"), 0.0);
+  const MetricValues beacon =
+      runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "beacon_only", {}, tempDir("beacon_chair"));
+  EXPECT_GT(beacon.at("collisions_static"), 0.0);
+}
+
 std::string readText(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -295,6 +332,7 @@ TEST(TruthScrub, NoNonOracleComponentReadsTruthFields) {
   context.suite = rec.suite;
   context.seed = 5;
   int checked = 0;
+  std::vector<std::string> checked_planners;
   auto& trackers = registry<tracking::LeaderTracker>();
   for (const std::string& name : trackers.names()) {
     if (trackers.readsTruth(name)) continue;
@@ -330,16 +368,22 @@ TEST(TruthScrub, NoNonOracleComponentReadsTruthFields) {
     if (planners.readsTruth(name)) continue;
     auto a = planners.make(ComponentChoice<navigation::LocalPlanner>(name), context);
     auto b = planners.make(ComponentChoice<navigation::LocalPlanner>(name), context);
+    bool moved = false;
     for (std::size_t k = 0; k < rec.frames.size(); k += 4) {
       const navigation::PlannerInput ia{rec.frames[k].t_ns, Pose2{}, VelocityCommand{}, goal, leader, rec.frames[k]};
       const navigation::PlannerInput ib{rec.frames[k].t_ns, Pose2{}, VelocityCommand{}, goal, leader, rec.scrambled[k]};
       const VelocityCommand ca = a->plan(ia), cb = b->plan(ib);
       ASSERT_TRUE(ca.vx_mps == cb.vx_mps && ca.vy_mps == cb.vy_mps && ca.yaw_rate_radps == cb.yaw_rate_radps)
           << name << " at step " << k;
+      moved |= ca.vx_mps != 0.0 || ca.yaw_rate_radps != 0.0;
     }
+    EXPECT_TRUE(moved) << name << " never commanded a motion: nothing was compared";
+    checked_planners.push_back(name);
     ++checked;
   }
   EXPECT_GE(checked, 2);  // beacon_only tracker and planner at least
+  for (const char* name : {"beacon_only", "rmp", "rmp_flat"})
+    EXPECT_NE(std::find(checked_planners.begin(), checked_planners.end(), name), checked_planners.end()) << name;
 }
 
 // The pipeline scrubs what it hands on, whatever the source delivered.
@@ -375,7 +419,7 @@ std::string validateError(const std::vector<std::string>& sets) {
 TEST(FollowSpec, PerTypeErrorsNameTheField) {
   EXPECT_EQ(validateError({"pipeline.planner.type=beacon"}),
             "--set pipeline.planner.type: unknown planner 'beacon'; did you mean beacon_only? (known: beacon_only, "
-            "oracle_path, test_spin)");
+            "oracle_path, rmp, rmp_flat, test_spin)");
   EXPECT_EQ(validateError({"pipeline.planner.oracle_path.speed_mps=1"}),
             "--set pipeline.planner.oracle_path: a section for planner type oracle_path, but pipeline.planner.type is "
             "beacon_only (remove it, or set pipeline.planner.type: oracle_path)");
