@@ -29,6 +29,25 @@ void FollowSourceParams::validate() const {
 
 namespace {
 
+/// The mean of the planner's obstacleCellsUsed() over the calls where it used a map.
+class ObstacleCellsObserver final : public StepObserver {
+ public:
+  void onStep(const StepRecord& step) override {
+    if (!step.pipeline.plannerRan() || !step.pipeline.planner()) return;
+    const int cells = step.pipeline.planner()->obstacleCellsUsed();
+    if (cells < 0) return;
+    sum_ += cells;
+    ++calls_;
+  }
+  /// False if no call used a map.
+  bool any() const { return calls_ > 0; }
+  double mean() const { return calls_ > 0 ? sum_ / static_cast<double>(calls_) : 0.0; }
+
+ private:
+  double sum_ = 0.0;
+  std::int64_t calls_ = 0;
+};
+
 FollowExperimentParams parseFollow(const YAML::Node& body, const Origins& origins) {
   return readSceneBased<FollowExperimentParams>(body, origins, {"scene"});
 }
@@ -145,7 +164,8 @@ MetricValues FollowKind::run(const RunRequest& req) const {
   SceneStatisticsObserver scene_stats(suite, source->stepNs());
   const std::size_t history = pipelineHistorySteps(suite, source->stepNs(), p.pipeline.rates);
   FollowStatisticsObserver follow_stats(suite, history, scoringOf(p, built.geometry));
-  std::vector<StepObserver*> observers{&scene_stats, &follow_stats};
+  ObstacleCellsObserver cells;
+  std::vector<StepObserver*> observers{&scene_stats, &follow_stats, &cells};
   std::unique_ptr<TrajectoryLog> trajectories;
   std::unique_ptr<EstimateLog> estimates;
   if (p.output.write_logs) {
@@ -173,6 +193,7 @@ MetricValues FollowKind::run(const RunRequest& req) const {
   } else {
     req.warn("the episode has no ground truth: only runtime metrics are reported");
   }
+  if (cells.any()) m["obstacle_cells_mean"] = cells.mean();
   if (!source->closedLoop()) req.warn("open loop on a recording: the pipeline's commands were not applied");
   const pipeline::PipelineTimings& t = built.pipeline->timings();
   addRuntimes(m, t.perComponent());

@@ -128,9 +128,13 @@ TEST(FollowKind, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
   const MetricValues flat =
       runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "rmp_flat", {}, tempDir("rmp_flat_chair"));
   EXPECT_EQ(flat.at("collisions_static"), 0.0);
+  // Both saw the chairs in their maps; the multi-resolution query hands the planner fewer cells.
+  EXPECT_GT(rmp.at("obstacle_cells_mean"), 0.0);
+  EXPECT_GT(flat.at("obstacle_cells_mean"), rmp.at("obstacle_cells_mean"));
   const MetricValues beacon =
       runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "beacon_only", {}, tempDir("beacon_chair"));
   EXPECT_GT(beacon.at("collisions_static"), 0.0);
+  EXPECT_EQ(beacon.count("obstacle_cells_mean"), 0u);  // no map, no cells
 }
 
 std::string readText(const fs::path& path) {

@@ -6,6 +6,8 @@ namespace leash::navigation {
 
 LocalPlanner::~LocalPlanner() = default;
 
+int LocalPlanner::obstacleCellsUsed() const { return -1; }
+
 VelocityCommand clampToLimits(const VelocityCommand& c, const BaseLimits& limits) {
   VelocityCommand out;
   out.vx_mps = std::clamp(c.vx_mps, -limits.max_vx_mps, limits.max_vx_mps);

@@ -30,6 +30,9 @@ class LocalPlanner {
   virtual ~LocalPlanner();
   /// The command to hold until the next call.
   virtual VelocityCommand plan(const PlannerInput& input) = 0;
+  /// How many static-obstacle cells (map cells) the last plan() call received from its map; -1 if the
+  /// planner uses no map (the metric obstacle_cells_mean averages the others over the calls).
+  virtual int obstacleCellsUsed() const;
 };
 
 /// `command` with each component clamped to `limits` (vx, vy, yaw rate); a limit of 0 forbids that

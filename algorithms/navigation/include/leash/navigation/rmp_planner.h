@@ -122,6 +122,8 @@ class RmpPlanner final : public LocalPlanner {
              std::unique_ptr<PeopleSource> people);
   ~RmpPlanner() override;
   VelocityCommand plan(const PlannerInput& input) override;
+  /// The cells the obstacle source returned in the last cycle (lastCycle().static_cells).
+  int obstacleCellsUsed() const override { return cycle_.static_cells; }
   /// The last cycle's record.
   const RmpCycle& lastCycle() const { return cycle_; }
   /// The cells the last cycle received from the obstacle source.

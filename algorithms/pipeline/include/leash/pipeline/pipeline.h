@@ -90,6 +90,8 @@ class Pipeline {
   const Pose2& X_OR() const { return X_OR_; }
   /// CPU times so far.
   const PipelineTimings& timings() const { return timings_; }
+  /// The planner (null if none).
+  const navigation::LocalPlanner* planner() const { return planner_.get(); }
 
  private:
   std::unique_ptr<tracking::LeaderTracker> tracker_;
