@@ -1,0 +1,44 @@
+# A door frame (paper: waverider "avoiding static obstacles, such as benches and door frames"; the
+# pipeline is meant for "narrow gaps such as doors"): a wall 5 m ahead with a 0.9 m doorway (0.7 m in
+# `narrow`, 8.5 cm beside the 0.53 m wide footprint on each side); the leader walks through it, turns
+# slightly and stops 5 m beyond. Every planner is fed the true leader (oracle_leader).
+#
+# Variants (the same tracker, set-point and seeds): rmp (the paper's planner on its multi-resolution map),
+# rmp_flat (the single-resolution query), beacon_only (no avoidance).
+#
+#   leash run experiments/specs/nav_door.yaml --jobs 2
+experiment: nav_door
+kind: follow
+description: >-
+  Leader following through a 0.9 m and a 0.7 m doorway; RMP, its flat-map ablation and the no-avoidance
+  follower on the same seeds.
+seeds: {start: 1, count: 20}
+
+variants:
+  rmp:
+    description: the paper's RMP planner on the multi-resolution occupancy map
+    set: {pipeline.planner.type: rmp}
+  rmp_flat:
+    description: the RMP planner with the single-resolution (flat) obstacle query
+    set: {pipeline.planner.type: rmp_flat}
+  beacon_only:
+    description: the no-avoidance follower (turn to the leader, hold the distance)
+    set: {pipeline.planner.type: beacon_only}
+
+cases:
+  doorway:
+    description: a 0.9 m doorway in a 15 cm wall, the leader walks through it off its axis and on
+    set: {scene_file: scenes/door.yaml}
+  narrow:
+    description: a 0.7 m gap
+    set: {scene_file: scenes/door.yaml, scene_case: narrow}
+
+pipeline:
+  tracker: {type: oracle_leader}
+  follow:
+    type: paper
+    paper: {distance_m: 1.5, angle_deg: 180}
+  rates: {tracker_hz: 10, planner_hz: 50}
+
+output:
+  write_logs: true
