@@ -239,10 +239,6 @@ void registerFollowMetrics(MetricRegistry& r) {
       "1 if the robot touched nothing and ended within the success radius (3 m) of the true set point, else 0; "
       "the mean over seeds is the success rate",
       "following", Better::kHigher, Aggregation::kMean, false, 0, 0.05);
-  add("obstacle_cells_mean", "count",
-      "static-obstacle cells the planner received from its map per planner call, mean over the calls (planners with "
-      "a map only): the multi-resolution query's economy against the flat one",
-      "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 1);
   add("stuck_time_s", "s",
       "time the robot moved slower than the stuck speed (0.05 m/s) while the true set point was farther than the stuck "
       "distance (0.5 m)",
@@ -262,6 +258,10 @@ void registerFollowMetrics(MetricRegistry& r) {
   add("runtime_pipeline_cores", "cores",
       "CPU seconds of the whole pipeline (tracker, set-point, planner, message handling) per simulated second",
       "runtime", Better::kLower, Aggregation::kMedian, true, 0.5, 0.005);
+  add("obstacle_cells_mean", "count",
+      "static-obstacle cells the planner received from its map per planner call, mean over the calls (planners with "
+      "a map only): the multi-resolution query's economy against the flat one",
+      "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 1);
 }
 
 MetricRegistry defaultRegistry() {

@@ -79,6 +79,7 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
   for (const auto& n : FollowStatistics::names())
     if (std::find(expected.begin(), expected.end(), n) == expected.end()) expected.push_back(n);
   expected.push_back("runtime_pipeline_cores");
+  expected.push_back("obstacle_cells_mean");
   const MetricRegistry r = defaultRegistry();
   std::vector<std::string> names;
   for (const MetricInfo& m : r.all()) names.push_back(m.name);
@@ -98,6 +99,7 @@ TEST(Registry, NamedValuesCoverTheRegistry) {
   for (const auto& n : SceneStatistics::names()) emitted.insert(n);
   for (const auto& n : FollowStatistics::names()) emitted.insert(n);
   emitted.insert("runtime_pipeline_cores");  // a single value computed by the follow kind
+  emitted.insert("obstacle_cells_mean");     // likewise, from the planner's obstacleCellsUsed()
   const MetricRegistry r = defaultRegistry();
   std::set<std::string> registered;
   for (const MetricInfo& m : r.all()) registered.insert(m.name);
