@@ -258,6 +258,10 @@ void registerFollowMetrics(MetricRegistry& r) {
   add("runtime_pipeline_cores", "cores",
       "CPU seconds of the whole pipeline (tracker, set-point, planner, message handling) per simulated second",
       "runtime", Better::kLower, Aggregation::kMedian, true, 0.5, 0.005);
+  add("obstacle_cells_mean", "count",
+      "static-obstacle cells the planner received from its map per planner call, mean over the calls (planners with "
+      "a map only): the multi-resolution query's economy against the flat one",
+      "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 1);
 }
 
 MetricRegistry defaultRegistry() {
