@@ -11,8 +11,12 @@
 #                                            BUILD_DIR: build-sanitize
 #
 # Left out of step 2: the CTest label `long`, i.e. experiments.paper_claims (about 22 minutes under
-# ASan; it runs the AoA experiments end to end and reaches no reader the other tests miss), and the
-# label `reports` (Python on fixture folders: no leash code to sanitize). Both run in step 1.
+# ASan; it runs the AoA experiments end to end and reaches no reader the other tests miss), the label
+# `reports` (Python on fixture folders: no leash code to sanitize), and the gtest suites named `...Long`
+# (whole closed-loop experiments, 20-30x slower under ASan; the short closed-loop tests and the shipped
+# specs run the same components). All run in step 1. In step 2 the shipped specs run with one seed and
+# 1 s scenes (LEASH_SHIPPED_SPECS_SEEDS, LEASH_SHIPPED_SPECS_DURATION_S): every spec and component is still
+# built and run under the sanitizers, at a quarter of the simulated time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitize=0
@@ -31,6 +35,7 @@ else
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLEASH_WERROR=ON \
     -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF
   cmake --build "$build" -j "$(nproc)"
-  UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports"
+  UBSAN_OPTIONS=print_stacktrace=1 LEASH_SHIPPED_SPECS_SEEDS=1 LEASH_SHIPPED_SPECS_DURATION_S=1 \
+    ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports" -E "^[A-Za-z0-9_]*Long[.]"
   bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-15}" "$build"
 fi

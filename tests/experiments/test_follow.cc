@@ -119,8 +119,9 @@ TEST(FollowKind, TheRmpPlannersAreRegisteredAndBuild) {
 
 // In the obstacle course, where the leader turns around a chair so that the straight line to the follow
 // point cuts it, the RMP planner on its own map (no truth) passes without touching the chair or anyone;
-// the no-avoidance follower walks into the chair.
-TEST(FollowKind, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
+// the no-avoidance follower walks into the chair. (A `...Long` suite: three whole 30 s closed-loop runs,
+// left out of the sanitizer step, see scripts/test.sh.)
+TEST(FollowKindLong, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
   const MetricValues rmp = runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "rmp", {}, tempDir("rmp_chair"));
   EXPECT_EQ(rmp.at("collisions_static"), 0.0);
   EXPECT_EQ(rmp.at("collisions_people"), 0.0);
