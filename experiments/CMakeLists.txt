@@ -9,6 +9,7 @@ leash_add_library(experiments
     src/episode_loop.cc
     src/follow_experiment.cc
     src/kind.cc
+    src/merge.cc
     src/observers.cc
     src/params_io.cc
     src/process.cc

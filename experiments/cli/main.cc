@@ -1,4 +1,4 @@
-// The `leash` command line: run, validate, list, report, record, import-ros1 (README "Command line").
+// The `leash` command line: run, validate, list, report, record, import-ros1, merge (README "Command line").
 // Exit codes (README "Exit codes"): 0 success; 1 done, but part of it failed (runs of a sweep, the scene
 // picture of a recording); 2 bad input or usage; 3 internal error.
 
@@ -17,6 +17,7 @@
 #include "leash/experiments/components.h"
 #include "leash/experiments/context.h"
 #include "leash/experiments/kind.h"
+#include "leash/experiments/merge.h"
 #include "leash/experiments/process.h"
 #include "leash/experiments/runner.h"
 #include "leash/experiments/spec.h"
@@ -229,6 +230,12 @@ int main(int argc, char** argv) {
                           "import option: laser_scan_topic=, point_cloud_topic=, odometry_topic= (topic, empty = auto, "
                           "none = skip), step_ns=, lidar_mount.z_m=..., name= (repeatable)");
 
+  CLI::App* merge = app.add_subcommand("merge", "join the shard folders of one sweep into one results folder");
+  std::string merge_out;
+  std::vector<std::string> merge_dirs;
+  merge->add_option("out", merge_out, "merged results folder")->required();
+  merge->add_option("dirs", merge_dirs, "every shard folder of the sweep (leash run --shard K/N)")->required();
+
   // A first argument that is no option and no command: name the commands (CLI11 would only say that
   // a subcommand is required).
   std::vector<std::string> commands;
@@ -273,6 +280,7 @@ int main(int argc, char** argv) {
     if (*report) return reportCommand(report_dir);
     if (*record) return recordCommand(spec_file, sets, out_dir, only_case);
     if (*import_ros1) return importRos1Command(bag_path, import_sets, out_dir);
+    if (*merge) return ex::mergeShards({merge_out, merge_dirs, joinArgs(argc, argv)}, std::cout);
   } catch (const leash::InputError& e) {
     std::fprintf(stderr, "leash: %s\n", e.what());
     return kExitBadInput;

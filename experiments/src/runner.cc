@@ -32,8 +32,6 @@ namespace fs = std::filesystem;
 namespace leash::experiments {
 namespace {
 
-constexpr int kSchemaVersion = 1;
-
 struct Job {
   std::size_t index = 0;  ///< position in the unsharded sweep (pair * seeds + seed offset)
   std::size_t pair = 0;   ///< index into the validated cases
@@ -97,18 +95,6 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
   std::size_t last_decile_ = 0;
 };
-
-void writeFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
 
 // Fault injection for testing the failure path of the runner: LEASH_FAULT_INJECT="case/variant/seed"
 // makes that run throw, "case/variant/seed:crash" makes its worker abort (a signal). Never set in normal use.
@@ -221,24 +207,6 @@ nlohmann::json statsJson(const metrics::SeedStats& s) {
   return j;
 }
 
-void prepareOutDir(const std::string& dir) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw InputError("--out " + dir + ": exists and is not a folder");
-    const bool looks_like_results = fs::exists(fs::path(dir) / "summary.json", ec) ||
-                                    fs::exists(fs::path(dir) / "results.sqlite", ec) ||
-                                    fs::exists(fs::path(dir) / "runs", ec);
-    if (!looks_like_results && !fs::is_empty(dir, ec))
-      throw InputError(dir + ": output folder is not empty and holds no leash results; choose another --out");
-    // summary.json goes first, so an interrupted re-run never looks complete.
-    for (const char* name : {"summary.json", "results.sqlite", "results.sqlite-wal", "results.sqlite-shm", "runs", "report"}) {
-      fs::remove_all(fs::path(dir) / name, ec);
-      if (ec) throw InputError("--out " + dir + ": cannot remove the old " + name + ": " + ec.message());
-    }
-  }
-  prepareWritableFolder(dir, "--out");
-}
-
 /// Top-level names of the kind's sections (its fields without a '.' or '[').
 std::vector<std::string> kindSections(const ExperimentKind& kind) {
   std::vector<std::string> out;
@@ -291,12 +259,111 @@ std::pair<ResolvedCase, std::string> resolveValidated(const Spec& spec, const Ex
 
 }  // namespace
 
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error(path + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
 std::string safeName(const std::string& s) {
   std::string out = s;
   for (char& c : out)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
   if (out.empty() || out == "." || out == "..") out = "_" + out;
   return out;
+}
+
+std::map<std::string, std::string> contextRows(const nlohmann::json& context, const std::string& experiment,
+                                               const nlohmann::json& resolved_spec) {
+  std::map<std::string, std::string> ctx;
+  for (auto it = context.begin(); it != context.end(); ++it)
+    ctx[it.key()] = it->is_string() ? it->get<std::string>() : dumpJson(*it);
+  ctx["experiment"] = experiment;
+  ctx["spec_json"] = dumpJson(resolved_spec);
+  ctx["schema_version"] = std::to_string(kSummarySchemaVersion);
+  return ctx;
+}
+
+void writeSummary(const std::string& dir, const std::string& experiment, const nlohmann::json& resolved_spec,
+                  const nlohmann::json& context, const std::vector<CaseRuns>& cases, const MetricLookup& lookup,
+                  ResultsStore& store) {
+  nlohmann::json summary;
+  summary["schema_version"] = kSummarySchemaVersion;
+  summary["experiment"] = experiment;
+  summary["spec"] = resolved_spec;
+  summary["context"] = context;
+  summary["cases"] = nlohmann::json::array();
+  nlohmann::json info = nlohmann::json::object();
+  std::set<std::string> unregistered;
+  for (const CaseRuns& cr : cases) {
+    nlohmann::json c;
+    c["case"] = cr.case_name;
+    c["variant"] = cr.variant;
+    c["params"] = cr.params;
+    c["seeds"] = static_cast<int>(cr.runs.size());
+    nlohmann::json seeds = nlohmann::json::array();
+    nlohmann::json warnings = nlohmann::json::array();
+    int failed_runs = 0;
+    std::set<std::string> names;
+    for (const StoredRun* r : cr.runs) {
+      seeds.push_back(r->seed);
+      if (r->status != "ok") ++failed_runs;
+      for (const auto& w : r->warnings) warnings.push_back({{"seed", r->seed}, {"message", w}});
+      for (const auto& [k, v] : r->metrics) names.insert(k);
+    }
+    c["seed_values"] = seeds;
+    c["failed_runs"] = failed_runs;
+    if (!warnings.empty()) c["warnings"] = warnings;
+    c["metrics"] = nlohmann::json::object();
+    for (const auto& name : names) {
+      std::vector<std::optional<double>> values;
+      for (const StoredRun* r : cr.runs) {
+        auto it = r->metrics.find(name);
+        values.push_back(it == r->metrics.end() ? std::nullopt : std::optional<double>(it->second));
+      }
+      const std::optional<metrics::MetricInfo> mi = lookup(name);
+      const metrics::Interval interval = mi ? metrics::intervalFor(*mi) : metrics::Interval::kStudentT;
+      c["metrics"][name] = statsJson(metrics::summarizeSeeds(values, interval));
+      if (mi) {
+        info[name] = {{"unit", mi->unit}, {"better", metrics::toString(mi->better)},
+                      {"aggregation", metrics::toString(mi->aggregation)}, {"description", mi->description},
+                      {"runtime", mi->runtime}};
+      } else {
+        unregistered.insert(name);
+      }
+    }
+    summary["cases"].push_back(c);
+  }
+  for (auto it = info.begin(); it != info.end(); ++it)
+    store.addMetricInfo(it.key(), (*it)["unit"], (*it)["better"], (*it)["aggregation"], (*it)["description"],
+                        (*it)["runtime"].get<bool>());
+  summary["metrics_info"] = info;
+  for (const auto& name : unregistered) std::fprintf(stderr, "leash: warning: metric %s is not registered\n", name.c_str());
+  writeFileAtomic(dir + "/summary.json", dumpJson(summary, 2) + "\n");
+}
+
+void prepareResultsFolder(const std::string& dir, const std::string& option) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError(option + " " + dir + ": exists and is not a folder");
+    const bool looks_like_results = fs::exists(fs::path(dir) / "summary.json", ec) ||
+                                    fs::exists(fs::path(dir) / "results.sqlite", ec) ||
+                                    fs::exists(fs::path(dir) / "runs", ec);
+    if (!looks_like_results && !fs::is_empty(dir, ec))
+      throw InputError(dir + ": output folder is not empty and holds no leash results; choose another " + option);
+    // summary.json goes first, so an interrupted re-run never looks complete.
+    for (const char* name : {"summary.json", "results.sqlite", "results.sqlite-wal", "results.sqlite-shm", "runs", "report"}) {
+      fs::remove_all(fs::path(dir) / name, ec);
+      if (ec) throw InputError(option + " " + dir + ": cannot remove the old " + name + ": " + ec.message());
+    }
+  }
+  prepareWritableFolder(dir, option);
 }
 
 void prepareWritableFolder(const std::string& dir, const std::string& option) {
@@ -390,17 +457,11 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
     }
   }
 
-  prepareOutDir(dir);
+  prepareResultsFolder(dir, "--out");
   const nlohmann::json resolved_spec = yamlToJson(spec.root);
   writeFileAtomic(dir + "/spec.resolved.json", dumpJson(resolved_spec, 2) + "\n");
   ResultsStore store(dir + "/results.sqlite");
-  std::map<std::string, std::string> ctx;
-  const nlohmann::json cj = context.toJson();
-  for (auto it = cj.begin(); it != cj.end(); ++it) ctx[it.key()] = it->is_string() ? it->get<std::string>() : dumpJson(*it);
-  ctx["experiment"] = spec.experiment;
-  ctx["spec_json"] = dumpJson(resolved_spec);
-  ctx["schema_version"] = std::to_string(kSchemaVersion);
-  store.setContext(ctx);
+  store.setContext(contextRows(context.toJson(), spec.experiment, resolved_spec));
 
   const int max_jobs = options.jobs > 0 ? options.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const bool bar = options.progress == 1 || (options.progress == -1 && isatty(STDERR_FILENO));
@@ -454,64 +515,14 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
 
   // Summary: per (case, variant), metrics over seeds in seed order.
   std::sort(finished.begin(), finished.end(), [](const Finished& a, const Finished& b) { return a.job.index < b.job.index; });
-  nlohmann::json summary;
-  summary["schema_version"] = kSchemaVersion;
-  summary["experiment"] = spec.experiment;
-  summary["spec"] = resolved_spec;
-  summary["context"] = context.toJson();
-  summary["cases"] = nlohmann::json::array();
-  nlohmann::json info = nlohmann::json::object();
-  std::set<std::string> unregistered;
-  std::vector<std::vector<const Finished*>> runs_of(cases.size());
-  for (const auto& f : finished) runs_of[f.job.pair].push_back(&f);
-  for (std::size_t pair = 0; pair < cases.size(); ++pair) {
-    const ValidatedCase& vc = cases[pair];
-    const std::vector<const Finished*>& runs = runs_of[pair];
-    if (runs.empty()) continue;  // not in this shard
-    nlohmann::json c;
-    c["case"] = vc.case_name;
-    c["variant"] = vc.variant;
-    c["params"] = vc.params;
-    c["seeds"] = static_cast<int>(runs.size());
-    nlohmann::json seeds = nlohmann::json::array();
-    nlohmann::json warnings = nlohmann::json::array();
-    int failed_runs = 0;
-    std::set<std::string> names;
-    for (const auto* f : runs) {
-      seeds.push_back(f->job.seed);
-      if (f->run.status != "ok") ++failed_runs;
-      for (const auto& w : f->run.warnings) warnings.push_back({{"seed", f->job.seed}, {"message", w}});
-      for (const auto& [k, v] : f->run.metrics) names.insert(k);
-    }
-    c["seed_values"] = seeds;
-    c["failed_runs"] = failed_runs;
-    if (!warnings.empty()) c["warnings"] = warnings;
-    c["metrics"] = nlohmann::json::object();
-    for (const auto& name : names) {
-      std::vector<std::optional<double>> values;
-      for (const auto* f : runs) {
-        auto it = f->run.metrics.find(name);
-        values.push_back(it == f->run.metrics.end() ? std::nullopt : std::optional<double>(it->second));
-      }
-      const std::optional<metrics::MetricInfo> mi = registry.find(name);
-      const metrics::Interval interval = mi ? metrics::intervalFor(*mi) : metrics::Interval::kStudentT;
-      c["metrics"][name] = statsJson(metrics::summarizeSeeds(values, interval));
-      if (mi) {
-        info[name] = {{"unit", mi->unit}, {"better", metrics::toString(mi->better)},
-                      {"aggregation", metrics::toString(mi->aggregation)}, {"description", mi->description},
-                      {"runtime", mi->runtime}};
-      } else {
-        unregistered.insert(name);
-      }
-    }
-    summary["cases"].push_back(c);
-  }
-  for (auto it = info.begin(); it != info.end(); ++it)
-    store.addMetricInfo(it.key(), (*it)["unit"], (*it)["better"], (*it)["aggregation"], (*it)["description"],
-                        (*it)["runtime"].get<bool>());
-  summary["metrics_info"] = info;
-  for (const auto& name : unregistered) std::fprintf(stderr, "leash: warning: metric %s is not registered\n", name.c_str());
-  writeFileAtomic(dir + "/summary.json", dumpJson(summary, 2) + "\n");
+  std::vector<CaseRuns> case_runs(cases.size());
+  for (std::size_t pair = 0; pair < cases.size(); ++pair)
+    case_runs[pair] = {cases[pair].case_name, cases[pair].variant, cases[pair].params, {}};
+  for (const auto& f : finished) case_runs[f.job.pair].runs.push_back(&f.run);
+  case_runs.erase(std::remove_if(case_runs.begin(), case_runs.end(), [](const CaseRuns& c) { return c.runs.empty(); }),
+                  case_runs.end());  // not in this shard
+  writeSummary(dir, spec.experiment, resolved_spec, context.toJson(), case_runs,
+               [&registry](const std::string& name) { return registry.find(name); }, store);
 
   out << "leash: " << finished.size() << " runs, " << failed << " failed; summary: " << dir << "/summary.json\n";
   if (failed > 0) {

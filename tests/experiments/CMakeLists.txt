@@ -9,3 +9,6 @@ add_test(NAME experiments.shipped_specs_schema
 add_test(NAME experiments.paper_claims
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_claims.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
 set_tests_properties(experiments.paper_claims PROPERTIES TIMEOUT 1800 LABELS long)
+add_test(NAME experiments.merge
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_merge.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
+set_tests_properties(experiments.merge PROPERTIES TIMEOUT 120)

@@ -9,14 +9,19 @@
 /// same spec and seeds give identical metrics whatever `jobs` is (runtime metrics aside).
 
 #include <cstddef>
+#include <functional>
 #include <iosfwd>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "leash/experiments/kind.h"
+#include "leash/experiments/results_store.h"
 #include "leash/experiments/spec.h"
+#include "leash/metrics/registry.h"
 
 namespace leash::experiments {
 
@@ -67,5 +72,41 @@ int runSpec(const Spec& spec, const KindRegistry& kinds, const RunOptions& optio
 /// The folder name of a case / variant / seed inside runs/: characters outside [A-Za-z0-9._-] become
 /// '_', and "", "." and ".." become "_", "_." and "_.." (a name never leaves its parent folder).
 std::string safeName(const std::string& s);
+
+/// Version of the summary.json format (and of the `schema_version` context row) this leash writes.
+inline constexpr int kSummarySchemaVersion = 1;
+
+/// The runs of one (case, variant) of a results folder, in seed order.
+struct CaseRuns {
+  std::string case_name, variant;
+  nlohmann::json params;               ///< the dotted paths the case, the variant and --set set (ResolvedCase::params)
+  std::vector<const StoredRun*> runs;  ///< not owned
+};
+
+/// The registry entry of a metric by name, nullopt for a metric that is not registered.
+using MetricLookup = std::function<std::optional<metrics::MetricInfo>(const std::string&)>;
+
+/// Writes DIR/summary.json (atomically: temp file + rename) for `cases` in the given order, with the
+/// statistics over seeds of every metric (metrics/seed_stats.h; Wilson's interval for rates), and adds
+/// the entry of each metric `lookup` knows to summary.json's metrics_info and to `store`'s metric_info.
+/// Metrics `lookup` does not know are summarised with Student's interval and named on stderr.
+void writeSummary(const std::string& dir, const std::string& experiment, const nlohmann::json& resolved_spec,
+                  const nlohmann::json& context, const std::vector<CaseRuns>& cases, const MetricLookup& lookup,
+                  ResultsStore& store);
+
+/// The rows of results.sqlite's `context` table: every field of `context` (strings as they are, other
+/// values as JSON text), `experiment`, `spec_json` (the resolved spec) and `schema_version`.
+std::map<std::string, std::string> contextRows(const nlohmann::json& context, const std::string& experiment,
+                                               const nlohmann::json& resolved_spec);
+
+/// Makes `dir` ready to receive a results folder: creates it, or empties an old results folder there
+/// (summary.json first, so that an interrupted rewrite never looks complete). Throws InputError
+/// "OPTION DIR: ..." for a file, a folder that cannot be written, or a non-empty folder that holds no
+/// leash results (which it never deletes).
+void prepareResultsFolder(const std::string& dir, const std::string& option);
+
+/// Writes `content` to `path` through `path`.tmp and a rename, so that readers never see part of it.
+/// Throws std::runtime_error when the file cannot be written.
+void writeFileAtomic(const std::string& path, const std::string& content);
 
 }  // namespace leash::experiments
