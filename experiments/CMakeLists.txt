@@ -7,6 +7,7 @@ leash_add_library(experiments
     src/components_aoa.cc
     src/context.cc
     src/episode_loop.cc
+    src/export_ompl.cc
     src/follow_experiment.cc
     src/kind.cc
     src/merge.cc

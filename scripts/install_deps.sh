@@ -2,6 +2,8 @@
 # Installs every Debian 12 package leash needs to build, test, benchmark and report, and for the
 # sanitizer + fuzzing step of CI (scripts/test.sh --sanitize): clang, its sanitizer and libFuzzer
 # runtimes (libclang-rt-dev) and llvm-symbolizer (llvm) for readable reports.
+# slurm-wlm and munge: the single-node Slurm of the sharded-sweep test (tests/scripts/test_slurm.py);
+# ompl-demos: OMPL's ompl_benchmark_statistics, which the Planner Arena export test runs on its database.
 # Idempotent: packages already present are skipped by apt; safe to run repeatedly. Needs root.
 set -euo pipefail
 
@@ -14,6 +16,7 @@ PACKAGES=(
   librosbag-dev libsensor-msgs-dev libnav-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev libbz2-dev libroslz4-dev
   librcutils-dev libament-index-cpp-dev
   clang libclang-rt-dev llvm
+  slurm-wlm munge ompl-demos
 )
 
 missing=()

@@ -1,4 +1,4 @@
-// The `leash` command line: run, validate, list, report, record, import-ros1, merge (README "Command line").
+// The `leash` command line: run, validate, list, report, record, import-ros1, merge, export (README "Command line").
 // Exit codes (README "Exit codes"): 0 success; 1 done, but part of it failed (runs of a sweep, the scene
 // picture of a recording); 2 bad input or usage; 3 internal error.
 
@@ -16,6 +16,7 @@
 #include "leash/core/error.h"
 #include "leash/experiments/components.h"
 #include "leash/experiments/context.h"
+#include "leash/experiments/export_ompl.h"
 #include "leash/experiments/kind.h"
 #include "leash/experiments/merge.h"
 #include "leash/experiments/process.h"
@@ -236,6 +237,13 @@ int main(int argc, char** argv) {
   merge->add_option("out", merge_out, "merged results folder")->required();
   merge->add_option("dirs", merge_dirs, "every shard folder of the sweep (leash run --shard K/N)")->required();
 
+  CLI::App* export_cmd = app.add_subcommand("export", "write a results folder in another tool's format");
+  std::string export_dir, export_out;
+  export_cmd->add_flag("--ompl", "an OMPL benchmark database (Planner Arena) of a follow-kind planner comparison")
+      ->required();
+  export_cmd->add_option("dir", export_dir, "results folder")->required();
+  export_cmd->add_option("out", export_out, "file to write (OUT.db)")->required();
+
   // A first argument that is no option and no command: name the commands (CLI11 would only say that
   // a subcommand is required).
   std::vector<std::string> commands;
@@ -280,6 +288,12 @@ int main(int argc, char** argv) {
     if (*report) return reportCommand(report_dir);
     if (*record) return recordCommand(spec_file, sets, out_dir, only_case);
     if (*import_ros1) return importRos1Command(bag_path, import_sets, out_dir);
+    if (*export_cmd) {
+      const ex::OmplExportCounts n = ex::exportOmpl(export_dir, export_out);
+      std::printf("leash: wrote %s: %zu experiments, %zu planner configurations, %zu runs, %zu progress rows\n",
+                  export_out.c_str(), n.experiments, n.planner_configs, n.runs, n.progress_rows);
+      return kExitOk;
+    }
     if (*merge) return ex::mergeShards({merge_out, merge_dirs, joinArgs(argc, argv)}, std::cout);
   } catch (const leash::InputError& e) {
     std::fprintf(stderr, "leash: %s\n", e.what());

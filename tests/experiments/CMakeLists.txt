@@ -12,3 +12,6 @@ set_tests_properties(experiments.paper_claims PROPERTIES TIMEOUT 1800 LABELS lon
 add_test(NAME experiments.merge
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_merge.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
 set_tests_properties(experiments.merge PROPERTIES TIMEOUT 120)
+add_test(NAME experiments.export_ompl
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_ompl.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
+set_tests_properties(experiments.export_ompl PROPERTIES TIMEOUT 120)
