@@ -4,3 +4,11 @@ add_test(NAME scripts.fuzz_sh
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/test_fuzz_sh.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.fuzz_sh PROPERTIES TIMEOUT 120)
+
+# scripts/slurm/ on a real single-node Slurm (munged, slurmctld, slurmd started and stopped by the test,
+# all in a temporary folder): a spec as a job array of 4 shards and the dependent merge, equal to a
+# single-machine run. Skipped (77) only where the daemons cannot start; its own deadline (50 s) comes
+# before the timeout so that it always stops them.
+add_test(NAME scripts.slurm
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/test_slurm.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.slurm PROPERTIES TIMEOUT 90 SKIP_RETURN_CODE 77 LABELS slurm)
