@@ -168,6 +168,7 @@ void readDatabase(const std::string& dir, ResultsFolder& folder) {
       r.variant = textColumn(st.s, 2, true, file, where + " variant");
       if (sqlite3_column_type(st.s, 3) != SQLITE_INTEGER) throw InputError(file + ": " + where + " seed: expected an integer");
       r.seed = sqlite3_column_int64(st.s, 3);
+      if (r.seed < 0) throw InputError(file + ": " + where + " seed " + std::to_string(r.seed) + ": expected >= 0");
       r.params_json = textColumn(st.s, 4, false, file, where + " params_json");
       r.status = textColumn(st.s, 5, true, file, where + " status");
       if (r.status != "ok" && r.status != "failed")
@@ -423,7 +424,7 @@ int mergeShards(const MergeOptions& options, std::ostream& out) {
                        ": shards of different --seeds, or runs missing from a shard");
     for (std::int64_t s = 0; s < seeds; ++s) {
       const std::int64_t seed = seedOf(p.runs[static_cast<std::size_t>(s)]);
-      if (seed == min_seed + s) continue;
+      if (seed - min_seed == s) continue;  // seeds are >= 0, so no overflow
       const bool duplicate = s > 0 && seed == seedOf(p.runs[static_cast<std::size_t>(s) - 1]);
       const std::string id = p.case_name + "/" + p.variant + "/" + std::to_string(duplicate ? seed : min_seed + s);
       if (duplicate)
@@ -443,21 +444,22 @@ int mergeShards(const MergeOptions& options, std::ostream& out) {
   const std::string mismatch = "the shards' runs do not fit one sweep of " + std::to_string(n_pairs) +
                                " (case, variant) pairs x " + std::to_string(seeds) + " seeds split " +
                                std::to_string(first.count) + " ways: shards of different sweeps";
+  std::vector<std::vector<std::size_t>> group(static_cast<std::size_t>(first.count));  // by shard K - 1
   for (int k = 1; k <= first.count; ++k) {
-    const Shard& s = shards[shard_of_index[static_cast<std::size_t>(k)]];
-    std::vector<std::size_t> group;  // pairs whose first seed ran in shard k, in its order
-    for (const FolderCase& fc : s.folder.cases) {
-      const Pair& p = pairs[pair_of.at({fc.case_name, fc.variant})];
-      if (p.runs.front().first == shard_of_index[static_cast<std::size_t>(k)]) group.push_back(pair_of.at({fc.case_name, fc.variant}));
+    const std::size_t si = shard_of_index[static_cast<std::size_t>(k)];
+    for (const FolderCase& fc : shards[si].folder.cases) {
+      const std::size_t pi = pair_of.at({fc.case_name, fc.variant});
+      if (pairs[pi].runs.front().first == si) group[static_cast<std::size_t>(k - 1)].push_back(pi);
     }
-    std::size_t g = 0;
-    for (std::size_t pos = 0; pos < n_pairs; ++pos) {
-      if ((static_cast<std::int64_t>(pos) * seeds) % n_shards != k - 1) continue;
-      if (g == group.size()) throw InputError(mismatch);
-      pairs[group[g++]].position = pos;
-    }
-    if (g != group.size()) throw InputError(mismatch);
   }
+  std::vector<std::size_t> used(group.size(), 0);
+  for (std::size_t pos = 0; pos < n_pairs; ++pos) {
+    const auto k = static_cast<std::size_t>((static_cast<std::int64_t>(pos) * seeds) % n_shards);
+    if (used[k] == group[k].size()) throw InputError(mismatch);
+    pairs[group[k][used[k]++]].position = pos;
+  }
+  for (std::size_t k = 0; k < group.size(); ++k)
+    if (used[k] != group[k].size()) throw InputError(mismatch);
   for (const Pair& p : pairs)
     for (const auto& ref : p.runs) {
       const std::int64_t number = static_cast<std::int64_t>(p.position) * seeds + (seedOf(ref) - min_seed);

@@ -133,7 +133,23 @@ TEST(Cli, BadInputExitsTwoWithTheMessage) {
 
 // Usage errors of the command line: each names what was given and what is expected.
 TEST(Cli, UsageErrorsSayWhatIsExpected) {
-  const std::string commands = "run, validate, list, report, record, import-ros1";
+  // The commands as `leash --help` lists them (CLI11's "Subcommands:" section), so that the test does not
+  // keep its own copy of the list.
+  std::string commands;
+  {
+    std::istringstream help(leash({"--help"}).out);
+    bool in_list = false;
+    for (std::string line; std::getline(help, line);) {
+      if (line == "Subcommands:") {
+        in_list = true;
+      } else if (in_list && line.rfind("  ", 0) == 0) {
+        commands += (commands.empty() ? "" : ", ") + line.substr(2, line.find(' ', 2) - 2);
+      } else if (in_list) {
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(commands.rfind("run, validate, ", 0), 0u) << commands;
   Result r = leash({"bogus"});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: unknown command 'bogus'; the commands are " + commands + " (leash --help)\n");

@@ -198,6 +198,28 @@ class Merge(unittest.TestCase):
                     "case free, variant plain_music has 4 runs across the shards, case free, variant paper 3: shards "
                     "of different --seeds, or runs missing from a shard")
 
+    def test_shards_swapped(self):
+        one, two = self.copy_shard(1, "labelled_2"), self.copy_shard(2, "labelled_1")
+        self.edit_summary(one, lambda s: s["context"].update(shard="2/4"))
+        self.edit_summary(two, lambda s: s["context"].update(shard="1/4"))
+        self.refuse([one, two] + self.shards[2:],
+                    "run free/paper/2 is in %s (shard 1/4) but belongs to shard 3/4: shards of different sweeps" % two)
+
+    def test_one_seed_each_shard_holds_other_cases(self):
+        one_seed = [a if a != "3" else "1" for a in FAST]
+        full = self.path("one_seed_full")
+        self.assertEqual(leash("run", SPEC, "--out", full, *one_seed)[0], 0)
+        shards = []
+        for k in range(1, 5):
+            shards.append(self.path("one_seed_%d" % k))
+            self.assertEqual(leash("run", SPEC, "--out", shards[-1], "--shard", "%d/4" % k, *one_seed)[0], 0)
+            with open(os.path.join(shards[-1], "summary.json")) as f:
+                self.assertEqual(len(json.load(f)["cases"]), 1)  # no shard shows the order of the cases
+        merged = self.path("one_seed_merged")
+        self.assertEqual(leash("merge", merged, *reversed(shards))[0], 0)
+        self.assertEqual(deterministic_summary(os.path.join(merged, "summary.json")),
+                         deterministic_summary(os.path.join(full, "summary.json")))
+
     def test_not_shards(self):
         self.refuse([self.full], "%s: not a shard: its summary.json has no context.shard (`leash run --shard K/N` "
                                  "writes one)" % self.full)
