@@ -29,7 +29,7 @@ SHARDS = 4
 DEADLINE_S = 50  # the whole test; CTest's TIMEOUT is larger, so cleanup always runs
 SKIP = 77
 DAEMONS = {"munged": "/usr/sbin/munged", "slurmctld": "/usr/sbin/slurmctld", "slurmd": "/usr/sbin/slurmd"}
-CLIENTS = ["sbatch", "squeue", "scancel", "scontrol", "munge"]
+CLIENTS = ["sbatch", "squeue", "sinfo", "scancel", "scontrol", "munge"]
 
 start = time.monotonic()
 
