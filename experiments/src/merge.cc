@@ -563,7 +563,7 @@ int mergeShards(const MergeOptions& options, std::ostream& out) {
                },
                store);
   out << "leash: merged " << shards.size() << " shards, " << merged.size() << " runs, " << failed
-      << " failed; summary: " << out_dir << "/summary.json\n";
+      << " failed; summary: " << out_dir << "/summary.json" << std::endl;  // before the failures on stderr
   for (const StoredRun& r : merged)
     if (r.status != "ok")
       std::fprintf(stderr, "leash: failed run %s: %s\n", runId(r).c_str(), r.error.c_str());

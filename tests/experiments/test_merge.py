@@ -26,10 +26,16 @@ FAULT = "wall/plain_music/2"  # this run fails (LEASH_FAULT_INJECT) in the shard
 
 
 def leash(*args, env=None, cwd=None):
+    return leash_all([args], env=env, cwd=cwd)[0]
+
+
+def leash_all(commands, env=None, cwd=None):
+    """Runs the leash commands at once; their (exit code, stdout + stderr) in order."""
     e = dict(os.environ)
     e.update(env or {})
-    r = subprocess.run([LEASH, *args], capture_output=True, text=True, env=e, cwd=cwd, timeout=120)
-    return r.returncode, r.stdout + r.stderr
+    procs = [subprocess.Popen([LEASH, *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=e,
+                              cwd=cwd) for args in commands]
+    return [(p.returncode, out) for p, out in ((p, p.communicate(timeout=120)[0]) for p in procs)]
 
 
 def deterministic_summary(path):
@@ -68,14 +74,13 @@ class Merge(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="leash_merge_")
         cls.full = os.path.join(cls.tmp, "full")
-        code, out = leash("run", SPEC, "--out", cls.full, *FAST, env={"LEASH_FAULT_INJECT": FAULT})
-        assert code == 1, out
-        cls.shards = []
-        for k in range(1, 5):
-            d = os.path.join(cls.tmp, "shard%d" % k)
-            code, out = leash("run", SPEC, "--out", d, "--shard", "%d/4" % k, *FAST, env={"LEASH_FAULT_INJECT": FAULT})
+        cls.shards = [os.path.join(cls.tmp, "shard%d" % k) for k in range(1, 5)]
+        results = leash_all([("run", SPEC, "--out", cls.full, *FAST)] +
+                            [("run", SPEC, "--out", d, "--shard", "%d/4" % k, *FAST)
+                             for k, d in enumerate(cls.shards, 1)], env={"LEASH_FAULT_INJECT": FAULT})
+        assert results[0][0] == 1, results[0][1]
+        for code, out in results[1:]:
             assert code in (0, 1), out
-            cls.shards.append(d)
 
     @classmethod
     def tearDownClass(cls):
@@ -208,12 +213,12 @@ class Merge(unittest.TestCase):
     def test_one_seed_each_shard_holds_other_cases(self):
         one_seed = [a if a != "3" else "1" for a in FAST]
         full = self.path("one_seed_full")
-        self.assertEqual(leash("run", SPEC, "--out", full, *one_seed)[0], 0)
-        shards = []
-        for k in range(1, 5):
-            shards.append(self.path("one_seed_%d" % k))
-            self.assertEqual(leash("run", SPEC, "--out", shards[-1], "--shard", "%d/4" % k, *one_seed)[0], 0)
-            with open(os.path.join(shards[-1], "summary.json")) as f:
+        shards = [self.path("one_seed_%d" % k) for k in range(1, 5)]
+        results = leash_all([("run", SPEC, "--out", full, *one_seed)] +
+                            [("run", SPEC, "--out", d, "--shard", "%d/4" % k, *one_seed) for k, d in enumerate(shards, 1)])
+        self.assertEqual([code for code, _ in results], [0] * 5, results)
+        for d in shards:
+            with open(os.path.join(d, "summary.json")) as f:
                 self.assertEqual(len(json.load(f)["cases"]), 1)  # no shard shows the order of the cases
         merged = self.path("one_seed_merged")
         self.assertEqual(leash("merge", merged, *reversed(shards))[0], 0)
