@@ -7,8 +7,10 @@ leash_add_library(experiments
     src/components_aoa.cc
     src/context.cc
     src/episode_loop.cc
+    src/export_ompl.cc
     src/follow_experiment.cc
     src/kind.cc
+    src/merge.cc
     src/observers.cc
     src/params_io.cc
     src/process.cc
