@@ -1,5 +1,10 @@
 # leash_experiments: spec parsing + validation + overrides, sweeps, worker-process runner, results store,
 # and the experiment kinds that wire sources, algorithms and metrics together.
+if(TARGET Boost::boost)
+  set(LEASH_EXPERIMENTS_BOOST Boost::boost)
+else()
+  set(LEASH_EXPERIMENTS_BOOST Boost::headers)
+endif()
 leash_add_library(experiments
   SOURCES
     src/aoa_experiment.cc
@@ -8,6 +13,8 @@ leash_add_library(experiments
     src/context.cc
     src/episode_loop.cc
     src/follow_experiment.cc
+    src/gate.cc
+    src/gate_stats.cc
     src/kind.cc
     src/observers.cc
     src/params_io.cc
@@ -18,7 +25,8 @@ leash_add_library(experiments
     src/spec.cc
   PUBLIC_DEPS leash::core leash::aoa leash::sim leash::pipeline leash::metrics leash::recorded yaml-cpp
               nlohmann_json::nlohmann_json
-  PRIVATE_DEPS leash::baselines_aoa leash::baselines_tracking leash::baselines_navigation SQLite::SQLite3)
+  PRIVATE_DEPS leash::baselines_aoa leash::baselines_tracking leash::baselines_navigation SQLite::SQLite3
+               ${LEASH_EXPERIMENTS_BOOST})
 target_compile_definitions(leash_experiments PRIVATE
   LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LEASH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"

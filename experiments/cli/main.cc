@@ -1,4 +1,4 @@
-// The `leash` command line: run, validate, list, report, record, import-ros1 (README "Command line").
+// The `leash` command line: run, validate, list, report, record, import-ros1, gate (README "Command line").
 // Exit codes (README "Exit codes"): 0 success; 1 done, but part of it failed (runs of a sweep, the scene
 // picture of a recording); 2 bad input or usage; 3 internal error.
 
@@ -16,6 +16,7 @@
 #include "leash/core/error.h"
 #include "leash/experiments/components.h"
 #include "leash/experiments/context.h"
+#include "leash/experiments/gate.h"
 #include "leash/experiments/kind.h"
 #include "leash/experiments/process.h"
 #include "leash/experiments/runner.h"
@@ -229,6 +230,15 @@ int main(int argc, char** argv) {
                           "import option: laser_scan_topic=, point_cloud_topic=, odometry_topic= (topic, empty = auto, "
                           "none = skip), step_ns=, lidar_mount.z_m=..., name= (repeatable)");
 
+  ex::GateCommand gate_command;
+  CLI::App* gate = app.add_subcommand("gate", "compare a results folder with a baseline summary.json (exit 1 on a regression)");
+  gate->add_option("dir", gate_command.dir, "results folder")->required();
+  gate->add_option("--baseline", gate_command.baseline, "baseline summary.json (e.g. reports/baselines/NAME.json)")->required();
+  gate->add_option("--rules", gate_command.rules_file, "gate file (YAML with a gate: map; default: the spec's gate: section)");
+  gate->add_option("--json", gate_command.json_out, "verdict table as JSON (default DIR/gate.json)");
+  gate->add_option("--markdown", gate_command.markdown_out, "verdict table as Markdown (default DIR/gate.md)");
+  gate->add_flag("--update", gate_command.update, "replace the baseline with DIR's summary.json and print what changed");
+
   // A first argument that is no option and no command: name the commands (CLI11 would only say that
   // a subcommand is required).
   std::vector<std::string> commands;
@@ -273,6 +283,7 @@ int main(int argc, char** argv) {
     if (*report) return reportCommand(report_dir);
     if (*record) return recordCommand(spec_file, sets, out_dir, only_case);
     if (*import_ros1) return importRos1Command(bag_path, import_sets, out_dir);
+    if (*gate) return ex::runGateCommand(gate_command, std::cout);
   } catch (const leash::InputError& e) {
     std::fprintf(stderr, "leash: %s\n", e.what());
     return kExitBadInput;

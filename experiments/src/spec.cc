@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "leash/core/error.h"
+#include "leash/experiments/gate.h"
 #include "leash/experiments/runner.h"
 
 namespace leash::experiments {
@@ -216,7 +217,7 @@ std::string resolvedNodesText(std::size_t pairs, std::size_t per_pair) {
 }  // namespace
 
 const std::vector<std::string>& frameworkKeys() {
-  static const std::vector<std::string> keys{"experiment", "kind", "description", "seeds", "variants", "cases"};
+  static const std::vector<std::string> keys{"experiment", "kind", "description", "seeds", "variants", "cases", "gate"};
   return keys;
 }
 
@@ -394,6 +395,10 @@ Spec parseSpec(const std::string& text, const std::string& file, const std::vect
   spec.experiment = requireString("experiment");
   spec.kind = requireString("kind");
   spec.description = scalarOr(doc["description"], "");
+  // The regression gate's rules (gate.h) are checked here so that `leash validate` and `leash run` name
+  // a bad rule before the sweep; `leash gate` reads them from summary.json's copy of the spec.
+  if (const YAML::Node gate = doc["gate"]; gate.IsDefined())
+    parseGateRules(gate, [&](const std::string& p) { return spec.origins.locate(p); }, metrics::defaultRegistry());
 
   if (const YAML::Node seeds = doc["seeds"]; seeds.IsDefined()) {
     if (!seeds.IsMap()) failAt(spec.origins.locate("seeds"), "seeds", "expected a map {start: 1, count: 20}");

@@ -14,6 +14,8 @@
 /// cases:                           # conditions, each a set of dotted overrides (+ which variants)
 ///   open_space: {description: ..., set: {scenario.walls: []}, variants: [paper]}
 ///   snr: {sweep: {path: scenario.noise.snr_db, values: [0, 10], name: "snr_{value}db"}}
+/// gate:                            # regression-gate rules for `leash gate` (gate.h, docs/gate.md)
+///   rules: [{metric: aoa_abs_error_median_deg, test: rank}]
 /// scenario: ...                    # the kind's own sections (typed, validated)
 /// @endcode
 /// A run's body is the kind sections with, in order, the case's `set`, the variant's `set` and the
@@ -110,7 +112,7 @@ const std::vector<std::string>& frameworkKeys();
 /// Loads `file`, applying `sets` ("path=value") and an optional seeds override ("N" or "START:COUNT",
 /// empty: none). Throws InputError for an unreadable file, a folder, a file beyond kMaxSpecBytes, a
 /// YAML syntax error (with line and column), a document beyond kMaxSpecNodes, missing or malformed
-/// framework keys, unknown variants, duplicate case names, more than kMaxCasePairs pairs or kMaxRuns
+/// framework keys, a bad `gate:` section (parseGateRules), unknown variants, duplicate case names, more than kMaxCasePairs pairs or kMaxRuns
 /// runs, and malformed overrides.
 Spec loadSpec(const std::string& file, const std::vector<std::string>& sets, const std::string& seeds_override = "");
 
