@@ -204,12 +204,16 @@ std::string readFileLimited(const std::string& file, std::size_t limit, const st
   if (fs::is_directory(file, ec)) throw InputError(file + ": is a directory, not " + what);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot read " + what + " (no such file or no permission)");
-  std::string text(limit + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  // In chunks, no further than the limit: a large file (or /dev/zero) costs no more than the limit.
+  std::string text;
+  char chunk[1 << 16];
+  while (in) {
+    in.read(chunk, sizeof chunk);
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > limit)
+      throw InputError(file + ": larger than " + std::to_string(limit) + " bytes, the limit for " + what);
+  }
   if (in.bad()) throw InputError(file + ": cannot read " + what);
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > limit)
-    throw InputError(file + ": larger than " + std::to_string(limit) + " bytes, the limit for " + what);
   return text;
 }
 
@@ -406,6 +410,12 @@ std::optional<Series> seriesOf(const GateRule& r, int index, const GateSummary& 
   return s;
 }
 
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 struct Counts {
   std::uint64_t events = 0, trials = 0;
 };
@@ -428,15 +438,15 @@ Counts countEvents(const GateRule& r, int index, const GateSummary& file, const 
                               c.variant + " in " + file.file;
     if (!(*t >= 0) || *t != std::floor(*t) || *t > static_cast<double>(kMaxFisherTrials))
       throw InputError(r.location + ": rule " + std::to_string(index) + " (" + r.metric + "): trials " +
-                       std::to_string(*t) + where + " is not a whole number in [0, " +
+                       num(*t) + where + " is not a whole number in [0, " +
                        std::to_string(kMaxFisherTrials) + "]");
     if (!(v >= 0 && v <= 1))
       throw InputError(r.location + ": rule " + std::to_string(index) + " (" + r.metric + "): rate " +
-                       std::to_string(v) + where + " is not in [0, 1]");
+                       num(v) + where + " is not in [0, 1]");
     const double e = v * *t;
     if (std::fabs(e - std::round(e)) > 1e-6 * std::max(1.0, *t))
-      throw InputError(r.location + ": rule " + std::to_string(index) + " (" + r.metric + "): " + std::to_string(v) +
-                       " x " + std::to_string(*t) + " trials" + where +
+      throw InputError(r.location + ": rule " + std::to_string(index) + " (" + r.metric + "): " + num(v) + " x " +
+                       num(*t) + " trials" + where +
                        " is not a whole number of events; trials: must count the rate's denominator");
     out.events += static_cast<std::uint64_t>(std::llround(e));
     out.trials += static_cast<std::uint64_t>(*t);

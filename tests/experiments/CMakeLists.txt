@@ -9,3 +9,6 @@ add_test(NAME experiments.shipped_specs_schema
 add_test(NAME experiments.paper_claims
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_claims.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
 set_tests_properties(experiments.paper_claims PROPERTIES TIMEOUT 1800 LABELS long)
+leash_add_test(test_gate
+  SOURCES test_gate_stats.cc test_gate.cc
+  DEPS leash::experiments)
