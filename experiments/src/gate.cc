@@ -11,6 +11,7 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <unordered_map>
 
 #include "leash/core/error.h"
 #include "leash/experiments/gate_stats.h"
@@ -398,10 +399,11 @@ std::optional<Series> seriesOf(const GateRule& r, int index, const GateSummary& 
                      " variant " + ref_variant + " is not in " + file.file);
   const auto* ref_values = ref->find(r.ratio_metric.empty() ? r.metric : r.ratio_metric);
   if (!ref_values) return std::nullopt;
+  std::unordered_map<std::int64_t, std::size_t> ref_index;
+  for (std::size_t k = 0; k < ref->seeds.size(); ++k) ref_index.emplace(ref->seeds[k], k);
   for (std::size_t i = 0; i < s.seeds.size(); ++i) {
     std::optional<double> den;
-    for (std::size_t k = 0; k < ref->seeds.size(); ++k)
-      if (ref->seeds[k] == s.seeds[i]) den = (*ref_values)[k];
+    if (auto it = ref_index.find(s.seeds[i]); it != ref_index.end()) den = (*ref_values)[it->second];
     if (s.values[i] && den && *den != 0)
       s.values[i] = *s.values[i] / *den;
     else
@@ -539,11 +541,13 @@ void evaluatePair(const GateRule& r, int index, const GateSummary& cur_file, con
   const bool paired = r.test == GateTest::kWilcoxon || (r.test == GateTest::kRank && cur.seeds == base.seeds);
   if (paired) {
     row.test = "wilcoxon";
+    std::unordered_map<std::int64_t, std::size_t> base_index;
+    for (std::size_t k = 0; k < base.seeds.size(); ++k) base_index.emplace(base.seeds[k], k);
     std::vector<double> d;
     for (std::size_t i = 0; i < cur.seeds.size(); ++i) {
-      if (!cur.values[i]) continue;
-      for (std::size_t k = 0; k < base.seeds.size(); ++k)
-        if (base.seeds[k] == cur.seeds[i] && base.values[k]) d.push_back(sign * (*cur.values[i] - *base.values[k]));
+      const auto it = base_index.find(cur.seeds[i]);
+      if (!cur.values[i] || it == base_index.end() || !base.values[it->second]) continue;
+      d.push_back(sign * (*cur.values[i] - *base.values[it->second]));
     }
     if (static_cast<int>(d.size()) < kMinStatisticalSeeds)
       throw InputError(who + ": wilcoxon needs at least " + std::to_string(kMinStatisticalSeeds) +
@@ -802,7 +806,16 @@ int runGateCommand(const GateCommand& command, std::ostream& out) {
                          std::to_string(c.failed_runs) + " failed runs; a baseline comes from a complete run");
     evaluateGate(rules, current, current);  // the rules apply to the new baseline (names, seed counts)
     if (have_baseline) {
-      const GateReport changes = evaluateGate(rules, current, loadGateSummary(command.baseline));
+      const GateSummary old = loadGateSummary(command.baseline);
+      GateReport changes;
+      try {
+        changes = evaluateGate(rules, current, old);
+      } catch (const InputError& e) {
+        if (old.experiment != current.experiment) throw;
+        // An old baseline the rules no longer apply to (fewer seeds, other cases) is replaced all the same.
+        out << "leash: the old baseline " << command.baseline << " cannot be compared (" << e.what()
+            << "); replacing it\n";
+      }
       std::size_t changed = 0;
       for (const auto& r : changes.rows) {
         if (r.baseline == r.current && r.verdict != "new" && r.verdict != "missing") continue;
