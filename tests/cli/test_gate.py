@@ -129,6 +129,26 @@ class GateErrors(unittest.TestCase):
         self.assertIn("PASS: 0 of 1 rows regressed or missing", r.stdout)
 
 
+    def test_update_checks_the_rules_against_the_new_baseline_only(self):
+        base = os.path.join(self.root, "b.json")
+        rules = os.path.join(self.root, "rank.yaml")
+        with open(rules, "w") as f:
+            f.write("gate:\n  rules:\n    - {metric: aoa_rmse_deg, test: rank}\n")
+        few = write_folder(self.root, "few", summary(values=[1.0, 2.0, 3.0]))
+        self.assertFails(["gate", few, "--update", "--baseline", base, "--rules", rules], 2,
+                         rules + ":3: rule 1 (aoa_rmse_deg) on case c variant v: wilcoxon needs at least 9 seeds "
+                         "defined in both files, has 3")
+        self.assertFalse(os.path.exists(base))
+        self.assertEqual(leash("gate", few, "--update", "--baseline", base).returncode, 0)  # its own threshold rule
+        nine = write_folder(self.root, "nine", summary(values=[float(i) for i in range(1, 10)]))
+        r = leash("gate", nine, "--update", "--baseline", base, "--rules", rules)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(r.stdout.startswith("leash: the old baseline %s cannot be compared (" % base), r.stdout)
+        self.assertTrue(r.stdout.endswith("; replacing it\nleash: updated the baseline %s from %s (1 cases x variants)\n"
+                                          % (base, os.path.join(nine, "summary.json"))), r.stdout)
+        self.assertEqual(leash("gate", nine, "--baseline", base, "--rules", rules).returncode, 0)
+
+
 class GateSmoke(unittest.TestCase):
     """The shipped smoke spec passes against its committed baseline and fails on a worse build."""
     SPEC = None

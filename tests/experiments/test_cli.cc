@@ -133,7 +133,7 @@ TEST(Cli, BadInputExitsTwoWithTheMessage) {
 
 // Usage errors of the command line: each names what was given and what is expected.
 TEST(Cli, UsageErrorsSayWhatIsExpected) {
-  const std::string commands = "run, validate, list, report, record, import-ros1";
+  const std::string commands = "run, validate, list, report, record, import-ros1, gate";
   Result r = leash({"bogus"});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: unknown command 'bogus'; the commands are " + commands + " (leash --help)\n");
@@ -163,7 +163,7 @@ TEST(Cli, UsageErrorsSayWhatIsExpected) {
   r = leash({"validate", far});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: " + far + ":3: zzzzzzzz: unknown field; valid fields here: experiment, kind, description, "
-                                     "seeds, variants, cases, source, scenario, estimator, protocol\n");
+                                     "seeds, variants, cases, gate, source, scenario, estimator, protocol\n");
   const std::string per_case = writeSpec("percase.yaml", "experiment: x\nkind: aoa\ncases:\n  a: {set: {seeds.count: 2}}\n");
   r = leash({"validate", per_case});
   EXPECT_EQ(r.code, 2);
