@@ -808,6 +808,7 @@ int runGateCommand(const GateCommand& command, std::ostream& out) {
     if (have_baseline) {
       const GateSummary old = loadGateSummary(command.baseline);
       GateReport changes;
+      bool compared = true;
       try {
         changes = evaluateGate(rules, current, old);
       } catch (const InputError& e) {
@@ -815,6 +816,7 @@ int runGateCommand(const GateCommand& command, std::ostream& out) {
         // An old baseline the rules no longer apply to (fewer seeds, other cases) is replaced all the same.
         out << "leash: the old baseline " << command.baseline << " cannot be compared (" << e.what()
             << "); replacing it\n";
+        compared = false;
       }
       std::size_t changed = 0;
       for (const auto& r : changes.rows) {
@@ -824,7 +826,7 @@ int runGateCommand(const GateCommand& command, std::ostream& out) {
             << r.variant << ": " << fmt(r.baseline) << " -> " << fmt(r.current) << " (" << fmtChange(r) << ", "
             << (r.verdict == "new" ? "added" : r.verdict == "missing" ? "removed" : r.verdict) << ")\n";
       }
-      if (changed == 0) out << "leash: no gated value changed against the old baseline " << command.baseline << "\n";
+      if (compared && changed == 0) out << "leash: no gated value changed against the old baseline " << command.baseline << "\n";
     }
     const fs::path parent = fs::path(command.baseline).parent_path();
     if (!parent.empty()) fs::create_directories(parent, ec);
