@@ -172,8 +172,11 @@ class GateSmoke(unittest.TestCase):
             self.assertEqual(verdict["verdict"], "pass")
             rows = [row for row in verdict["rows"] if not row["metric"].startswith("runtime_")]
             self.assertTrue(rows)
-            for row in rows:  # deterministic metrics reproduce the baseline exactly on this machine
-                self.assertEqual(row["current"], row["baseline"], row)
+            # Deterministic metrics reproduce the baseline: bit for bit with the compiler that wrote it, to
+            # rounding with another (the sanitizer step builds with clang).
+            for row in rows:
+                self.assertAlmostEqual(row["current"], row["baseline"], delta=1e-9 * max(1.0, abs(row["baseline"])),
+                                       msg=row)
             r, verdict = self.run_gate(os.path.join(tmp, "worse"), self.WORSE)
             self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
             regressed = sorted(row["metric"] for row in verdict["rows"] if row["verdict"] == "regressed")
