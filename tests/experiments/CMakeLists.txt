@@ -15,3 +15,6 @@ set_tests_properties(experiments.merge PROPERTIES TIMEOUT 120)
 add_test(NAME experiments.export_ompl
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_export_ompl.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
 set_tests_properties(experiments.export_ompl PROPERTIES TIMEOUT 120)
+leash_add_test(test_gate
+  SOURCES test_gate_stats.cc test_gate.cc
+  DEPS leash::experiments)

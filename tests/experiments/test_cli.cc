@@ -179,7 +179,7 @@ TEST(Cli, UsageErrorsSayWhatIsExpected) {
   r = leash({"validate", far});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: " + far + ":3: zzzzzzzz: unknown field; valid fields here: experiment, kind, description, "
-                                     "seeds, variants, cases, source, scenario, estimator, protocol\n");
+                                     "seeds, variants, cases, gate, source, scenario, estimator, protocol\n");
   const std::string per_case = writeSpec("percase.yaml", "experiment: x\nkind: aoa\ncases:\n  a: {set: {seeds.count: 2}}\n");
   r = leash({"validate", per_case});
   EXPECT_EQ(r.code, 2);
