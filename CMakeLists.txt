@@ -37,7 +37,9 @@ if(LEASH_FUZZ)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(LeashTargets)
+include(LeashExecutable)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -62,6 +64,9 @@ foreach(area algorithms/core algorithms/aoa algorithms/mapping algorithms/tracki
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# `cmake --install`: the CMake package (find_package(leash), cmake/LeashPackage.cmake).
+include(LeashPackage)
 
 if(LEASH_BUILD_TESTS)
   enable_testing()

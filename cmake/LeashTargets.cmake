@@ -26,14 +26,45 @@ function(leash_target_properties target)
 endfunction()
 
 # leash_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...]):
-# a static library leash_<name> with alias leash::<name>, public headers in ./include.
+# a static library leash_<name> with alias leash::<name>, public headers in ./include. It is installed
+# (`cmake --install`) as lib/libleash_<name>.a with its headers under include/ and exported as
+# leash::<name> in the package's export set (leashTargets, see LeashPackage.cmake).
 function(leash_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(leash_${name} STATIC ${ARG_SOURCES})
   add_library(leash::${name} ALIAS leash_${name})
-  target_include_directories(leash_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set_target_properties(leash_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(leash_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(leash_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   leash_target_properties(leash_${name})
+  install(TARGETS leash_${name} EXPORT leashTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# leash_add_link_deps(<name> TARGETS ...): an interface target leash_<name> (alias and export name
+# leash::<name>) that links the imported shared-library targets TARGETS. In the build it links the
+# targets themselves (with their usage requirements); the installed package links the library files
+# they point to by absolute path, so that a consumer of leash need not run those packages' own config
+# (PCL's finds VTK and Qt, seconds per configure) for libraries it only links. Only for shared
+# libraries, whose files name their own dependencies.
+function(leash_add_link_deps name)
+  cmake_parse_arguments(ARG "" "" "TARGETS" ${ARGN})
+  add_library(leash_${name} INTERFACE)
+  add_library(leash::${name} ALIAS leash_${name})
+  set_target_properties(leash_${name} PROPERTIES EXPORT_NAME ${name})
+  foreach(t ${ARG_TARGETS})
+    get_target_property(type ${t} TYPE)
+    get_target_property(file ${t} IMPORTED_LOCATION_RELEASE)
+    if(NOT file)
+      get_target_property(file ${t} IMPORTED_LOCATION)
+    endif()
+    if(NOT type STREQUAL "SHARED_LIBRARY" OR NOT file)
+      message(FATAL_ERROR "leash_add_link_deps(${name}): ${t} is not an imported shared library with a location")
+    endif()
+    target_link_libraries(leash_${name} INTERFACE $<BUILD_INTERFACE:${t}> $<INSTALL_INTERFACE:${file}>)
+  endforeach()
+  install(TARGETS leash_${name} EXPORT leashTargets)
 endfunction()
 
 # leash_add_test(<name> SOURCES ... DEPS ...): one gtest executable registered with CTest

@@ -1,5 +1,6 @@
 # leash_metrics: metric registry, aggregation over seeds, AoA error metrics and Cramer-Rao bound,
-# runtime metrics. Depends on core only (never on algorithms/ or datasets/).
+# runtime metrics. Depends on core only (never on algorithms/ or datasets/). Boost.Math is header-only and
+# private: the installed package does not need Boost (BUILD_INTERFACE).
 if(TARGET Boost::boost)
   set(LEASH_METRICS_BOOST Boost::boost)
 else()
@@ -14,4 +15,4 @@ leash_add_library(metrics
     src/scene_metrics.cc
     src/seed_stats.cc
   PUBLIC_DEPS leash::core
-  PRIVATE_DEPS ${LEASH_METRICS_BOOST})
+  PRIVATE_DEPS $<BUILD_INTERFACE:${LEASH_METRICS_BOOST}>)

@@ -12,14 +12,16 @@ leash_add_library(recorded
 target_sources(leash_recorded PRIVATE src/ethucy.cc)
 
 # Recorded episodes (EPISODE_FORMAT.md): writer, replaying Source, ROS1 bag importer. LiDAR scans are
-# PCD files through PCL, linked privately (no PCL type in the public headers). The importer reads
-# bags only through Ros1Bag, so with LEASH_ROS1=OFF it builds unchanged and throws Ros1Bag's InputError.
+# PCD files through PCL, linked privately (no PCL type in the public headers; the installed package links
+# the two shared libraries by path, leash::pcl_deps). The importer reads bags only through Ros1Bag, so with
+# LEASH_ROS1=OFF it builds unchanged and throws Ros1Bag's InputError.
 target_sources(leash_recorded PRIVATE
   src/episode_format.cc
   src/episode_writer.cc
   src/episode_reader.cc
   src/ros1_import.cc)
-target_link_libraries(leash_recorded PRIVATE pcl_io pcl_common)
+leash_add_link_deps(pcl_deps TARGETS pcl_io pcl_common)
+target_link_libraries(leash_recorded PRIVATE leash::pcl_deps)
 
 # ROS1 bags through Debian's rosbag_storage (packages in scripts/install_deps.sh); libbz2 and roslz4
 # (rosbag's own decompressors) let the reader check compressed chunks before rosbag reads them. Debian builds it
@@ -70,6 +72,9 @@ if(LEASH_ROS1)
   add_library(leash::ros1_deps ALIAS leash_ros1_deps)
   target_include_directories(leash_ros1_deps SYSTEM INTERFACE ${_leash_ros1_includes})
   target_link_libraries(leash_ros1_deps INTERFACE ${_leash_ros1_libs})
+  # Exported with leash_recorded, which links it privately (absolute paths: a static library's consumer links them).
+  set_target_properties(leash_ros1_deps PROPERTIES EXPORT_NAME ros1_deps)
+  install(TARGETS leash_ros1_deps EXPORT leashTargets)
   target_sources(leash_recorded PRIVATE src/ros1_bag.cc)
   target_link_libraries(leash_recorded PRIVATE leash::ros1_deps)
   message(STATUS "leash: ROS1 bag reader enabled")
