@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 foreach(area algorithms/core algorithms/aoa algorithms/mapping algorithms/pipeline algorithms/tracking algorithms/navigation baselines/aoa
              baselines/tracking baselines/navigation datasets/sim datasets/recorded metrics experiments reports
-             scripts)
+             scripts install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
