@@ -40,6 +40,8 @@ function(leash_add_library name)
   leash_target_properties(leash_${name})
   install(TARGETS leash_${name} EXPORT leashTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  # Every library as NAME=HEADER_DIR, for the test of the installed package (tests/install).
+  set_property(GLOBAL APPEND PROPERTY LEASH_LIBRARIES "${name}=${CMAKE_CURRENT_SOURCE_DIR}/include")
 endfunction()
 
 # leash_add_link_deps(<name> TARGETS ...): an interface target leash_<name> (alias and export name

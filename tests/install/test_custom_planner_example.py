@@ -6,7 +6,8 @@ leash_add_executable), runs the example's spec with that executable, and checks 
 with its parameters: the speed limit bounds the path, the faster limit follows closer. The shipped
 `leash` of the same prefix does not know the planner (bad input, exit 2).
 
-Usage: test_custom_planner_example.py BUILD_DIR SOURCE_DIR CXX_COMPILER [COMPILER_LAUNCHER]
+Usage: test_custom_planner_example.py BUILD_DIR SOURCE_DIR CXX_COMPILER LIBRARIES [COMPILER_LAUNCHER]
+LIBRARIES: every leash library the build defines, NAME=HEADER_DIR joined by commas.
 """
 import json
 import os
@@ -19,7 +20,8 @@ import tempfile
 import unittest
 
 BUILD, SRC, CXX = sys.argv[1:4]
-LAUNCHER = sys.argv[4] if len(sys.argv) > 4 else ""
+LIBRARIES = dict(entry.split("=", 1) for entry in sys.argv[4].split(","))
+LAUNCHER = sys.argv[5] if len(sys.argv) > 5 else ""
 EXAMPLE = os.path.join(SRC, "examples", "custom_planner")
 SPEC = os.path.join(EXAMPLE, "straight.yaml")
 DURATION_S = 20.0  # scene.duration_s of straight.yaml
@@ -62,10 +64,22 @@ class InstalledPackage(unittest.TestCase):
 
     def test_package_layout(self):
         for rel in ["lib/cmake/leash/leashConfig.cmake", "lib/cmake/leash/leashConfigVersion.cmake",
-                    "lib/cmake/leash/LeashExecutable.cmake", "include/leash/core/params.h",
-                    "include/leash/experiments/components.h", "include/leash/baselines/navigation/beacon_follower.h",
-                    "lib/libleash_core.a", "lib/libleash_navigation.a", "bin/leash"]:
+                    "lib/cmake/leash/LeashExecutable.cmake", "bin/leash"]:
             self.assertTrue(os.path.exists(os.path.join(self.prefix, rel)), rel)
+
+    def test_every_library_is_exported_with_its_headers(self):
+        self.assertGreater(len(LIBRARIES), 10)
+        with open(os.path.join(self.prefix, "lib/cmake/leash/leashTargets.cmake")) as f:
+            targets = f.read()
+        for name, header_dir in sorted(LIBRARIES.items()):
+            self.assertIn("add_library(leash::%s STATIC IMPORTED)" % name, targets)
+            self.assertTrue(os.path.exists(os.path.join(self.prefix, "lib", "libleash_%s.a" % name)), name)
+            headers = [os.path.relpath(os.path.join(d, f), header_dir)
+                       for d, _, files in os.walk(header_dir) for f in files if f.endswith(".h")]
+            self.assertTrue(headers, header_dir)
+            for rel in headers:
+                self.assertTrue(rel.startswith("leash" + os.sep), rel)
+                self.assertTrue(os.path.exists(os.path.join(self.prefix, "include", rel)), rel)
 
     def test_found_the_installed_package(self):
         self.require_built()
