@@ -12,7 +12,11 @@
 /// - inside the chosen section, the Params' own checks (unknown field, type, range, validate()).
 ///
 /// Registering a component is one line, from anywhere that links leash_experiments (built-ins in
-/// experiments/src/components.cc; a test or a user's library may add its own before the spec is read):
+/// experiments/src/components.cc; a test or a user's library may add its own before the spec is read).
+/// A namespace-scope initialiser may register: each registry is built on its first use, and add() reads
+/// no other global, so the order of static initialisation does not matter. A user's repository links
+/// such a file into its own `leash` with leash_add_executable (cmake/LeashExecutable.cmake,
+/// examples/custom_planner/):
 /// @code
 ///   registry<navigation::LocalPlanner>().add<MyPlannerParams>(
 ///       "my_planner", "what it does",
