@@ -1,5 +1,6 @@
 # leash_experiments: spec parsing + validation + overrides, sweeps, worker-process runner, results store,
-# and the experiment kinds that wire sources, algorithms and metrics together.
+# and the experiment kinds that wire sources, algorithms and metrics together. Boost (header-only, the gate's
+# distributions) only in the build: the installed package does not need it.
 if(TARGET Boost::boost)
   set(LEASH_EXPERIMENTS_BOOST Boost::boost)
 else()
@@ -28,7 +29,7 @@ leash_add_library(experiments
   PUBLIC_DEPS leash::core leash::aoa leash::sim leash::pipeline leash::metrics leash::recorded yaml-cpp
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS leash::baselines_aoa leash::baselines_tracking leash::baselines_navigation SQLite::SQLite3
-               ${LEASH_EXPERIMENTS_BOOST})
+               $<BUILD_INTERFACE:${LEASH_EXPERIMENTS_BOOST}>)
 target_compile_definitions(leash_experiments PRIVATE
   LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LEASH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
