@@ -13,5 +13,6 @@ leash_add_library(metrics
     src/runtime_metrics.cc
     src/scene_metrics.cc
     src/seed_stats.cc
+    src/tracking_metrics.cc
   PUBLIC_DEPS leash::core
   PRIVATE_DEPS ${LEASH_METRICS_BOOST})

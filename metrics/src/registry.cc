@@ -264,12 +264,51 @@ void registerFollowMetrics(MetricRegistry& r) {
       "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 1);
 }
 
+// Tracking tolerances: identity and loss shares move by a few updates between versions without a real
+// change (two percentage points); wrong locks are rare counts (half an event over seeds); times and
+// errors 10-15 % relative with an absolute floor of a few updates (0.3 s) or centimetres.
+void registerTrackingMetrics(MetricRegistry& r) {
+  auto add = [&r](auto&&... args) { addMetric(r, args...); };
+  add("leader_id_accuracy", kFractionUnit,
+      "share of the tracker updates from the first lock on whose estimate is on the true leader (within the identity "
+      "radius, 1 m, and nearer to the leader than to anyone else); an update without a position is a miss; 0 if the "
+      "tracker never locks",
+      "tracking", Better::kHigher, Aggregation::kMean, false, 0, 0.02);
+  add("wrong_lock_events", "count",
+      "stretches after the first lock between updates on the leader holding at least 0.5 s of updates on someone else "
+      "(one that never recovers counts)",
+      "tracking", Better::kLower, Aggregation::kMean, false, 0, 0.5);
+  add("wrong_lock_time_s", "s", "time the estimate was on a person other than the leader, from the first lock on",
+      "tracking", Better::kLower, Aggregation::kMean, false, 0.15, 0.3);
+  add("recovery_time_s", "s",
+      "mean over the wrong locks of the time from the first update on someone else to the next update on the leader "
+      "(the rest of the episode if it never recovers); absent without a wrong lock",
+      "tracking", Better::kLower, Aggregation::kMean, false, 0.15, 0.3);
+  add("leader_pos_rmse_m", "m",
+      "root mean square horizontal distance between the estimated and the true leader position over the updates "
+      "with a position, from the first lock on",
+      "tracking", Better::kLower, Aggregation::kMean, false, 0.1, 0.02);
+  add("track_loss_rate", kFractionUnit,
+      "share of the tracker updates from the first lock on in which the tracker was not locked or had no position",
+      "tracking", Better::kLower, Aggregation::kMean, false, 0, 0.02);
+  add("time_to_lock_s", "s",
+      "time from the tracker's first update to its first update in state locked (the whole episode if it never "
+      "locks)",
+      "tracking", Better::kLower, Aggregation::kMean, false, 0.15, 0.3);
+  add("nees_mean", "ratio",
+      "mean normalised estimation error squared of (position, velocity) against the truth with the tracker's "
+      "covariance, over the updates from the first lock on with a positive-definite covariance (4 dof: a "
+      "consistent filter averages 4)",
+      "tracking", Better::kNone, Aggregation::kMean, false, 0, 0);
+}
+
 MetricRegistry defaultRegistry() {
   MetricRegistry r;
   registerAoaMetrics(r);
   registerRuntimeMetrics(r);
   registerSimMetrics(r);
   registerFollowMetrics(r);
+  registerTrackingMetrics(r);
   return r;
 }
 

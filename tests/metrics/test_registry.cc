@@ -14,6 +14,7 @@
 #include "leash/metrics/registry.h"
 #include "leash/metrics/scene_metrics.h"
 #include "leash/metrics/runtime_metrics.h"
+#include "leash/metrics/tracking_metrics.h"
 
 namespace leash::metrics {
 namespace {
@@ -80,6 +81,7 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
     if (std::find(expected.begin(), expected.end(), n) == expected.end()) expected.push_back(n);
   expected.push_back("runtime_pipeline_cores");
   expected.push_back("obstacle_cells_mean");
+  for (const auto& n : TrackingStatistics::names()) expected.push_back(n);
   const MetricRegistry r = defaultRegistry();
   std::vector<std::string> names;
   for (const MetricInfo& m : r.all()) names.push_back(m.name);
@@ -100,6 +102,7 @@ TEST(Registry, NamedValuesCoverTheRegistry) {
   for (const auto& n : FollowStatistics::names()) emitted.insert(n);
   emitted.insert("runtime_pipeline_cores");  // a single value computed by the follow kind
   emitted.insert("obstacle_cells_mean");     // likewise, from the planner's obstacleCellsUsed()
+  for (const auto& n : TrackingStatistics::names()) emitted.insert(n);
   const MetricRegistry r = defaultRegistry();
   std::set<std::string> registered;
   for (const MetricInfo& m : r.all()) registered.insert(m.name);
@@ -114,6 +117,13 @@ TEST(Registry, DirectionsAndAggregations) {
   EXPECT_EQ(r.find("aoa_error_mean_deg")->better, Better::kNone);  // signed: no preferred sign
   EXPECT_EQ(r.find("aoa_estimates")->aggregation, Aggregation::kSum);
   EXPECT_EQ(r.find("runtime_aoa_max_ms")->aggregation, Aggregation::kMax);
+  EXPECT_EQ(r.find("leader_id_accuracy")->better, Better::kHigher);
+  EXPECT_TRUE(r.find("leader_id_accuracy")->isFraction());
+  EXPECT_EQ(r.find("wrong_lock_events")->better, Better::kLower);
+  EXPECT_EQ(r.find("nees_mean")->better, Better::kNone);  // 4 (the dof) is right; neither direction is better
+  // The tracker's per-update runtime: the pipeline's per-component timings, known by pattern.
+  ASSERT_TRUE(r.find("runtime_tracker_p50_ms"));
+  EXPECT_EQ(r.find("runtime_tracker_p95_ms")->family, "runtime");
   EXPECT_EQ(toString(Better::kLower), "lower");
   EXPECT_EQ(toString(Better::kHigher), "higher");
   EXPECT_EQ(toString(Better::kNone), "none");

@@ -96,6 +96,10 @@ void registerSimMetrics(MetricRegistry& registry);
 /// (follow_metrics.h): set-point distance and bearing errors, time out of range, success, the share of
 /// AoA cycles within the fusion gate, and the pipeline's CPU use (runtime_pipeline_cores).
 void registerFollowMetrics(MetricRegistry& registry);
+/// Registers the leader-tracking family (family "tracking", tracking_metrics.h): identity accuracy,
+/// wrong locks and recovery, position error, track loss, time to lock and NEES. The tracker's per-update
+/// runtime is runtime_tracker_{p50,p95,max}_ms (componentRuntimeMetric).
+void registerTrackingMetrics(MetricRegistry& registry);
 /// A registry holding every family above.
 MetricRegistry defaultRegistry();
 
