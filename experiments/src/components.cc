@@ -73,6 +73,13 @@ ComponentRegistry<LocalPlanner>& registryOf(const LocalPlanner*) {
         [](const navigation::RmpMapPlannerParams& p, const ComponentContext& c) {
           return navigation::makeRmpMapPlanner(p, c.suite, navigation::MapQuery::kFlat);
         });
+    reg.add<pipeline::OracleFollowerParams>(
+        "oracle_follower",
+        "drives to the true leader's set point (ground truth), so every tracker of a tracking experiment sees the "
+        "same robot motion",
+        [](const pipeline::OracleFollowerParams& p, const ComponentContext& c) {
+          return std::make_unique<pipeline::OracleFollowerPlanner>(p, c.suite.limits);
+        });
     reg.add<pipeline::OraclePathParams>(
         "oracle_path", "a scripted pure-pursuit drive along fixed world waypoints on the true pose (a test driver)",
         [](const pipeline::OraclePathParams& p, const ComponentContext&) {

@@ -130,4 +130,42 @@ VelocityCommand OraclePathPlanner::plan(const navigation::PlannerInput& input) {
   return drive_.command(X_WR_, input.t_ns);
 }
 
+OracleFollowerPlanner::OracleFollowerPlanner(const OracleFollowerParams& params, const BaseLimits& limits)
+    : p_(params), limits_(limits), set_point_(params.set_point) {
+  p_.validate();
+}
+
+void OracleFollowerPlanner::setTruth(const GroundTruth& truth) {
+  X_WR_ = truth.X_WR;
+  have_leader_ = false;
+  for (const PersonTruth& person : truth.people) {
+    if (!person.is_leader) continue;
+    p_WL_ = person.p_W;
+    v_WL_ = person.v_W;
+    have_leader_ = true;
+  }
+}
+
+VelocityCommand OracleFollowerPlanner::plan(const navigation::PlannerInput& input) {
+  if (!have_leader_ || nsToSeconds(input.t_ns) < p_.start_s) return {};
+  tracking::LeaderEstimate leader;
+  leader.t_ns = input.t_ns;
+  leader.state = tracking::TrackState::kLocked;
+  leader.has_position = true;
+  leader.p_OL = p_WL_;
+  leader.v_OL = v_WL_;
+  const navigation::FollowGoal goal = set_point_.goal(leader, X_WR_);
+  const Eigen::Vector2d p_WR(X_WR_.x, X_WR_.y);
+  Eigen::Vector2d v_W = p_.position_gain_per_s * (goal.p_OG - p_WR);
+  if (v_W.norm() > p_.max_speed_mps) v_W *= p_.max_speed_mps / v_W.norm();
+  const double c = std::cos(X_WR_.yaw), sn = std::sin(X_WR_.yaw);
+  VelocityCommand cmd;
+  cmd.vx_mps = c * v_W.x() + sn * v_W.y();
+  cmd.vy_mps = -sn * v_W.x() + c * v_W.y();
+  const Eigen::Vector2d to_leader = p_WL_ - p_WR;
+  if (to_leader.norm() > 1e-9)
+    cmd.yaw_rate_radps = p_.yaw_gain_per_s * wrapToPi(std::atan2(to_leader.y(), to_leader.x()) - X_WR_.yaw);
+  return navigation::clampToLimits(cmd, limits_);
+}
+
 }  // namespace leash::pipeline

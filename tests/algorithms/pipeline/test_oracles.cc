@@ -1,4 +1,5 @@
-// The oracle components: the scripted path drive (oracle_path) and the true leader (oracle_leader).
+// The oracle components: the scripted path drive (oracle_path), the true leader (oracle_leader) and the
+// follower of the true leader's set point (oracle_follower).
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -123,6 +124,45 @@ TEST(OraclePath, CommandsFromTheTruthItGets) {
   EXPECT_NEAR(planner.plan(in).vx_mps, 0.6, 1e-12);  // cruise speed towards +x
   OraclePathParams empty;
   EXPECT_THROW(OraclePathPlanner{empty}, ParamError);
+}
+
+// The set point 1.5 m behind the true leader, approached at gain x distance up to max_speed_mps, in the
+// body frame, the body turned towards the leader; the base's limits clamp the command.
+TEST(OracleFollower, DrivesToTheTrueLeadersSetPoint) {
+  BaseLimits limits;
+  limits.max_vx_mps = 2.0;
+  limits.max_vy_mps = 1.0;
+  limits.max_yaw_rate_radps = 1.5;
+  OracleFollowerParams p;
+  p.start_s = 1.0;
+  OracleFollowerPlanner planner(p, limits);
+  const tracking::LeaderEstimate estimate;  // what the tracker says does not matter
+  const navigation::FollowGoal goal;
+  const SensorFrame none;
+  const auto at = [&](TimeNs t) { return navigation::PlannerInput{t, Pose2{}, VelocityCommand{}, goal, estimate, none}; };
+  const TimeNs t = 2'000'000'000;
+  EXPECT_EQ(planner.plan(at(t)).vx_mps, 0.0);  // no truth yet
+  // The leader 3 m ahead walking +x at 1 m/s: the set point (1.5, 0) is 1.5 m ahead, 2.25 m/s capped at 1.
+  planner.setTruth(leaderAt(0, 3.0, 0.0, 1.0, Pose2{}));
+  EXPECT_EQ(planner.plan(at(500'000'000)).vx_mps, 0.0);  // before start_s
+  VelocityCommand c = planner.plan(at(t));
+  EXPECT_NEAR(c.vx_mps, 1.0, 1e-12);
+  EXPECT_NEAR(c.vy_mps, 0.0, 1e-12);
+  EXPECT_NEAR(c.yaw_rate_radps, 0.0, 1e-12);
+  // 0.5 m behind the set point: 0.75 m/s.
+  planner.setTruth(leaderAt(0, 3.0, 0.0, 1.0, Pose2{1.0, 0.0, 0.0}));
+  EXPECT_NEAR(planner.plan(at(t)).vx_mps, 0.75, 1e-12);
+  // Facing +y: the motion towards +x_W is to the body's right, and the turn towards the leader (-90 deg,
+  // 2 x -pi/2 rad/s) is clamped to the yaw-rate limit.
+  planner.setTruth(leaderAt(0, 3.0, 0.0, 1.0, Pose2{0.0, 0.0, kPi / 2}));
+  c = planner.plan(at(t));
+  EXPECT_NEAR(c.vx_mps, 0.0, 1e-12);
+  EXPECT_NEAR(c.vy_mps, -1.0, 1e-12);
+  EXPECT_NEAR(c.yaw_rate_radps, -1.5, 1e-12);
+  planner.setTruth(GroundTruth{});  // no leader: stand
+  EXPECT_EQ(planner.plan(at(t)).vx_mps, 0.0);
+  p.max_speed_mps = 0;
+  EXPECT_THROW(OracleFollowerPlanner(p, limits), ParamError);
 }
 
 }  // namespace

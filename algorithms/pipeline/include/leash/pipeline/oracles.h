@@ -15,6 +15,7 @@
 #include "leash/core/params.h"
 #include "leash/core/rng.h"
 #include "leash/navigation/local_planner.h"
+#include "leash/navigation/set_point.h"
 #include "leash/tracking/leader_tracker.h"
 
 namespace leash::pipeline {
@@ -141,6 +142,54 @@ class OraclePathPlanner final : public navigation::LocalPlanner, public TruthInp
   PathDrive drive_;
   bool have_truth_ = false;
   Pose2 X_WR_;
+};
+
+/// `planner: {type: oracle_follower, oracle_follower: {...}}`: the robot moved to the TRUE leader's
+/// set-point, so that every tracker of a tracking experiment sees the same robot motion whatever it
+/// estimates.
+struct OracleFollowerParams {
+  navigation::FollowSetPointParams set_point;  ///< the set-point around the true leader
+  double position_gain_per_s = 1.5;  ///< commanded speed per metre from the set point [1/s]
+  double max_speed_mps = 1.0;        ///< planar speed limit of the command [m/s]
+  double yaw_gain_per_s = 2.0;       ///< yaw rate per radian between the body's heading and the leader [1/s]
+  double start_s = 0.0;              ///< the robot stands still until this time [s]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("set_point", set_point,
+            "the set point around the true leader (the paper's rule, navigation/set_point.h); keep it equal to "
+            "pipeline.follow so the following metrics score the same set point");
+    v.field("position_gain_per_s", position_gain_per_s,
+            "planar velocity command per metre between the base and the true set point [1/s]", params::inHalfOpenRange(0, 20));
+    v.field("max_speed_mps", max_speed_mps, "the planar speed of the command is at most this [m/s] (and the base's limits)",
+            params::inHalfOpenRange(0, 5));
+    v.field("yaw_gain_per_s", yaw_gain_per_s,
+            "yaw-rate command per radian between the body's heading and the direction to the true leader [1/s]",
+            params::inRange(0, 50));
+    v.field("start_s", start_s, "the robot stands still until this simulated time [s]", params::inRange(0, 1e5));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// Drives to the set point of the TRUE leader (ground truth, through TruthInput), ignoring the goal,
+/// the estimate and the messages: a holonomic proportional law in W, v_W = gain (p_G - p_R) capped at
+/// max_speed_mps, the body turned to face the leader, clamped to the base's limits. The set point is
+/// navigation::FollowSetPoint on the true leader position and velocity with the true base pose (W in the
+/// role of O). Zero before start_s, before any truth and while the truth has no leader.
+class OracleFollowerPlanner final : public navigation::LocalPlanner, public TruthInput {
+ public:
+  /// Throws ParamError for invalid params.
+  OracleFollowerPlanner(const OracleFollowerParams& params, const BaseLimits& limits);
+  void setTruth(const GroundTruth& truth) override;
+  VelocityCommand plan(const navigation::PlannerInput& input) override;
+
+ private:
+  OracleFollowerParams p_;
+  BaseLimits limits_;
+  navigation::FollowSetPoint set_point_;
+  bool have_leader_ = false;
+  Pose2 X_WR_;
+  Eigen::Vector2d p_WL_ = Eigen::Vector2d::Zero(), v_WL_ = Eigen::Vector2d::Zero();
 };
 
 }  // namespace leash::pipeline
