@@ -140,7 +140,8 @@ class FollowKind final : public ExperimentKind {
   std::string name() const override { return "follow"; }
   std::string description() const override {
     return "the leader-following pipeline (tracker, follow set-point, planner) in closed loop with a simulated scene "
-           "or open loop on a recorded episode: following, collision, AoA and runtime metrics from the ground truth";
+           "or open loop on a recorded episode: following, collision, AoA, tracking and runtime metrics from the "
+           "ground truth";
   }
   nlohmann::json validate(const YAML::Node& body, const Origins& origins) const override {
     const FollowExperimentParams p = parseFollow(body, origins);
@@ -165,14 +166,19 @@ MetricValues FollowKind::run(const RunRequest& req) const {
   const std::size_t history = pipelineHistorySteps(suite, source->stepNs(), p.pipeline.rates);
   FollowStatisticsObserver follow_stats(suite, history, scoringOf(p, built.geometry));
   ObstacleCellsObserver cells;
-  std::vector<StepObserver*> observers{&scene_stats, &follow_stats, &cells};
+  metrics::TrackingScoring tracking_scoring;
+  tracking_scoring.update_period_s = 1.0 / p.pipeline.rates.tracker_hz;
+  tracking_scoring.identity_radius_m = p.scoring.identity_radius_m;
+  tracking_scoring.wrong_lock_min_s = p.scoring.wrong_lock_min_s;
+  TrackingStatisticsObserver tracking_stats(tracking_scoring);
+  std::vector<StepObserver*> observers{&scene_stats, &follow_stats, &cells, &tracking_stats};
   std::unique_ptr<TrajectoryLog> trajectories;
   std::unique_ptr<EstimateLog> estimates;
   if (p.output.write_logs) {
     const double step_s = nsToSeconds(source->stepNs());
     trajectories = std::make_unique<TrajectoryLog>(req.run_dir + "/trajectories.csv",
                                                    std::llround(1.0 / (p.output.trajectory_rate_hz * step_s)));
-    estimates = std::make_unique<EstimateLog>(req.run_dir, suite, history);
+    estimates = std::make_unique<EstimateLog>(req.run_dir, suite, history, p.scoring.identity_radius_m);
     observers.push_back(trajectories.get());
     observers.push_back(estimates.get());
   }
@@ -190,6 +196,7 @@ MetricValues FollowKind::run(const RunRequest& req) const {
       if (name == "collisions_static" || name == "collisions_people") collisions += static_cast<int>(value);
     }
     for (const auto& [name, value] : follow_stats.statistics().toNamedValues(collisions)) m[name] = value;
+    for (const auto& [name, value] : tracking_stats.statistics().toNamedValues()) m[name] = value;
   } else {
     req.warn("the episode has no ground truth: only runtime metrics are reported");
   }

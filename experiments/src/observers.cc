@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
 
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
@@ -40,6 +42,24 @@ std::size_t pipelineHistorySteps(const SensorSuite& suite, TimeNs step_ns, const
   return metrics::SceneStatistics::historyStepsFor(suite, step_ns) + period_steps;
 }
 
+metrics::TrackerUpdate trackerUpdateInW(const tracking::LeaderEstimate& e, const Pose2& X_WO) {
+  metrics::TrackerUpdate u;
+  u.t_ns = e.t_ns;
+  u.locked = e.state == tracking::TrackState::kLocked;
+  u.has_position = e.has_position;
+  if (!e.has_position) return u;
+  const double c = std::cos(X_WO.yaw), s = std::sin(X_WO.yaw);
+  Eigen::Matrix2d R;
+  R << c, -s, s, c;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Zero();
+  T.topLeftCorner<2, 2>() = R;
+  T.bottomRightCorner<2, 2>() = R;
+  u.p_W = X_WO * e.p_OL;
+  u.v_W = R * e.v_OL;
+  u.P_W = T * e.P * T.transpose();
+  return u;
+}
+
 void FollowStatisticsObserver::onStep(const StepRecord& step) {
   if (step.truth) stats_.addStep(*step.truth, step.step_s);
   for (const auto& b : step.pipeline.bearings()) stats_.addBearing(b.t_ns, b.valid, b.used_A_rad);
@@ -61,12 +81,15 @@ void TrajectoryLog::onStep(const StepRecord& step) {
   out_ << line;
 }
 
-EstimateLog::EstimateLog(const std::string& dir, const SensorSuite& suite, std::size_t history_steps)
+EstimateLog::EstimateLog(const std::string& dir, const SensorSuite& suite, std::size_t history_steps,
+                         double identity_radius_m)
     : estimates_(openCsv(dir + "/estimates.csv",
                          "t_s,state,has_position,est_x_m,est_y_m,est_vx_mps,est_vy_mps,true_x_m,true_y_m,goal_valid,"
-                         "goal_x_m,goal_y_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps")),
+                         "goal_x_m,goal_y_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,tracker_ran,leader_id,on_id,"
+                         "error_m")),
       bearings_(openCsv(dir + "/aoa_bearings.csv", "t_s,valid,raw_deg,used_deg,true_deg,error_deg")),
       X_RA_(suite.aoa.X_RA),
+      identity_radius_m_(identity_radius_m),
       history_(history_steps) {}
 
 void EstimateLog::onStep(const StepRecord& step) {
@@ -87,8 +110,12 @@ void EstimateLog::onStep(const StepRecord& step) {
   const auto& cmd = p.command();
   const PersonTruth* leader = leaderOf(step.truth);
   Eigen::Vector2d est_W(NAN, NAN), goal_W(NAN, NAN);
+  std::optional<int> on_id;
   if (step.truth) {
-    if (e.has_position) est_W = step.truth->X_WO * e.p_OL;
+    if (e.has_position) {
+      est_W = step.truth->X_WO * e.p_OL;
+      on_id = metrics::personOn(est_W, *step.truth, identity_radius_m_);
+    }
     if (goal.valid) goal_W = step.truth->X_WO * goal.p_OG;
   }
   estimates_ << num(nsToSeconds(step.frame.t_ns)) << "," << tracking::toString(e.state) << ","
@@ -96,7 +123,9 @@ void EstimateLog::onStep(const StepRecord& step) {
              << num(e.v_OL.x(), e.has_position) << "," << num(e.v_OL.y(), e.has_position) << ","
              << num(leader ? leader->p_W.x() : NAN) << "," << num(leader ? leader->p_W.y() : NAN) << ","
              << (goal.valid ? 1 : 0) << "," << num(goal_W.x()) << "," << num(goal_W.y()) << "," << num(cmd.vx_mps)
-             << "," << num(cmd.vy_mps) << "," << num(cmd.yaw_rate_radps) << "\n";
+             << "," << num(cmd.vy_mps) << "," << num(cmd.yaw_rate_radps) << "," << (p.trackerRan() ? 1 : 0) << ","
+             << (leader ? std::to_string(leader->id) : "") << "," << (on_id ? std::to_string(*on_id) : "") << ","
+             << num(leader && e.has_position ? (est_W - leader->p_W).norm() : NAN) << "\n";
 }
 
 void EpisodeRecorder::onStep(const StepRecord& step) {

@@ -69,6 +69,8 @@ struct FollowScoringParams {
   double stuck_speed_mps = 0.05;  ///< stuck_time_s: slower than this [m/s] ...
   double stuck_distance_m = 0.5;  ///< ... with the set point farther than this [m]
   double jerk_period_s = 0.1;     ///< jerk_rms: velocity sample period [s]
+  double identity_radius_m = 1.0; ///< the tracking metrics: an estimate is on a person within this [m]
+  double wrong_lock_min_s = 0.5;  ///< wrong_lock_events: at least this long on someone else [s]
 
   template <class V>
   void visit(V& v) {
@@ -93,6 +95,14 @@ struct FollowScoringParams {
             "jerk_rms samples the robot's true velocity at this period (not at every physics step, which would set "
             "its value) [s]",
             params::inHalfOpenRange(0, 10));
+    v.field("identity_radius_m", identity_radius_m,
+            "the tracking metrics (leader_id_accuracy, wrong locks, estimates.csv on_id): a tracker update is on the "
+            "person nearest to its estimate if within this distance (1 m: TrackEval's ground-plane threshold) [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("wrong_lock_min_s", wrong_lock_min_s,
+            "wrong_lock_events counts a stretch between updates on the leader holding at least this much time on "
+            "someone else [s]",
+            params::inHalfOpenRange(0, 1e3));
   }
   void validate() const { params::checkFields(*this); }
 };

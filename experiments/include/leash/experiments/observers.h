@@ -9,7 +9,10 @@
 /// - estimates.csv: one row per step in which the tracker or the planner ran: t_s, state,
 ///   has_position, est_x_m, est_y_m (the estimate in W: X_WO * p_OL, empty without truth), est_vx_mps,
 ///   est_vy_mps (in O), true_x_m, true_y_m (the true leader in W), goal_valid, goal_x_m, goal_y_m (W),
-///   cmd_vx_mps, cmd_vy_mps, cmd_yaw_rate_radps (the command now in force);
+///   cmd_vx_mps, cmd_vy_mps, cmd_yaw_rate_radps (the command now in force), tracker_ran (1 if the
+///   tracker updated in this step), leader_id (the true leader's id, empty without one), on_id (the id
+///   of the person the estimate is on: metrics::personOn within the identity radius, empty for nobody or
+///   without a position), error_m (|estimate - true leader| in W);
 /// - aoa_bearings.csv: one row per AoA cycle the tracker used: t_s (capture), valid, raw_deg, used_deg
 ///   (frame A), true_deg (the beacon's true bearing in A, empty when unknown), error_deg (used - true).
 
@@ -21,6 +24,7 @@
 #include "leash/experiments/episode_loop.h"
 #include "leash/metrics/follow_metrics.h"
 #include "leash/metrics/scene_metrics.h"
+#include "leash/metrics/tracking_metrics.h"
 #include "leash/recorded/episode.h"
 
 namespace leash::experiments {
@@ -57,6 +61,24 @@ class FollowStatisticsObserver final : public StepObserver {
   metrics::FollowStatistics stats_;
 };
 
+/// The tracker's latest estimate in W for the tracking metrics: p_W = X_WO p_OL, the velocity and the
+/// covariance rotated by X_WO's yaw (P_W = T P T^T, T = diag(R, R)), `locked` = state locked.
+metrics::TrackerUpdate trackerUpdateInW(const tracking::LeaderEstimate& estimate, const Pose2& X_WO);
+
+/// Feeds metrics::TrackingStatistics with every tracker update and the truth of its step.
+class TrackingStatisticsObserver final : public StepObserver {
+ public:
+  explicit TrackingStatisticsObserver(const metrics::TrackingScoring& scoring) : stats_(scoring) {}
+  void onStep(const StepRecord& step) override {
+    if (step.truth && step.pipeline.trackerRan())
+      stats_.addUpdate(trackerUpdateInW(step.pipeline.estimate(), step.truth->X_WO), *step.truth);
+  }
+  const metrics::TrackingStatistics& statistics() const { return stats_; }
+
+ private:
+  metrics::TrackingStatistics stats_;
+};
+
 /// Writes trajectories.csv into a run folder.
 class TrajectoryLog final : public StepObserver {
  public:
@@ -72,14 +94,16 @@ class TrajectoryLog final : public StepObserver {
 /// Writes estimates.csv and aoa_bearings.csv into a run folder.
 class EstimateLog final : public StepObserver {
  public:
-  /// `suite` gives the array mount for the AoA truth; `history_steps`: pipelineHistorySteps. Throws
-  /// InputError if a file cannot be created.
-  EstimateLog(const std::string& dir, const SensorSuite& suite, std::size_t history_steps);
+  /// `suite` gives the array mount for the AoA truth; `history_steps`: pipelineHistorySteps;
+  /// `identity_radius_m` the radius of on_id (metrics::personOn). Throws InputError if a file cannot be
+  /// created.
+  EstimateLog(const std::string& dir, const SensorSuite& suite, std::size_t history_steps, double identity_radius_m);
   void onStep(const StepRecord& step) override;
 
  private:
   std::ofstream estimates_, bearings_;
   Pose3 X_RA_;
+  double identity_radius_m_;
   metrics::TruthHistory history_;
 };
 
