@@ -143,20 +143,43 @@ void OracleFollowerPlanner::setTruth(const GroundTruth& truth) {
     p_WL_ = person.p_W;
     v_WL_ = person.v_W;
     have_leader_ = true;
+    if (trail_.empty() || (trail_.back() - p_WL_).norm() >= 0.05) trail_.push_back(p_WL_);
   }
+}
+
+std::optional<Eigen::Vector2d> OracleFollowerPlanner::trailTarget() {
+  // Walk back from the leader's position through the trail, newest point first.
+  double left = p_.trail_distance_m;
+  Eigen::Vector2d from = p_WL_;
+  for (std::size_t i = trail_.size(); i-- > 0;) {
+    const Eigen::Vector2d to = trail_[i];
+    const double length = (to - from).norm();
+    if (length >= left) {
+      trail_.erase(trail_.begin(), trail_.begin() + static_cast<std::ptrdiff_t>(i));  // older points: not needed
+      return Eigen::Vector2d(from + (to - from) * (left / length));
+    }
+    left -= length;
+    from = to;
+  }
+  return std::nullopt;
 }
 
 VelocityCommand OracleFollowerPlanner::plan(const navigation::PlannerInput& input) {
   if (!have_leader_ || nsToSeconds(input.t_ns) < p_.start_s) return {};
-  tracking::LeaderEstimate leader;
-  leader.t_ns = input.t_ns;
-  leader.state = tracking::TrackState::kLocked;
-  leader.has_position = true;
-  leader.p_OL = p_WL_;
-  leader.v_OL = v_WL_;
-  const navigation::FollowGoal goal = set_point_.goal(leader, X_WR_);
   const Eigen::Vector2d p_WR(X_WR_.x, X_WR_.y);
-  Eigen::Vector2d v_W = p_.position_gain_per_s * (goal.p_OG - p_WR);
+  Eigen::Vector2d p_WG = p_WR;
+  if (p_.mode == OracleFollowerParams::Mode::kSetPoint) {
+    tracking::LeaderEstimate leader;
+    leader.t_ns = input.t_ns;
+    leader.state = tracking::TrackState::kLocked;
+    leader.has_position = true;
+    leader.p_OL = p_WL_;
+    leader.v_OL = v_WL_;
+    p_WG = set_point_.goal(leader, X_WR_).p_OG;
+  } else if (const auto target = trailTarget()) {
+    p_WG = *target;
+  }
+  Eigen::Vector2d v_W = p_.position_gain_per_s * (p_WG - p_WR);
   if (v_W.norm() > p_.max_speed_mps) v_W *= p_.max_speed_mps / v_W.norm();
   const double c = std::cos(X_WR_.yaw), sn = std::sin(X_WR_.yaw);
   VelocityCommand cmd;

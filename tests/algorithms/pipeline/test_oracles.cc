@@ -165,5 +165,31 @@ TEST(OracleFollower, DrivesToTheTrueLeadersSetPoint) {
   EXPECT_THROW(OracleFollowerPlanner(p, limits), ParamError);
 }
 
+// Mode trail: the point 1.5 m behind the leader along its own path; standing until it walked that far.
+TEST(OracleFollower, TrailModeWalksTheLeadersPath) {
+  BaseLimits limits;
+  limits.max_vx_mps = limits.max_vy_mps = 3.0;
+  limits.max_yaw_rate_radps = 10.0;
+  OracleFollowerParams p;
+  p.mode = OracleFollowerParams::Mode::kTrail;
+  p.max_speed_mps = 5.0;  // no cap: the command shows the target
+  p.yaw_gain_per_s = 0.0;
+  OracleFollowerPlanner planner(p, limits);
+  const tracking::LeaderEstimate estimate;
+  const navigation::FollowGoal goal;
+  const SensorFrame none;
+  const navigation::PlannerInput in{0, Pose2{}, VelocityCommand{}, goal, estimate, none};
+  // The leader walks from (3, 0) to (4, 0), then turns left up to (4, 1): 1 m of path so far, not enough.
+  const Pose2 robot{2.0, -1.0, 0.0};
+  for (int i = 0; i <= 10; ++i) planner.setTruth(leaderAt(0, 3.0 + 0.1 * i, 0.0, 0.5, robot));
+  EXPECT_EQ(planner.plan(in).vx_mps, 0.0);
+  EXPECT_EQ(planner.plan(in).vy_mps, 0.0);
+  // At (4, 1) after 2 m of path: the target is 1.5 m back along it, (3.5, 0), not the straight line's (4, -0.5).
+  for (int i = 1; i <= 10; ++i) planner.setTruth(leaderAt(0, 4.0, 0.1 * i, 0.5, robot));
+  const VelocityCommand c = planner.plan(in);
+  EXPECT_NEAR(c.vx_mps, 1.5 * 1.5, 1e-9);  // gain 1.5 per metre: (3.5, 0) - (2, -1) = (1.5, 1)
+  EXPECT_NEAR(c.vy_mps, 1.5 * 1.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace leash::pipeline

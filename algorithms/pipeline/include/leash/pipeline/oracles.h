@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -148,7 +149,10 @@ class OraclePathPlanner final : public navigation::LocalPlanner, public TruthInp
 /// set-point, so that every tracker of a tracking experiment sees the same robot motion whatever it
 /// estimates.
 struct OracleFollowerParams {
-  navigation::FollowSetPointParams set_point;  ///< the set-point around the true leader
+  enum class Mode { kSetPoint, kTrail };
+  Mode mode = Mode::kSetPoint;                 ///< what the robot drives to
+  navigation::FollowSetPointParams set_point;  ///< the set-point around the true leader (mode set_point)
+  double trail_distance_m = 1.5;     ///< mode trail: how far behind the leader along its own path [m]
   double position_gain_per_s = 1.5;  ///< commanded speed per metre from the set point [1/s]
   double max_speed_mps = 1.0;        ///< planar speed limit of the command [m/s]
   double yaw_gain_per_s = 2.0;       ///< yaw rate per radian between the body's heading and the leader [1/s]
@@ -156,9 +160,16 @@ struct OracleFollowerParams {
 
   template <class V>
   void visit(V& v) {
+    v.choice("mode", mode, {{Mode::kSetPoint, "set_point"}, {Mode::kTrail, "trail"}},
+             "set_point: the true leader's set point (`set_point`); trail: the point of the leader's own true path "
+             "trail_distance_m behind it, so the robot passes people and obstacles where the leader did (it stands "
+             "until the leader has walked that far)");
     v.field("set_point", set_point,
-            "the set point around the true leader (the paper's rule, navigation/set_point.h); keep it equal to "
-            "pipeline.follow so the following metrics score the same set point");
+            "mode set_point: the set point around the true leader (the paper's rule, navigation/set_point.h); keep "
+            "it equal to pipeline.follow so the following metrics score the same set point");
+    v.field("trail_distance_m", trail_distance_m,
+            "mode trail: distance behind the leader measured along the leader's true path [m]",
+            params::inHalfOpenRange(0, 100));
     v.field("position_gain_per_s", position_gain_per_s,
             "planar velocity command per metre between the base and the true set point [1/s]", params::inHalfOpenRange(0, 20));
     v.field("max_speed_mps", max_speed_mps, "the planar speed of the command is at most this [m/s] (and the base's limits)",
@@ -171,11 +182,13 @@ struct OracleFollowerParams {
   void validate() const { params::checkFields(*this); }
 };
 
-/// Drives to the set point of the TRUE leader (ground truth, through TruthInput), ignoring the goal,
-/// the estimate and the messages: a holonomic proportional law in W, v_W = gain (p_G - p_R) capped at
-/// max_speed_mps, the body turned to face the leader, clamped to the base's limits. The set point is
-/// navigation::FollowSetPoint on the true leader position and velocity with the true base pose (W in the
-/// role of O). Zero before start_s, before any truth and while the truth has no leader.
+/// Drives to a target from the TRUE leader (ground truth, through TruthInput), ignoring the goal, the
+/// estimate and the messages: a holonomic proportional law in W, v_W = gain (p_G - p_R) capped at
+/// max_speed_mps, the body turned to face the leader, clamped to the base's limits. The target p_G is,
+/// in mode set_point, navigation::FollowSetPoint on the true leader position and velocity with the true
+/// base pose (W in the role of O); in mode trail, the point trail_distance_m behind the leader along its
+/// true path (sampled every 5 cm of its motion at each truth; no translation while the path is shorter).
+/// Zero before start_s, before any truth and while the truth has no leader.
 class OracleFollowerPlanner final : public navigation::LocalPlanner, public TruthInput {
  public:
   /// Throws ParamError for invalid params.
@@ -187,9 +200,14 @@ class OracleFollowerPlanner final : public navigation::LocalPlanner, public Trut
   OracleFollowerParams p_;
   BaseLimits limits_;
   navigation::FollowSetPoint set_point_;
+  /// Mode trail: the point trail_distance_m behind the leader along its path, or nullopt while the path
+  /// is shorter. Drops the path older than it needs.
+  std::optional<Eigen::Vector2d> trailTarget();
+
   bool have_leader_ = false;
   Pose2 X_WR_;
   Eigen::Vector2d p_WL_ = Eigen::Vector2d::Zero(), v_WL_ = Eigen::Vector2d::Zero();
+  std::deque<Eigen::Vector2d> trail_;  // the leader's past positions in W, oldest first
 };
 
 }  // namespace leash::pipeline
