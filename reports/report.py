@@ -35,8 +35,8 @@ _writable_config_dir()
 
 from leash_report import page as html_page  # noqa: E402
 from leash_report.figures import FigureMaker  # noqa: E402
-from leash_report.results import (AOA_BIAS_CSV, AOA_ESTIMATES_CSV, TRAJECTORIES_CSV, InputError,  # noqa: E402
-                                  Results)
+from leash_report.results import (AOA_BIAS_CSV, AOA_ESTIMATES_CSV, ESTIMATES_CSV, TRAJECTORIES_CSV,  # noqa: E402
+                                  InputError, Results)
 from leash_report.tables import (default_paper_values_path, honest_statements, load_paper_values,  # noqa: E402
                                  metric_tables, paper_comparison)
 
@@ -67,6 +67,9 @@ def build_report(results_dir, out_dir=None, paper_values_path=None):
         figures += maker.bias_floor()
     if results.has_csv(TRAJECTORIES_CSV):
         figures += maker.follow_paths()
+    if results.has_csv(ESTIMATES_CSV):
+        figures += maker.identity_timelines()
+        figures += maker.position_errors()
     figures += maker.snr_sweep()
     figures += maker.elevation_sweep()
     figures += maker.realtime_factor()

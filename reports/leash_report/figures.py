@@ -17,8 +17,11 @@ from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .metrics import metric_info  # noqa: E402
-from .results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV, TRAJECTORIES_CSV, WORLD_JSON  # noqa: E402
+from .results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV, ESTIMATES_CSV, TRAJECTORIES_CSV, WORLD_JSON  # noqa: E402
 
+# Whom a tracker update's estimate is on (estimates.csv: on_id against leader_id), in code order 0-3.
+IDENTITY_CODES = (("on the leader", "#2ca02c"), ("on someone else", "#d62728"), ("on nobody", "#ff7f0e"),
+                  ("no position", "#c7c7c7"))
 OUTLIER_DEG = 20.0  # |error| above this counts as an outlier (matches aoa_outlier_rate)
 DPI = 110
 _PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
@@ -359,6 +362,115 @@ class FigureMaker:
                                   "first bold), the leader of the first seed (dashed), the static world (world.json; "
                                   "raised boxes such as a lintel light), and every step in which the footprint "
                                   "touched an obstacle or a person (x).", case))
+        return figures
+
+    # -- per-case tracking figures ----------------------------------------------------------
+
+    def _tracker_updates(self, case, variant):
+        """Per seed, the tracker updates of estimates.csv as (seed, t_s, code, error_m): code 0 = on the
+        leader, 1 = on someone else, 2 = on nobody, 3 = no position (IDENTITY_CODES); only logs with the
+        identity columns (tracker_ran, leader_id, on_id, error_m) count."""
+        out = []
+        for seed, t in self.results.load_csv(case, variant, ESTIMATES_CSV):
+            cols = [t.get(c) for c in ("t_s", "tracker_ran", "has_position", "leader_id", "on_id", "error_m")]
+            if any(c is None for c in cols):
+                continue
+            ts, ran, has, leader, on, err = cols
+            keep = (ran == 1) & np.isfinite(leader)
+            if not keep.any():
+                continue
+            ts, has, leader, on, err = ts[keep], has[keep], leader[keep], on[keep], err[keep]
+            code = np.full(ts.size, 2, dtype=int)
+            code[has != 1] = 3
+            code[(has == 1) & np.isfinite(on) & (on == leader)] = 0
+            code[(has == 1) & np.isfinite(on) & (on != leader)] = 1
+            out.append((seed, ts, code, err))
+        return out
+
+    def identity_timelines(self):
+        """Per case, which person each variant's estimate is on over time: one band per seed, one block
+        of bands per variant, coloured by IDENTITY_CODES."""
+        figures = []
+        for case in self.results.case_names:
+            data = [(v, self._tracker_updates(case, v)) for v in self.results.variants_of(case)]
+            data = [(v, runs) for v, runs in data if runs]
+            if not data:
+                continue
+            rows = sum(len(runs) for _, runs in data) + 1.5 * (len(data) - 1)
+            fig, ax = plt.subplots(figsize=(11.0, min(14.0, 1.4 + 0.16 * rows)))
+            y, ticks, labels, t_max = 0.0, [], [], 0.0
+            for variant, runs in data:
+                top = y
+                for seed, ts, code, _ in runs:
+                    period = float(np.median(np.diff(ts))) if ts.size > 1 else 0.1
+                    for value, (_, colour) in enumerate(IDENTITY_CODES):
+                        spans = [(t0, period) for t0 in ts[code == value]]
+                        if spans:
+                            ax.broken_barh(spans, (y, 0.85), facecolors=colour, linewidth=0)
+                    t_max = max(t_max, float(ts[-1]) + period)
+                    y += 1.0
+                ticks.append((top + y - 1.0) / 2 + 0.4)
+                labels.append(f"{variant}\n({len(runs)} seeds)")
+                ax.axhline(y + 0.25, color="black", linewidth=0.6)
+                y += 1.5
+            ax.set_yticks(ticks)
+            ax.set_yticklabels(labels)
+            ax.set_ylim(y - 1.5, -0.3)
+            ax.set_xlim(0, t_max)
+            ax.set_xlabel("time [s]")
+            ax.grid(False)
+            ax.legend(handles=[Patch(facecolor=c, label=label) for label, c in IDENTITY_CODES], loc="upper left",
+                      bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+            ax.set_title(f"{case}: whom the estimate is on, per tracker update")
+            name = self._save(fig, f"identity_{slug(case)}.png")
+            figures.append(Figure(name, f"{case}: identity timeline",
+                                  "Every tracker update (estimates.csv, tracker_ran = 1) of every seed, one band per "
+                                  "seed in seed order, grouped by variant: on the leader (the person nearest to the "
+                                  "estimate, within the identity radius, is the true leader), on someone else, on "
+                                  "nobody (no person within the radius), or no position at all. leader_id_accuracy "
+                                  "is the leader's share from the first lock on; a wrong lock is a red stretch of at "
+                                  "least 0.5 s.", case))
+        return figures
+
+    def position_errors(self):
+        """Per case, |estimate - true leader| over time: median over seeds per variant with the
+        interquartile band."""
+        figures = []
+        for case in self.results.case_names:
+            data = [(v, self._tracker_updates(case, v)) for v in self.results.variants_of(case)]
+            data = [(v, runs) for v, runs in data if any(np.isfinite(err).any() for *_, err in runs)]
+            if not data:
+                continue
+            fig, ax = plt.subplots(figsize=(10.0, 4.2))
+            top = 0.0
+            for variant, runs in data:
+                period = min(float(np.median(np.diff(ts))) for _, ts, _, _ in runs if ts.size > 1) \
+                    if any(ts.size > 1 for _, ts, _, _ in runs) else 0.1
+                n = max(int(round(ts[-1] / period)) for _, ts, _, _ in runs) + 1
+                grid = np.full((len(runs), n), np.nan)
+                for i, (_, ts, _, err) in enumerate(runs):
+                    grid[i, np.clip(np.round(ts / period).astype(int), 0, n - 1)] = err
+                present = np.isfinite(grid).any(axis=0)
+                times = np.arange(n)[present] * period
+                with np.errstate(all="ignore"):
+                    q25, q50, q75 = (np.nanpercentile(grid[:, present], q, axis=0) for q in (25, 50, 75))
+                colour = self.colours[variant]
+                ax.fill_between(times, q25, q75, color=colour, alpha=0.2, linewidth=0)
+                ax.plot(times, q50, color=colour, lw=1.5, label=f"{variant} (median of {len(runs)} seeds)")
+                top = max(top, float(np.nanmax(q75)))
+            ax.axhline(1.0, color="#333333", ls=":", lw=1.0, label="identity radius (1 m)")
+            ax.set_ylim(0, max(1.5, min(top * 1.1, 10.0)))
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("|estimate - true leader| [m]")
+            ax.set_title(f"{case}: leader position error over time")
+            ax.legend(loc="upper left", framealpha=0.9)
+            name = self._save(fig, f"position_error_{slug(case)}.png")
+            figures.append(Figure(name, f"{case}: position error over time",
+                                  "Horizontal distance between the tracker's estimate and the true leader at every "
+                                  "tracker update (estimates.csv error_m, world frame): per variant the median over "
+                                  "seeds (line) and the 25-75 % band; updates without a position are left out (the "
+                                  "identity timeline shows them). leader_pos_rmse_m is the per-run RMS of the same "
+                                  "distances from the first lock on.", case))
         return figures
 
     # -- experiment-wide figures ------------------------------------------------------------

@@ -17,6 +17,12 @@ AOA_METRICS = (
     "runtime_aoa_max_ms", "aoa_realtime_factor",
 )
 
+# Display order of the tracking family (tracking_metrics.h), shown first where a run reports it.
+TRACKING_METRICS = (
+    "leader_id_accuracy", "wrong_lock_events", "wrong_lock_time_s", "recovery_time_s", "leader_pos_rmse_m",
+    "track_loss_rate", "time_to_lock_s", "nees_mean",
+)
+
 _FALLBACK_INFO = {
     "aoa_error_mean_deg": ("deg", "none", "mean signed bearing error (filtered - true)"),
     "aoa_error_std_deg": ("deg", "lower", "standard deviation of the signed bearing error"),
@@ -100,12 +106,16 @@ def headline(entry, info):
 
 
 def order_metrics(names, metrics_info):
-    """Display order: the AoA family in its fixed order, then others alphabetically; runtime last."""
-    known = {name: i for i, name in enumerate(AOA_METRICS)}
+    """Display order: the tracking family, then the AoA family, each in its fixed order, then others
+    alphabetically; runtime last."""
+    families = (TRACKING_METRICS, AOA_METRICS)
 
     def key(name):
         info = metric_info(name, metrics_info)
-        return (1 if info.runtime else 0, 0 if name in known else 1, known.get(name, 0), name)
+        for group, family in enumerate(families):
+            if name in family:
+                return (1 if info.runtime else 0, group, family.index(name), name)
+        return (1 if info.runtime else 0, len(families), 0, name)
 
     return sorted(set(names), key=key)
 

@@ -18,6 +18,7 @@ STAT_KEYS = ("mean", "std", "median", "p95", "min", "max", "n", "values")
 AOA_ESTIMATES_CSV = "aoa_estimates.csv"
 AOA_BIAS_CSV = "aoa_bias.csv"
 TRAJECTORIES_CSV = "trajectories.csv"
+ESTIMATES_CSV = "estimates.csv"
 WORLD_JSON = "world.json"
 RUN_JSON = "run.json"
 

@@ -416,6 +416,84 @@ class FollowPaths(unittest.TestCase):
         self.assertEqual(titles, ["careful: 0 of 2 seeds touch something", "straight: 1 of 2 seeds touch something"])
 
 
+ESTIMATES_HEADER = ("t_s,state,has_position,est_x_m,est_y_m,est_vx_mps,est_vy_mps,true_x_m,true_y_m,goal_valid,"
+                    "goal_x_m,goal_y_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,tracker_ran,leader_id,on_id,error_m\n")
+
+
+class TrackingFigures(unittest.TestCase):
+    """A tracking experiment's estimates.csv: per case an identity timeline and a position-error figure,
+    whom each tracker update is on read from on_id against leader_id, and the tracking metrics first
+    in the table. A log without the identity columns (an older run) draws neither figure."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="leash-report-tracking-")
+        cls.root = os.path.join(cls.tmp, "tracking")
+        os.makedirs(cls.root)
+        cases = [{"case": c, "variant": v, "params": {}, "seeds": 2, "seed_values": [1, 2],
+                  "metrics": {"leader_id_accuracy": stats([1.0, 1.0] if v == "good" else [0.8, 0.9]),
+                              "aoa_in_gate_rate": stats([0.9, 0.95]),
+                              "collisions_static": stats([0.0, 0.0])}}
+                 for c in ("selection", "old_log") for v in ("good", "bad")]
+        with open(os.path.join(cls.root, "summary.json"), "w") as handle:
+            json.dump({"schema_version": 1, "experiment": "tracking_fixture", "spec": {},
+                       "context": make_fixture.context("Release"), "cases": cases}, handle)
+        for case in ("selection", "old_log"):
+            for variant in ("good", "bad"):
+                for seed in (1, 2):
+                    run_dir = os.path.join(cls.root, "runs", case, variant, str(seed))
+                    os.makedirs(run_dir)
+                    with open(os.path.join(run_dir, "estimates.csv"), "w") as handle:
+                        if case == "old_log":  # the columns before the identity ones
+                            handle.write(ESTIMATES_HEADER.split(",tracker_ran")[0] + "\n")
+                            handle.write("0.02,locked,1,1,0,0,0,1,0,1,0,0,0,0,0\n")
+                            continue
+                        handle.write(ESTIMATES_HEADER)
+                        for i in range(200):  # 50 Hz rows, the tracker every fifth: 40 updates
+                            ran = int(i % 5 == 0)
+                            k = i // 5
+                            has = int(not (variant == "bad" and seed == 2 and k < 5))
+                            on = 2 if variant == "bad" and seed == 1 and 10 <= k < 20 else 1
+                            err = 2.0 if on == 2 else 0.1 + 0.01 * seed
+                            handle.write(f"{0.02 * i:.2f},locked,{has},1,0,0,0,1,0,1,0,0,0,0,0,{ran},1,"
+                                         f"{on if has else ''},{err if has else ''}\n")
+        cls.proc = run_report(cls.root)
+        cls.index = os.path.join(cls.root, "report", "index.html")
+        cls.doc = parse_html(cls.index) if os.path.isfile(cls.index) else None
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_identity_and_error_figures_per_case_with_identity_columns(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        images = sorted(img.attrs["src"] for img in self.doc.iter("img"))
+        self.assertEqual(images, ["identity_selection.png", "position_error_selection.png"])
+        for name in images:
+            png = os.path.join(self.root, "report", name)
+            self.assertGreater(os.path.getsize(png), 5000, name)
+
+    def test_whom_each_update_is_on(self):
+        sys.path.insert(0, os.path.join(SOURCE, "reports"))
+        from leash_report.figures import FigureMaker
+        from leash_report.results import Results
+        maker = FigureMaker(Results.load(self.root), tempfile.mkdtemp(dir=self.tmp))
+        counts = {}
+        for variant in ("good", "bad"):
+            for seed, ts, code, err in maker._tracker_updates("selection", variant):
+                counts[(variant, int(seed))] = [int((code == c).sum()) for c in range(4)]
+                self.assertEqual(ts.size, 40)
+        self.assertEqual(counts, {("good", 1): [40, 0, 0, 0], ("good", 2): [40, 0, 0, 0],
+                                  ("bad", 1): [30, 10, 0, 0], ("bad", 2): [35, 0, 0, 5]})
+        self.assertEqual(maker._tracker_updates("old_log", "good"), [])
+
+    def test_tracking_metrics_lead_the_table(self):
+        lines = metric_tables_extract(self.doc).split("## case old_log")[0].splitlines()
+        order = [line.split(" | ")[0].split()[0] for line in lines if " | " in line]
+        self.assertLess(order.index("leader_id_accuracy"), order.index("aoa_in_gate_rate"))
+        self.assertLess(order.index("aoa_in_gate_rate"), order.index("collisions_static"))
+
+
 class SparseResults(unittest.TestCase):
     """Three variants, a single-variant case, null statistics, no metrics_info, an experiment without
     paper values, and a moving beacon (continuous true bearings) in the CSVs."""
