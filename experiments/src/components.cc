@@ -75,8 +75,8 @@ ComponentRegistry<LocalPlanner>& registryOf(const LocalPlanner*) {
         });
     reg.add<pipeline::OracleFollowerParams>(
         "oracle_follower",
-        "drives to the true leader's set point (ground truth), so every tracker of a tracking experiment sees the "
-        "same robot motion",
+        "drives behind the true leader (ground truth: its set point, or its own path some distance back), so every "
+        "tracker of a tracking experiment sees the same robot motion",
         [](const pipeline::OracleFollowerParams& p, const ComponentContext& c) {
           return std::make_unique<pipeline::OracleFollowerPlanner>(p, c.suite.limits);
         });

@@ -147,27 +147,23 @@ void OracleFollowerPlanner::setTruth(const GroundTruth& truth) {
   }
 }
 
-std::optional<Eigen::Vector2d> OracleFollowerPlanner::trailTarget() {
-  // Walk back from the leader's position through the trail, newest point first.
-  double left = p_.trail_distance_m;
-  Eigen::Vector2d from = p_WL_;
-  for (std::size_t i = trail_.size(); i-- > 0;) {
-    const Eigen::Vector2d to = trail_[i];
-    const double length = (to - from).norm();
-    if (length >= left) {
-      trail_.erase(trail_.begin(), trail_.begin() + static_cast<std::ptrdiff_t>(i));  // older points: not needed
-      return Eigen::Vector2d(from + (to - from) * (left / length));
-    }
-    left -= length;
-    from = to;
-  }
-  return std::nullopt;
+Eigen::Vector2d OracleFollowerPlanner::trailVelocity(const Eigen::Vector2d& p_WR) {
+  constexpr double kReachedM = 0.5;
+  while (trail_.size() > 1 && (trail_.front() - p_WR).norm() < kReachedM) trail_.pop_front();
+  if (trail_.empty()) return Eigen::Vector2d::Zero();
+  double ahead_m = (p_WL_ - trail_.back()).norm();  // along the path from the front point to the leader
+  for (std::size_t i = 0; i + 1 < trail_.size(); ++i) ahead_m += (trail_[i + 1] - trail_[i]).norm();
+  if (ahead_m < p_.trail_distance_m) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d to_front = trail_.front() - p_WR;
+  const double excess_m = to_front.norm() + ahead_m - p_.trail_distance_m;
+  if (to_front.norm() < 1e-9) return Eigen::Vector2d::Zero();
+  return to_front.normalized() * (p_.position_gain_per_s * excess_m);
 }
 
 VelocityCommand OracleFollowerPlanner::plan(const navigation::PlannerInput& input) {
   if (!have_leader_ || nsToSeconds(input.t_ns) < p_.start_s) return {};
   const Eigen::Vector2d p_WR(X_WR_.x, X_WR_.y);
-  Eigen::Vector2d p_WG = p_WR;
+  Eigen::Vector2d v_W = Eigen::Vector2d::Zero();
   if (p_.mode == OracleFollowerParams::Mode::kSetPoint) {
     tracking::LeaderEstimate leader;
     leader.t_ns = input.t_ns;
@@ -175,11 +171,10 @@ VelocityCommand OracleFollowerPlanner::plan(const navigation::PlannerInput& inpu
     leader.has_position = true;
     leader.p_OL = p_WL_;
     leader.v_OL = v_WL_;
-    p_WG = set_point_.goal(leader, X_WR_).p_OG;
-  } else if (const auto target = trailTarget()) {
-    p_WG = *target;
+    v_W = p_.position_gain_per_s * (set_point_.goal(leader, X_WR_).p_OG - p_WR);
+  } else {
+    v_W = trailVelocity(p_WR);
   }
-  Eigen::Vector2d v_W = p_.position_gain_per_s * (p_WG - p_WR);
   if (v_W.norm() > p_.max_speed_mps) v_W *= p_.max_speed_mps / v_W.norm();
   const double c = std::cos(X_WR_.yaw), sn = std::sin(X_WR_.yaw);
   VelocityCommand cmd;

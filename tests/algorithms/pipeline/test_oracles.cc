@@ -165,30 +165,39 @@ TEST(OracleFollower, DrivesToTheTrueLeadersSetPoint) {
   EXPECT_THROW(OracleFollowerPlanner(p, limits), ParamError);
 }
 
-// Mode trail: the point 1.5 m behind the leader along its own path; standing until it walked that far.
+// Mode trail: along the leader's own path, 1.5 m behind it along that path; standing until it walked that far.
 TEST(OracleFollower, TrailModeWalksTheLeadersPath) {
   BaseLimits limits;
   limits.max_vx_mps = limits.max_vy_mps = 3.0;
   limits.max_yaw_rate_radps = 10.0;
   OracleFollowerParams p;
   p.mode = OracleFollowerParams::Mode::kTrail;
-  p.max_speed_mps = 5.0;  // no cap: the command shows the target
+  p.max_speed_mps = 5.0;  // no cap: the command shows the law
   p.yaw_gain_per_s = 0.0;
   OracleFollowerPlanner planner(p, limits);
   const tracking::LeaderEstimate estimate;
   const navigation::FollowGoal goal;
   const SensorFrame none;
   const navigation::PlannerInput in{0, Pose2{}, VelocityCommand{}, goal, estimate, none};
-  // The leader walks from (3, 0) to (4, 0), then turns left up to (4, 1): 1 m of path so far, not enough.
-  const Pose2 robot{2.0, -1.0, 0.0};
+  // The leader walks from (3, 0) to (4, 0): 1 m of path, not enough.
+  Pose2 robot{2.0, -1.0, 0.0};
   for (int i = 0; i <= 10; ++i) planner.setTruth(leaderAt(0, 3.0 + 0.1 * i, 0.0, 0.5, robot));
   EXPECT_EQ(planner.plan(in).vx_mps, 0.0);
   EXPECT_EQ(planner.plan(in).vy_mps, 0.0);
-  // At (4, 1) after 2 m of path: the target is 1.5 m back along it, (3.5, 0), not the straight line's (4, -0.5).
+  // It turns left up to (4, 1): 2 m of path. The base heads for the path's start (3, 0), not across the
+  // corner, at 1.5 / s x (sqrt(2) to (3, 0) + 2 m along the path - 1.5 m).
   for (int i = 1; i <= 10; ++i) planner.setTruth(leaderAt(0, 4.0, 0.1 * i, 0.5, robot));
-  const VelocityCommand c = planner.plan(in);
-  EXPECT_NEAR(c.vx_mps, 1.5 * 1.5, 1e-9);  // gain 1.5 per metre: (3.5, 0) - (2, -1) = (1.5, 1)
-  EXPECT_NEAR(c.vy_mps, 1.5 * 1.0, 1e-9);
+  VelocityCommand c = planner.plan(in);
+  const double speed = 1.5 * (std::sqrt(2.0) + 2.0 - 1.5);
+  EXPECT_NEAR(c.vx_mps, speed / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(c.vy_mps, speed / std::sqrt(2.0), 1e-9);
+  // On the path at (3.2, 0.1): the points within 0.5 m are reached; the next, (3.7, 0), is 1.3 m from
+  // the leader along the path, closer than 1.5 m: stand.
+  robot = {3.2, 0.1, 0.0};
+  planner.setTruth(leaderAt(0, 4.0, 1.0, 0.0, robot));
+  c = planner.plan(in);
+  EXPECT_EQ(c.vx_mps, 0.0);
+  EXPECT_EQ(c.vy_mps, 0.0);
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 
 #include <cstdint>
 #include <deque>
-#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -145,9 +144,9 @@ class OraclePathPlanner final : public navigation::LocalPlanner, public TruthInp
   Pose2 X_WR_;
 };
 
-/// `planner: {type: oracle_follower, oracle_follower: {...}}`: the robot moved to the TRUE leader's
-/// set-point, so that every tracker of a tracking experiment sees the same robot motion whatever it
-/// estimates.
+/// `planner: {type: oracle_follower, oracle_follower: {...}}`: the robot kept behind the TRUE leader (its
+/// set point, or its own path), so that every tracker of a tracking experiment sees the same robot motion
+/// whatever it estimates.
 struct OracleFollowerParams {
   enum class Mode { kSetPoint, kTrail };
   Mode mode = Mode::kSetPoint;                 ///< what the robot drives to
@@ -161,9 +160,9 @@ struct OracleFollowerParams {
   template <class V>
   void visit(V& v) {
     v.choice("mode", mode, {{Mode::kSetPoint, "set_point"}, {Mode::kTrail, "trail"}},
-             "set_point: the true leader's set point (`set_point`); trail: the point of the leader's own true path "
-             "trail_distance_m behind it, so the robot passes people and obstacles where the leader did (it stands "
-             "until the leader has walked that far)");
+             "set_point: the true leader's set point (`set_point`); trail: along the leader's own true path, "
+             "trail_distance_m behind it (measured along the path), so the robot passes people and obstacles where "
+             "the leader did (it stands until the leader has walked that far)");
     v.field("set_point", set_point,
             "mode set_point: the set point around the true leader (the paper's rule, navigation/set_point.h); keep "
             "it equal to pipeline.follow so the following metrics score the same set point");
@@ -171,7 +170,8 @@ struct OracleFollowerParams {
             "mode trail: distance behind the leader measured along the leader's true path [m]",
             params::inHalfOpenRange(0, 100));
     v.field("position_gain_per_s", position_gain_per_s,
-            "planar velocity command per metre between the base and the true set point [1/s]", params::inHalfOpenRange(0, 20));
+            "planar speed command per metre the base is behind its target (the set point, or trail_distance_m behind "
+            "the leader along its path) [1/s]", params::inHalfOpenRange(0, 20));
     v.field("max_speed_mps", max_speed_mps, "the planar speed of the command is at most this [m/s] (and the base's limits)",
             params::inHalfOpenRange(0, 5));
     v.field("yaw_gain_per_s", yaw_gain_per_s,
@@ -182,12 +182,15 @@ struct OracleFollowerParams {
   void validate() const { params::checkFields(*this); }
 };
 
-/// Drives to a target from the TRUE leader (ground truth, through TruthInput), ignoring the goal, the
-/// estimate and the messages: a holonomic proportional law in W, v_W = gain (p_G - p_R) capped at
-/// max_speed_mps, the body turned to face the leader, clamped to the base's limits. The target p_G is,
-/// in mode set_point, navigation::FollowSetPoint on the true leader position and velocity with the true
-/// base pose (W in the role of O); in mode trail, the point trail_distance_m behind the leader along its
-/// true path (sampled every 5 cm of its motion at each truth; no translation while the path is shorter).
+/// Drives behind the TRUE leader (ground truth, through TruthInput), ignoring the goal, the estimate and
+/// the messages, with a holonomic law in W capped at max_speed_mps, the body turned to face the leader,
+/// clamped to the base's limits. Mode set_point: v_W = gain (p_G - p_R) with p_G navigation::FollowSetPoint
+/// on the true leader position and velocity and the true base pose (W in the role of O). Mode trail: the
+/// leader's true path is kept as points 5 cm apart; points within 0.5 m of the base are dropped as
+/// reached; the base heads for the first point left, at gain x (its distance along that point and the
+/// path to the leader - trail_distance_m), and stands while that first point is less than
+/// trail_distance_m from the leader along the path. So it walks where the leader walked, around whatever
+/// the leader went around, and waits until the leader has walked trail_distance_m.
 /// Zero before start_s, before any truth and while the truth has no leader.
 class OracleFollowerPlanner final : public navigation::LocalPlanner, public TruthInput {
  public:
@@ -200,9 +203,9 @@ class OracleFollowerPlanner final : public navigation::LocalPlanner, public Trut
   OracleFollowerParams p_;
   BaseLimits limits_;
   navigation::FollowSetPoint set_point_;
-  /// Mode trail: the point trail_distance_m behind the leader along its path, or nullopt while the path
-  /// is shorter. Drops the path older than it needs.
-  std::optional<Eigen::Vector2d> trailTarget();
+  /// Mode trail: the velocity in W along the leader's path for the base at p_WR (see the class comment).
+  /// Drops the path points the base has reached.
+  Eigen::Vector2d trailVelocity(const Eigen::Vector2d& p_WR);
 
   bool have_leader_ = false;
   Pose2 X_WR_;
