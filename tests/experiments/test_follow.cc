@@ -96,6 +96,58 @@ TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
   for (const char* log : {"trajectories.csv", "estimates.csv", "aoa_bearings.csv"}) EXPECT_TRUE(fs::exists(dir / log)) << log;
 }
 
+// The columns of a CSV log as text, header first (to compare two runs' logs exactly).
+std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells(1);
+    for (char c : line) {
+      if (c == ',') cells.emplace_back();
+      else cells.back() += c;
+    }
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// A tracking spec: the oracle follower moves the robot on the truth alone, so the robot's path is the same
+// whichever tracker runs; the tracking metrics are reported, perfect for the true leader, and
+// estimates.csv names the person each update is on.
+TEST(FollowKind, TrackersSeeTheSameRobotMotionAndAreScoredOnIdentity) {
+  const std::vector<std::string> sets{"scene.duration_s=12"};
+  const fs::path oracle_dir = tempDir("tracking_oracle"), beacon_dir = tempDir("tracking_beacon");
+  const MetricValues oracle = runCase(specFile("tracking_occlusion.yaml"), "walk_around", "oracle_leader", sets, oracle_dir);
+  const MetricValues beacon = runCase(specFile("tracking_occlusion.yaml"), "walk_around", "beacon_only", sets, beacon_dir);
+  for (const char* name : {"leader_id_accuracy", "wrong_lock_events", "wrong_lock_time_s", "leader_pos_rmse_m",
+                           "track_loss_rate", "time_to_lock_s", "runtime_tracker_p50_ms", "runtime_tracker_p95_ms"}) {
+    EXPECT_EQ(oracle.count(name), 1u) << name;
+    EXPECT_EQ(beacon.count(name), 1u) << name;
+  }
+  EXPECT_EQ(oracle.at("leader_id_accuracy"), 1.0);
+  EXPECT_EQ(oracle.at("wrong_lock_events"), 0.0);
+  EXPECT_EQ(oracle.count("nees_mean"), 0u);  // the oracle reports no covariance
+  EXPECT_LT(oracle.at("leader_pos_rmse_m"), beacon.at("leader_pos_rmse_m"));
+  const auto a = csvRows(oracle_dir / "trajectories.csv"), b = csvRows(beacon_dir / "trajectories.csv");
+  ASSERT_GT(a.size(), 50u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t c = 0; c < 4; ++c) ASSERT_EQ(a[i][c], b[i][c]) << "row " << i << " column " << a[0][c];
+  EXPECT_GT(std::stod(a.back()[1]) - std::stod(a[1][1]), 1.0);  // the robot moved
+  const auto e = csvRows(oracle_dir / "estimates.csv");
+  ASSERT_EQ(e[0].size(), 19u);
+  EXPECT_EQ(e[0][15], "tracker_ran");
+  EXPECT_EQ(e[0][17], "on_id");
+  int updates = 0;
+  for (std::size_t i = 1; i < e.size(); ++i) {
+    if (e[i][15] != "1") continue;
+    ++updates;
+    EXPECT_EQ(e[i][17], e[i][16]) << "row " << i;  // on the leader
+  }
+  EXPECT_EQ(updates, 120);  // 10 Hz for 12 s
+}
+
 // The paper's planner and its flat-map ablation are registered with their own Params and build on the
 // simulated robot's sensors.
 TEST(FollowKind, TheRmpPlannersAreRegisteredAndBuild) {
@@ -423,7 +475,7 @@ std::string validateError(const std::vector<std::string>& sets) {
 TEST(FollowSpec, PerTypeErrorsNameTheField) {
   EXPECT_EQ(validateError({"pipeline.planner.type=beacon"}),
             "--set pipeline.planner.type: unknown planner 'beacon'; did you mean beacon_only? (known: beacon_only, "
-            "oracle_path, rmp, rmp_flat, test_spin)");
+            "oracle_follower, oracle_path, rmp, rmp_flat, test_spin)");
   EXPECT_EQ(validateError({"pipeline.planner.oracle_path.speed_mps=1"}),
             "--set pipeline.planner.oracle_path: a section for planner type oracle_path, but pipeline.planner.type is "
             "beacon_only (remove it, or set pipeline.planner.type: oracle_path)");
