@@ -11,6 +11,8 @@ from .results import InputError
 
 # Metrics the honest statements compare, in order, with the words used for them.
 HEADLINE_METRICS = (
+    ("leader_id_accuracy", "identity accuracy"),
+    ("wrong_lock_events", "wrong locks"),
     ("aoa_abs_error_p95_deg", "p95 absolute error"),
     ("aoa_outlier_rate", "outlier rate"),
 )
@@ -179,7 +181,7 @@ def _ci_note(results, case, a, b, metric):
 
 
 def headline_metrics(results):
-    """The (metric, words) pairs the statements use: the AoA headline metrics the results have, else
+    """The (metric, words) pairs the statements use: the tracking and AoA headline metrics the results have, else
     the first two non-runtime metrics with a direction."""
     names = set(results.metric_names())
     chosen = [(m, words) for m, words in HEADLINE_METRICS if m in names]

@@ -437,7 +437,11 @@ class TrackingFigures(unittest.TestCase):
                  for c in ("selection", "old_log") for v in ("good", "bad")]
         with open(os.path.join(cls.root, "summary.json"), "w") as handle:
             json.dump({"schema_version": 1, "experiment": "tracking_fixture", "spec": {},
-                       "context": make_fixture.context("Release"), "cases": cases}, handle)
+                       "context": make_fixture.context("Release"), "cases": cases,
+                       "metrics_info": {"leader_id_accuracy": {"unit": "fraction", "better": "higher",
+                                                               "aggregation": "mean", "runtime": False,
+                                                               "description": "share of updates on the leader"}}},
+                      handle)
         for case in ("selection", "old_log"):
             for variant in ("good", "bad"):
                 for seed in (1, 2):
@@ -486,6 +490,12 @@ class TrackingFigures(unittest.TestCase):
         self.assertEqual(counts, {("good", 1): [40, 0, 0, 0], ("good", 2): [40, 0, 0, 0],
                                   ("bad", 1): [30, 10, 0, 0], ("bad", 2): [35, 0, 0, 5]})
         self.assertEqual(maker._tracker_updates("old_log", "good"), [])
+
+    def test_statements_compare_identity_accuracy(self):
+        statements = {(li.attrs["data-case"], li.attrs["data-metric"]): li.norm_text()
+                      for li in self.doc.iter("li") if li.has_class("statement")}
+        self.assertTrue(statements[("selection", "leader_id_accuracy")].startswith(
+            "good beats bad on selection: identity accuracy 1 vs 0.850"), statements)
 
     def test_tracking_metrics_lead_the_table(self):
         lines = metric_tables_extract(self.doc).split("## case old_log")[0].splitlines()
