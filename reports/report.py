@@ -71,6 +71,7 @@ def build_report(results_dir, out_dir=None, paper_values_path=None):
         figures += maker.identity_timelines()
         figures += maker.position_errors()
     figures += maker.snr_sweep()
+    figures += maker.tracking_sweep()
     figures += maker.elevation_sweep()
     figures += maker.realtime_factor()
     figures += maker.runtime()

@@ -475,6 +475,61 @@ class FigureMaker:
 
     # -- experiment-wide figures ------------------------------------------------------------
 
+    def tracking_axis(self):
+        """(params key, {case: value}) when the cases reporting leader_id_accuracy take at least three
+        values of one numeric param (the one with the most cases if several), else None."""
+        keys = {}
+        for c in self.results.cases:
+            if c.stat("leader_id_accuracy") is None:
+                continue
+            for key, value in c.params.items():
+                if isinstance(value, (int, float)) and not isinstance(value, bool):
+                    keys.setdefault(key, {}).setdefault(c.case, float(value))
+        best = None
+        for key, by_case in keys.items():
+            if len(set(by_case.values())) >= 3 and (best is None or len(by_case) > len(best[1])):
+                best = (key, by_case)
+        return best
+
+    def tracking_sweep(self):
+        """leader_id_accuracy and aoa_in_gate_rate against the param the cases sweep (tracking_axis):
+        mean over seeds per variant with min-max bars."""
+        axis = self.tracking_axis()
+        if axis is None:
+            return []
+        key, by_case = axis
+        r = self.results
+        panels = [("leader_id_accuracy", "leader_id_accuracy [fraction]"),
+                  ("aoa_in_gate_rate", "aoa_in_gate_rate [fraction]")]
+        panels = [(m, label) for m, label in panels if any(r.entry(c, v) and r.entry(c, v).stat(m) is not None
+                                                           for c in by_case for v in r.variants_of(c))]
+        fig, axes = plt.subplots(1, len(panels), figsize=(5.6 * len(panels), 4.2), squeeze=False)
+        for ax, (metric, label) in zip(axes[0], panels):
+            for variant in r.variant_names:
+                points = []
+                for case, x in by_case.items():
+                    e = r.entry(case, variant)
+                    if e is None or e.stat(metric) is None:
+                        continue
+                    points.append((x, e.stat(metric), e.stat(metric, "min"), e.stat(metric, "max")))
+                if not points:
+                    continue
+                points.sort()
+                xs, ms, lo, hi = (np.array(col, dtype=float) for col in zip(*points))
+                ax.errorbar(xs, ms, yerr=[ms - np.where(np.isfinite(lo), lo, ms), np.where(np.isfinite(hi), hi, ms) - ms],
+                            color=self.colours[variant], marker="o", capsize=3, label=variant)
+            ax.set_xlabel(key)
+            ax.set_ylabel(label)
+            ax.set_ylim(0, 1.05)
+            ax.legend(loc="lower left", framealpha=0.9)
+        fig.suptitle(f"tracking against {key}")
+        fig.tight_layout()
+        name = self._save(fig, "tracking_sweep.png")
+        return [Figure(name, f"tracking against {key}",
+                       f"Per variant, the mean over seeds (min-max bars) of leader_id_accuracy and, where the "
+                       f"tracker uses the AoA sensor, aoa_in_gate_rate, against {key}, the parameter the cases "
+                       f"differ by.")]
+
     def snr_axis(self):
         """(params key, {case: snr}) when cases differ by a numeric param ending in snr_db, else None."""
         keys = {}

@@ -497,6 +497,24 @@ class TrackingFigures(unittest.TestCase):
         self.assertTrue(statements[("selection", "leader_id_accuracy")].startswith(
             "good beats bad on selection: identity accuracy 1 vs 0.850"), statements)
 
+    def test_sweep_figure_needs_three_values_of_one_param(self):
+        sys.path.insert(0, os.path.join(SOURCE, "reports"))
+        from leash_report.figures import FigureMaker
+        from leash_report.results import Results
+        root = tempfile.mkdtemp(dir=self.tmp)
+        for values, figures in (([-25, -15, 0], 1), ([-25, 0], 0)):
+            cases = [{"case": f"diffuse_{v}db", "variant": "beacon_only", "params": {"scene.power_db": v},
+                      "seeds": 2, "seed_values": [1, 2],
+                      "metrics": {"leader_id_accuracy": stats([0.9 + v / 100, 0.95 + v / 100])}} for v in values]
+            with open(os.path.join(root, "summary.json"), "w") as handle:
+                json.dump({"schema_version": 1, "experiment": "sweep", "spec": {},
+                           "context": make_fixture.context("Release"), "cases": cases}, handle)
+            made = FigureMaker(Results.load(root), root).tracking_sweep()
+            self.assertEqual(len(made), figures, values)
+            if made:
+                self.assertEqual(made[0].title, "tracking against scene.power_db")
+                self.assertGreater(os.path.getsize(os.path.join(root, made[0].file)), 5000)
+
     def test_tracking_metrics_lead_the_table(self):
         lines = metric_tables_extract(self.doc).split("## case old_log")[0].splitlines()
         order = [line.split(" | ")[0].split()[0] for line in lines if " | " in line]
