@@ -20,6 +20,7 @@
 #include "leash/core/rng.h"
 #include "leash/experiments/components.h"
 #include "leash/experiments/kind.h"
+#include "leash/experiments/observers.h"
 #include "leash/experiments/scene_experiment.h"
 #include "leash/experiments/spec.h"
 #include "leash/navigation/local_planner.h"
@@ -94,6 +95,32 @@ TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
   EXPECT_LT(m.at("follow_distance_error_mean_m"), 1.0);
   EXPECT_GT(m.at("aoa_in_gate_rate"), 0.9);
   for (const char* log : {"trajectories.csv", "estimates.csv", "aoa_bearings.csv"}) EXPECT_TRUE(fs::exists(dir / log)) << log;
+}
+
+// The estimate in O mapped into W for the tracking metrics: the position through X_WO, the velocity and
+// the covariance rotated by its yaw, so the NEES is the same in either frame.
+TEST(TrackingObserver, TheEstimateInTheWorldFrame) {
+  tracking::LeaderEstimate e;
+  e.state = tracking::TrackState::kLocked;
+  e.has_position = true;
+  e.p_OL = {1.0, 0.0};
+  e.v_OL = {0.5, 0.0};
+  e.P = Eigen::Vector4d(4.0, 1.0, 0.25, 0.01).asDiagonal();
+  const Pose2 X_WO{10.0, 20.0, M_PI / 2};  // O turned 90 deg: x_O = y_W
+  const metrics::TrackerUpdate u = trackerUpdateInW(e, X_WO);
+  EXPECT_TRUE(u.locked);
+  EXPECT_NEAR(u.p_W.x(), 10.0, 1e-12);
+  EXPECT_NEAR(u.p_W.y(), 21.0, 1e-12);
+  EXPECT_NEAR(u.v_W.x(), 0.0, 1e-12);
+  EXPECT_NEAR(u.v_W.y(), 0.5, 1e-12);
+  EXPECT_NEAR(u.P_W(0, 0), 1.0, 1e-12);  // the variances swap axes
+  EXPECT_NEAR(u.P_W(1, 1), 4.0, 1e-12);
+  EXPECT_NEAR(u.P_W(2, 2), 0.01, 1e-12);
+  EXPECT_NEAR(u.P_W(3, 3), 0.25, 1e-12);
+  e.state = tracking::TrackState::kLost;
+  e.has_position = false;
+  EXPECT_FALSE(trackerUpdateInW(e, X_WO).locked);
+  EXPECT_TRUE(trackerUpdateInW(e, X_WO).P_W.isZero());
 }
 
 // The columns of a CSV log as text, header first (to compare two runs' logs exactly).
