@@ -14,5 +14,6 @@ leash_add_library(metrics
     src/runtime_metrics.cc
     src/scene_metrics.cc
     src/seed_stats.cc
+    src/tracking_metrics.cc
   PUBLIC_DEPS leash::core
   PRIVATE_DEPS $<BUILD_INTERFACE:${LEASH_METRICS_BOOST}>)

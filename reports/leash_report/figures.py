@@ -17,8 +17,11 @@ from matplotlib.patches import Circle, Patch, Polygon  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .metrics import metric_info  # noqa: E402
-from .results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV, TRAJECTORIES_CSV, WORLD_JSON  # noqa: E402
+from .results import AOA_BIAS_CSV, AOA_ESTIMATES_CSV, ESTIMATES_CSV, TRAJECTORIES_CSV, WORLD_JSON  # noqa: E402
 
+# Whom a tracker update's estimate is on (estimates.csv: on_id against leader_id), in code order 0-3.
+IDENTITY_CODES = (("on the leader", "#2ca02c"), ("on someone else", "#d62728"), ("on nobody", "#ff7f0e"),
+                  ("no position", "#c7c7c7"))
 OUTLIER_DEG = 20.0  # |error| above this counts as an outlier (matches aoa_outlier_rate)
 DPI = 110
 _PALETTE = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
@@ -361,7 +364,171 @@ class FigureMaker:
                                   "touched an obstacle or a person (x).", case))
         return figures
 
+    # -- per-case tracking figures ----------------------------------------------------------
+
+    def _tracker_updates(self, case, variant):
+        """Per seed, the tracker updates of estimates.csv as (seed, t_s, code, error_m): code 0 = on the
+        leader, 1 = on someone else, 2 = on nobody, 3 = no position (IDENTITY_CODES); only logs with the
+        identity columns (tracker_ran, leader_id, on_id, error_m) count."""
+        out = []
+        for seed, t in self.results.load_csv(case, variant, ESTIMATES_CSV):
+            cols = [t.get(c) for c in ("t_s", "tracker_ran", "has_position", "leader_id", "on_id", "error_m")]
+            if any(c is None for c in cols):
+                continue
+            ts, ran, has, leader, on, err = cols
+            keep = (ran == 1) & np.isfinite(leader)
+            if not keep.any():
+                continue
+            ts, has, leader, on, err = ts[keep], has[keep], leader[keep], on[keep], err[keep]
+            code = np.full(ts.size, 2, dtype=int)
+            code[has != 1] = 3
+            code[(has == 1) & np.isfinite(on) & (on == leader)] = 0
+            code[(has == 1) & np.isfinite(on) & (on != leader)] = 1
+            out.append((seed, ts, code, err))
+        return out
+
+    def identity_timelines(self):
+        """Per case, which person each variant's estimate is on over time: one band per seed, one block
+        of bands per variant, coloured by IDENTITY_CODES."""
+        figures = []
+        for case in self.results.case_names:
+            data = [(v, self._tracker_updates(case, v)) for v in self.results.variants_of(case)]
+            data = [(v, runs) for v, runs in data if runs]
+            if not data:
+                continue
+            rows = sum(len(runs) for _, runs in data) + 1.5 * (len(data) - 1)
+            fig, ax = plt.subplots(figsize=(11.0, min(14.0, 1.4 + 0.16 * rows)))
+            y, ticks, labels, t_max = 0.0, [], [], 0.0
+            for variant, runs in data:
+                top = y
+                for seed, ts, code, _ in runs:
+                    period = float(np.median(np.diff(ts))) if ts.size > 1 else 0.1
+                    for value, (_, colour) in enumerate(IDENTITY_CODES):
+                        spans = [(t0, period) for t0 in ts[code == value]]
+                        if spans:
+                            ax.broken_barh(spans, (y, 0.85), facecolors=colour, linewidth=0)
+                    t_max = max(t_max, float(ts[-1]) + period)
+                    y += 1.0
+                ticks.append((top + y - 1.0) / 2 + 0.4)
+                labels.append(f"{variant}\n({len(runs)} seeds)")
+                ax.axhline(y + 0.25, color="black", linewidth=0.6)
+                y += 1.5
+            ax.set_yticks(ticks)
+            ax.set_yticklabels(labels)
+            ax.set_ylim(y - 1.5, -0.3)
+            ax.set_xlim(0, t_max)
+            ax.set_xlabel("time [s]")
+            ax.grid(False)
+            ax.legend(handles=[Patch(facecolor=c, label=label) for label, c in IDENTITY_CODES], loc="upper left",
+                      bbox_to_anchor=(1.01, 1.0), framealpha=0.9)
+            ax.set_title(f"{case}: whom the estimate is on, per tracker update")
+            name = self._save(fig, f"identity_{slug(case)}.png")
+            figures.append(Figure(name, f"{case}: identity timeline",
+                                  "Every tracker update (estimates.csv, tracker_ran = 1) of every seed, one band per "
+                                  "seed in seed order, grouped by variant: on the leader (the person nearest to the "
+                                  "estimate, within the identity radius, is the true leader), on someone else, on "
+                                  "nobody (no person within the radius), or no position at all. leader_id_accuracy "
+                                  "is the leader's share from the first lock on; a wrong lock is a red stretch of at "
+                                  "least 0.5 s.", case))
+        return figures
+
+    def position_errors(self):
+        """Per case, |estimate - true leader| over time: median over seeds per variant with the
+        interquartile band."""
+        figures = []
+        for case in self.results.case_names:
+            data = [(v, self._tracker_updates(case, v)) for v in self.results.variants_of(case)]
+            data = [(v, runs) for v, runs in data if any(np.isfinite(err).any() for *_, err in runs)]
+            if not data:
+                continue
+            fig, ax = plt.subplots(figsize=(10.0, 4.2))
+            top = 0.0
+            for variant, runs in data:
+                period = min(float(np.median(np.diff(ts))) for _, ts, _, _ in runs if ts.size > 1) \
+                    if any(ts.size > 1 for _, ts, _, _ in runs) else 0.1
+                n = max(int(round(ts[-1] / period)) for _, ts, _, _ in runs) + 1
+                grid = np.full((len(runs), n), np.nan)
+                for i, (_, ts, _, err) in enumerate(runs):
+                    grid[i, np.clip(np.round(ts / period).astype(int), 0, n - 1)] = err
+                present = np.isfinite(grid).any(axis=0)
+                times = np.arange(n)[present] * period
+                with np.errstate(all="ignore"):
+                    q25, q50, q75 = (np.nanpercentile(grid[:, present], q, axis=0) for q in (25, 50, 75))
+                colour = self.colours[variant]
+                ax.fill_between(times, q25, q75, color=colour, alpha=0.2, linewidth=0)
+                ax.plot(times, q50, color=colour, lw=1.5, label=f"{variant} (median of {len(runs)} seeds)")
+                top = max(top, float(np.nanmax(q75)))
+            ax.axhline(1.0, color="#333333", ls=":", lw=1.0, label="identity radius (1 m)")
+            ax.set_ylim(0, max(1.5, min(top * 1.1, 10.0)))
+            ax.set_xlabel("time [s]")
+            ax.set_ylabel("|estimate - true leader| [m]")
+            ax.set_title(f"{case}: leader position error over time")
+            ax.legend(loc="upper left", framealpha=0.9)
+            name = self._save(fig, f"position_error_{slug(case)}.png")
+            figures.append(Figure(name, f"{case}: position error over time",
+                                  "Horizontal distance between the tracker's estimate and the true leader at every "
+                                  "tracker update (estimates.csv error_m, world frame): per variant the median over "
+                                  "seeds (line) and the 25-75 % band; updates without a position are left out (the "
+                                  "identity timeline shows them). leader_pos_rmse_m is the per-run RMS of the same "
+                                  "distances from the first lock on.", case))
+        return figures
+
     # -- experiment-wide figures ------------------------------------------------------------
+
+    def tracking_axis(self):
+        """(params key, {case: value}) when the cases reporting leader_id_accuracy take at least three
+        values of one numeric param (the one with the most cases if several), else None."""
+        keys = {}
+        for c in self.results.cases:
+            if c.stat("leader_id_accuracy") is None:
+                continue
+            for key, value in c.params.items():
+                if isinstance(value, (int, float)) and not isinstance(value, bool):
+                    keys.setdefault(key, {}).setdefault(c.case, float(value))
+        best = None
+        for key, by_case in keys.items():
+            if len(set(by_case.values())) >= 3 and (best is None or len(by_case) > len(best[1])):
+                best = (key, by_case)
+        return best
+
+    def tracking_sweep(self):
+        """leader_id_accuracy and aoa_in_gate_rate against the param the cases sweep (tracking_axis):
+        mean over seeds per variant with min-max bars."""
+        axis = self.tracking_axis()
+        if axis is None:
+            return []
+        key, by_case = axis
+        r = self.results
+        panels = [("leader_id_accuracy", "leader_id_accuracy [fraction]"),
+                  ("aoa_in_gate_rate", "aoa_in_gate_rate [fraction]")]
+        panels = [(m, label) for m, label in panels if any(r.entry(c, v) and r.entry(c, v).stat(m) is not None
+                                                           for c in by_case for v in r.variants_of(c))]
+        fig, axes = plt.subplots(1, len(panels), figsize=(5.6 * len(panels), 4.2), squeeze=False)
+        for ax, (metric, label) in zip(axes[0], panels):
+            for variant in r.variant_names:
+                points = []
+                for case, x in by_case.items():
+                    e = r.entry(case, variant)
+                    if e is None or e.stat(metric) is None:
+                        continue
+                    points.append((x, e.stat(metric), e.stat(metric, "min"), e.stat(metric, "max")))
+                if not points:
+                    continue
+                points.sort()
+                xs, ms, lo, hi = (np.array(col, dtype=float) for col in zip(*points))
+                ax.errorbar(xs, ms, yerr=[ms - np.where(np.isfinite(lo), lo, ms), np.where(np.isfinite(hi), hi, ms) - ms],
+                            color=self.colours[variant], marker="o", capsize=3, label=variant)
+            ax.set_xlabel(key)
+            ax.set_ylabel(label)
+            ax.set_ylim(0, 1.05)
+            ax.legend(loc="lower left", framealpha=0.9)
+        fig.suptitle(f"tracking against {key}")
+        fig.tight_layout()
+        name = self._save(fig, "tracking_sweep.png")
+        return [Figure(name, f"tracking against {key}",
+                       f"Per variant, the mean over seeds (min-max bars) of leader_id_accuracy and, where the "
+                       f"tracker uses the AoA sensor, aoa_in_gate_rate, against {key}, the parameter the cases "
+                       f"differ by.")]
 
     def snr_axis(self):
         """(params key, {case: snr}) when cases differ by a numeric param ending in snr_db, else None."""

@@ -130,4 +130,60 @@ VelocityCommand OraclePathPlanner::plan(const navigation::PlannerInput& input) {
   return drive_.command(X_WR_, input.t_ns);
 }
 
+OracleFollowerPlanner::OracleFollowerPlanner(const OracleFollowerParams& params, const BaseLimits& limits)
+    : p_(params), limits_(limits), set_point_(params.set_point) {
+  p_.validate();
+}
+
+void OracleFollowerPlanner::setTruth(const GroundTruth& truth) {
+  X_WR_ = truth.X_WR;
+  have_leader_ = false;
+  for (const PersonTruth& person : truth.people) {
+    if (!person.is_leader) continue;
+    p_WL_ = person.p_W;
+    v_WL_ = person.v_W;
+    have_leader_ = true;
+    if (trail_.empty() || (trail_.back() - p_WL_).norm() >= 0.05) trail_.push_back(p_WL_);
+  }
+}
+
+Eigen::Vector2d OracleFollowerPlanner::trailVelocity(const Eigen::Vector2d& p_WR) {
+  constexpr double kReachedM = 0.5;
+  while (trail_.size() > 1 && (trail_.front() - p_WR).norm() < kReachedM) trail_.pop_front();
+  if (trail_.empty()) return Eigen::Vector2d::Zero();
+  double ahead_m = (p_WL_ - trail_.back()).norm();  // along the path from the front point to the leader
+  for (std::size_t i = 0; i + 1 < trail_.size(); ++i) ahead_m += (trail_[i + 1] - trail_[i]).norm();
+  if (ahead_m < p_.trail_distance_m) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d to_front = trail_.front() - p_WR;
+  const double excess_m = to_front.norm() + ahead_m - p_.trail_distance_m;
+  if (to_front.norm() < 1e-9) return Eigen::Vector2d::Zero();
+  return to_front.normalized() * (p_.position_gain_per_s * excess_m);
+}
+
+VelocityCommand OracleFollowerPlanner::plan(const navigation::PlannerInput& input) {
+  if (!have_leader_ || nsToSeconds(input.t_ns) < p_.start_s) return {};
+  const Eigen::Vector2d p_WR(X_WR_.x, X_WR_.y);
+  Eigen::Vector2d v_W = Eigen::Vector2d::Zero();
+  if (p_.mode == OracleFollowerParams::Mode::kSetPoint) {
+    tracking::LeaderEstimate leader;
+    leader.t_ns = input.t_ns;
+    leader.state = tracking::TrackState::kLocked;
+    leader.has_position = true;
+    leader.p_OL = p_WL_;
+    leader.v_OL = v_WL_;
+    v_W = p_.position_gain_per_s * (set_point_.goal(leader, X_WR_).p_OG - p_WR);
+  } else {
+    v_W = trailVelocity(p_WR);
+  }
+  if (v_W.norm() > p_.max_speed_mps) v_W *= p_.max_speed_mps / v_W.norm();
+  const double c = std::cos(X_WR_.yaw), sn = std::sin(X_WR_.yaw);
+  VelocityCommand cmd;
+  cmd.vx_mps = c * v_W.x() + sn * v_W.y();
+  cmd.vy_mps = -sn * v_W.x() + c * v_W.y();
+  const Eigen::Vector2d to_leader = p_WL_ - p_WR;
+  if (to_leader.norm() > 1e-9)
+    cmd.yaw_rate_radps = p_.yaw_gain_per_s * wrapToPi(std::atan2(to_leader.y(), to_leader.x()) - X_WR_.yaw);
+  return navigation::clampToLimits(cmd, limits_);
+}
+
 }  // namespace leash::pipeline

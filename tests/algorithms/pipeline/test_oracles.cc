@@ -1,4 +1,5 @@
-// The oracle components: the scripted path drive (oracle_path) and the true leader (oracle_leader).
+// The oracle components: the scripted path drive (oracle_path), the true leader (oracle_leader) and the
+// follower of the true leader's set point (oracle_follower).
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -123,6 +124,80 @@ TEST(OraclePath, CommandsFromTheTruthItGets) {
   EXPECT_NEAR(planner.plan(in).vx_mps, 0.6, 1e-12);  // cruise speed towards +x
   OraclePathParams empty;
   EXPECT_THROW(OraclePathPlanner{empty}, ParamError);
+}
+
+// The set point 1.5 m behind the true leader, approached at gain x distance up to max_speed_mps, in the
+// body frame, the body turned towards the leader; the base's limits clamp the command.
+TEST(OracleFollower, DrivesToTheTrueLeadersSetPoint) {
+  BaseLimits limits;
+  limits.max_vx_mps = 2.0;
+  limits.max_vy_mps = 1.0;
+  limits.max_yaw_rate_radps = 1.5;
+  OracleFollowerParams p;
+  p.start_s = 1.0;
+  OracleFollowerPlanner planner(p, limits);
+  const tracking::LeaderEstimate estimate;  // what the tracker says does not matter
+  const navigation::FollowGoal goal;
+  const SensorFrame none;
+  const auto at = [&](TimeNs t) { return navigation::PlannerInput{t, Pose2{}, VelocityCommand{}, goal, estimate, none}; };
+  const TimeNs t = 2'000'000'000;
+  EXPECT_EQ(planner.plan(at(t)).vx_mps, 0.0);  // no truth yet
+  // The leader 3 m ahead walking +x at 1 m/s: the set point (1.5, 0) is 1.5 m ahead, 2.25 m/s capped at 1.
+  planner.setTruth(leaderAt(0, 3.0, 0.0, 1.0, Pose2{}));
+  EXPECT_EQ(planner.plan(at(500'000'000)).vx_mps, 0.0);  // before start_s
+  VelocityCommand c = planner.plan(at(t));
+  EXPECT_NEAR(c.vx_mps, 1.0, 1e-12);
+  EXPECT_NEAR(c.vy_mps, 0.0, 1e-12);
+  EXPECT_NEAR(c.yaw_rate_radps, 0.0, 1e-12);
+  // 0.5 m behind the set point: 0.75 m/s.
+  planner.setTruth(leaderAt(0, 3.0, 0.0, 1.0, Pose2{1.0, 0.0, 0.0}));
+  EXPECT_NEAR(planner.plan(at(t)).vx_mps, 0.75, 1e-12);
+  // Facing +y: the motion towards +x_W is to the body's right, and the turn towards the leader (-90 deg,
+  // 2 x -pi/2 rad/s) is clamped to the yaw-rate limit.
+  planner.setTruth(leaderAt(0, 3.0, 0.0, 1.0, Pose2{0.0, 0.0, kPi / 2}));
+  c = planner.plan(at(t));
+  EXPECT_NEAR(c.vx_mps, 0.0, 1e-12);
+  EXPECT_NEAR(c.vy_mps, -1.0, 1e-12);
+  EXPECT_NEAR(c.yaw_rate_radps, -1.5, 1e-12);
+  planner.setTruth(GroundTruth{});  // no leader: stand
+  EXPECT_EQ(planner.plan(at(t)).vx_mps, 0.0);
+  p.max_speed_mps = 0;
+  EXPECT_THROW(OracleFollowerPlanner(p, limits), ParamError);
+}
+
+// Mode trail: along the leader's own path, 1.5 m behind it along that path; standing until it walked that far.
+TEST(OracleFollower, TrailModeWalksTheLeadersPath) {
+  BaseLimits limits;
+  limits.max_vx_mps = limits.max_vy_mps = 3.0;
+  limits.max_yaw_rate_radps = 10.0;
+  OracleFollowerParams p;
+  p.mode = OracleFollowerParams::Mode::kTrail;
+  p.max_speed_mps = 5.0;  // no cap: the command shows the law
+  p.yaw_gain_per_s = 0.0;
+  OracleFollowerPlanner planner(p, limits);
+  const tracking::LeaderEstimate estimate;
+  const navigation::FollowGoal goal;
+  const SensorFrame none;
+  const navigation::PlannerInput in{0, Pose2{}, VelocityCommand{}, goal, estimate, none};
+  // The leader walks from (3, 0) to (4, 0): 1 m of path, not enough.
+  Pose2 robot{2.0, -1.0, 0.0};
+  for (int i = 0; i <= 10; ++i) planner.setTruth(leaderAt(0, 3.0 + 0.1 * i, 0.0, 0.5, robot));
+  EXPECT_EQ(planner.plan(in).vx_mps, 0.0);
+  EXPECT_EQ(planner.plan(in).vy_mps, 0.0);
+  // It turns left up to (4, 1): 2 m of path. The base heads for the path's start (3, 0), not across the
+  // corner, at 1.5 / s x (sqrt(2) to (3, 0) + 2 m along the path - 1.5 m).
+  for (int i = 1; i <= 10; ++i) planner.setTruth(leaderAt(0, 4.0, 0.1 * i, 0.5, robot));
+  VelocityCommand c = planner.plan(in);
+  const double speed = 1.5 * (std::sqrt(2.0) + 2.0 - 1.5);
+  EXPECT_NEAR(c.vx_mps, speed / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(c.vy_mps, speed / std::sqrt(2.0), 1e-9);
+  // On the path at (3.2, 0.1): the points within 0.5 m are reached; the next, (3.7, 0), is 1.3 m from
+  // the leader along the path, closer than 1.5 m: stand.
+  robot = {3.2, 0.1, 0.0};
+  planner.setTruth(leaderAt(0, 4.0, 1.0, 0.0, robot));
+  c = planner.plan(in);
+  EXPECT_EQ(c.vx_mps, 0.0);
+  EXPECT_EQ(c.vy_mps, 0.0);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "leash/core/params.h"
 #include "leash/core/rng.h"
 #include "leash/navigation/local_planner.h"
+#include "leash/navigation/set_point.h"
 #include "leash/tracking/leader_tracker.h"
 
 namespace leash::pipeline {
@@ -141,6 +142,75 @@ class OraclePathPlanner final : public navigation::LocalPlanner, public TruthInp
   PathDrive drive_;
   bool have_truth_ = false;
   Pose2 X_WR_;
+};
+
+/// `planner: {type: oracle_follower, oracle_follower: {...}}`: the robot kept behind the TRUE leader (its
+/// set point, or its own path), so that every tracker of a tracking experiment sees the same robot motion
+/// whatever it estimates.
+struct OracleFollowerParams {
+  enum class Mode { kSetPoint, kTrail };
+  Mode mode = Mode::kSetPoint;                 ///< what the robot drives to
+  navigation::FollowSetPointParams set_point;  ///< the set-point around the true leader (mode set_point)
+  double trail_distance_m = 1.5;     ///< mode trail: how far behind the leader along its own path [m]
+  double position_gain_per_s = 1.5;  ///< commanded speed per metre from the set point [1/s]
+  double max_speed_mps = 1.0;        ///< planar speed limit of the command [m/s]
+  double yaw_gain_per_s = 2.0;       ///< yaw rate per radian between the body's heading and the leader [1/s]
+  double start_s = 0.0;              ///< the robot stands still until this time [s]
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode, {{Mode::kSetPoint, "set_point"}, {Mode::kTrail, "trail"}},
+             "set_point: the true leader's set point (`set_point`); trail: along the leader's own true path, "
+             "trail_distance_m behind it (measured along the path), so the robot passes people and obstacles where "
+             "the leader did (it stands until the leader has walked that far)");
+    v.field("set_point", set_point,
+            "mode set_point: the set point around the true leader (the paper's rule, navigation/set_point.h); keep "
+            "it equal to pipeline.follow so the following metrics score the same set point");
+    v.field("trail_distance_m", trail_distance_m,
+            "mode trail: distance behind the leader measured along the leader's true path [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("position_gain_per_s", position_gain_per_s,
+            "planar speed command per metre the base is behind its target (the set point, or trail_distance_m behind "
+            "the leader along its path) [1/s]", params::inHalfOpenRange(0, 20));
+    v.field("max_speed_mps", max_speed_mps, "the planar speed of the command is at most this [m/s] (and the base's limits)",
+            params::inHalfOpenRange(0, 5));
+    v.field("yaw_gain_per_s", yaw_gain_per_s,
+            "yaw-rate command per radian between the body's heading and the direction to the true leader [1/s]",
+            params::inRange(0, 50));
+    v.field("start_s", start_s, "the robot stands still until this simulated time [s]", params::inRange(0, 1e5));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
+/// Drives behind the TRUE leader (ground truth, through TruthInput), ignoring the goal, the estimate and
+/// the messages, with a holonomic law in W capped at max_speed_mps, the body turned to face the leader,
+/// clamped to the base's limits. Mode set_point: v_W = gain (p_G - p_R) with p_G navigation::FollowSetPoint
+/// on the true leader position and velocity and the true base pose (W in the role of O). Mode trail: the
+/// leader's true path is kept as points 5 cm apart; points within 0.5 m of the base are dropped as
+/// reached; the base heads for the first point left, at gain x (its distance along that point and the
+/// path to the leader - trail_distance_m), and stands while that first point is less than
+/// trail_distance_m from the leader along the path. So it walks where the leader walked, around whatever
+/// the leader went around, and waits until the leader has walked trail_distance_m.
+/// Zero before start_s, before any truth and while the truth has no leader.
+class OracleFollowerPlanner final : public navigation::LocalPlanner, public TruthInput {
+ public:
+  /// Throws ParamError for invalid params.
+  OracleFollowerPlanner(const OracleFollowerParams& params, const BaseLimits& limits);
+  void setTruth(const GroundTruth& truth) override;
+  VelocityCommand plan(const navigation::PlannerInput& input) override;
+
+ private:
+  OracleFollowerParams p_;
+  BaseLimits limits_;
+  navigation::FollowSetPoint set_point_;
+  /// Mode trail: the velocity in W along the leader's path for the base at p_WR (see the class comment).
+  /// Drops the path points the base has reached.
+  Eigen::Vector2d trailVelocity(const Eigen::Vector2d& p_WR);
+
+  bool have_leader_ = false;
+  Pose2 X_WR_;
+  Eigen::Vector2d p_WL_ = Eigen::Vector2d::Zero(), v_WL_ = Eigen::Vector2d::Zero();
+  std::deque<Eigen::Vector2d> trail_;  // the leader's past positions in W, oldest first
 };
 
 }  // namespace leash::pipeline
