@@ -8,6 +8,8 @@ LocalPlanner::~LocalPlanner() = default;
 
 int LocalPlanner::obstacleCellsUsed() const { return -1; }
 
+bool LocalPlanner::lastTrace(PlannerTrace&, bool) const { return false; }
+
 VelocityCommand clampToLimits(const VelocityCommand& c, const BaseLimits& limits) {
   VelocityCommand out;
   out.vx_mps = std::clamp(c.vx_mps, -limits.max_vx_mps, limits.max_vx_mps);

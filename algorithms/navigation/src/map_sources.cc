@@ -81,7 +81,9 @@ void DepthPerception::lift(const DetectionFrame& detections, ReadyImage& image, 
   }
   for (std::size_t i = 0; i < image.boxes.size(); ++i) {
     recent_.emplace_back(image.frame.image.t_ns, image.boxes[i]);
-    if (static_cast<int>(i) != leader) new_people_.push_back(toPersonBox(image.boxes[i], image.frame.image.t_ns));
+    PersonBox box = toPersonBox(image.boxes[i], image.frame.image.t_ns);
+    box.leader = static_cast<int>(i) == leader;
+    new_people_.push_back(box);
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "leash/navigation/footprint_contact.h"
@@ -35,11 +36,18 @@ Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
 
 /// Adds the pull-back of one obstacle policy at the footprint's distance from the box, acting on the
 /// base position or on the footprint's nearest point (ObstaclePullback).
+/// `within_m` > 0: the policy acts only at a clearance below within_m, its metric scaled by a ramp from 0
+/// there to 1 at within_m / 2 (the leader's box); 0: always.
 void addObstacle(RmpSum<3>& sum, const ObstacleTuning& tuning, const FootprintInfo& footprint, ObstaclePullback pullback,
                  const Eigen::Vector3d& q, const Eigen::Vector3d& qdot, const Eigen::Vector3d& center,
-                 const Eigen::Vector3d& half_extents) {
+                 const Eigen::Vector3d& half_extents, double within_m = 0.0) {
   const FootprintContact contact = footprintContact(footprint, Pose2{q.x(), q.y(), q.z()}, center, half_extents);
   if (contact.distance_m > tuning.r) return;  // no metric: no say
+  double scale = 1.0;
+  if (within_m > 0.0) {
+    if (contact.distance_m >= within_m) return;
+    scale = std::min(1.0, 2.0 * (within_m - contact.distance_m) / within_m);
+  }
   Eigen::Vector3d n;
   Eigen::Vector2d b = Eigen::Vector2d::Zero();  // the acting point's offset from the base centre, in O
   if (contact.overlap) {
@@ -53,7 +61,8 @@ void addObstacle(RmpSum<3>& sum, const ObstacleTuning& tuning, const FootprintIn
   }
   const double w = qdot.z();
   const Eigen::Vector3d xdot(qdot.x() - w * b.y(), qdot.y() + w * b.x(), 0.0);
-  const Rmp<3> rmp = obstaclePolicy(tuning, contact.distance_m, n, xdot);
+  Rmp<3> rmp = obstaclePolicy(tuning, contact.distance_m, n, xdot);
+  rmp.A *= scale;
   Eigen::Matrix3d J;
   J << 1, 0, -b.y(), 0, 1, b.x(), 0, 0, 0;
   sum.addPulledBack<3>(rmp, J, Eigen::Vector3d(-w * w * b.x(), -w * w * b.y(), 0.0));
@@ -98,8 +107,11 @@ Eigen::Vector3d RmpPlanner::acceleration(const Eigen::Vector3d& q, const Eigen::
   yaw_sum.addPulledBack<1>(yawPolicy(p_.yaw, q.z(), qdot.z(), qdot.head<2>().norm(), target), J_yaw);
   for (const ActiveCell& c : active_)
     addObstacle(static_sum, c.tuning, footprint_, p_.obstacle_pullback, q, qdot, c.center, c.half_extents);
-  for (const PersonBox& b : people_buffer_)
-    addObstacle(people_sum, people_tuning_, footprint_, p_.obstacle_pullback, q, qdot, b.center, b.half_extents);
+  for (const PersonBox& b : people_buffer_) {
+    if (b.leader && p_.people.leader_within_m <= 0.0) continue;
+    addObstacle(people_sum, people_tuning_, footprint_, p_.obstacle_pullback, q, qdot, b.center, b.half_extents,
+                b.leader ? p_.people.leader_within_m : 0.0);
+  }
   RmpSum<3> total = goal_sum;
   total += yaw_sum;
   total += static_sum;
@@ -113,6 +125,60 @@ Eigen::Vector3d RmpPlanner::acceleration(const Eigen::Vector3d& q, const Eigen::
     cycle_.a_total = a;
   }
   return a;
+}
+
+namespace {
+
+/// A cell's grid key: its level (log2 of its edge over the finest, 0-7) in bits 61-63, its integer
+/// position along x, y, z in 20 bits each (cells 2^19 edges apart alias; the query spans metres).
+std::uint64_t cellKey(int level, const Eigen::Vector3d& p, double size_m) {
+  const auto index = [size_m](double v) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / size_m)) + (1 << 19)) & 0xFFFFF;
+  };
+  return (static_cast<std::uint64_t>(level) << 61) | (index(p.x()) << 41) | (index(p.y()) << 21) | (index(p.z()) << 1);
+}
+
+int levelOf(double size_m, double finest_m) {
+  return std::clamp(static_cast<int>(std::lround(std::log2(size_m / finest_m))), 0, 7);
+}
+
+}  // namespace
+
+void RmpPlanner::indexCells() {
+  occupied_.clear();
+  levels_present_ = 0;
+  const double finest = p_.static_obstacles.finest_cell_m;
+  for (const Obstacle& c : cells_) {
+    const int level = levelOf(c.size_m, finest);
+    levels_present_ |= 1u << level;
+    occupied_.insert(cellKey(level, c.center, std::ldexp(finest, level)));
+  }
+}
+
+bool RmpPlanner::hiddenFrom(const Obstacle& c, const Eigen::Vector2d& p_OR) const {
+  const Eigen::Vector2d to_base = p_OR - c.center.head<2>();
+  Eigen::Vector3d neighbour = c.center;
+  if (std::abs(to_base.x()) >= std::abs(to_base.y())) neighbour.x() += std::copysign(c.size_m, to_base.x());
+  else neighbour.y() += std::copysign(c.size_m, to_base.y());
+  const double finest = p_.static_obstacles.finest_cell_m;
+  for (int level = 0; level < 8; ++level)
+    if ((levels_present_ & (1u << level)) && occupied_.count(cellKey(level, neighbour, std::ldexp(finest, level))))
+      return true;
+  return false;
+}
+
+bool RmpPlanner::lastTrace(PlannerTrace& out, bool with_cells) const {
+  out.planned = cycle_.planned;
+  out.p_OG = cycle_.p_OG;
+  if (with_cells) out.cells = cells_;
+  else out.cells.clear();
+  out.cells_active = cycle_.static_cells_active;
+  out.people_boxes = cycle_.people_boxes;
+  out.a_goal = cycle_.a_goal.head<2>();
+  out.a_static = cycle_.a_static.head<2>();
+  out.a_people = cycle_.a_people.head<2>();
+  out.a_total = cycle_.a_total.head<2>();
+  return true;
 }
 
 VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
@@ -148,14 +214,20 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
     return {};
   }
   cycle_.planned = true;
+  cycle_.p_OG = in.goal.p_OG;
 
-  // Cells no footprint point can bring within their activation radius during this cycle stay out.
+  // Cells no footprint point can bring within their activation radius during this cycle stay out, and
+  // so do cells above the base and (surface_only) cells behind another cell as seen from the base.
   const double footprint_radius = 0.5 * std::hypot(footprint_.length_m, footprint_.width_m);
   const double reach = (std::hypot(limits_.max_vx_mps, limits_.max_vy_mps) +
                         footprint_radius * limits_.max_yaw_rate_radps) * p_.control_period_s;
   const Eigen::Vector2d p_OR(in.X_OR.x, in.X_OR.y);
   active_.clear();
+  const double overhead_m = footprint_.height_m + p_.static_obstacles.overhead_margin_m;
+  if (p_.static_obstacles.surface_only) indexCells();
   for (const Obstacle& c : cells_) {
+    if (c.center.z() - 0.5 * c.size_m > overhead_m) continue;  // the base passes under it
+    if (p_.static_obstacles.surface_only && hiddenFrom(c, p_OR)) continue;
     const ObstacleTuning t = p_.static_obstacles.tuningFor(c.size_m);
     const double lower_bound = (c.center.head<2>() - p_OR).norm() - footprint_radius - std::sqrt(0.5) * c.size_m;
     if (lower_bound <= t.r + reach) active_.push_back({c.center, Eigen::Vector3d::Constant(0.5 * c.size_m), t});

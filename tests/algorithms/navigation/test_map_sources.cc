@@ -152,7 +152,7 @@ TEST(MapSources, AnImageWithoutDetectionsIsMappedAfterTheWaitPersonIncluded) {
   EXPECT_GT(occupiedOnThePerson(map.map(), w.person), 0);  // nothing said it was a person
 }
 
-TEST(MapSources, TheLeadersOwnBoxIsNotAvoidedButStaysOutOfTheMap) {
+TEST(MapSources, TheLeadersOwnBoxIsMarkedAndStaysOutOfTheMap) {
   const World w;
   auto perception = std::make_shared<DepthPerception>(w.suite, DepthPerceptionParams{});
   DepthPeopleSource people(perception);
@@ -164,19 +164,28 @@ TEST(MapSources, TheLeadersOwnBoxIsNotAvoidedButStaysOutOfTheMap) {
   cycle.messages.detections.push_back({0, 0, {w.detection}});
   cycle.run(50 * kMs, people, map);
   ASSERT_EQ(perception->ready().size(), 1u);
-  EXPECT_TRUE(cycle.boxes.empty());
+  ASSERT_EQ(cycle.boxes.size(), 1u);
+  EXPECT_TRUE(cycle.boxes[0].leader);
   EXPECT_EQ(perception->recentBoxes().size(), 1u);
   EXPECT_EQ(occupiedOnThePerson(map.map(), w.person), 0);
 
-  // A leader estimate beyond the radius: this person is someone else.
-  auto perception2 = std::make_shared<DepthPerception>(w.suite, DepthPerceptionParams{});
-  DepthPeopleSource people2(perception2);
-  MapObstacleSource map2(perception2, mapping::MapParams{}, MapQuery::kMultiResolution);
-  cycle.leader.p_OL = {2.4, 1.5};
-  cycle.messages.depth.push_back({0, w.image});
-  cycle.messages.detections.push_back({0, 0, {w.detection}});
-  cycle.run(50 * kMs, people2, map2);
-  EXPECT_EQ(cycle.boxes.size(), 1u);
+  // A leader estimate beyond the radius, or no radius: this person is someone else, and still kept out of
+  // the map.
+  for (const double radius : {1.0, 0.0}) {
+    SCOPED_TRACE(radius);
+    DepthPerceptionParams params;
+    params.leader_radius_m = radius;
+    auto perception2 = std::make_shared<DepthPerception>(w.suite, params);
+    DepthPeopleSource people2(perception2);
+    MapObstacleSource map2(perception2, mapping::MapParams{}, MapQuery::kMultiResolution);
+    cycle.leader.p_OL = radius > 0 ? Eigen::Vector2d(2.4, 1.5) : Eigen::Vector2d(2.9, 0.6);
+    cycle.messages.depth.push_back({0, w.image});
+    cycle.messages.detections.push_back({0, 0, {w.detection}});
+    cycle.run(50 * kMs, people2, map2);
+    ASSERT_EQ(cycle.boxes.size(), 1u);
+    EXPECT_FALSE(cycle.boxes[0].leader);
+    EXPECT_EQ(occupiedOnThePerson(map2.map(), w.person), 0);
+  }
 }
 
 TEST(MapSources, ImagesArePlacedAtTheOdometryPoseOfTheirCapture) {

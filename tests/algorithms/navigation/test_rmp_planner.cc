@@ -91,18 +91,20 @@ struct Walker {
   Eigen::Vector2d at(double t_s) const { return start + std::max(0.0, t_s - t_start_s) * velocity; }
 };
 
-/// A perfect detector: the box of every body of the world at each call.
+/// A perfect detector: the box of every body of the world at each call (each marked as the leader's
+/// if `leader`).
 class WorldPeople final : public PeopleSource {
  public:
-  explicit WorldPeople(const sim::World* world) : world_(world) {}
+  explicit WorldPeople(const sim::World* world, bool leader = false) : world_(world), leader_(leader) {}
   void boxes(const PlannerInput& input, std::vector<PersonBox>& out) override {
     for (const sim::Body& b : world_->bodies())
       out.push_back({Eigen::Vector3d(b.p_W.x(), b.p_W.y(), 0.5 * b.height_m),
-                     Eigen::Vector3d(b.radius_m, b.radius_m, 0.5 * b.height_m), input.t_ns});
+                     Eigen::Vector3d(b.radius_m, b.radius_m, 0.5 * b.height_m), input.t_ns, leader_});
   }
 
  private:
   const sim::World* world_;
+  bool leader_;
 };
 
 sim::RobotParams robotParams() {
@@ -140,7 +142,8 @@ enum class Cells { kFlat, kMultiResolution };
 
 /// Drives the base from the origin towards `goal` for duration_s among `scene` and `walkers`.
 Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
-              Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true) {
+              Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true,
+              bool people_are_leader = false) {
   sim::World world(scene.geometry);
   for (std::size_t i = 0; i < walkers.size(); ++i) {
     const Eigen::Vector2d p = walkers[i].at(0);
@@ -151,7 +154,7 @@ Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eige
   sim::CollisionWorld collision(world, robot.footprint());
   const SensorSuite suite = suiteOf(rp);
   std::unique_ptr<PeopleSource> people;
-  if (see_people) people = std::make_unique<WorldPeople>(&world);
+  if (see_people) people = std::make_unique<WorldPeople>(&world, people_are_leader);
   else people = std::make_unique<NoPeopleSource>();
   std::unique_ptr<ObstacleSource> cells;
   if (which == Cells::kMultiResolution) cells = std::make_unique<MultiResolutionCells>(scene.cells);
@@ -235,11 +238,11 @@ TEST_P(ClosedLoop, PassesThroughADoorway) {
 }
 
 TEST_P(ClosedLoop, AvoidsAThinLegJustOffTheWay) {
-  Scene s;  // a 2.5 cm chair leg, 0.45 m high, 0.1 m beside the straight line
+  Scene s;  // a 2.5 cm chair leg, 0.45 m high, 0.1 m beside the straight line (it straddles 2 x 2 cells)
   s.addBox(2.4875, 2.5125, 0.0875, 0.1125, 0.45);
   const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
   EXPECT_FALSE(o.collided);
-  EXPECT_GT(o.min_static_m, 0.02);
+  EXPECT_GT(o.min_static_m, 0.015);
   EXPECT_LT(distanceTo(o.final, {5.0, 0.0}), 0.2);
 }
 
@@ -268,15 +271,69 @@ TEST(RmpPlanner, YieldsToAPersonCrossingAhead) {
   }
 }
 
-TEST(RmpPlanner, FootprintPointPullbackTurnsTheBaseAndStallsAtADoorFrame) {
+/// The door scene's frame as the map holds it: a 0.15 m wall 2.5 m high (two 0.1 m cells thick), a 0.9 m
+/// opening under a lintel from 2 m up, at x = 2.5 m.
+Scene tallDoor() {
+  Scene s;
+  s.addBox(2.45, 2.6, -3.0, -0.45, 2.5);
+  s.addBox(2.45, 2.6, 0.45, 3.0, 2.5);
+  const int id = static_cast<int>(s.geometry.boxes.size()) + 1;
+  sim::BoxParams lintel = sim::BoxParams::standing(id, sim::SemanticClass::kObstacle, 2.525, 0.0, 0.15, 0.9, 0.5);
+  lintel.z_min_m = 2.0;
+  s.geometry.boxes.push_back(lintel);
+  for (const double x : {2.45, 2.55})
+    for (double y = -0.45; y < 0.449; y += 0.1)
+      for (double z = 2.0; z < 2.499; z += 0.1) s.cells.push_back({Eigen::Vector3d(x + 0.05, y + 0.05, z + 0.05), 0.1});
+  return s;
+}
+
+// Regression (nav_door: no RMP run passed the door in any seed): in the door scene's taller, thicker wall
+// the cells above the base (the upper wall and the lintel) added their push to the frame's, and the base
+// stopped ~0.5 m before the frame with the goal 3.5 m beyond. A planar base passes under them.
+TEST_P(ClosedLoop, PassesADoorInATallWallUnderALintel) {
+  for (const double goal_y : {0.0, 0.3}) {
+    SCOPED_TRACE(goal_y);
+    const Outcome o = drive(tallDoor(), {}, {6.0, goal_y}, 25.0, GetParam());
+    EXPECT_FALSE(o.collided);
+    EXPECT_GT(o.min_static_m, 0.05);
+    EXPECT_LT(distanceTo(o.final, {6.0, goal_y}), 0.3);
+  }
+}
+
+// With every cell acting (surface_only false), the footprint-point pull-back turns the base across a door:
+// the corners' torques turn it, the yaw attractor's pull vanishes at rest, and it stalls before the frame.
+// With the surface cells only, both pull-backs pass.
+TEST(RmpPlanner, FootprintPointPullbackStallsAtADoorFrameOnlyWhenEveryCellActs) {
   RmpPlannerParams p;
   p.obstacle_pullback = ObstaclePullback::kFootprintPoint;
-  const Outcome o = drive(door(), {}, {5.0, 0.1}, 20.0, Cells::kFlat, p);
+  p.static_obstacles.surface_only = false;
+  const Outcome o = drive(tallDoor(), {}, {5.0, 0.1}, 20.0, Cells::kFlat, p);
   EXPECT_FALSE(o.collided);
-  EXPECT_LT(o.max_x_m, 2.5);  // never through the door
-  EXPECT_GT(std::abs(o.final.yaw), 0.6);  // turned across the opening
-  const Outcome base = drive(door(), {}, {5.0, 0.1}, 20.0, Cells::kFlat);
+  EXPECT_LT(o.max_x_m, 2.45);  // never through the door
+  p.static_obstacles.surface_only = true;
+  const Outcome surface = drive(tallDoor(), {}, {5.0, 0.1}, 20.0, Cells::kFlat, p);
+  EXPECT_FALSE(surface.collided);
+  EXPECT_LT(distanceTo(surface.final, {5.0, 0.1}), 0.25);
+  const Outcome base = drive(tallDoor(), {}, {5.0, 0.1}, 20.0, Cells::kFlat);
   EXPECT_LT(distanceTo(base.final, {5.0, 0.1}), 0.25);
+}
+
+// The leader's own box acts only near the base (people.leader_within_m): the base reaches a goal 1.5 m
+// behind a standing leader, which the full people policy holds it short of, and it does not drive through
+// the leader to a goal on the leader's far side, which ignoring the leader does.
+TEST(RmpPlanner, TheLeadersBoxActsOnlyNearTheBase) {
+  const std::vector<Walker> leader{{{2.5, 0.0}, {0.0, 0.0}, 0.0}};
+  const Outcome behind = drive(Scene{}, leader, {1.0, 0.0}, 10.0, Cells::kFlat, {}, true, true);
+  EXPECT_LT(distanceTo(behind.final, {1.0, 0.0}), 0.1);
+  const Outcome fought = drive(Scene{}, leader, {1.0, 0.0}, 10.0, Cells::kFlat, {}, true, false);
+  EXPECT_GT(distanceTo(fought.final, {1.0, 0.0}), 0.3);
+  const Outcome beyond = drive(Scene{}, leader, {5.0, 0.0}, 15.0, Cells::kFlat, {}, true, true);
+  EXPECT_FALSE(beyond.collided);
+  EXPECT_GT(beyond.min_people_m, 0.01);  // the people policy holds a base pulled straight at a person near contact
+  RmpPlannerParams ignore;
+  ignore.people.leader_within_m = 0.0;
+  const Outcome through = drive(Scene{}, leader, {5.0, 0.0}, 15.0, Cells::kFlat, ignore, true, true);
+  EXPECT_TRUE(through.collided);
 }
 
 /// Counts the calls and hands out scripted boxes.

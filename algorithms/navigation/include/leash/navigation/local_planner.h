@@ -7,8 +7,13 @@
 /// next call. Implementations get the SensorSuite (mounts, intrinsics and the base's limits) at
 /// construction and must return commands within `suite.limits` (the base clamps what is beyond).
 
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "leash/core/messages.h"
 #include "leash/core/pose.h"
+#include "leash/navigation/obstacle.h"
 #include "leash/navigation/set_point.h"
 #include "leash/tracking/leader_tracker.h"
 
@@ -24,6 +29,20 @@ struct PlannerInput {
   const SensorFrame& messages;              ///< everything delivered since the last call (truth scrubbed)
 };
 
+/// What a planner's last plan() call used and produced, for the per-run planner log and the navigation
+/// figure. Frame O; accelerations are planar [m/s^2], zero for a part without a say.
+struct PlannerTrace {
+  bool planned = false;                                 ///< a valid goal existed and the planner acted on it
+  Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();       ///< the goal position it was given [m]
+  std::vector<Obstacle> cells;                          ///< the static obstacle cells it received
+  int cells_active = 0;                                 ///< of those, the ones that could act in the call
+  int people_boxes = 0;                                 ///< person boxes it avoided
+  Eigen::Vector2d a_goal = Eigen::Vector2d::Zero();     ///< the goal's pull
+  Eigen::Vector2d a_static = Eigen::Vector2d::Zero();   ///< the static obstacles' push, combined
+  Eigen::Vector2d a_people = Eigen::Vector2d::Zero();   ///< the people's push, combined
+  Eigen::Vector2d a_total = Eigen::Vector2d::Zero();    ///< the resolved acceleration of everything
+};
+
 /// A local planner. One per run; stateful.
 class LocalPlanner {
  public:
@@ -33,6 +52,9 @@ class LocalPlanner {
   /// How many static-obstacle cells (map cells) the last plan() call received from its map; -1 if the
   /// planner uses no map (the metric obstacle_cells_mean averages the others over the calls).
   virtual int obstacleCellsUsed() const;
+  /// Fills `out` with the last call's trace (cells copied only if `with_cells`) and returns true; false
+  /// (out untouched) if the planner keeps none.
+  virtual bool lastTrace(PlannerTrace& out, bool with_cells) const;
 };
 
 /// `command` with each component clamped to `limits` (vx, vy, yaw rate); a limit of 0 forbids that

@@ -21,9 +21,11 @@
 /// frame, inside any box lifted (every camera, leader included) in the last `exclusion_buffer_s`, and
 /// inside the planner's people buffer.
 ///
-/// The leader: the people policy does not avoid the person the robot follows. Of the boxes lifted from
-/// one detection frame, the one whose centre is nearest (horizontally) the tracker's leader estimate,
-/// if within `leader_radius_m`, is left out of PeopleSource::boxes (it is still removed from the map).
+/// The leader: of the boxes lifted from one detection frame, the one whose centre is nearest
+/// (horizontally) the tracker's leader estimate, if within `leader_radius_m`, is the leader's own: it
+/// reaches PeopleSource::boxes marked `leader`, and the people policy avoids it only near the base
+/// (PeoplePolicyParams::leader_within_m), so that it does not fight the goal beside the leader. Every
+/// lifted box, the leader's included, is removed from the map.
 
 #include <cstdint>
 #include <deque>
@@ -53,7 +55,8 @@ struct DepthPerceptionParams {
     v.field("person_boxes", person_boxes, "how people's 3D boxes are lifted from the detector's boxes and the depth image");
     v.field("leader_radius_m", leader_radius_m,
             "the box whose centre is horizontally nearest the tracker's leader estimate, if within this, is the "
-            "leader's own and the people policy ignores it (it stays out of the map) [m]; 0 = avoid the leader too",
+            "leader's own: the people policy avoids it only within rmp.people.leader_within_m of the base (it stays "
+            "out of the map) [m]; 0 = no box is the leader's (avoided like anyone)",
             params::inRange(0, 10));
     v.field("detection_wait_s", detection_wait_s,
             "a depth image waits for its camera's detections (same capture time) at most this long past their "

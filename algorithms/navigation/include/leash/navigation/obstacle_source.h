@@ -23,6 +23,7 @@ struct PersonBox {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();        ///< box centre in O [m]
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  ///< half the edge lengths [m] (each >= 0)
   TimeNs t_ns = 0;                                         ///< capture time
+  bool leader = false;  ///< the person the robot follows (the people policy's `leader_within_m` applies)
 };
 
 /// The static obstacles around the robot.

@@ -33,7 +33,9 @@
 ///   a 0.9 m door with the goal 0.1 m off its axis), which is why it is not the default.
 /// On overlap the policy acts on the centre, pushing the centres apart.
 
+#include <cstdint>
 #include <memory>
+#include <unordered_set>
 #include <vector>
 
 #include <Eigen/Core>
@@ -111,6 +113,7 @@ struct RmpCycle {
   Eigen::Vector3d a_static = Eigen::Vector3d::Zero();  ///< static obstacles combined
   Eigen::Vector3d a_people = Eigen::Vector3d::Zero();  ///< people combined
   Eigen::Vector3d a_total = Eigen::Vector3d::Zero();   ///< all four, before the acceleration limits
+  Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();      ///< the goal the cycle was given (O) [m]
 };
 
 /// The RMP planner. One per run; stateful (the command reference and the people buffer).
@@ -124,6 +127,8 @@ class RmpPlanner final : public LocalPlanner {
   VelocityCommand plan(const PlannerInput& input) override;
   /// The cells the obstacle source returned in the last cycle (lastCycle().static_cells).
   int obstacleCellsUsed() const override { return cycle_.static_cells; }
+  /// The last cycle: its cells, its goal and each policy group's acceleration (RmpCycle).
+  bool lastTrace(PlannerTrace& out, bool with_cells) const override;
   /// The last cycle's record.
   const RmpCycle& lastCycle() const { return cycle_; }
   /// The cells the last cycle received from the obstacle source.
@@ -137,6 +142,11 @@ class RmpPlanner final : public LocalPlanner {
   /// `record`.
   Eigen::Vector3d acceleration(const Eigen::Vector3d& q, const Eigen::Vector3d& qdot, const FollowGoal& goal,
                                bool record);
+  /// Fills occupied_ with the keys of cells_ (for hiddenFrom).
+  void indexCells();
+  /// True if the cell's neighbour of the same size on the base's side (along the larger planar component
+  /// of the direction from the cell's centre to p_OR) lies inside a cell of cells_.
+  bool hiddenFrom(const Obstacle& cell, const Eigen::Vector2d& p_OR) const;
   /// Clamps the planar velocity of qdot (in O) to the velocity limits in the body frame at `yaw`.
   Eigen::Vector3d clampVelocity(const Eigen::Vector3d& qdot, double yaw) const;
 
@@ -148,6 +158,8 @@ class RmpPlanner final : public LocalPlanner {
   std::vector<PersonBox> people_buffer_, fresh_;
   std::vector<Obstacle> cells_;
   std::vector<ActiveCell> active_;
+  std::unordered_set<std::uint64_t> occupied_;  // keys of cells_ (surface_only)
+  unsigned levels_present_ = 0;                 // bit h: cells_ holds cells of tree height h
   ObstacleTuning people_tuning_;
   Eigen::Vector3d reference_ = Eigen::Vector3d::Zero();  // the last command's (vx, vy) in O and yaw rate
   RmpCycle cycle_;

@@ -119,6 +119,10 @@ struct StaticObstaclePolicyParams {
   double level_radius_factor = 1.5;   ///< r = factor * R(h)
   double nu_rep_factor = 0.5;         ///< nu_rep = factor * r
   double nu_damp_factor = 0.3;        ///< nu_damp = factor * r
+  /// Cells whose bottom is higher than this above the footprint's top are left out [m].
+  double overhead_margin_m = 0.1;
+  /// Only cells on the obstacles' surface facing the base act (see the field's doc).
+  bool surface_only = true;
 
   template <class V>
   void visit(V& v) {
@@ -139,6 +143,16 @@ struct StaticObstaclePolicyParams {
             params::inHalfOpenRange(0, 100));
     v.field("nu_damp_factor", nu_damp_factor, "damping length nu_damp = factor * r (0.3)",
             params::inHalfOpenRange(0, 100));
+    v.field("overhead_margin_m", overhead_margin_m,
+            "cells whose bottom is more than this above the footprint's top are left out [m]: the planar base passes "
+            "under them (a lintel, the wall above a door, a table top), and their summed push would otherwise hold "
+            "the base before an opening (the ANYmal port keeps a height band around the base likewise)",
+            params::inRange(0, 100));
+    v.field("surface_only", surface_only,
+            "true = a cell whose neighbour of the same size towards the base (along the larger planar component of "
+            "the direction from the cell to the base) is itself a cell of the query is left out, hidden behind it: "
+            "an obstacle pushes through its surface facing the base, so a wall two cells thick does not push twice "
+            "as hard as one cell thick (which held the base before the door scene's 0.15 m frame); false = every cell");
   }
   void validate() const { params::checkFields(*this); }
 
@@ -159,6 +173,7 @@ struct PeoplePolicyParams {
   double nu_rep = 1.4;      ///< repulsion length [m]
   double eta_damp = 300.0;  ///< damping gain [1/m]
   double nu_damp = 1.2;     ///< damping length [m]
+  double leader_within_m = 0.7;  ///< the leader's box acts only at a smaller clearance [m]
   double buffer_s = 1.0;    ///< boxes are kept this long after their capture [s]
   int max_boxes = 256;      ///< at most this many boxes are kept (the newest)
 
@@ -172,6 +187,12 @@ struct PeoplePolicyParams {
     v.field("nu_rep", nu_rep, "repulsion length [m] (waverider default 1.4)", params::inHalfOpenRange(0, 100));
     v.field("eta_damp", eta_damp, "damping gain [1/m] (ANYmal AABB policy 300)", params::inRange(0, 1e6));
     v.field("nu_damp", nu_damp, "damping length [m] (waverider default 1.2)", params::inHalfOpenRange(0, 100));
+    v.field("leader_within_m", leader_within_m,
+            "the leader's own box (PersonBox::leader) acts only while the footprint's clearance to it is below this "
+            "[m], its metric ramping from 0 there to full at half of it: the base keeps off the leader when the set "
+            "point swings to the leader's far side, and the goal beside the leader (0.8 m clearance at the paper's "
+            "1.5 m) is not fought; 0 = the leader is never avoided",
+            params::inRange(0, 100));
     v.field("buffer_s", buffer_s,
             "a person box stays in the rolling buffer this long after its capture time [s], unless a newer box "
             "overlapping it replaces it (the same person seen again): how long a person out of view is remembered",
