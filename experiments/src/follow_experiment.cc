@@ -168,13 +168,16 @@ MetricValues FollowKind::run(const RunRequest& req) const {
   std::vector<StepObserver*> observers{&scene_stats, &follow_stats, &cells};
   std::unique_ptr<TrajectoryLog> trajectories;
   std::unique_ptr<EstimateLog> estimates;
+  std::unique_ptr<PlannerLog> planner_log;
   if (p.output.write_logs) {
     const double step_s = nsToSeconds(source->stepNs());
     trajectories = std::make_unique<TrajectoryLog>(req.run_dir + "/trajectories.csv",
                                                    std::llround(1.0 / (p.output.trajectory_rate_hz * step_s)));
     estimates = std::make_unique<EstimateLog>(req.run_dir, suite, history);
     observers.push_back(trajectories.get());
+    planner_log = std::make_unique<PlannerLog>(req.run_dir, p.output.planner_cells_period_s);
     observers.push_back(estimates.get());
+    observers.push_back(planner_log.get());
   }
   if (p.output.write_logs) writeWorld(*source, p, req);
   const TimeNs start = source->now();
@@ -203,6 +206,11 @@ MetricValues FollowKind::run(const RunRequest& req) const {
     cpu_s += sim->timings().total_s;
   }
   if (simulated_s > 0) m["runtime_pipeline_cores"] = t.total_s / simulated_s;
+  if (simulated_s > 0 && built.pipeline->planner() && !t.planner_s.empty()) {
+    double planner_s = 0.0;
+    for (const double s : t.planner_s) planner_s += s;
+    m["runtime_navigation_cores"] = planner_s / simulated_s;
+  }
   if (cpu_s > 0) m["realtime_factor"] = simulated_s / cpu_s;
   return m;
 }

@@ -99,6 +99,41 @@ void EstimateLog::onStep(const StepRecord& step) {
              << "," << num(cmd.vy_mps) << "," << num(cmd.yaw_rate_radps) << "\n";
 }
 
+PlannerLog::PlannerLog(const std::string& dir, double cells_period_s)
+    : log_(openCsv(dir + "/planner_log.csv",
+                   "t_s,robot_x_m,robot_y_m,robot_yaw_rad,planned,goal_x_m,goal_y_m,a_goal_x,a_goal_y,a_static_x,"
+                   "a_static_y,a_people_x,a_people_y,a_total_x,a_total_y,cells,cells_active,people_boxes")),
+      cells_(openCsv(dir + "/planner_cells.csv", "t_s,x_m,y_m,z_m,size_m")),
+      cells_period_ns_(std::max<TimeNs>(1, secondsToNs(cells_period_s))) {}
+
+void PlannerLog::onStep(const StepRecord& step) {
+  const pipeline::Pipeline& p = step.pipeline;
+  if (!step.truth || !p.plannerRan() || !p.planner()) return;
+  const TimeNs t = step.frame.t_ns;
+  const bool with_cells = first_ || t >= next_cells_ns_;
+  first_ = false;
+  if (!p.planner()->lastTrace(trace_, with_cells)) return;
+  const Pose2& X_WO = step.truth->X_WO;
+  const Pose2 rotation{0.0, 0.0, X_WO.yaw};
+  const auto dir = [&](const Eigen::Vector2d& a_O) { return rotation * a_O; };
+  const Eigen::Vector2d goal = X_WO * trace_.p_OG;
+  const Eigen::Vector2d ag = dir(trace_.a_goal), as = dir(trace_.a_static), ap = dir(trace_.a_people),
+                        at = dir(trace_.a_total);
+  const Pose2& X = step.truth->X_WR;
+  log_ << num(nsToSeconds(t)) << "," << num(X.x) << "," << num(X.y) << "," << num(X.yaw) << ","
+       << (trace_.planned ? 1 : 0) << "," << num(goal.x(), trace_.planned) << "," << num(goal.y(), trace_.planned)
+       << "," << num(ag.x()) << "," << num(ag.y()) << "," << num(as.x()) << "," << num(as.y()) << "," << num(ap.x())
+       << "," << num(ap.y()) << "," << num(at.x()) << "," << num(at.y()) << "," << p.planner()->obstacleCellsUsed() << ","
+       << trace_.cells_active << "," << trace_.people_boxes << "\n";
+  if (!with_cells) return;
+  next_cells_ns_ = t + cells_period_ns_;
+  for (const navigation::Obstacle& c : trace_.cells) {
+    const Eigen::Vector2d c_W = X_WO * Eigen::Vector2d(c.center.x(), c.center.y());
+    cells_ << num(nsToSeconds(t)) << "," << num(c_W.x()) << "," << num(c_W.y()) << "," << num(c.center.z()) << ","
+           << num(c.size_m) << "\n";
+  }
+}
+
 void EpisodeRecorder::onStep(const StepRecord& step) {
   if (keep_depth_ || step.frame.depth.empty()) {
     writer_.write(step.command, step.frame, step.truth);

@@ -262,6 +262,10 @@ void registerFollowMetrics(MetricRegistry& r) {
       "static-obstacle cells the planner received from its map per planner call, mean over the calls (planners with "
       "a map only): the multi-resolution query's economy against the flat one",
       "navigation", Better::kLower, Aggregation::kMean, false, 0.1, 1);
+  add("runtime_navigation_cores", "cores",
+      "CPU seconds of the local planner's calls per simulated second: mapping and planning together (a planner with "
+      "a map integrates the depth images and lifts the people's boxes inside its calls; the paper's 2.5 cores)",
+      "runtime", Better::kLower, Aggregation::kMedian, true, 0.5, 0.005);
 }
 
 MetricRegistry defaultRegistry() {

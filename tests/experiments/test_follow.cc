@@ -10,6 +10,7 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -121,7 +122,8 @@ TEST(FollowKind, TheRmpPlannersAreRegisteredAndBuild) {
 // point cuts it, the RMP planner on its own map (no truth) passes without touching the chair or anyone;
 // the no-avoidance follower walks into the chair.
 TEST(FollowKind, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
-  const MetricValues rmp = runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "rmp", {}, tempDir("rmp_chair"));
+  const fs::path rmp_dir = tempDir("rmp_chair");
+  const MetricValues rmp = runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "rmp", {}, rmp_dir);
   EXPECT_EQ(rmp.at("collisions_static"), 0.0);
   EXPECT_EQ(rmp.at("collisions_people"), 0.0);
   EXPECT_EQ(rmp.at("success"), 1.0);
@@ -131,10 +133,34 @@ TEST(FollowKind, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
   // Both saw the chairs in their maps; the multi-resolution query hands the planner fewer cells.
   EXPECT_GT(rmp.at("obstacle_cells_mean"), 0.0);
   EXPECT_GT(flat.at("obstacle_cells_mean"), rmp.at("obstacle_cells_mean"));
-  const MetricValues beacon =
-      runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "beacon_only", {}, tempDir("beacon_chair"));
+  const fs::path beacon_dir = tempDir("beacon_chair");
+  const MetricValues beacon = runCase(specFile("nav_obstacle_course.yaml"), "around_chair", "beacon_only", {}, beacon_dir);
   EXPECT_GT(beacon.at("collisions_static"), 0.0);
   EXPECT_EQ(beacon.count("obstacle_cells_mean"), 0u);  // no map, no cells
+  // Mapping and planning cost the RMP planner far more than the follower's turn-and-hold, and they are
+  // part of the whole pipeline's time.
+  EXPECT_GT(rmp.at("runtime_navigation_cores"), 5.0 * beacon.at("runtime_navigation_cores"));
+  EXPECT_LE(rmp.at("runtime_navigation_cores"), rmp.at("runtime_pipeline_cores"));
+  // The planner log: a row per planner call (50 Hz over the 30 s), the cells once a second (30
+  // snapshots); the follower
+  // keeps no trace, so its files hold only their headers.
+  const auto lines = [](const fs::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) ++n;
+    return n;
+  };
+  EXPECT_EQ(lines(rmp_dir / "planner_log.csv"), 1 + 1500);
+  std::ifstream cells(rmp_dir / "planner_cells.csv");
+  std::string line;
+  std::getline(cells, line);
+  EXPECT_EQ(line, "t_s,x_m,y_m,z_m,size_m");
+  std::set<std::string> snapshots;
+  while (std::getline(cells, line)) snapshots.insert(line.substr(0, line.find(',')));
+  EXPECT_EQ(snapshots.size(), 29u);  // the first snapshot (t = 0, no image mapped yet) holds no cell
+  EXPECT_EQ(lines(beacon_dir / "planner_log.csv"), 1);
+  EXPECT_EQ(lines(beacon_dir / "planner_cells.csv"), 1);
 }
 
 std::string readText(const fs::path& path) {

@@ -80,6 +80,7 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
     if (std::find(expected.begin(), expected.end(), n) == expected.end()) expected.push_back(n);
   expected.push_back("runtime_pipeline_cores");
   expected.push_back("obstacle_cells_mean");
+  expected.push_back("runtime_navigation_cores");
   const MetricRegistry r = defaultRegistry();
   std::vector<std::string> names;
   for (const MetricInfo& m : r.all()) names.push_back(m.name);
@@ -100,6 +101,7 @@ TEST(Registry, NamedValuesCoverTheRegistry) {
   for (const auto& n : FollowStatistics::names()) emitted.insert(n);
   emitted.insert("runtime_pipeline_cores");  // a single value computed by the follow kind
   emitted.insert("obstacle_cells_mean");     // likewise, from the planner's obstacleCellsUsed()
+  emitted.insert("runtime_navigation_cores");  // likewise, from the planner's call times
   const MetricRegistry r = defaultRegistry();
   std::set<std::string> registered;
   for (const MetricInfo& m : r.all()) registered.insert(m.name);

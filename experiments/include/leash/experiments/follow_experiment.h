@@ -101,15 +101,21 @@ struct FollowScoringParams {
 struct FollowOutputParams {
   bool write_logs = true;          ///< trajectories.csv, estimates.csv, aoa_bearings.csv per run
   double trajectory_rate_hz = 10;  ///< rows per second of trajectories.csv [Hz]
+  double planner_cells_period_s = 1.0;  ///< time between the planner's cell snapshots in planner_cells.csv [s]
   bool picture = true;             ///< `leash record` draws EPISODE/scene.png
   bool record_depth = true;        ///< `leash record` keeps the depth images
 
   template <class V>
   void visit(V& v) {
     v.field("write_logs", write_logs,
-            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv and aoa_bearings.csv (observers.h)");
+            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv, aoa_bearings.csv, planner_log.csv and "
+            "planner_cells.csv (observers.h)");
     v.field("trajectory_rate_hz", trajectory_rate_hz, "rows per second of trajectories.csv [Hz]",
             params::inHalfOpenRange(0, 1000));
+    v.field("planner_cells_period_s", planner_cells_period_s,
+            "with write_logs, the obstacle cells the planner used are written to planner_cells.csv once per this "
+            "period [s] (its accelerations go to planner_log.csv at every call; observers.h)",
+            params::inRange(0.02, 1e6));
     v.field("picture", picture, "`leash record` draws a top-down picture EPISODE/scene.png");
     v.field("record_depth", record_depth,
             "`leash record` writes the depth images (most of an episode's size); false = none, all else unchanged");

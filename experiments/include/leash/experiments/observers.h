@@ -11,7 +11,14 @@
 ///   est_vy_mps (in O), true_x_m, true_y_m (the true leader in W), goal_valid, goal_x_m, goal_y_m (W),
 ///   cmd_vx_mps, cmd_vy_mps, cmd_yaw_rate_radps (the command now in force);
 /// - aoa_bearings.csv: one row per AoA cycle the tracker used: t_s (capture), valid, raw_deg, used_deg
-///   (frame A), true_deg (the beacon's true bearing in A, empty when unknown), error_deg (used - true).
+///   (frame A), true_deg (the beacon's true bearing in A, empty when unknown), error_deg (used - true);
+/// - planner_log.csv: one row per planner call of a planner that keeps a trace
+///   (LocalPlanner::lastTrace): t_s, robot_x_m, robot_y_m, robot_yaw_rad (true, W), planned, goal_x_m,
+///   goal_y_m, then the planar accelerations a_goal, a_static, a_people, a_total (_x/_y, m/s^2, W),
+///   cells, cells_active, people_boxes; positions and directions of O are drawn in W through the
+///   truth's X_WO (the planner's own view, odometry drift included);
+/// - planner_cells.csv: the cells of the first planner call, then of the first call at least
+///   `cells_period_s` after the previous snapshot: t_s, x_m, y_m, z_m (centre, W), size_m (edge).
 
 #include <cstdint>
 #include <fstream>
@@ -21,6 +28,7 @@
 #include "leash/experiments/episode_loop.h"
 #include "leash/metrics/follow_metrics.h"
 #include "leash/metrics/scene_metrics.h"
+#include "leash/navigation/local_planner.h"
 #include "leash/recorded/episode.h"
 
 namespace leash::experiments {
@@ -67,6 +75,22 @@ class TrajectoryLog final : public StepObserver {
  private:
   std::ofstream out_;
   std::int64_t every_;
+};
+
+/// Writes planner_log.csv and planner_cells.csv into a run folder (nothing for a planner without a
+/// trace; both files hold only their header then).
+class PlannerLog final : public StepObserver {
+ public:
+  /// Cells are written every `cells_period_s` [s] (> 0). Throws InputError if a file cannot be created.
+  PlannerLog(const std::string& dir, double cells_period_s);
+  void onStep(const StepRecord& step) override;
+
+ private:
+  std::ofstream log_, cells_;
+  TimeNs cells_period_ns_;
+  TimeNs next_cells_ns_ = 0;
+  bool first_ = true;
+  navigation::PlannerTrace trace_;
 };
 
 /// Writes estimates.csv and aoa_bearings.csv into a run folder.
