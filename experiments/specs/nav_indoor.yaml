@@ -1,0 +1,43 @@
+# The paper's "Dynamic Indoor Scenes" as a navigation benchmark: the furnished 12 m x 7 m room of
+# scenes/indoor_passersby.yaml (walls, a cabinet, a sofa, a table on 2 cm legs, a pillar), the leader
+# walking a loop around the table, one person crossing between leader and robot every 6 s, one stepping
+# into the robot's way at t = 15 s, seven social-force passers-by. Every planner is fed the true leader
+# (oracle_leader) and plans on its own sensors.
+#
+# Variants (the same tracker, set-point and seeds): rmp (the paper's planner on its multi-resolution map),
+# rmp_flat (the single-resolution query), beacon_only (no avoidance). A variant is three lines under
+# `variants:` (name, description, set).
+#
+#   nice -n 10 leash run experiments/specs/nav_indoor.yaml --jobs 1
+experiment: nav_indoor
+kind: follow
+description: >-
+  Leader following around a furnished room with a crosser, a blocker and seven social-force passers-by;
+  RMP, its flat-map ablation and the no-avoidance follower on the same seeds.
+seeds: {start: 1, count: 20}
+
+variants:
+  rmp:
+    description: the paper's RMP planner on the multi-resolution occupancy map
+    set: {pipeline.planner.type: rmp}
+  rmp_flat:
+    description: the RMP planner with the single-resolution (flat) obstacle query
+    set: {pipeline.planner.type: rmp_flat}
+  beacon_only:
+    description: the no-avoidance follower (turn to the leader, hold the distance)
+    set: {pipeline.planner.type: beacon_only}
+
+cases:
+  passersby:
+    description: the room's ten people (leader, crosser, blocker, seven passers-by), 40 s
+    set: {scene_file: scenes/indoor_passersby.yaml}
+
+pipeline:
+  tracker: {type: oracle_leader}
+  follow:
+    type: paper
+    paper: {distance_m: 1.5, angle_deg: 180}
+  rates: {tracker_hz: 10, planner_hz: 50}
+
+output:
+  write_logs: true
