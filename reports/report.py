@@ -35,6 +35,7 @@ _writable_config_dir()
 
 from leash_report import page as html_page  # noqa: E402
 from leash_report.figures import FigureMaker  # noqa: E402
+from leash_report.nav_figures import navigation_figures  # noqa: E402
 from leash_report.results import (AOA_BIAS_CSV, AOA_ESTIMATES_CSV, TRAJECTORIES_CSV, InputError,  # noqa: E402
                                   Results)
 from leash_report.tables import (default_paper_values_path, honest_statements, load_paper_values,  # noqa: E402
@@ -67,6 +68,7 @@ def build_report(results_dir, out_dir=None, paper_values_path=None):
         figures += maker.bias_floor()
     if results.has_csv(TRAJECTORIES_CSV):
         figures += maker.follow_paths()
+    figures += navigation_figures(maker)
     figures += maker.snr_sweep()
     figures += maker.elevation_sweep()
     figures += maker.realtime_factor()

@@ -9,3 +9,8 @@ add_test(NAME reports.scene_figure
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_scene_figure.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reports.scene_figure PROPERTIES TIMEOUT 120 LABELS "reports")
+# The navigation figures of follow runs (reports/leash_report/nav_figures.py) on a hand-made results folder.
+add_test(NAME reports.nav_figures
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_nav_figures.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reports.nav_figures PROPERTIES TIMEOUT 120 LABELS "reports")
