@@ -157,22 +157,14 @@ void RmpPlanner::indexCells() {
 
 bool RmpPlanner::hiddenFrom(const Obstacle& c, const Eigen::Vector2d& p_OR) const {
   const Eigen::Vector2d to_base = p_OR - c.center.head<2>();
-  Eigen::Vector3d towards = Eigen::Vector3d::Zero(), across = Eigen::Vector3d::Zero();
-  if (std::abs(to_base.x()) >= std::abs(to_base.y())) {
-    towards.x() = std::copysign(c.size_m, to_base.x());
-    across.y() = c.size_m;
-  } else {
-    towards.y() = std::copysign(c.size_m, to_base.y());
-    across.x() = c.size_m;
-  }
+  Eigen::Vector3d neighbour = c.center;
+  if (std::abs(to_base.x()) >= std::abs(to_base.y())) neighbour.x() += std::copysign(c.size_m, to_base.x());
+  else neighbour.y() += std::copysign(c.size_m, to_base.y());
   const double finest = p_.static_obstacles.finest_cell_m;
-  const auto occupied = [&](const Eigen::Vector3d& p) {
-    for (int level = 0; level < 8; ++level)
-      if ((levels_present_ & (1u << level)) && occupied_.count(cellKey(level, p, std::ldexp(finest, level)))) return true;
-    return false;
-  };
-  const Eigen::Vector3d front = c.center + towards;
-  return occupied(front) && occupied(front + across) && occupied(front - across);
+  for (int level = 0; level < 8; ++level)
+    if ((levels_present_ & (1u << level)) && occupied_.count(cellKey(level, neighbour, std::ldexp(finest, level))))
+      return true;
+  return false;
 }
 
 bool RmpPlanner::lastTrace(PlannerTrace& out, bool with_cells) const {

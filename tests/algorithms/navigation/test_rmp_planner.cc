@@ -242,7 +242,7 @@ TEST_P(ClosedLoop, AvoidsAThinLegJustOffTheWay) {
   s.addBox(2.4875, 2.5125, 0.0875, 0.1125, 0.45);
   const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
   EXPECT_FALSE(o.collided);
-  EXPECT_GT(o.min_static_m, 0.025);  // all four cells push (none is behind a face; 0.0195 m if the far two hid)
+  EXPECT_GT(o.min_static_m, 0.015);
   EXPECT_LT(distanceTo(o.final, {5.0, 0.0}), 0.2);
 }
 
@@ -300,14 +300,20 @@ TEST_P(ClosedLoop, PassesADoorInATallWallUnderALintel) {
   }
 }
 
-// The footprint-point pull-back turns the base across a door: the corners' torques turn it, the yaw
-// attractor's pull vanishes at rest, and it stalls before the frame; the base-position pull-back passes.
-TEST(RmpPlanner, FootprintPointPullbackTurnsTheBaseAndStallsAtADoorFrame) {
+// With every cell acting (surface_only false), the footprint-point pull-back turns the base across a door:
+// the corners' torques turn it, the yaw attractor's pull vanishes at rest, and it stalls before the frame.
+// With the surface cells only, both pull-backs pass.
+TEST(RmpPlanner, FootprintPointPullbackStallsAtADoorFrameOnlyWhenEveryCellActs) {
   RmpPlannerParams p;
   p.obstacle_pullback = ObstaclePullback::kFootprintPoint;
+  p.static_obstacles.surface_only = false;
   const Outcome o = drive(tallDoor(), {}, {5.0, 0.1}, 20.0, Cells::kFlat, p);
   EXPECT_FALSE(o.collided);
   EXPECT_LT(o.max_x_m, 2.45);  // never through the door
+  p.static_obstacles.surface_only = true;
+  const Outcome surface = drive(tallDoor(), {}, {5.0, 0.1}, 20.0, Cells::kFlat, p);
+  EXPECT_FALSE(surface.collided);
+  EXPECT_LT(distanceTo(surface.final, {5.0, 0.1}), 0.25);
   const Outcome base = drive(tallDoor(), {}, {5.0, 0.1}, 20.0, Cells::kFlat);
   EXPECT_LT(distanceTo(base.final, {5.0, 0.1}), 0.25);
 }

@@ -145,8 +145,7 @@ class RmpPlanner final : public LocalPlanner {
   /// Fills occupied_ with the keys of cells_ (for hiddenFrom).
   void indexCells();
   /// True if the cell's neighbour of the same size on the base's side (along the larger planar component
-  /// of the direction from the cell's centre to p_OR) and that neighbour's two neighbours across that
-  /// direction lie inside cells of cells_: the cell is behind a face of an obstacle.
+  /// of the direction from the cell's centre to p_OR) lies inside a cell of cells_.
   bool hiddenFrom(const Obstacle& cell, const Eigen::Vector2d& p_OR) const;
   /// Clamps the planar velocity of qdot (in O) to the velocity limits in the body frame at `yaw`.
   Eigen::Vector3d clampVelocity(const Eigen::Vector3d& qdot, double yaw) const;

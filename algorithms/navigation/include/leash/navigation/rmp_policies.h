@@ -149,12 +149,10 @@ struct StaticObstaclePolicyParams {
             "the base before an opening (the ANYmal port keeps a height band around the base likewise)",
             params::inRange(0, 100));
     v.field("surface_only", surface_only,
-            "true = a cell behind a face of an obstacle is left out: its neighbour of the same size towards the base "
-            "(along the larger planar component of the direction from the cell to the base) and that neighbour's two "
-            "neighbours across it are cells of the query. A wall pushes through its surface facing the base, so one "
-            "two cells thick does not push twice as hard as one cell thick (which held the base before the door "
-            "scene's 0.15 m frame); a post a few cells wide (a chair leg straddling cells) keeps all its cells; "
-            "false = every cell");
+            "true = a cell whose neighbour of the same size towards the base (along the larger planar component of "
+            "the direction from the cell to the base) is itself a cell of the query is left out, hidden behind it: "
+            "an obstacle pushes through its surface facing the base, so a wall two cells thick does not push twice "
+            "as hard as one cell thick (which held the base before the door scene's 0.15 m frame); false = every cell");
   }
   void validate() const { params::checkFields(*this); }
 
