@@ -48,14 +48,13 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "leash/experiments/results_store.h"
 #include "leash/metrics/registry.h"
 
 namespace leash::experiments {
 
 /// Fewest values per file (pairs, for wilcoxon) a rank rule accepts.
 inline constexpr int kMinStatisticalSeeds = 9;
-/// Largest summary.json or baseline the gate reads [bytes].
-inline constexpr std::size_t kMaxSummaryBytes = 64u << 20;
 /// Most rules of one gate section.
 inline constexpr std::size_t kMaxGateRules = 1000;
 

@@ -18,8 +18,6 @@
 
 namespace leash::experiments {
 
-/// Largest summary.json a reader accepts [bytes].
-inline constexpr std::uintmax_t kMaxSummaryBytes = std::uintmax_t{512} << 20;
 /// Most rows of results.sqlite's `metrics` table a reader accepts.
 inline constexpr std::int64_t kMaxMetricRows = 50'000'000;
 

@@ -20,6 +20,10 @@ struct sqlite3;
 
 namespace leash::experiments {
 
+/// Largest summary.json that any reader of a results folder accepts (`leash merge`, `leash gate`, its
+/// baselines) [bytes].
+inline constexpr std::uintmax_t kMaxSummaryBytes = std::uintmax_t{512} << 20;
+
 /// One finished run as stored.
 struct StoredRun {
   std::string case_name, variant;
