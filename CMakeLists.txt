@@ -54,7 +54,7 @@ execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_CURRENT_SOU
                 OUTPUT_VARIABLE LEASH_CONFIGURE_GIT_SHA OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 
 # Areas in dependency order (core <- algorithms <- baselines; datasets, metrics <- core; experiments wires all).
-foreach(area algorithms/core algorithms/aoa algorithms/mapping algorithms/tracking algorithms/navigation algorithms/pipeline baselines/aoa
+foreach(area algorithms/core algorithms/aoa algorithms/mapping algorithms/perception algorithms/tracking algorithms/navigation algorithms/pipeline baselines/aoa
              baselines/tracking baselines/navigation
              datasets/recorded datasets/sim metrics experiments
              experiments/cli)

@@ -7,9 +7,11 @@
 #include "leash/aoa/estimator.h"
 #include "leash/baselines/navigation/beacon_follower.h"
 #include "leash/baselines/tracking/beacon_only.h"
+#include "leash/baselines/tracking/nearest_person.h"
 #include "leash/navigation/map_sources.h"
 #include "leash/navigation/set_point.h"
 #include "leash/pipeline/oracles.h"
+#include "leash/tracking/fusion_tracker.h"
 
 namespace leash::experiments {
 
@@ -29,6 +31,30 @@ ComponentRegistry<LeaderTracker>& registryOf(const LeaderTracker*) {
             throw std::invalid_argument("the beacon-only tracker needs an AoA sensor, and the robot has none");
           return std::make_unique<baselines::tracking::BeaconOnlyTracker>(p, c.suite,
                                                                           registry<aoa::Estimator>().make(p.estimator, c));
+        });
+    reg.add<tracking::FusionTrackerParams>(
+        "paper",
+        "the paper's tracker: person boxes gated by the AoA bearing (estimator chosen by name), the box's first large "
+        "mass in the LiDAR scan, a constant-velocity EKF in O on the leader's KD-tree-matched points, restarted when "
+        "the AoA bearing and the track diverge",
+        [](const tracking::FusionTrackerParams& p, const ComponentContext& c) {
+          return std::make_unique<tracking::FusionTracker>(
+              p, c.suite, c.suite.has_aoa ? registry<aoa::Estimator>().make(p.estimator, c) : nullptr);
+        });
+    reg.add<tracking::NoAoaTrackerParams>(
+        "no_aoa",
+        "the ablation: the paper's tracker with the AoA check off after the first lock (no divergence monitoring, "
+        "re-selection takes the nearest person)",
+        [](const tracking::NoAoaTrackerParams& p, const ComponentContext& c) {
+          return std::make_unique<tracking::FusionTracker>(
+              p, c.suite, c.suite.has_aoa ? registry<aoa::Estimator>().make(p.estimator, c) : nullptr);
+        });
+    reg.add<baselines::tracking::NearestPersonParams>(
+        "nearest_person",
+        "vision and LiDAR without the beacon: the nearest person box's first large mass in the LiDAR scan, at every "
+        "update; no identity",
+        [](const baselines::tracking::NearestPersonParams& p, const ComponentContext& c) {
+          return std::make_unique<baselines::tracking::NearestPersonTracker>(p, c.suite);
         });
     reg.add<pipeline::OracleLeaderParams>(
         "oracle_leader", "the true leader (ground truth), with optional position noise and latency",

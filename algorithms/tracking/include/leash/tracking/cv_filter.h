@@ -1,0 +1,50 @@
+#pragma once
+/// @file cv_filter.h
+/// The paper's EKF: a constant-velocity model of the leader's ground position in the odometry frame O
+/// (the model is linear, so the EKF is the Kalman filter), state x = (p_x, p_y, v_x, v_y) [m, m/s].
+/// Process noise: white acceleration of spectral density q per axis [m^2/s^3], discretised exactly,
+/// Q = q [[dt^3/3, dt^2/2], [dt^2/2, dt]] per axis. Measurement: the leader's centre, H = [I2 0],
+/// R = sigma^2 I2.
+
+#include <Eigen/Core>
+
+#include "leash/core/time.h"
+
+namespace leash::tracking {
+
+/// The constant-velocity filter.
+class ConstantVelocityFilter {
+ public:
+  /// The exact discretisation of white acceleration with density q [m^2/s^3] over dt [s].
+  static Eigen::Matrix4d processNoise(double dt_s, double q);
+  /// The transition over dt [s].
+  static Eigen::Matrix4d transition(double dt_s);
+
+  /// Starts from two positions z1 (at t1) and z2 (at t2 > t1) of std sigma_m [m] per axis: p = z2,
+  /// v = (z2 - z1) / dt with their exact covariance (R, R/dt, 2R/dt^2), plus the velocity change white
+  /// acceleration of density q makes within dt (q dt / 3). Throws std::invalid_argument if t2 <= t1.
+  void initFromPair(const Eigen::Vector2d& z1, TimeNs t1_ns, const Eigen::Vector2d& z2, TimeNs t2_ns, double sigma_m,
+                    double q);
+  /// Advances the state to t_ns (no change if t_ns <= time()).
+  void predict(TimeNs t_ns, double q);
+  /// The state and covariance the filter would have at t_ns, without changing it.
+  void predicted(TimeNs t_ns, double q, Eigen::Vector4d& x, Eigen::Matrix4d& P) const;
+  /// Normalised innovation squared of measurement z with std sigma_m, against the current state.
+  double nis(const Eigen::Vector2d& z, double sigma_m) const;
+  /// Fuses the measurement z with std sigma_m (Joseph form).
+  void update(const Eigen::Vector2d& z, double sigma_m);
+
+  bool initialised() const { return initialised_; }  ///< initFromPair was called (and not reset)
+  void reset() { initialised_ = false; }              ///< forgets the state
+  const Eigen::Vector4d& x() const { return x_; }     ///< state (p_x, p_y, v_x, v_y) [m, m/s]
+  const Eigen::Matrix4d& P() const { return P_; }     ///< covariance
+  TimeNs time() const { return t_ns_; }               ///< time of the state
+
+ private:
+  bool initialised_ = false;
+  TimeNs t_ns_ = 0;
+  Eigen::Vector4d x_ = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d P_ = Eigen::Matrix4d::Zero();
+};
+
+}  // namespace leash::tracking

@@ -1,0 +1,263 @@
+#pragma once
+/// @file fusion_tracker.h
+/// The paper's leader tracker ("Sensor Fusion", "Leader Tracking"), registered as `paper` (and, with
+/// the AoA check off after the first lock, as the `no_aoa` ablation).
+///
+/// Selection: each AoA cycle gives a bearing (an estimator chosen by name, then the circular median
+/// filter). While no leader is tracked, every new detection frame is gated against the latest bearing
+/// (perception::selectBoxByBearing, 20 deg) and the accepted box becomes a hypothesis in the LiDAR scan
+/// nearest to it in time (perception::hypothesisFromBox: frustum, planes removed, first large mass).
+/// Two consistent hypotheses (init_min_gap_s to init_max_gap_s apart, no farther apart than
+/// init_position_tol_m + init_max_speed_mps * dt) start the filter (velocity from the pair).
+///
+/// Tracking, per LiDAR scan (10 Hz): the filter predicts to the scan's time; the leader's points move
+/// with the predicted displacement (they are kept in O, and the scan is placed in O with the odometry
+/// pose at its time, so the robot's motion is compensated); the scan is cropped to crop_radius_m around
+/// the prediction, large planes removed (the previous scan's planes first, then RANSAC), and each
+/// predicted point takes its nearest neighbours within association_radius_m from a KD-tree of the
+/// crop; when a camera sees the prediction and a person box contains it, only points inside that box's
+/// frustum count; the trim_fraction (40 %) of matched points farthest from the predicted centre are
+/// rejected; the rest are the new leader points, their body centre the measurement. Fewer than
+/// min_points (occluded), or a measurement outside the NIS gate: prediction only.
+///
+/// Monitoring: the bearing of the track seen from the array is compared with every AoA bearing; when
+/// they differ by more than divergence_deg for longer than divergence_time_s without a break, or the
+/// track coasted for max_coast_s, the track is given up: state kLost at the last known position while
+/// selection runs again, kSearching after lost_hold_s without a new lock.
+///
+/// Frames: O (state, points), R (bearings), A (the array), L, C (core/messages.h).
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "leash/aoa/estimator.h"
+#include "leash/aoa/median_filter.h"
+#include "leash/core/component_choice.h"
+#include "leash/core/params.h"
+#include "leash/perception/cloud_ops.h"
+#include "leash/perception/fusion.h"
+#include "leash/perception/pose_history.h"
+#include "leash/tracking/cv_filter.h"
+#include "leash/tracking/leader_tracker.h"
+
+namespace leash::tracking {
+
+/// `tracker: {type: paper, paper: {...}}` (and `no_aoa`, the same fields with aoa_after_first_lock off).
+struct FusionTrackerParams {
+  /// The AoA estimator feeding the gate, chosen by name with its own section.
+  ComponentChoice<aoa::Estimator> estimator{"plain_music"};
+  int median_window = 3;               ///< circular median filter on the bearing (paper: 3)
+  double gate_deg = 20.0;              ///< a box within this of the AoA bearing can be the leader (paper: 20 deg)
+  double min_box_score = 0.3;          ///< boxes with a lower detector score are ignored
+  double aoa_max_age_s = 1.0;          ///< selection uses a bearing at most this old [s]
+  double max_box_scan_dt_s = 0.06;     ///< a box and a scan pair only this close in time [s]
+  perception::HypothesisParams selection;  ///< box -> hypothesis in the scan
+  double init_min_gap_s = 0.3;         ///< two hypotheses at least this far apart in time start the filter [s]
+  double init_max_gap_s = 1.5;         ///< ... and at most this far [s]
+  double init_position_tol_m = 0.3;    ///< consistency: |p2 - p1| <= tol + init_max_speed_mps * dt [m]
+  double init_max_speed_mps = 2.5;     ///< fastest walking speed the pair may show [m/s]
+  double accel_psd = 0.5;              ///< white-acceleration density q of the constant-velocity model [m^2/s^3]
+  double measurement_std_m = 0.08;     ///< std of the measured centre per axis [m]
+  double crop_radius_m = 1.0;          ///< scan points within this x-y distance of the prediction are searched [m]
+  perception::PlaneParams planes;      ///< large planes removed from the crop
+  double association_radius_m = 0.2;   ///< a predicted point matches scan points within this distance [m]
+  int max_neighbours = 64;             ///< nearest scan points taken per predicted point
+  int max_query_points = 120;          ///< predicted points queried per scan (an even subsample)
+  double trim_fraction = 0.4;          ///< share of matched points farthest from the predicted centre rejected (paper: 0.4)
+  int min_points = 8;                  ///< fewer points left: occluded, prediction only
+  int max_leader_points = 400;         ///< the leader's point set is subsampled to at most this many
+  double surface_to_centre_m = 0.15;   ///< the measured centre is the points' centroid moved this far from the LiDAR [m]
+  double nis_gate = 13.8;              ///< a measurement with a larger NIS (2 dof; 13.8 = 99.9 %) is not fused
+  bool box_bound = true;               ///< person boxes bound the association when a camera sees the prediction
+  double box_margin_px = 4.0;          ///< the bounding box is grown by this on every side [px]
+  bool aoa_monitor = true;             ///< compare the AoA bearing with the track's and restart on divergence
+  bool aoa_after_first_lock = true;    ///< false (no_aoa): after the first lock, no monitoring and nearest-box re-selection
+  double divergence_deg = 30.0;        ///< a bearing farther than this from the track's disagrees [deg]
+  double divergence_time_s = 3.0;      ///< disagreement without a break for longer than this restarts selection [s]
+  double reacquire_after_s = 0.3;      ///< after this long on prediction only, gated boxes may re-seed the points [s]
+  double reacquire_max_distance_m = 1.0;  ///< ... with a hypothesis at most this far from the prediction [m]
+  double coast_radius_growth_mps = 0.5;   ///< while coasting the association radius grows by this per second [m/s]
+  double max_association_radius_m = 0.6;  ///< ... up to this [m]
+  double max_coast_s = 4.0;            ///< prediction only for longer than this: the track is lost [s]
+  double lost_hold_s = 5.0;            ///< lost without a new lock for this long: searching (no position) [s]
+  bool select_without_aoa = false;     ///< with no AoA bearing, select the nearest person instead of waiting
+
+  template <class V>
+  void visit(V& v) {
+    v.field("estimator", estimator, "the AoA estimator whose bearing gates the boxes and is monitored against the track");
+    v.field("median_window", median_window, "circular median filter length on the bearing (paper: 3; 1 = off)",
+            params::inRange(1, 99));
+    v.field("gate_deg", gate_deg,
+            "a person box whose bearing interval comes within this of the AoA bearing can be the leader; the closest "
+            "box centre wins (paper: 20 deg) [deg]",
+            params::inRange(0, 180));
+    v.field("min_box_score", min_box_score, "person boxes with a lower detector score are ignored", params::inRange(0, 1));
+    v.field("aoa_max_age_s", aoa_max_age_s, "selection uses only a bearing at most this old [s]",
+            params::inHalfOpenRange(0, 100));
+    v.field("max_box_scan_dt_s", max_box_scan_dt_s,
+            "a detection and a LiDAR scan are paired only if their capture times are this close (the detector's "
+            "latency differs from the LiDAR's; at 10 Hz scans are 50 ms from any instant at most) [s]",
+            params::inRange(0, 10));
+    v.field("selection", selection, "how an accepted box becomes a leader hypothesis in the LiDAR scan");
+    v.field("init_min_gap_s", init_min_gap_s,
+            "two hypotheses start the filter only if at least this far apart in time (the pair's velocity) [s]",
+            params::inHalfOpenRange(0, 100));
+    v.field("init_max_gap_s", init_max_gap_s, "... and at most this far apart [s]", params::inHalfOpenRange(0, 100));
+    v.field("init_position_tol_m", init_position_tol_m,
+            "two hypotheses are consistent if |p2 - p1| <= this + init_max_speed_mps * dt [m]", params::inRange(0, 100));
+    v.field("init_max_speed_mps", init_max_speed_mps, "the fastest leader speed two consistent hypotheses may show [m/s]",
+            params::inRange(0, 100));
+    v.field("accel_psd", accel_psd,
+            "constant-velocity model: white-acceleration spectral density q per axis [m^2/s^3]; 0.5 allows turns and "
+            "stops of about 1 m/s^2 within a second",
+            params::inHalfOpenRange(0, 1000));
+    v.field("measurement_std_m", measurement_std_m,
+            "std of the measured leader centre per axis [m]: the scatter of the trimmed points' centroid",
+            params::inHalfOpenRange(0, 10));
+    v.field("crop_radius_m", crop_radius_m,
+            "only scan points within this x-y distance of the predicted centre are searched [m] (keeps one update "
+            "within 2 ms on a 28,800-point scan)",
+            params::inHalfOpenRange(0, 100));
+    v.field("planes", planes,
+            "large planes (floor, walls) removed from the crop before matching: the previous scan's first, then RANSAC");
+    v.field("association_radius_m", association_radius_m,
+            "a predicted leader point matches scan points within this distance [m]", params::inHalfOpenRange(0, 10));
+    v.field("max_neighbours", max_neighbours,
+            "nearest scan points within association_radius_m taken per predicted leader point (KD-tree)",
+            params::inRange(1, 10000));
+    v.field("max_query_points", max_query_points,
+            "the predicted leader points are evenly subsampled to at most this many queries per scan; each query's "
+            "neighbourhood covers many scan points, so the matched set still spans the body",
+            params::inRange(1, 1000000));
+    v.field("trim_fraction", trim_fraction,
+            "share of the matched points farthest from the predicted centre that is rejected (paper: 0.4)",
+            params::inHalfOpenRange(0, 1));
+    v.field("min_points", min_points, "with fewer points left the leader counts as occluded: prediction only",
+            params::inRange(1, 100000));
+    v.field("max_leader_points", max_leader_points, "the leader's point set is evenly subsampled to at most this many",
+            params::inRange(1, 1000000));
+    v.field("surface_to_centre_m", surface_to_centre_m,
+            "the measured centre is the kept points' x-y centroid moved this far away from the LiDAR, since they lie "
+            "on the body's front [m]",
+            params::inRange(0, 2));
+    v.field("nis_gate", nis_gate,
+            "a measurement whose normalised innovation squared exceeds this is not fused (chi-square, 2 dof: 13.8 = "
+            "99.9 %)",
+            params::inHalfOpenRange(0, 1e9));
+    v.field("box_bound", box_bound,
+            "when a camera's view contains the prediction and a person box contains its projection, only points in "
+            "that box's frustum are matched");
+    v.field("box_margin_px", box_margin_px, "the bounding box is grown by this on every side [px]", params::inRange(0, 1000));
+    v.field("aoa_monitor", aoa_monitor,
+            "compare each AoA bearing with the track's bearing from the array and restart selection on divergence");
+    v.field("aoa_after_first_lock", aoa_after_first_lock,
+            "false: after the first lock the AoA is not used any more (no monitoring, re-selection takes the "
+            "nearest person); the no_aoa ablation");
+    v.field("divergence_deg", divergence_deg, "an AoA bearing farther than this from the track's bearing disagrees [deg]",
+            params::inRange(0, 180));
+    v.field("divergence_time_s", divergence_time_s,
+            "disagreeing bearings without one agreeing for longer than this give the track up [s]; long enough to ride "
+            "through the wrong bearings of a blocked direct path",
+            params::inRange(0, 1e4));
+    v.field("reacquire_after_s", reacquire_after_s,
+            "after this long on prediction only (occluded), a box accepted by the selection (AoA gate) whose hypothesis "
+            "lies within nis_gate of the prediction re-seeds the leader's points and is fused [s]",
+            params::inRange(0, 1e4));
+    v.field("reacquire_max_distance_m", reacquire_max_distance_m,
+            "re-acquisition takes a hypothesis only within this distance of the prediction (besides the NIS gate) [m]",
+            params::inRange(0, 100));
+    v.field("coast_radius_growth_mps", coast_radius_growth_mps,
+            "while coasting, the association radius grows by this per second since the last fused measurement [m/s]",
+            params::inRange(0, 100));
+    v.field("max_association_radius_m", max_association_radius_m,
+            "the grown association radius is capped here [m]; must be >= association_radius_m", params::inHalfOpenRange(0, 10));
+    v.field("max_coast_s", max_coast_s, "after this long on prediction only (occluded) the track is given up [s]",
+            params::inHalfOpenRange(0, 1e4));
+    v.field("lost_hold_s", lost_hold_s,
+            "after a track is given up its last position is reported (state lost) for this long while selection runs "
+            "again; then the state is searching [s]",
+            params::inRange(0, 1e4));
+    v.field("select_without_aoa", select_without_aoa,
+            "with no AoA bearing (none yet, or no AoA sensor), select the nearest person's box instead of waiting");
+  }
+  /// Field bounds, then init_min_gap_s < init_max_gap_s and association_radius_m <= max_association_radius_m.
+  void validate() const;
+};
+
+/// The `no_aoa` ablation's Params: the paper tracker's, with aoa_after_first_lock off by default.
+struct NoAoaTrackerParams : FusionTrackerParams {
+  NoAoaTrackerParams() { aoa_after_first_lock = false; }
+};
+
+/// Counters of what the tracker did, for tests and logs.
+struct FusionTrackerStats {
+  int hypotheses = 0;      ///< leader hypotheses extracted
+  int locks = 0;           ///< filter starts
+  int measurements = 0;    ///< scans whose measurement was fused
+  int coasted = 0;         ///< scans with prediction only
+  int reacquired = 0;      ///< coasting tracks re-seeded from a gated box
+  int restarts = 0;        ///< tracks given up (divergence or coasting)
+  int divergence_restarts = 0;  ///< of which by AoA divergence
+};
+
+/// The tracker. `estimator` may be null only if the suite has no AoA sensor.
+class FusionTracker final : public LeaderTracker {
+ public:
+  /// Throws ParamError for invalid params, std::invalid_argument for a null estimator with an AoA
+  /// sensor in the suite.
+  FusionTracker(const FusionTrackerParams& params, const SensorSuite& suite, std::unique_ptr<aoa::Estimator> estimator);
+  LeaderEstimate update(const SensorFrame& messages) override;
+  const std::vector<AoaBearing>& lastBearings() const override { return bearings_; }
+
+  const FusionTrackerStats& stats() const { return stats_; }  ///< counters since construction
+  /// The leader's current point set in O (empty unless locked).
+  const perception::Cloud& leaderPoints() const { return points_; }
+
+ private:
+  struct ScanEntry {
+    TimeNs t_ns;
+    Pose3 X_OL;
+    std::shared_ptr<const LidarScan> scan;
+    mutable std::shared_ptr<perception::Cloud> cloud;  // the scan in O, built on first use
+  };
+  const perception::Cloud& cloudOf(const ScanEntry& e) const;
+  bool useAoa() const;
+  // The hypothesis of `frame`'s boxes: the AoA-gated box closest in bearing while the AoA is in use, else
+  // the nearest person; with `reacquire`, of the boxes the gate lets through (all without a bearing), the
+  // one with the smallest NIS against the filter's prediction.
+  std::optional<perception::LeaderHypothesis> hypothesisOf(const DetectionFrame& frame, bool reacquire);
+  void trySelect(const DetectionFrame& frame);
+  void tryReacquire(const DetectionFrame& frame);
+  void associate(const ScanEntry& scan);
+  void monitor(TimeNs t_ns, double bearing_R);
+  void giveUp(TimeNs t_ns, bool divergence);
+  std::optional<double> bearingAt(TimeNs t_ns) const;
+
+  FusionTrackerParams p_;
+  SensorSuite suite_;
+  std::unique_ptr<aoa::Estimator> estimator_;
+  aoa::CircularMedianFilter median_;
+  std::vector<AoaBearing> bearings_;
+  perception::PoseHistory poses_;
+  std::deque<ScanEntry> scans_;
+  std::optional<double> bearing_O_;   // latest filtered bearing, turned into O at its cycle's time [rad]
+  TimeNs bearing_t_ns_ = 0;
+  std::optional<perception::LeaderHypothesis> tentative_;
+  ConstantVelocityFilter filter_;
+  perception::Cloud points_;
+  std::vector<Eigen::Vector4f> last_planes_;
+  std::vector<DetectionFrame> recent_boxes_;  // detection frames of the last update, for the box bound
+  TimeNs last_measured_ns_ = 0;
+  std::optional<TimeNs> diverging_since_;
+  bool ever_locked_ = false;
+  std::optional<Eigen::Vector2d> lost_p_;
+  TimeNs lost_since_ns_ = 0;
+  FusionTrackerStats stats_;
+  LeaderEstimate estimate_;
+};
+
+}  // namespace leash::tracking

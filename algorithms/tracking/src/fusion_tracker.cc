@@ -1,0 +1,419 @@
+#include "leash/tracking/fusion_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "leash/core/angles.h"
+#include "leash/core/error.h"
+
+namespace leash::tracking {
+
+using perception::Cloud;
+
+void FusionTrackerParams::validate() const {
+  params::checkFields(*this);
+  if (!(init_min_gap_s < init_max_gap_s))
+    throw ParamError("init_max_gap_s", "expected a number > init_min_gap_s = " + params::formatNumber(init_min_gap_s) +
+                                           ", got " + params::formatNumber(init_max_gap_s));
+  if (!(association_radius_m <= max_association_radius_m))
+    throw ParamError("max_association_radius_m", "expected a number >= association_radius_m = " +
+                                                     params::formatNumber(association_radius_m) + ", got " +
+                                                     params::formatNumber(max_association_radius_m));
+}
+
+namespace {
+
+constexpr std::size_t kMaxScans = 8;
+const TimeNs kScanSpanNs = secondsToNs(0.6);
+const TimeNs kBoxSpanNs = secondsToNs(0.6);
+
+Cloud subsample(Cloud points, int max_points) {
+  const std::size_t n = points.size(), m = static_cast<std::size_t>(max_points);
+  if (n <= m) return points;
+  Cloud out;
+  out.reserve(m);
+  for (std::size_t k = 0; k < m; ++k) out.push_back(points[k * n / m]);
+  return out;
+}
+
+double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+}  // namespace
+
+FusionTracker::FusionTracker(const FusionTrackerParams& params, const SensorSuite& suite,
+                             std::unique_ptr<aoa::Estimator> estimator)
+    : p_(params), suite_(suite), estimator_(std::move(estimator)), median_(params.median_window) {
+  p_.validate();
+  if (suite_.has_aoa && !estimator_) throw std::invalid_argument("FusionTracker: no AoA estimator");
+}
+
+bool FusionTracker::useAoa() const { return suite_.has_aoa && estimator_ && (p_.aoa_after_first_lock || !ever_locked_); }
+
+const Cloud& FusionTracker::cloudOf(const ScanEntry& e) const {
+  if (!e.cloud) e.cloud = std::make_shared<Cloud>(perception::scanInFrame(*e.scan, e.X_OL));
+  return *e.cloud;
+}
+
+std::optional<double> FusionTracker::bearingAt(TimeNs t_ns) const {
+  if (!bearing_O_) return std::nullopt;
+  if (std::abs(nsToSeconds(t_ns - bearing_t_ns_)) > p_.aoa_max_age_s) return std::nullopt;
+  const auto X_OR = poses_.at(t_ns);
+  return wrapToPi(*bearing_O_ - (X_OR ? X_OR->yaw : 0.0));
+}
+
+std::optional<perception::LeaderHypothesis> FusionTracker::hypothesisOf(const DetectionFrame& frame, bool reacquire) {
+  if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= suite_.cameras.size()) return std::nullopt;
+  const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(frame.camera)];
+  // The box: gated by the bearing while the AoA is in use, else the nearest person (when allowed).
+  std::optional<double> bearing;
+  bool nearest = false;
+  if (useAoa()) {
+    bearing = bearingAt(frame.t_ns);
+    if (!bearing) {
+      if (!p_.select_without_aoa && !reacquire) return std::nullopt;
+      nearest = true;
+    }
+  } else {
+    nearest = ever_locked_ || p_.select_without_aoa || reacquire;
+    if (!nearest) return std::nullopt;
+  }
+  const ScanEntry* best = nullptr;
+  for (const ScanEntry& e : scans_) {
+    const double dt = std::abs(nsToSeconds(e.t_ns - frame.t_ns));
+    if (dt <= p_.max_box_scan_dt_s && (!best || dt < std::abs(nsToSeconds(best->t_ns - frame.t_ns)))) best = &e;
+  }
+  if (!best) return std::nullopt;
+  const auto X_OR = poses_.at(frame.t_ns);
+  const Pose3 X_OC = (X_OR ? X_OR->toPose3() : Pose3::identity()) * cam.X_RC;
+  const Cloud& cloud = cloudOf(*best);
+  const Eigen::Vector3d lidar_O = best->X_OL.p;
+  std::optional<perception::LeaderHypothesis> h;
+  if (!nearest && !reacquire) {
+    const std::vector<DetectionFrame> one{frame};
+    const auto choice =
+        perception::selectBoxByBearing(one, suite_, *bearing, deg2rad(p_.gate_deg), p_.min_box_score);
+    if (!choice) return std::nullopt;
+    h = perception::hypothesisFromBox(cloud, best->t_ns, lidar_O, X_OC, cam.intrinsics,
+                                      frame.detections[choice->detection], p_.selection);
+  } else {
+    double best_score = 0.0;
+    for (const Detection2D& box : frame.detections) {
+      if (!perception::validBox(box) || box.score < p_.min_box_score) continue;
+      if (bearing && perception::angleToBox(perception::boxBearing(box, cam), *bearing) > deg2rad(p_.gate_deg)) continue;
+      // Selecting: the box's first mass, nearest wins; re-acquiring: any mass (the first may be the
+      // occluder), smallest NIS wins.
+      auto masses = perception::hypothesesFromBox(cloud, best->t_ns, lidar_O, X_OC, cam.intrinsics, box, p_.selection);
+      if (!reacquire && masses.size() > 1) masses.resize(1);
+      for (auto& c : masses) {
+        double score = c.range_m;
+        if (reacquire) {
+          Eigen::Vector4d x;
+          Eigen::Matrix4d P;
+          filter_.predicted(c.t_ns, p_.accel_psd, x, P);
+          const Eigen::Vector2d nu = c.p_O - x.head<2>();
+          const Eigen::Matrix2d S =
+              P.topLeftCorner<2, 2>() + p_.measurement_std_m * p_.measurement_std_m * Eigen::Matrix2d::Identity();
+          score = nu.dot(S.inverse() * nu);
+        }
+        if (!h || score < best_score) {
+          h = std::move(c);
+          best_score = score;
+        }
+      }
+    }
+  }
+  if (h) ++stats_.hypotheses;
+  return h;
+}
+
+void FusionTracker::tryReacquire(const DetectionFrame& frame) {
+  auto h = hypothesisOf(frame, true);
+  if (!h || h->t_ns < filter_.time()) return;
+  Eigen::Vector4d x;
+  Eigen::Matrix4d P;
+  filter_.predicted(h->t_ns, p_.accel_psd, x, P);
+  if ((h->p_O - x.head<2>()).norm() > p_.reacquire_max_distance_m) return;
+  filter_.predict(h->t_ns, p_.accel_psd);
+  if (filter_.nis(h->p_O, p_.measurement_std_m) > p_.nis_gate) return;
+  filter_.update(h->p_O, p_.measurement_std_m);
+  points_ = subsample(std::move(h->points_O), p_.max_leader_points);
+  last_measured_ns_ = h->t_ns;
+  ++stats_.reacquired;
+}
+
+void FusionTracker::trySelect(const DetectionFrame& frame) {
+  auto h = hypothesisOf(frame, false);
+  if (!h) return;
+  if (tentative_ && h->t_ns > tentative_->t_ns) {
+    const double dt = nsToSeconds(h->t_ns - tentative_->t_ns);
+    if (dt < p_.init_min_gap_s) return;  // too close in time for a velocity: keep the first
+    if (dt <= p_.init_max_gap_s &&
+        (h->p_O - tentative_->p_O).norm() <= p_.init_position_tol_m + p_.init_max_speed_mps * dt) {
+      filter_.initFromPair(tentative_->p_O, tentative_->t_ns, h->p_O, h->t_ns, p_.measurement_std_m, p_.accel_psd);
+      points_ = subsample(std::move(h->points_O), p_.max_leader_points);
+      last_planes_.clear();
+      last_measured_ns_ = h->t_ns;
+      diverging_since_.reset();
+      tentative_.reset();
+      lost_p_.reset();
+      ever_locked_ = true;
+      ++stats_.locks;
+      return;
+    }
+  }
+  if (!tentative_ || h->t_ns >= tentative_->t_ns) tentative_ = std::move(h);
+}
+
+void FusionTracker::associate(const ScanEntry& entry) {
+  const Eigen::Vector2d before = filter_.x().head<2>();
+  filter_.predict(entry.t_ns, p_.accel_psd);
+  const Eigen::Vector2d centre = filter_.x().head<2>();
+  const Eigen::Vector3f shift((centre - before).x(), (centre - before).y(), 0.0f);
+  Cloud predicted = points_;
+  float mean_z = 0.0f;
+  for (Eigen::Vector3f& q : predicted) {
+    q += shift;
+    mean_z += q.z();
+  }
+  if (!predicted.empty()) mean_z /= static_cast<float>(predicted.size());
+
+  // The crop around the prediction, in O.
+  const Eigen::Matrix3f R = entry.X_OL.R.cast<float>();
+  const Eigen::Vector3f t = entry.X_OL.p.cast<float>();
+  const Eigen::Vector2f c = centre.cast<float>();
+  const float r2 = static_cast<float>(p_.crop_radius_m * p_.crop_radius_m);
+  Cloud crop;
+  for (const LidarPoint& pt : entry.scan->points) {
+    if (!pt.valid || !std::isfinite(pt.x) || !std::isfinite(pt.y) || !std::isfinite(pt.z)) continue;
+    const Eigen::Vector3f q = R * Eigen::Vector3f(pt.x, pt.y, pt.z) + t;
+    if ((q.head<2>() - c).squaredNorm() <= r2) crop.push_back(q);
+  }
+
+  // Large planes: the previous scan's that still have support here, then RANSAC on the rest.
+  std::vector<Eigen::Vector4f> planes;
+  std::vector<int> rest;
+  for (std::size_t i = 0; i < crop.size(); ++i) rest.push_back(static_cast<int>(i));
+  const float thr = static_cast<float>(p_.planes.distance_threshold_m);
+  for (const Eigen::Vector4f& pl : last_planes_) {
+    std::vector<int> off;
+    off.reserve(rest.size());
+    for (int i : rest)
+      if (std::abs(pl.head<3>().dot(crop[static_cast<std::size_t>(i)]) + pl[3]) > thr) off.push_back(i);
+    if (rest.size() - off.size() >= static_cast<std::size_t>(p_.planes.min_inliers)) {
+      planes.push_back(pl);
+      rest.swap(off);
+    }
+  }
+  if (static_cast<int>(planes.size()) < p_.planes.max_planes) {
+    Cloud sub;
+    sub.reserve(rest.size());
+    for (int i : rest) sub.push_back(crop[static_cast<std::size_t>(i)]);
+    perception::PlaneParams pp = p_.planes;
+    pp.max_planes -= static_cast<int>(planes.size());
+    const perception::PlaneRemoval removed = perception::removeLargePlanes(sub, pp);
+    std::vector<int> kept;
+    kept.reserve(removed.kept.size());
+    for (int k : removed.kept) kept.push_back(rest[static_cast<std::size_t>(k)]);
+    rest.swap(kept);
+    planes.insert(planes.end(), removed.planes.begin(), removed.planes.end());
+  }
+  last_planes_ = planes;
+  Cloud candidates;
+  candidates.reserve(rest.size());
+  for (int i : rest) candidates.push_back(crop[static_cast<std::size_t>(i)]);
+
+  // The image box bound: a person box containing the prediction's projection, in a camera close in time.
+  std::vector<char> allowed;
+  if (p_.box_bound) {
+    for (const DetectionFrame& f : recent_boxes_) {
+      if (std::abs(nsToSeconds(f.t_ns - entry.t_ns)) > p_.max_box_scan_dt_s) continue;
+      if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) continue;
+      const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
+      const auto X_OR = poses_.at(f.t_ns);
+      const Pose3 X_OC = (X_OR ? X_OR->toPose3() : Pose3::identity()) * cam.X_RC;
+      const Eigen::Vector3d q = X_OC.inverse() * Eigen::Vector3d(centre.x(), centre.y(), mean_z);
+      if (!(q.z() > 0.1)) continue;
+      const CameraIntrinsics& k = cam.intrinsics;
+      const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
+      if (u < 0 || u > k.width - 1 || v < 0 || v > k.height - 1) continue;
+      const Detection2D* box = nullptr;
+      double best_du = 0.0;
+      for (const Detection2D& d : f.detections) {
+        if (!perception::validBox(d) || d.score < p_.min_box_score) continue;
+        if (u < d.u_min - p_.box_margin_px || u > d.u_max + p_.box_margin_px) continue;
+        const double du = std::abs(u - 0.5 * (d.u_min + d.u_max));
+        if (!box || du < best_du) {
+          box = &d;
+          best_du = du;
+        }
+      }
+      if (!box) continue;
+      allowed.assign(candidates.size(), 0);
+      for (int i : perception::frustumIndices(candidates, X_OC, k, *box, p_.box_margin_px, 1e9)) allowed[static_cast<std::size_t>(i)] = 1;
+      break;
+    }
+  }
+
+  // Nearest neighbours of the predicted points, then the trim.
+  std::vector<int> matched;
+  if (!candidates.empty() && !predicted.empty()) {
+    const perception::KdTree tree(candidates);
+    const double radius = std::min(p_.max_association_radius_m,
+                                   p_.association_radius_m + p_.coast_radius_growth_mps *
+                                                                 std::max(0.0, nsToSeconds(entry.t_ns - last_measured_ns_) - 0.15));
+    std::vector<char> taken(candidates.size(), 0);
+    std::vector<int> found;
+    const std::size_t n = predicted.size(), m = std::min(n, static_cast<std::size_t>(p_.max_query_points));
+    for (std::size_t k = 0; k < m; ++k) {
+      const Eigen::Vector3f& q = predicted[k * n / m];
+      found.clear();
+      tree.radiusNeighbours(q, radius, p_.max_neighbours, found);
+      for (int i : found) {
+        const auto s = static_cast<std::size_t>(i);
+        if (taken[s] || (!allowed.empty() && !allowed[s])) continue;
+        taken[s] = 1;
+        matched.push_back(i);
+      }
+    }
+  }
+  std::vector<std::pair<float, int>> by_distance;
+  by_distance.reserve(matched.size());
+  for (int i : matched) by_distance.emplace_back((candidates[static_cast<std::size_t>(i)].head<2>() - c).squaredNorm(), i);
+  std::sort(by_distance.begin(), by_distance.end());
+  const auto keep = static_cast<std::size_t>(std::ceil((1.0 - p_.trim_fraction) * static_cast<double>(by_distance.size())));
+  std::vector<int> kept;
+  kept.reserve(keep);
+  for (std::size_t k = 0; k < keep && k < by_distance.size(); ++k) kept.push_back(by_distance[k].second);
+
+  if (kept.size() >= static_cast<std::size_t>(p_.min_points)) {
+    const Eigen::Vector2d z = perception::bodyCentre(candidates, kept, entry.X_OL.p, p_.surface_to_centre_m);
+    if (filter_.nis(z, p_.measurement_std_m) <= p_.nis_gate) {
+      filter_.update(z, p_.measurement_std_m);
+      Cloud next;
+      next.reserve(kept.size());
+      std::sort(kept.begin(), kept.end());
+      for (int i : kept) next.push_back(candidates[static_cast<std::size_t>(i)]);
+      points_ = subsample(std::move(next), p_.max_leader_points);
+      last_measured_ns_ = entry.t_ns;
+      ++stats_.measurements;
+      return;
+    }
+  }
+  points_ = std::move(predicted);  // occluded or an outlier: prediction only
+  ++stats_.coasted;
+}
+
+void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
+  Eigen::Vector4d x;
+  Eigen::Matrix4d P;
+  filter_.predicted(t_ns, p_.accel_psd, x, P);
+  lost_p_ = x.head<2>();
+  lost_since_ns_ = t_ns;
+  filter_.reset();
+  points_.clear();
+  tentative_.reset();
+  diverging_since_.reset();
+  last_planes_.clear();
+  ++stats_.restarts;
+  if (divergence) ++stats_.divergence_restarts;
+}
+
+void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
+  if (!filter_.initialised() || !p_.aoa_monitor || !p_.aoa_after_first_lock) return;
+  Eigen::Vector4d x;
+  Eigen::Matrix4d P;
+  filter_.predicted(t_ns, p_.accel_psd, x, P);
+  const auto X_OR = poses_.at(t_ns);
+  const Eigen::Vector2d p_R = (X_OR ? X_OR->inverse() : Pose2{}) * Eigen::Vector2d(x.head<2>());
+  const Eigen::Vector2d d = p_R - suite_.aoa.X_RA.p.head<2>();
+  if (d.norm() < 1e-3) return;
+  const double track = std::atan2(d.y(), d.x());
+  if (std::abs(angleDiff(bearing_R, track)) <= deg2rad(p_.divergence_deg)) {
+    diverging_since_.reset();
+    return;
+  }
+  if (!diverging_since_) diverging_since_ = t_ns;
+  if (nsToSeconds(t_ns - *diverging_since_) > p_.divergence_time_s) giveUp(t_ns, true);
+}
+
+LeaderEstimate FusionTracker::update(const SensorFrame& m) {
+  bearings_.clear();
+  for (const Odometry& o : m.odometry) poses_.add(o);
+  if (suite_.has_aoa && estimator_) {
+    const double yaw_RA = yawOf(suite_.aoa.X_RA.R);
+    for (const AoaCycle& cycle : m.aoa) {
+      const aoa::Estimate e = estimator_->estimate(cycle);
+      AoaBearing b;
+      b.t_ns = cycle.t_ns;
+      b.valid = e.valid && std::isfinite(e.bearing_rad);
+      if (b.valid) {
+        b.raw_A_rad = e.bearing_rad;
+        b.used_A_rad = median_.push(e.bearing_rad);
+        const double bearing_R = wrapToPi(b.used_A_rad + yaw_RA);
+        const auto X_OR = poses_.at(cycle.t_ns);
+        bearing_O_ = wrapToPi(bearing_R + (X_OR ? X_OR->yaw : 0.0));
+        bearing_t_ns_ = cycle.t_ns;
+        if (useAoa()) monitor(cycle.t_ns, bearing_R);
+      }
+      bearings_.push_back(b);
+    }
+  }
+  if (suite_.has_lidar) {
+    for (const LidarScan& s : m.lidar) {
+      if (!scans_.empty() && s.t_ns <= scans_.back().t_ns) continue;
+      const auto X_OR = poses_.at(s.t_ns);
+      ScanEntry e{s.t_ns, (X_OR ? X_OR->toPose3() : Pose3::identity()) * suite_.lidar.X_RL,
+                  std::make_shared<const LidarScan>(s), nullptr};
+      scans_.push_back(std::move(e));
+    }
+    while (scans_.size() > kMaxScans || (!scans_.empty() && scans_.back().t_ns - scans_.front().t_ns > kScanSpanNs))
+      scans_.pop_front();
+  }
+  recent_boxes_.erase(std::remove_if(recent_boxes_.begin(), recent_boxes_.end(),
+                                     [&](const DetectionFrame& f) { return m.t_ns - f.t_ns > kBoxSpanNs; }),
+                      recent_boxes_.end());
+  recent_boxes_.insert(recent_boxes_.end(), m.detections.begin(), m.detections.end());
+
+  if (!filter_.initialised())
+    for (const DetectionFrame& f : m.detections) {
+      trySelect(f);
+      if (filter_.initialised()) break;
+    }
+  if (filter_.initialised()) {
+    for (const ScanEntry& e : scans_)
+      if (e.t_ns > filter_.time()) associate(e);
+    if (nsToSeconds(m.t_ns - last_measured_ns_) >= p_.reacquire_after_s)
+      for (const DetectionFrame& f : m.detections) tryReacquire(f);
+    if (nsToSeconds(m.t_ns - last_measured_ns_) > p_.max_coast_s) giveUp(m.t_ns, false);
+  }
+  if (tentative_ && nsToSeconds(m.t_ns - tentative_->t_ns) > p_.init_max_gap_s) tentative_.reset();
+
+  LeaderEstimate& e = estimate_;
+  e = LeaderEstimate{};
+  e.t_ns = m.t_ns;
+  if (filter_.initialised()) {
+    Eigen::Vector4d x;
+    filter_.predicted(m.t_ns, p_.accel_psd, x, e.P);
+    e.state = TrackState::kLocked;
+    e.has_position = true;
+    e.p_OL = x.head<2>();
+    e.v_OL = x.tail<2>();
+  } else if (tentative_) {
+    e.state = TrackState::kTentative;
+    e.has_position = true;
+    e.p_OL = tentative_->p_O;
+  } else if (lost_p_ && nsToSeconds(m.t_ns - lost_since_ns_) <= p_.lost_hold_s) {
+    e.state = TrackState::kLost;
+    e.has_position = true;
+    e.p_OL = *lost_p_;
+  } else {
+    lost_p_.reset();
+    e.state = TrackState::kSearching;
+  }
+  return e;
+}
+
+}  // namespace leash::tracking
