@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
+#include <pcl/console/print.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -46,35 +48,65 @@ double xyDiagonal(const Cloud& cloud, const std::vector<int>& indices) {
   return std::hypot(static_cast<double>(x1 - x0), static_cast<double>(y1 - y0));
 }
 
+// The span of a plane's inliers: for a steep plane the longest run along its horizontal direction
+// without a gap wider than max_gap; for a flat one the x-y diagonal.
+double planeSpan(const Cloud& cloud, const std::vector<int>& indices, const Eigen::Vector3f& normal, double max_gap) {
+  if (std::abs(normal.z()) >= 0.866f) return xyDiagonal(cloud, indices);
+  const Eigen::Vector2f h = Eigen::Vector2f(-normal.y(), normal.x()).normalized();
+  std::vector<float> s;
+  s.reserve(indices.size());
+  for (int i : indices) s.push_back(h.dot(cloud[static_cast<std::size_t>(i)].head<2>()));
+  std::sort(s.begin(), s.end());
+  double best = 0.0;
+  std::size_t start = 0;
+  for (std::size_t k = 1; k <= s.size(); ++k)
+    if (k == s.size() || s[k] - s[k - 1] > max_gap) {
+      best = std::max(best, static_cast<double>(s[k - 1] - s[start]));
+      start = k;
+    }
+  return best;
+}
+
 }  // namespace
 
 PlaneRemoval removeLargePlanes(const Cloud& cloud, const PlaneParams& params) {
   params.validate();
+  // RANSAC finding no plane is an outcome here, not an error for PCL's console.
+  static const bool quiet = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)quiet;
   PlaneRemoval out;
   for (std::size_t i = 0; i < cloud.size(); ++i)
     if (finite(cloud[i])) out.kept.push_back(static_cast<int>(i));
+  // Floors first (planes perpendicular to z), then walls (planes parallel to z): a free plane could
+  // take a body's front together with the floor's line under it.
   pcl::SACSegmentation<pcl::PointXYZ> seg;  // not random: PCL seeds its generator with a fixed value
   seg.setOptimizeCoefficients(false);
-  seg.setModelType(pcl::SACMODEL_PLANE);
   seg.setMethodType(pcl::SAC_RANSAC);
   seg.setMaxIterations(params.max_iterations);
   seg.setDistanceThreshold(params.distance_threshold_m);
-  for (int n = 0; n < params.max_planes; ++n) {
-    if (out.kept.size() < static_cast<std::size_t>(params.min_inliers)) break;
+  seg.setAxis(Eigen::Vector3f::UnitZ());
+  seg.setEpsAngle(params.max_tilt_deg * M_PI / 180.0);
+  const auto tryPlane = [&](pcl::SacModel model) -> bool {
+    if (out.kept.size() < static_cast<std::size_t>(params.min_inliers)) return false;
     const auto pc = toPcl(cloud, out.kept);
     pcl::PointIndices inliers;
     pcl::ModelCoefficients coeffs;
+    seg.setModelType(model);
     seg.setInputCloud(pc);
     seg.segment(inliers, coeffs);
-    if (inliers.indices.size() < static_cast<std::size_t>(params.min_inliers) || coeffs.values.size() != 4) break;
+    if (inliers.indices.size() < static_cast<std::size_t>(params.min_inliers) || coeffs.values.size() != 4) return false;
+    Eigen::Vector4f plane(coeffs.values[0], coeffs.values[1], coeffs.values[2], coeffs.values[3]);
+    const float norm = plane.head<3>().norm();
+    if (!(norm > 0.0f)) return false;
+    plane /= norm;
     std::vector<int> on_plane;
     on_plane.reserve(inliers.indices.size());
     for (int k : inliers.indices) on_plane.push_back(out.kept[static_cast<std::size_t>(k)]);
-    if (xyDiagonal(cloud, on_plane) < params.min_extent_m) break;
-    Eigen::Vector4f plane(coeffs.values[0], coeffs.values[1], coeffs.values[2], coeffs.values[3]);
-    const float norm = plane.head<3>().norm();
-    if (!(norm > 0.0f)) break;
-    out.planes.push_back(plane / norm);
+    if (planeSpan(cloud, on_plane, plane.head<3>(), params.max_gap_m) < params.min_extent_m) return false;
+    out.planes.push_back(plane);
     std::vector<char> drop(out.kept.size(), 0);
     for (int k : inliers.indices) drop[static_cast<std::size_t>(k)] = 1;
     std::vector<int> rest;
@@ -82,6 +114,13 @@ PlaneRemoval removeLargePlanes(const Cloud& cloud, const PlaneParams& params) {
     for (std::size_t k = 0; k < out.kept.size(); ++k)
       if (!drop[k]) rest.push_back(out.kept[k]);
     out.kept.swap(rest);
+    return true;
+  };
+  bool floors = true;
+  while (static_cast<int>(out.planes.size()) < params.max_planes) {
+    if (floors && tryPlane(pcl::SACMODEL_PERPENDICULAR_PLANE)) continue;
+    floors = false;
+    if (!tryPlane(pcl::SACMODEL_PARALLEL_PLANE)) break;
   }
   return out;
 }

@@ -141,6 +141,7 @@ void FusionTracker::tryReacquire(const DetectionFrame& frame) {
   filter_.update(h->p_O, p_.measurement_std_m);
   points_ = subsample(std::move(h->points_O), p_.max_leader_points);
   last_measured_ns_ = h->t_ns;
+  last_measured_p_ = filter_.x().head<2>();
   ++stats_.reacquired;
 }
 
@@ -156,6 +157,7 @@ void FusionTracker::trySelect(const DetectionFrame& frame) {
       points_ = subsample(std::move(h->points_O), p_.max_leader_points);
       last_planes_.clear();
       last_measured_ns_ = h->t_ns;
+      last_measured_p_ = h->p_O;
       diverging_since_.reset();
       tentative_.reset();
       lost_p_.reset();
@@ -298,6 +300,7 @@ void FusionTracker::associate(const ScanEntry& entry) {
       for (int i : kept) next.push_back(candidates[static_cast<std::size_t>(i)]);
       points_ = subsample(std::move(next), p_.max_leader_points);
       last_measured_ns_ = entry.t_ns;
+      last_measured_p_ = filter_.x().head<2>();
       ++stats_.measurements;
       return;
     }
@@ -307,10 +310,7 @@ void FusionTracker::associate(const ScanEntry& entry) {
 }
 
 void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
-  Eigen::Vector4d x;
-  Eigen::Matrix4d P;
-  filter_.predicted(t_ns, p_.accel_psd, x, P);
-  lost_p_ = x.head<2>();
+  lost_p_ = last_measured_p_;
   lost_since_ns_ = t_ns;
   filter_.reset();
   points_.clear();
@@ -401,14 +401,15 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
     e.has_position = true;
     e.p_OL = x.head<2>();
     e.v_OL = x.tail<2>();
+  } else if (lost_p_ && nsToSeconds(m.t_ns - lost_since_ns_) <= p_.lost_hold_s) {
+    e.state = TrackState::kLost;  // until a new lock, even with a tentative hypothesis
+    e.has_position = true;
+    e.p_OL = *lost_p_;
   } else if (tentative_) {
+    lost_p_.reset();
     e.state = TrackState::kTentative;
     e.has_position = true;
     e.p_OL = tentative_->p_O;
-  } else if (lost_p_ && nsToSeconds(m.t_ns - lost_since_ns_) <= p_.lost_hold_s) {
-    e.state = TrackState::kLost;
-    e.has_position = true;
-    e.p_OL = *lost_p_;
   } else {
     lost_p_.reset();
     e.state = TrackState::kSearching;

@@ -25,8 +25,10 @@ struct PlaneParams {
   double distance_threshold_m = 0.05;  ///< RANSAC inlier distance from the plane [m]
   int max_iterations = 100;            ///< RANSAC iterations per plane
   int min_inliers = 40;                ///< a plane needs at least this many inliers to be removed
-  double min_extent_m = 1.0;           ///< ... and its inliers must span this much in x-y (a body does not) [m]
+  double min_extent_m = 1.0;           ///< ... and its inliers must span this much without a gap (a body does not) [m]
+  double max_gap_m = 0.3;              ///< a gap wider than this between inliers splits the span [m]
   int max_planes = 3;                  ///< at most this many planes are removed (floor and two walls)
+  double max_tilt_deg = 15.0;          ///< floors within this of horizontal, walls within this of vertical [deg]
 
   template <class V>
   void visit(V& v) {
@@ -38,11 +40,19 @@ struct PlaneParams {
     v.field("min_inliers", min_inliers, "a plane is removed only with at least this many inliers",
             params::inRange(3, 10000000));
     v.field("min_extent_m", min_extent_m,
-            "a plane is removed only if its inliers' x-y bounding box has a diagonal of at least this [m]: the floor "
-            "and walls do, a person's front (at most 0.7 m) does not",
+            "a plane is removed only if its inliers span at least this without a gap wider than max_gap_m [m]: along "
+            "the plane's horizontal direction for a steep plane (a wall), the x-y bounding box's diagonal for a flat "
+            "one (the floor); a person's front (at most 0.7 m) does not, nor do the fronts of people side by side",
             params::inRange(0, 100));
-    v.field("max_planes", max_planes, "at most this many large planes are removed, largest first",
+    v.field("max_gap_m", max_gap_m,
+            "a gap wider than this between a steep plane's inliers (along its horizontal direction) splits them [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("max_planes", max_planes, "at most this many large planes are removed: floors first, then walls",
             params::inRange(0, 20));
+    v.field("max_tilt_deg", max_tilt_deg,
+            "a floor's normal is within this of z, a wall's within this of horizontal (PCL's perpendicular / parallel "
+            "plane models) [deg]",
+            params::inRange(0, 90));
   }
   void validate() const { params::checkFields(*this); }
 };
@@ -53,9 +63,11 @@ struct PlaneRemoval {
   std::vector<Eigen::Vector4f> planes;    ///< removed planes (a, b, c, d), a x + b y + c z + d = 0, unit normal
 };
 
-/// Removes large planes from `cloud`: repeatedly fits the plane with the most inliers (PCL RANSAC,
-/// deterministic seed) on what is left, and removes it if it has min_inliers and min_extent_m, until
-/// max_planes are removed or the best plane is not large. Non-finite points are dropped.
+/// Removes large planes from `cloud`: repeatedly fits the floor (a plane within max_tilt_deg of
+/// horizontal) with the most inliers (PCL RANSAC, deterministic seed) on what is left and removes it
+/// if it is large (min_inliers, min_extent_m), until none is; then walls (within max_tilt_deg of
+/// vertical) the same way; at most max_planes in all. Non-finite points are dropped.
+/// A plane is steep when its normal is within 60 deg of horizontal (|n_z| < 0.866).
 PlaneRemoval removeLargePlanes(const Cloud& cloud, const PlaneParams& params);
 
 /// Indices of `cloud`'s finite points farther than `threshold_m` from every plane of `planes`.

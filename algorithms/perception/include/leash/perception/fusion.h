@@ -59,7 +59,7 @@ struct HypothesisParams {
   double cluster_tolerance_m = 0.2;   ///< Euclidean clustering distance [m]
   int min_cluster_points = 10;        ///< a mass needs this many points to be "large"
   double min_height_m = 0.2;          ///< a mass must reach above this height in O (not a floor remnant) [m]
-  double surface_to_centre_m = 0.15;  ///< added along the line of sight: returns hit the body's front [m]
+  double surface_to_centre_m = 0.2;  ///< added along the line of sight: returns hit the body's front [m]
 
   template <class V>
   void visit(V& v) {
@@ -78,7 +78,7 @@ struct HypothesisParams {
             params::inRange(-10, 10));
     v.field("surface_to_centre_m", surface_to_centre_m,
             "the hypothesis' centre is the mass's x-y centroid moved this far away from the LiDAR, since the "
-            "returns lie on the body's front (a cylinder of radius r: about 0.64 r) [m]",
+            "returns lie on the body's front (their centroid is about r pi / 4 from the axis of a cylinder of radius r seen at even azimuth steps: 0.2 m for r = 0.25 m) [m]",
             params::inRange(0, 2));
   }
   void validate() const { params::checkFields(*this); }

@@ -22,7 +22,8 @@
 ///
 /// Monitoring: the bearing of the track seen from the array is compared with every AoA bearing; when
 /// they differ by more than divergence_deg for longer than divergence_time_s without a break, or the
-/// track coasted for max_coast_s, the track is given up: state kLost at the last known position while
+/// track coasted for max_coast_s, the track is given up: state kLost at the last known position (the
+/// filter's position after its last fused measurement) while
 /// selection runs again, kSearching after lost_hold_s without a new lock.
 ///
 /// Frames: O (state, points), R (bearings), A (the array), L, C (core/messages.h).
@@ -70,13 +71,13 @@ struct FusionTrackerParams {
   double trim_fraction = 0.4;          ///< share of matched points farthest from the predicted centre rejected (paper: 0.4)
   int min_points = 8;                  ///< fewer points left: occluded, prediction only
   int max_leader_points = 400;         ///< the leader's point set is subsampled to at most this many
-  double surface_to_centre_m = 0.15;   ///< the measured centre is the points' centroid moved this far from the LiDAR [m]
+  double surface_to_centre_m = 0.2;   ///< the measured centre is the points' centroid moved this far from the LiDAR [m]
   double nis_gate = 13.8;              ///< a measurement with a larger NIS (2 dof; 13.8 = 99.9 %) is not fused
   bool box_bound = true;               ///< person boxes bound the association when a camera sees the prediction
   double box_margin_px = 4.0;          ///< the bounding box is grown by this on every side [px]
   bool aoa_monitor = true;             ///< compare the AoA bearing with the track's and restart on divergence
   bool aoa_after_first_lock = true;    ///< false (no_aoa): after the first lock, no monitoring and nearest-box re-selection
-  double divergence_deg = 30.0;        ///< a bearing farther than this from the track's disagrees [deg]
+  double divergence_deg = 20.0;        ///< a bearing farther than this from the track's disagrees (the gate's 20 deg) [deg]
   double divergence_time_s = 3.0;      ///< disagreement without a break for longer than this restarts selection [s]
   double reacquire_after_s = 0.3;      ///< after this long on prediction only, gated boxes may re-seed the points [s]
   double reacquire_max_distance_m = 1.0;  ///< ... with a hypothesis at most this far from the prediction [m]
@@ -157,7 +158,9 @@ struct FusionTrackerParams {
     v.field("aoa_after_first_lock", aoa_after_first_lock,
             "false: after the first lock the AoA is not used any more (no monitoring, re-selection takes the "
             "nearest person); the no_aoa ablation");
-    v.field("divergence_deg", divergence_deg, "an AoA bearing farther than this from the track's bearing disagrees [deg]",
+    v.field("divergence_deg", divergence_deg,
+            "an AoA bearing farther than this from the track's bearing (seen from the array) disagrees [deg]; the "
+            "gate's 20 deg: a track on a neighbour 1.2 m beside the leader at 3 m (22 deg) disagrees",
             params::inRange(0, 180));
     v.field("divergence_time_s", divergence_time_s,
             "disagreeing bearings without one agreeing for longer than this give the track up [s]; long enough to ride "
@@ -252,6 +255,7 @@ class FusionTracker final : public LeaderTracker {
   std::vector<Eigen::Vector4f> last_planes_;
   std::vector<DetectionFrame> recent_boxes_;  // detection frames of the last update, for the box bound
   TimeNs last_measured_ns_ = 0;
+  Eigen::Vector2d last_measured_p_ = Eigen::Vector2d::Zero();  // the filter's position after its last measurement
   std::optional<TimeNs> diverging_since_;
   bool ever_locked_ = false;
   std::optional<Eigen::Vector2d> lost_p_;

@@ -1,0 +1,289 @@
+// The paper's tracker: EKF consistency (NEES), selection by the AoA gate, tracking a walking leader,
+// the divergence restart and the no_aoa ablation, and the defined state after bad inputs.
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "leash/core/angles.h"
+#include "leash/core/error.h"
+#include "leash/core/rng.h"
+#include "leash/tracking/cv_filter.h"
+#include "leash/tracking/fusion_tracker.h"
+#include "synthetic_people.h"
+
+namespace leash::tracking {
+namespace {
+
+using test::Cylinder;
+using test::SyntheticWorld;
+
+// Average NEES at step `k` over `runs` independent Monte Carlo runs of a leader whose motion follows the
+// filter's model (white acceleration of density q_true), measured with std sigma at 10 Hz; the filter
+// uses q_filter. Independent runs at one step: N * mean ~ chi2(4 N) when the filter is consistent.
+double meanNees(double q_true, double q_filter, int runs, int k) {
+  const double sigma = 0.08, dt = 0.1;
+  const TimeNs step = secondsToNs(dt);
+  double sum = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    Rng rng(static_cast<std::uint64_t>(1000 + run), "test/nees");
+    Eigen::Vector4d x(0.0, 0.0, 1.2, -0.4);
+    const Eigen::Matrix4d F = ConstantVelocityFilter::transition(dt);
+    const Eigen::Matrix4d Lq = ConstantVelocityFilter::processNoise(dt, q_true).llt().matrixL();
+    const auto measure = [&] { return Eigen::Vector2d(x.head<2>() + sigma * Eigen::Vector2d(rng.normal(), rng.normal())); };
+    const auto advance = [&] { x = F * x + Lq * Eigen::Vector4d(rng.normal(), rng.normal(), rng.normal(), rng.normal()); };
+    ConstantVelocityFilter f;
+    const Eigen::Vector2d z1 = measure();
+    advance();
+    f.initFromPair(z1, 0, measure(), step, sigma, q_filter);
+    for (int i = 2; i <= k; ++i) {
+      advance();
+      f.predict(step * i, q_filter);
+      f.update(measure(), sigma);
+    }
+    const Eigen::Vector4d e = x - f.x();
+    sum += e.dot(f.P().ldlt().solve(e));
+  }
+  return sum / runs;
+}
+
+// Bounds from ../shared/reference/tracking.md: n = 4, N = 100 independent runs: [3.465, 4.573].
+TEST(ConstantVelocityFilter, AverageNeesIsWithinTheChiSquareBounds) {
+  const double q = 0.5;
+  for (int k : {2, 10, 50}) {
+    const double nees = meanNees(q, q, 100, k);
+    EXPECT_GT(nees, 3.465) << "step " << k;
+    EXPECT_LT(nees, 4.573) << "step " << k;
+  }
+}
+
+// The same test sees an overconfident filter (process noise 100x too small).
+TEST(ConstantVelocityFilter, TheNeesTestDetectsAnOverconfidentFilter) {
+  EXPECT_GT(meanNees(0.5, 0.005, 100, 50), 4.573);
+}
+
+// The tracker's default model on a leader at exactly constant velocity is not overconfident.
+TEST(ConstantVelocityFilter, TheDefaultNoiseIsNotOverconfidentForAConstantVelocity) {
+  const double nees = meanNees(0.0, FusionTrackerParams{}.accel_psd, 100, 50);
+  EXPECT_LT(nees, 4.573);
+}
+
+TEST(ConstantVelocityFilter, InitialisationNeedsTwoTimes) {
+  ConstantVelocityFilter f;
+  EXPECT_THROW(f.initFromPair({0, 0}, 5, {1, 0}, 5, 0.1, 0.5), std::invalid_argument);
+}
+
+// A tracker on the synthetic world with a stand-in estimator whose bearing the test sets.
+struct Rig {
+  SyntheticWorld world;
+  SensorSuite suite;
+  std::shared_ptr<std::optional<double>> bearing = std::make_shared<std::optional<double>>();
+  std::unique_ptr<FusionTracker> tracker;
+  TimeNs t = 0;
+
+  explicit Rig(const FusionTrackerParams& p, std::vector<Cylinder> people, bool with_aoa = true) {
+    world.people = std::move(people);
+    world.wall_x_m = 8.0;
+    world.azimuth_step_deg = 0.4;
+    suite = test::syntheticSuite(world, with_aoa);
+    tracker = std::make_unique<FusionTracker>(
+        p, suite, with_aoa ? std::make_unique<test::FixedBearingEstimator>(bearing) : nullptr);
+  }
+  // The bearing from the array (at the origin) to person i.
+  void pointAt(std::size_t i) { *bearing = std::atan2(world.people[i].p.y(), world.people[i].p.x()); }
+  LeaderEstimate step(bool detections = true, bool aoa = true) {
+    t += secondsToNs(0.1);
+    return tracker->update(test::syntheticFrame(world, suite, t, detections, aoa));
+  }
+};
+
+std::vector<Cylinder> threeInARow() {
+  return {Cylinder{{3.0, -1.2}}, Cylinder{{3.0, 0.0}}, Cylinder{{3.0, 1.2}}};
+}
+
+TEST(FusionTracker, TheGatePicksThePersonTheBearingPointsAt) {
+  for (std::size_t target : {0u, 1u, 2u}) {
+    Rig rig(FusionTrackerParams{}, threeInARow());
+    rig.pointAt(target);
+    LeaderEstimate e;
+    for (int i = 0; i < 10; ++i) e = rig.step();
+    ASSERT_EQ(e.state, TrackState::kLocked) << target;
+    EXPECT_LT((e.p_OL - rig.world.people[target].p).norm(), 0.2) << target;
+    EXPECT_EQ(rig.tracker->stats().locks, 1);
+  }
+}
+
+TEST(FusionTracker, FollowsAWalkingLeaderBesideOthers) {
+  Rig rig(FusionTrackerParams{}, threeInARow());
+  const Eigen::Vector2d v(0.6, 0.3);
+  LeaderEstimate e;
+  for (int i = 0; i < 60; ++i) {
+    if (i >= 10) rig.world.people[1].p += 0.1 * v;
+    rig.pointAt(1);
+    e = rig.step();
+  }
+  ASSERT_EQ(e.state, TrackState::kLocked);
+  EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
+  EXPECT_LT((e.v_OL - v).norm(), 0.25);
+  EXPECT_EQ(rig.tracker->stats().restarts, 0);
+  EXPECT_GT(rig.tracker->stats().measurements, 45);
+}
+
+TEST(FusionTracker, KeepsTheLeaderWithoutDetectionsForALongTime) {
+  Rig rig(FusionTrackerParams{}, threeInARow());
+  rig.pointAt(1);
+  for (int i = 0; i < 10; ++i) rig.step();
+  LeaderEstimate e;
+  for (int i = 0; i < 200; ++i) {  // 20 s, LiDAR only, off to (6, 2)
+    rig.world.people[1].p += Eigen::Vector2d(0.015, 0.01);
+    rig.pointAt(1);
+    e = rig.step(/*detections=*/false);
+  }
+  ASSERT_EQ(e.state, TrackState::kLocked);
+  EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.25);
+}
+
+TEST(FusionTracker, ABearingThatNeverMatchesLeavesItSearching) {
+  Rig rig(FusionTrackerParams{}, threeInARow());
+  *rig.bearing = deg2rad(90.0);  // to the left, where nobody stands
+  LeaderEstimate e;
+  for (int i = 0; i < 50; ++i) e = rig.step();
+  EXPECT_EQ(e.state, TrackState::kSearching);
+  EXPECT_FALSE(e.has_position);
+  EXPECT_EQ(rig.tracker->stats().hypotheses, 0);
+}
+
+TEST(FusionTracker, WithoutAnAoaStreamItWaitsOrTakesTheNearestWhenAllowed) {
+  {
+    Rig rig(FusionTrackerParams{}, threeInARow());  // an AoA sensor that delivers nothing
+    LeaderEstimate e;
+    for (int i = 0; i < 30; ++i) e = rig.step(true, /*aoa=*/false);
+    EXPECT_EQ(e.state, TrackState::kSearching);
+    EXPECT_TRUE(rig.tracker->lastBearings().empty());
+  }
+  {
+    FusionTrackerParams p;
+    p.select_without_aoa = true;
+    std::vector<Cylinder> people = threeInARow();
+    people[2].p = {2.0, 0.8};  // the nearest
+    Rig rig(p, people, /*with_aoa=*/false);
+    LeaderEstimate e;
+    for (int i = 0; i < 10; ++i) e = rig.step(true, false);
+    ASSERT_EQ(e.state, TrackState::kLocked);
+    EXPECT_LT((e.p_OL - people[2].p).norm(), 0.2);
+  }
+}
+
+TEST(FusionTracker, EmptyScansCoastThenLoseTheTrackAtItsLastPosition) {
+  FusionTrackerParams p;
+  Rig rig(p, threeInARow());
+  rig.pointAt(1);
+  for (int i = 0; i < 10; ++i) rig.step();
+  ASSERT_EQ(rig.tracker->stats().locks, 1);
+  SensorFrame f;
+  LeaderEstimate e;
+  bool saw_lost = false;
+  for (int i = 0; i < static_cast<int>((p.max_coast_s + p.lost_hold_s + 1.0) * 10); ++i) {
+    rig.t += secondsToNs(0.1);
+    f = SensorFrame{};
+    f.t_ns = rig.t;
+    f.odometry.push_back(Odometry{rig.t, {}, 0, 0, 0});
+    LidarScan empty;
+    empty.t_ns = rig.t;
+    f.lidar.push_back(empty);
+    e = rig.tracker->update(f);
+    if (e.state == TrackState::kLost) {
+      saw_lost = true;
+      EXPECT_TRUE(e.has_position);
+      EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
+    }
+  }
+  EXPECT_TRUE(saw_lost);
+  EXPECT_EQ(e.state, TrackState::kSearching);
+  EXPECT_FALSE(e.has_position);
+  EXPECT_EQ(rig.tracker->stats().restarts, 1);
+}
+
+TEST(FusionTracker, NanPointsAndBoxesAreSkipped) {
+  Rig rig(FusionTrackerParams{}, threeInARow());
+  rig.pointAt(1);
+  LeaderEstimate e;
+  for (int i = 0; i < 20; ++i) {
+    rig.t += secondsToNs(0.1);
+    SensorFrame f = test::syntheticFrame(rig.world, rig.suite, rig.t);
+    for (std::size_t k = 0; k < f.lidar[0].points.size(); k += 3) {
+      f.lidar[0].points[k].valid = true;
+      f.lidar[0].points[k].x = std::numeric_limits<float>::quiet_NaN();
+    }
+    Detection2D bad;
+    bad.u_min = std::numeric_limits<float>::quiet_NaN();
+    bad.u_max = 100;
+    bad.v_max = 100;
+    bad.score = 1.0f;
+    f.detections[0].detections.insert(f.detections[0].detections.begin(), bad);
+    f.odometry.push_back(Odometry{rig.t, {std::nan(""), 0.0, 0.0}, 0, 0, 0});
+    e = rig.tracker->update(f);
+  }
+  ASSERT_EQ(e.state, TrackState::kLocked);
+  EXPECT_TRUE(e.p_OL.allFinite() && e.v_OL.allFinite() && e.P.allFinite());
+  EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
+}
+
+// The leader walks off to the left while the bearing points at the person on the right: the track and
+// the bearing disagree, the paper's tracker gives the track up after divergence_time_s and locks the
+// person the bearing points at; the no_aoa ablation keeps its first lock.
+TEST(FusionTracker, APersistentDivergenceRestartsSelectionButNotInTheAblation) {
+  for (bool ablation : {false, true}) {
+    FusionTrackerParams p = ablation ? NoAoaTrackerParams{} : FusionTrackerParams{};
+    Rig rig(p, threeInARow());
+    rig.pointAt(1);
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1);
+    rig.pointAt(0);
+    bool saw_lost = false;
+    LeaderEstimate e;
+    for (int i = 0; i < 60; ++i) {
+      e = rig.step();
+      saw_lost |= e.state == TrackState::kLost;
+    }
+    if (ablation) {
+      EXPECT_FALSE(saw_lost);
+      EXPECT_EQ(rig.tracker->stats().restarts, 0);
+      EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
+    } else {
+      EXPECT_TRUE(saw_lost);
+      EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1);
+      ASSERT_EQ(e.state, TrackState::kLocked);
+      EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2);
+    }
+  }
+}
+
+TEST(FusionTracker, ParamErrorsNameTheField) {
+  FusionTrackerParams p;
+  p.init_max_gap_s = 0.2;
+  try {
+    p.validate();
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.field(), "init_max_gap_s");
+    EXPECT_STREQ(e.what(), "init_max_gap_s: expected a number > init_min_gap_s = 0.3, got 0.2");
+  }
+  p = FusionTrackerParams{};
+  p.max_association_radius_m = 0.1;
+  try {
+    p.validate();
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_STREQ(e.what(), "max_association_radius_m: expected a number >= association_radius_m = 0.2, got 0.1");
+  }
+  SensorSuite suite;
+  suite.has_aoa = true;
+  EXPECT_THROW(FusionTracker(FusionTrackerParams{}, suite, nullptr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace leash::tracking
