@@ -89,38 +89,67 @@ PlaneRemoval removeLargePlanes(const Cloud& cloud, const PlaneParams& params) {
   seg.setDistanceThreshold(params.distance_threshold_m);
   seg.setAxis(Eigen::Vector3f::UnitZ());
   seg.setEpsAngle(params.max_tilt_deg * M_PI / 180.0);
-  const auto tryPlane = [&](pcl::SacModel model) -> bool {
-    if (out.kept.size() < static_cast<std::size_t>(params.min_inliers)) return false;
-    const auto pc = toPcl(cloud, out.kept);
+  // Each fit runs on `pool`: the kept points minus the inliers of planes that were fitted but not large
+  // (set aside, so that a smaller wall behind a dense body front can still be found; they stay kept).
+  std::vector<int> pool = out.kept;
+  enum class Fit { kRemoved, kSetAside, kNone };
+  const auto tryPlane = [&](pcl::SacModel model) -> Fit {
+    if (pool.size() < static_cast<std::size_t>(params.min_inliers)) return Fit::kNone;
+    const auto pc = toPcl(cloud, pool);
     pcl::PointIndices inliers;
     pcl::ModelCoefficients coeffs;
     seg.setModelType(model);
     seg.setInputCloud(pc);
     seg.segment(inliers, coeffs);
-    if (inliers.indices.size() < static_cast<std::size_t>(params.min_inliers) || coeffs.values.size() != 4) return false;
+    if (inliers.indices.size() < static_cast<std::size_t>(params.min_inliers) || coeffs.values.size() != 4) return Fit::kNone;
     Eigen::Vector4f plane(coeffs.values[0], coeffs.values[1], coeffs.values[2], coeffs.values[3]);
     const float norm = plane.head<3>().norm();
-    if (!(norm > 0.0f)) return false;
+    if (!(norm > 0.0f)) return Fit::kNone;
     plane /= norm;
     std::vector<int> on_plane;
     on_plane.reserve(inliers.indices.size());
-    for (int k : inliers.indices) on_plane.push_back(out.kept[static_cast<std::size_t>(k)]);
-    if (planeSpan(cloud, on_plane, plane.head<3>(), params.max_gap_m) < params.min_extent_m) return false;
+    for (int k : inliers.indices) on_plane.push_back(pool[static_cast<std::size_t>(k)]);
+    bool large = planeSpan(cloud, on_plane, plane.head<3>(), params.max_gap_m) >= params.min_extent_m;
+    if (large && model == pcl::SACMODEL_PERPENDICULAR_PLANE) {
+      // A floor has (almost) nothing below it; a level slice through bodies and walls does.
+      if (plane.z() < 0.0f) plane = -plane;
+      std::size_t below = 0;
+      const float thr = static_cast<float>(params.distance_threshold_m);
+      for (int i : out.kept)
+        if (plane.head<3>().dot(cloud[static_cast<std::size_t>(i)]) + plane[3] < -thr) ++below;
+      large = static_cast<double>(below) <= params.max_below_fraction * static_cast<double>(out.kept.size());
+    }
+    std::vector<char> drop(cloud.size(), 0);
+    for (int i : on_plane) drop[static_cast<std::size_t>(i)] = 1;
+    const auto without = [&](std::vector<int>& v) {
+      v.erase(std::remove_if(v.begin(), v.end(), [&](int i) { return drop[static_cast<std::size_t>(i)] != 0; }), v.end());
+    };
+    without(pool);
+    if (!large) return Fit::kSetAside;
+    without(out.kept);
     out.planes.push_back(plane);
-    std::vector<char> drop(out.kept.size(), 0);
-    for (int k : inliers.indices) drop[static_cast<std::size_t>(k)] = 1;
-    std::vector<int> rest;
-    rest.reserve(out.kept.size() - inliers.indices.size());
-    for (std::size_t k = 0; k < out.kept.size(); ++k)
-      if (!drop[k]) rest.push_back(out.kept[k]);
-    out.kept.swap(rest);
-    return true;
+    return Fit::kRemoved;
   };
-  bool floors = true;
-  while (static_cast<int>(out.planes.size()) < params.max_planes) {
-    if (floors && tryPlane(pcl::SACMODEL_PERPENDICULAR_PLANE)) continue;
-    floors = false;
-    if (!tryPlane(pcl::SACMODEL_PARALLEL_PLANE)) break;
+  for (pcl::SacModel model : {pcl::SACMODEL_PERPENDICULAR_PLANE, pcl::SACMODEL_PARALLEL_PLANE})
+    for (int attempt = 0; attempt < params.max_planes + params.max_set_aside &&
+                          static_cast<int>(out.planes.size()) < params.max_planes;
+         ++attempt) {
+      const Fit f = tryPlane(model);
+      if (f == Fit::kNone || (f == Fit::kSetAside && attempt >= params.max_set_aside + static_cast<int>(out.planes.size())))
+        break;
+    }
+  // A plane's points that were set aside with an earlier plane before it was found go with it too.
+  if (!out.planes.empty()) {
+    std::vector<int> rest;
+    rest.reserve(out.kept.size());
+    const float thr = static_cast<float>(params.distance_threshold_m);
+    for (int i : out.kept) {
+      const Eigen::Vector3f& p = cloud[static_cast<std::size_t>(i)];
+      bool on = false;
+      for (const Eigen::Vector4f& pl : out.planes) on = on || std::abs(pl.head<3>().dot(p) + pl[3]) <= thr;
+      if (!on) rest.push_back(i);
+    }
+    out.kept.swap(rest);
   }
   return out;
 }

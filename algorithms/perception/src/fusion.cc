@@ -104,7 +104,8 @@ std::vector<LeaderHypothesis> hypothesesFromBox(const Cloud& cloud_O, TimeNs t_n
   if (in_box.size() < static_cast<std::size_t>(params.min_cluster_points)) return out;
   Cloud frustum;
   frustum.reserve(in_box.size());
-  for (int i : in_box) frustum.push_back(cloud_O[static_cast<std::size_t>(i)]);
+  for (int i : in_box)
+    if (cloud_O[static_cast<std::size_t>(i)].z() >= params.ground_band_m) frustum.push_back(cloud_O[static_cast<std::size_t>(i)]);
   const PlaneRemoval planes = removeLargePlanes(frustum, params.planes);
   const auto clusters = euclideanClusters(frustum, planes.kept, params.cluster_tolerance_m, params.min_cluster_points);
   const Eigen::Vector3f cam = X_OC.p.cast<float>();

@@ -29,6 +29,8 @@ struct PlaneParams {
   double max_gap_m = 0.3;              ///< a gap wider than this between inliers splits the span [m]
   int max_planes = 3;                  ///< at most this many planes are removed (floor and two walls)
   double max_tilt_deg = 15.0;          ///< floors within this of horizontal, walls within this of vertical [deg]
+  double max_below_fraction = 0.05;    ///< a floor has at most this share of the points below it
+  int max_set_aside = 1;               ///< planes fitted but not large that are set aside per kind before giving up
 
   template <class V>
   void visit(V& v) {
@@ -49,6 +51,14 @@ struct PlaneParams {
             params::inHalfOpenRange(0, 100));
     v.field("max_planes", max_planes, "at most this many large planes are removed: floors first, then walls",
             params::inRange(0, 20));
+    v.field("max_below_fraction", max_below_fraction,
+            "a level plane is a floor only if at most this share of the remaining points lies below it (a level slice "
+            "through bodies and walls has their lower halves below)",
+            params::inRange(0, 1));
+    v.field("max_set_aside", max_set_aside,
+            "per kind (floors, walls), this many fitted planes that are not large (a dense body front) are set aside "
+            "and the search goes on without their inliers (which are kept) before it gives up",
+            params::inRange(0, 20));
     v.field("max_tilt_deg", max_tilt_deg,
             "a floor's normal is within this of z, a wall's within this of horizontal (PCL's perpendicular / parallel "
             "plane models) [deg]",
@@ -65,8 +75,10 @@ struct PlaneRemoval {
 
 /// Removes large planes from `cloud`: repeatedly fits the floor (a plane within max_tilt_deg of
 /// horizontal) with the most inliers (PCL RANSAC, deterministic seed) on what is left and removes it
-/// if it is large (min_inliers, min_extent_m), until none is; then walls (within max_tilt_deg of
-/// vertical) the same way; at most max_planes in all. Non-finite points are dropped.
+/// if it is large (min_inliers, min_extent_m) and at most max_below_fraction of the points lie below
+/// it; a plane that is not large is set aside (its inliers are kept but not fitted again), at most
+/// max_set_aside of them per kind; then walls (within max_tilt_deg of vertical) the same way; at most
+/// max_planes removed in all. Non-finite points are dropped.
 /// A plane is steep when its normal is within 60 deg of horizontal (|n_z| < 0.866).
 PlaneRemoval removeLargePlanes(const Cloud& cloud, const PlaneParams& params);
 

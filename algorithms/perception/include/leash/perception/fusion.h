@@ -53,6 +53,7 @@ std::optional<BoxChoice> selectBoxByBearing(const std::vector<DetectionFrame>& f
 
 /// How the box becomes a leader hypothesis in the LiDAR scan.
 struct HypothesisParams {
+  double ground_band_m = 0.1;         ///< frustum points lower than this above z = 0 (the ground under R) are dropped [m]
   PlaneParams planes;                 ///< large planes removed from the frustum's points
   double box_margin_px = 2.0;         ///< the frustum is the box grown by this on every side [px]
   double max_range_m = 12.0;          ///< frustum points farther than this from the camera are ignored [m]
@@ -63,6 +64,11 @@ struct HypothesisParams {
 
   template <class V>
   void visit(V& v) {
+    v.field("ground_band_m", ground_band_m,
+            "frustum points lower than this above z = 0 of O (R's origin is on the ground) are dropped before the "
+            "planes [m]: the floor patch a box's frustum holds is often too small for RANSAC to call it large, and "
+            "joins the feet; a negative value keeps every point",
+            params::inRange(-1e4, 10));
     v.field("planes", planes, "the large planes (floor, walls) removed from the box's frustum points by RANSAC");
     v.field("box_margin_px", box_margin_px, "the frustum is the box grown by this many pixels on every side [px]",
             params::inRange(0, 1000));
@@ -103,7 +109,7 @@ std::vector<int> frustumIndices(const Cloud& cloud_O, const Pose3& X_OC, const C
                                 const Detection2D& box, double margin_px, double max_range_m);
 
 /// The leader hypothesis of `box`: the frustum's points of `cloud_O` (a scan in O at time `t_ns`,
-/// LiDAR origin `lidar_O` in O), large planes removed, clustered; the mass nearest to the camera
+/// LiDAR origin `lidar_O` in O) above the ground band, large planes removed, clustered; the mass nearest to the camera
 /// (median distance) with min_cluster_points and a point above min_height_m. nullopt if none.
 std::optional<LeaderHypothesis> hypothesisFromBox(const Cloud& cloud_O, TimeNs t_ns, const Eigen::Vector3d& lidar_O,
                                                   const Pose3& X_OC, const CameraIntrinsics& intrinsics,
