@@ -60,7 +60,7 @@ TEST(Components, EveryMistakeHasItsMessage) {
   // The registered trackers (other test files of this executable register their own).
   std::string known;
   for (const std::string& n : registry<tracking::LeaderTracker>().names()) known += (known.empty() ? "" : ", ") + n;
-  ASSERT_EQ(known.rfind("beacon_only, oracle_leader", 0), 0u) << known;
+  ASSERT_EQ(known.rfind("beacon_only, nearest_person, no_aoa, oracle_leader, paper", 0), 0u) << known;
   EXPECT_EQ(errorOf("tracker: {type: beacon_onl}"),
             "spec.yaml:1: tracker.type: unknown tracker 'beacon_onl'; did you mean beacon_only? (known: " + known + ")");
   EXPECT_EQ(errorOf("tracker:\n  type: beacon_only\n  oracle_leader: {latency_s: 1}\n"),
