@@ -7,13 +7,11 @@
 # it passes people where the leader did), so every tracker sees the same robot motion; aoa_in_gate_rate and
 # aoa_abs_error_* give the bearing's quality at each level beside leader_id_accuracy.
 #
-# Variants: beacon_only (AoA bearing + LiDAR range, no identity); the truth (oracle_leader) is left out, since
-# the AoA level does not touch it (tracking_occlusion.yaml's walk_around is this scene at -15 dB with it).
-# Adding a tracker is a 3-line variant, e.g.
-#   paper:
-#     description: the paper's fusion tracker
-#     set: {pipeline.tracker.type: paper}
-# (likewise nearest_person, no_aoa); the sweep and the planner stay as they are.
+# Variants: paper (the paper's fusion tracker), nearest_person (vision + LiDAR, no beacon), no_aoa (the
+# paper's tracker without the AoA check after the first lock) and beacon_only (AoA bearing + LiDAR range, no
+# identity); the truth (oracle_leader) is left out, since the AoA level does not touch it
+# (tracking_occlusion.yaml's walk_around is this scene at -15 dB with it). Adding a tracker is a 3-line
+# variant (description, set: {pipeline.tracker.type: NAME}); the sweep and the planner stay as they are.
 experiment: tracking_aoa_noise
 kind: follow
 description: >-
@@ -22,6 +20,15 @@ description: >-
 seeds: {start: 1, count: 20}
 
 variants:
+  paper:
+    description: the paper's fusion tracker (AoA-gated box, LiDAR cluster, EKF, re-selection on persistent disagreement)
+    set: {pipeline.tracker.type: paper}
+  nearest_person:
+    description: the nearest detected person at every update (vision + LiDAR, no beacon, no identity)
+    set: {pipeline.tracker.type: nearest_person}
+  no_aoa:
+    description: the paper's tracker with the AoA check switched off after the first lock (ablation)
+    set: {pipeline.tracker.type: no_aoa}
   beacon_only:
     description: the beacon-only tracker (plain MUSIC bearing + LiDAR sector range), no identity
     set: {pipeline.tracker.type: beacon_only}

@@ -7,12 +7,10 @@
 # regain the leader (recovery_time_s, the paper's "a few seconds"; leader_id_accuracy; wrong_lock_*), and
 # leader_pos_rmse_m gives the position error beside it.
 #
-# Variants: beacon_only (AoA bearing + LiDAR range, no identity) and oracle_leader (the truth: the metrics'
-# reference). Adding a tracker is a 3-line variant, e.g.
-#   paper:
-#     description: the paper's fusion tracker
-#     set: {pipeline.tracker.type: paper}
-# (likewise nearest_person, no_aoa); the planner and every case stay as they are.
+# Variants: paper (the paper's fusion tracker), nearest_person (vision + LiDAR, no beacon), no_aoa (the
+# paper's tracker without the AoA check after the first lock), beacon_only (AoA bearing + LiDAR range, no
+# identity) and oracle_leader (the truth: the metrics' reference). Adding a tracker is a 3-line variant
+# (description, set: {pipeline.tracker.type: NAME}); the planner and every case stay as they are.
 experiment: tracking_occlusion
 kind: follow
 description: >-
@@ -21,6 +19,15 @@ description: >-
 seeds: {start: 1, count: 20}
 
 variants:
+  paper:
+    description: the paper's fusion tracker (AoA-gated box, LiDAR cluster, EKF, re-selection on persistent disagreement)
+    set: {pipeline.tracker.type: paper}
+  nearest_person:
+    description: the nearest detected person at every update (vision + LiDAR, no beacon, no identity)
+    set: {pipeline.tracker.type: nearest_person}
+  no_aoa:
+    description: the paper's tracker with the AoA check switched off after the first lock (ablation)
+    set: {pipeline.tracker.type: no_aoa}
   beacon_only:
     description: the beacon-only tracker (plain MUSIC bearing + LiDAR sector range), no identity
     set: {pipeline.tracker.type: beacon_only}
