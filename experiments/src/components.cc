@@ -6,6 +6,7 @@
 
 #include "leash/aoa/estimator.h"
 #include "leash/baselines/navigation/beacon_follower.h"
+#include "leash/baselines/navigation/ompl_planner.h"
 #include "leash/baselines/tracking/beacon_only.h"
 #include "leash/navigation/map_sources.h"
 #include "leash/navigation/set_point.h"
@@ -72,6 +73,13 @@ ComponentRegistry<LocalPlanner>& registryOf(const LocalPlanner*) {
         "rmp_flat", "the ablation: the RMP planner with the map's single-resolution obstacle query",
         [](const navigation::RmpMapPlannerParams& p, const ComponentContext& c) {
           return navigation::makeRmpMapPlanner(p, c.suite, navigation::MapQuery::kFlat);
+        });
+    reg.add<baselines::navigation::OmplMapPlannerParams>(
+        "ompl",
+        "the sampling baseline: OMPL RRTConnect (or RRT*) in SE(2) with FCL footprint checks on the same map and "
+        "people boxes as rmp, replanned at a set rate, followed by pure pursuit",
+        [](const baselines::navigation::OmplMapPlannerParams& p, const ComponentContext& c) {
+          return baselines::navigation::makeOmplMapPlanner(p, c.suite, c.seed);
         });
     reg.add<pipeline::OraclePathParams>(
         "oracle_path", "a scripted pure-pursuit drive along fixed world waypoints on the true pose (a test driver)",

@@ -1,1 +1,1 @@
-leash_add_test(test_baselines_navigation SOURCES test_beacon_follower.cc DEPS leash::baselines_navigation)
+leash_add_test(test_baselines_navigation SOURCES test_beacon_follower.cc test_ompl_planner.cc DEPS leash::baselines_navigation)
