@@ -25,6 +25,9 @@ variants:
   beacon_only:
     description: the no-avoidance follower (turn to the leader, hold the distance)
     set: {pipeline.planner.type: beacon_only}
+  ompl:
+    description: the sampling baseline (OMPL RRTConnect in SE(2), FCL checks, pure pursuit) on the same map and people boxes
+    set: {pipeline.planner.type: ompl}
 
 cases:
   course_blocked:

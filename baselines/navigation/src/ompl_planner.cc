@@ -188,7 +188,8 @@ struct OmplPlanner::Impl {
   ob::SpaceInformationPtr si;  // of the last replan; its checker reads the current world
   std::vector<Pose2> path;
   std::size_t segment = 0;     // the path's segment nearest the base, last cycle
-  bool planned_once = false;
+  bool tried = false;          // a replan ran since the goal became valid
+  OmplStatus failure = OmplStatus::kNoPath;  // the last replan's status when it found no path
   TimeNs last_replan_ns = 0;
   OmplCycle cycle;
 
@@ -354,7 +355,6 @@ struct OmplPlanner::Impl {
       const auto* s = solution.getState(i)->as<ob::SE2StateSpace::StateType>();
       path.push_back({s->getX(), s->getY(), s->getYaw()});
     }
-    planned_once = true;
   }
 
   /// Pure pursuit along `path` from X_OR (see the file comment).
@@ -445,6 +445,7 @@ struct OmplPlanner::Impl {
     if (!in.goal.valid) {
       path.clear();
       si.reset();
+      tried = false;
       cycle.status = OmplStatus::kNoGoal;
       return {};
     }
@@ -455,15 +456,20 @@ struct OmplPlanner::Impl {
       without_margins_built = true;
     }
     world_built = true;
-    const bool due = !planned_once || in.t_ns - last_replan_ns >= secondsToNs(p.replan_period_s);
-    if (path.empty() || due || !restOfPathFree()) {
+    const bool due = !tried || in.t_ns - last_replan_ns >= secondsToNs(p.replan_period_s);
+    if (due || (!path.empty() && !restOfPathFree())) {
       last_replan_ns = in.t_ns;
+      tried = true;
       replan(in.X_OR, in.goal);
       if (path.size() < 2) {
         if (cycle.status != OmplStatus::kStartBlocked) cycle.status = OmplStatus::kNoPath;
+        failure = cycle.status;
         path.clear();
         return {};
       }
+    } else if (path.empty()) {
+      cycle.status = failure;  // waiting stopped for the next replan
+      return {};
     }
     return follow(in.X_OR);
   }

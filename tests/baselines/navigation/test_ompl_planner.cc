@@ -172,12 +172,12 @@ TEST(OmplPlanner, AnUnreachableGoalStopsTheBase) {
   OmplPlannerParams p;
   p.max_iterations = 300;
   auto planner = plannerWith(pen, 1, p);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 12; ++k) {  // 0.22 s at 50 Hz: it tries at 0 and 0.2 s (replan_period_s)
     const VelocityCommand c = planOnce(*planner, Pose2{}, goalAt(4.0, 0.0), secondsToNs(0.02 * k));
     EXPECT_EQ(planner->lastCycle().status, OmplStatus::kNoPath);
     EXPECT_STREQ(omplStatusName(planner->lastCycle().status), "no_path");
-    EXPECT_TRUE(planner->lastCycle().replanned);  // no path: it tries again at every cycle
-    EXPECT_EQ(planner->lastCycle().iterations, 300);
+    EXPECT_EQ(planner->lastCycle().replanned, k == 0 || k == 10) << k;
+    EXPECT_EQ(planner->lastCycle().iterations, k == 0 || k == 10 ? 300 : 0);
     EXPECT_TRUE(planner->path().empty());
     EXPECT_EQ(c.vx_mps, 0.0);
     EXPECT_EQ(c.vy_mps, 0.0);

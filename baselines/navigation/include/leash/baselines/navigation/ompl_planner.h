@@ -18,8 +18,9 @@
 /// 3. the collision world is built: each cell an FCL box (its cube grown by static_margin_m on each
 ///    horizontal side), each buffered person box grown by people_inflation_m on each horizontal side;
 ///    the footprint is the SensorSuite's box standing on the ground, yawed with the base;
-/// 4. a replan happens when replan_period_s has passed since the last one, when there is no path, or
-///    when the rest of the path (from the point being tracked on) now collides. It plans from the base's
+/// 4. a replan happens at the first cycle with a valid goal, when replan_period_s has passed since the
+///    last one, and at once when the rest of the path (from the segment nearest the base on) now
+///    collides; without a path the base waits, stopped, for the next one. A replan plans from the base's
 ///    pose to the goal (position p_OG, yaw yaw_OG: facing the leader) within the box spanning both,
 ///    grown by window_margin_m; a goal in collision is moved towards the base in steps of
 ///    validity_resolution_m until it is free (at most its whole distance). A base whose footprint
@@ -88,8 +89,8 @@ struct OmplPlannerParams {
              "OMPL planner: rrt_connect = bidirectional RRT, first path found (default); rrt_star = RRT*, refines the "
              "shortest path until max_iterations or time_budget_s ends");
     v.field("replan_period_s", replan_period_s,
-            "a new plan from the base's pose to the current goal at most this often [s]; sooner when the path left "
-            "collides with what the map or the people buffer now hold, or when there is none",
+            "a new plan from the base's pose to the current goal this often [s]; at once when the path left collides "
+            "with what the map or the people buffer now hold; without a path the base waits stopped this long",
             params::inRange(0, 60));
     v.field("max_iterations", max_iterations,
             "planner iterations per replan: the budget that keeps runs deterministic (no exact path within it: the "
