@@ -102,7 +102,6 @@ void runCycles(benchmark::State& state, LocalPlanner& planner, Record record) {
 void BM_OmplNavSceneCycle(benchmark::State& state) {
   baselines::navigation::OmplPlannerParams p;
   p.replan_period_s = 0.0;
-  p.time_budget_s = 10.0;  // the iteration budget alone ends a replan, as in the closed loop
   baselines::navigation::OmplPlanner planner(p, anymal(), std::make_unique<FixedObstacleSource>(thirtyObstacles()),
                                              std::make_unique<WalkingPeople>(), 1);
   double no_path = 0, states = 0, cycles = 0;

@@ -423,7 +423,7 @@ std::string validateError(const std::vector<std::string>& sets) {
 TEST(FollowSpec, PerTypeErrorsNameTheField) {
   EXPECT_EQ(validateError({"pipeline.planner.type=beacon"}),
             "--set pipeline.planner.type: unknown planner 'beacon'; did you mean beacon_only? (known: beacon_only, "
-            "oracle_path, rmp, rmp_flat, test_spin)");
+            "ompl, oracle_path, rmp, rmp_flat, test_spin)");
   EXPECT_EQ(validateError({"pipeline.planner.oracle_path.speed_mps=1"}),
             "--set pipeline.planner.oracle_path: a section for planner type oracle_path, but pipeline.planner.type is "
             "beacon_only (remove it, or set pipeline.planner.type: oracle_path)");

@@ -19,7 +19,6 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -29,6 +28,7 @@
 
 #include "leash/core/angles.h"
 #include "leash/core/rng.h"
+#include "leash/core/stopwatch.h"
 
 namespace leash::baselines::navigation {
 
@@ -56,8 +56,6 @@ const char* omplStatusName(OmplStatus status) {
 }
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 /// Uniform SE(2) sampling in the space's bounds from its own seeded generator (OMPL's default sampler
 /// seeds itself from the process-wide seed sequence, which a run cannot reset).
@@ -260,8 +258,7 @@ struct OmplPlanner::Impl {
 
   /// Plans from X_OR to the goal; fills `path` (empty on failure) and the cycle's record.
   void replan(const Pose2& X_OR, const leash::navigation::FollowGoal& goal) {
-    const Clock::time_point deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(p.time_budget_s));
+    const Stopwatch clock;
     path.clear();
     segment = 0;
     cycle.replanned = true;
@@ -334,8 +331,8 @@ struct OmplPlanner::Impl {
     planner->setProblemDefinition(problem);
     planner->setup();
     int checks = 0;
-    const ob::PlannerTerminationCondition ptc([&checks, deadline, this] {
-      return ++checks > p.max_iterations || Clock::now() > deadline;
+    const ob::PlannerTerminationCondition ptc([&checks, &clock, this] {
+      return ++checks > p.max_iterations || clock.elapsedCpuS() > p.time_budget_s;
     });
     const ob::PlannerStatus status = planner->solve(ptc);
     cycle.iterations = std::min(checks, p.max_iterations);
@@ -345,7 +342,7 @@ struct OmplPlanner::Impl {
     }
     og::PathGeometric solution = *problem->getSolutionPath()->as<og::PathGeometric>();
     SeededSimplifier simplifier(si, nextSeed());
-    for (int r = 0; r < p.simplify_rounds && Clock::now() < deadline; ++r) {
+    for (int r = 0; r < p.simplify_rounds && clock.elapsedCpuS() < p.time_budget_s; ++r) {
       bool changed = simplifier.reduceVertices(solution);
       changed = simplifier.shortcutPath(solution) || changed;
       changed = simplifier.collapseCloseVertices(solution) || changed;

@@ -37,8 +37,9 @@
 ///
 /// Determinism: every random number OMPL draws (the state sampler, the planners' and the path
 /// simplifier's generators) comes from streams seeded from the run seed, and the planners use an exact
-/// (linear) nearest-neighbour structure; with time_budget_s large enough not to stop a replan, runs with
-/// equal seeds and inputs are equal.
+/// (linear) nearest-neighbour structure; the budget that ends a replan is max_iterations, and
+/// time_budget_s (thread CPU time, so another process's load does not shorten it) only a safety cap
+/// above it: runs with equal seeds and inputs are equal unless that cap cuts a replan short.
 
 #include <cstdint>
 #include <memory>
@@ -68,7 +69,7 @@ struct OmplPlannerParams {
   OmplAlgorithm algorithm = OmplAlgorithm::kRrtConnect;  ///< the sampling planner
   double replan_period_s = 0.2;        ///< a new plan at most this often, unless the path collides [s]
   int max_iterations = 1000;           ///< planner iterations per replan (the deterministic budget)
-  double time_budget_s = 0.05;         ///< wall-clock cap of one replan, planning and simplification [s]
+  double time_budget_s = 0.25;         ///< CPU-time cap of one replan, planning and simplification [s]
   double range_m = 0.5;                ///< longest tree extension [m]
   double goal_bias = 0.05;             ///< RRT*: probability of sampling the goal
   int simplify_rounds = 2;             ///< path-simplification rounds; 0 = raw path
@@ -97,8 +98,9 @@ struct OmplPlannerParams {
             "base stops)",
             params::inRange(1, 100000));
     v.field("time_budget_s", time_budget_s,
-            "wall-clock cap of one replan, planning plus simplification [s]; a replan it cuts short depends on the "
-            "machine's speed (runs then differ between machines)",
+            "cap on one replan's thread CPU time, planning plus simplification [s]: a safety net above what "
+            "max_iterations takes (about 20 ms for 1000 iterations among a door's cells here); a replan it cuts short "
+            "depends on the machine's speed, so runs then differ between machines",
             params::inHalfOpenRange(0, 10));
     v.field("range_m", range_m, "longest extension of a tree towards a sample (OMPL's range) [m]",
             params::inHalfOpenRange(0, 100));
