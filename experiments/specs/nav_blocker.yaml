@@ -5,14 +5,15 @@
 #
 # Variants (the same tracker, set-point and seeds): rmp (the paper's planner: the bystander is a 3D box
 # from the detector and the depth image, kept out of the map), rmp_flat (the single-resolution query),
-# beacon_only (no avoidance).
+# beacon_only (no avoidance), ompl (the sampling baseline: OMPL RRTConnect in SE(2) with FCL footprint
+# checks on the same map and people boxes, pure pursuit).
 #
 #   leash run experiments/specs/nav_blocker.yaml --jobs 2
 experiment: nav_blocker
 kind: follow
 description: >-
   A bystander steps into the robot's path and stays there, in the obstacle course and in open space;
-  RMP, its flat-map ablation and the no-avoidance follower on the same seeds.
+  RMP, its flat-map ablation, the no-avoidance follower and the OMPL baseline on the same seeds.
 seeds: {start: 1, count: 20}
 
 variants:

@@ -4,15 +4,15 @@
 # slightly and stops 5 m beyond; in `turn_behind_door` it turns left right behind the frame. Every planner is fed the true leader (oracle_leader).
 #
 # Variants (the same tracker, set-point and seeds): rmp (the paper's planner on its multi-resolution map),
-# rmp_flat (the single-resolution query), beacon_only (no avoidance).
+# rmp_flat (the single-resolution query), beacon_only (no avoidance), ompl (the sampling baseline: OMPL
+# RRTConnect in SE(2) with FCL footprint checks on the same map and people boxes, pure pursuit).
 #
 #   leash run experiments/specs/nav_door.yaml --jobs 2
 experiment: nav_door
 kind: follow
 description: >-
   Leader following through a 0.9 m and a 0.7 m doorway, and through the 0.9 m one with a sharp turn behind
-  it; RMP, its flat-map ablation and the no-avoidance
-  follower on the same seeds.
+  it; RMP, its flat-map ablation, the no-avoidance follower and the OMPL baseline on the same seeds.
 seeds: {start: 1, count: 20}
 
 variants:

@@ -6,7 +6,9 @@
 #   rmp          the paper's planner: RMPs on the multi-resolution map fused from the four depth images,
 #                people from the detections lifted to 3D boxes;
 #   rmp_flat     the same with the map's single-resolution query (every 0.1 m cell within 3 m);
-#   beacon_only  the related work's follower: turn to the leader and hold the distance, no avoidance.
+#   beacon_only  the related work's follower: turn to the leader and hold the distance, no avoidance;
+#   ompl         the sampling baseline: OMPL RRTConnect in SE(2) with FCL footprint checks on the same map
+#                and people boxes, replanned at 5 Hz, followed by pure pursuit.
 #
 #   leash run experiments/specs/nav_obstacle_course.yaml --jobs 2
 experiment: nav_obstacle_course
@@ -14,7 +16,7 @@ kind: follow
 description: >-
   Leader following through the paper's obstacle course (two chairs, the leader walks between them), and a
   case where the leader turns around a chair so that the straight line to the follow point cuts it; RMP,
-  its flat-map ablation and the no-avoidance follower on the same seeds.
+  its flat-map ablation, the no-avoidance follower and the OMPL baseline on the same seeds.
 seeds: {start: 1, count: 20}
 
 variants:
