@@ -117,6 +117,25 @@ TEST(FollowKind, TheRmpPlannersAreRegisteredAndBuild) {
   }
 }
 
+// The OMPL baseline is registered with its own Params (the planner's, the map's and the perception's, as
+// rmp's) and builds on the simulated robot's sensors without reading truth.
+TEST(FollowKind, TheOmplPlannerIsRegisteredAndBuilds) {
+  auto& planners = registry<navigation::LocalPlanner>();
+  const SceneExperimentParams p = readSceneSpec(specFile("scenes/open_field.yaml"), "", {"scene.duration_s=1"});
+  sim::SceneSimulator sim(p.scene, 1);
+  ComponentContext context;
+  context.suite = sim.sensors();
+  ASSERT_TRUE(planners.has("ompl"));
+  EXPECT_FALSE(planners.readsTruth("ompl"));
+  EXPECT_NE(planners.make(ComponentChoice<navigation::LocalPlanner>("ompl"), context), nullptr);
+  int documented = 0;
+  for (const FieldDoc& f : planners.fields("pipeline.planner", "beacon_only", "the planner"))
+    for (const char* field : {"max_iterations", "time_budget_s", "replan_period_s", "algorithm", "map.resolution_m",
+                              "perception.leader_radius_m"})
+      documented += f.path == std::string("pipeline.planner.ompl.") + field ? 1 : 0;
+  EXPECT_EQ(documented, 6);
+}
+
 // In the obstacle course, where the leader turns around a chair so that the straight line to the follow
 // point cuts it, the RMP planner on its own map (no truth) passes without touching the chair or anyone;
 // the no-avoidance follower walks into the chair.
