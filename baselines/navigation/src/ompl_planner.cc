@@ -354,6 +354,19 @@ struct OmplPlanner::Impl {
     }
   }
 
+  /// True if the straight motion from X to (p, yaw), yaw interpolated, is free at every
+  /// validity_resolution_m of SE(2) distance.
+  bool motionFree(const Pose2& X, const Eigen::Vector2d& p_O, double yaw, bool margins) const {
+    const double dyaw = wrapToPi(yaw - X.yaw);
+    const double length = std::hypot(p_O.x() - X.x, p_O.y() - X.y) + 0.5 * std::abs(dyaw);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / p.validity_resolution_m)));
+    for (int k = 1; k <= n; ++k) {
+      const double s = static_cast<double>(k) / n;
+      if (collides(X.x + s * (p_O.x() - X.x), X.y + s * (p_O.y() - X.y), X.yaw + s * dyaw, margins)) return false;
+    }
+    return true;
+  }
+
   /// Pure pursuit along `path` from X_OR (see the file comment).
   VelocityCommand follow(const Pose2& X_OR) {
     const Eigen::Vector2d pos(X_OR.x, X_OR.y);
@@ -387,29 +400,43 @@ struct OmplPlanner::Impl {
       return leash::navigation::clampToLimits(cmd, limits);
     }
     cycle.status = OmplStatus::kFollowing;
-    double left = p.lookahead_m;
-    Eigen::Vector2d target = nearest;
-    double target_yaw = end.yaw;
-    std::size_t i = best_i;
-    double t0 = best_t;
+    // The point `ahead` [m] along the path from the nearest point, and the path's yaw there.
+    auto along = [&](double ahead, Eigen::Vector2d& target, double& target_yaw) {
+      double left = ahead, t0 = best_t;
+      for (std::size_t i = best_i;; ++i) {
+        const Eigen::Vector2d a = point(i), b = point(i + 1);
+        const double len = (b - a).norm();
+        const double avail = (1.0 - t0) * len;
+        if (avail >= left && len > 0.0) {
+          const double t = t0 + left / len;
+          target = a + t * (b - a);
+          target_yaw = path[i].yaw + t * wrapToPi(path[i + 1].yaw - path[i].yaw);
+          return;
+        }
+        left -= avail;
+        t0 = 0.0;
+        if (i + 2 >= path.size()) {
+          target = b;
+          target_yaw = path[i + 1].yaw;
+          return;
+        }
+      }
+    };
+    // The lookahead halves until the straight motion to its point is free (with the margins unless
+    // the base already touches them), down to validity_resolution_m: pure pursuit cuts the path's
+    // corners by up to the lookahead, and the path keeps only static_margin_m from the obstacles.
+    const bool margins = use_margins && !collides(X_OR.x, X_OR.y, X_OR.yaw, true);
+    if (!margins && !without_margins_built) {
+      buildWorld(without_margins, 0.0, 0.0);
+      without_margins_built = true;
+    }
+    Eigen::Vector2d target;
+    double target_yaw = 0.0;
+    double ahead = p.lookahead_m;
     while (true) {
-      const Eigen::Vector2d a = point(i), b = point(i + 1);
-      const double len = (b - a).norm();
-      const double avail = (1.0 - t0) * len;
-      if (avail >= left && len > 0.0) {
-        const double t = t0 + left / len;
-        target = a + t * (b - a);
-        target_yaw = path[i].yaw + t * wrapToPi(path[i + 1].yaw - path[i].yaw);
-        break;
-      }
-      left -= avail;
-      t0 = 0.0;
-      if (i + 2 >= path.size()) {
-        target = b;
-        target_yaw = path[i + 1].yaw;
-        break;
-      }
-      ++i;
+      along(ahead, target, target_yaw);
+      if (ahead <= p.validity_resolution_m || motionFree(X_OR, target, target_yaw, margins)) break;
+      ahead = std::max(0.5 * ahead, p.validity_resolution_m);
     }
     const Eigen::Vector2d d = target - pos;
     const double speed = std::min(p.cruise_speed_mps, p.approach_gain_per_s * (remaining + best));
