@@ -28,7 +28,9 @@
 ///    without them, or a planner that finds no exact path within the budget, stops (status kStartBlocked,
 ///    kNoPath) and drops the path;
 /// 5. the controller (pure pursuit) tracks the point lookahead_m further along the path than the path's
-///    point nearest the base: the planar velocity points at it at min(cruise_speed_mps,
+///    point nearest the base, the lookahead halved (down to validity_resolution_m) until the straight
+///    motion there is free (with the margins, unless the base already touches them), so that it does
+///    not cut the path's corners into an obstacle: the planar velocity points at it at min(cruise_speed_mps,
 ///    approach_gain_per_s * remaining path length), the yaw rate is yaw_gain_per_s times the error to
 ///    the path's yaw at that point; (vx, vy) is scaled down together to the base's limits (direction
 ///    kept), the yaw rate clamped. A base without sideways motion (max_vy 0) turns towards the tracked
