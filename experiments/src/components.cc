@@ -6,6 +6,7 @@
 
 #include "leash/aoa/estimator.h"
 #include "leash/baselines/navigation/beacon_follower.h"
+#include "leash/baselines/navigation/ompl_planner.h"
 #include "leash/baselines/tracking/beacon_only.h"
 #include "leash/baselines/tracking/nearest_person.h"
 #include "leash/navigation/map_sources.h"
@@ -105,6 +106,13 @@ ComponentRegistry<LocalPlanner>& registryOf(const LocalPlanner*) {
         "tracker of a tracking experiment sees the same robot motion",
         [](const pipeline::OracleFollowerParams& p, const ComponentContext& c) {
           return std::make_unique<pipeline::OracleFollowerPlanner>(p, c.suite.limits);
+        });
+    reg.add<baselines::navigation::OmplMapPlannerParams>(
+        "ompl",
+        "the sampling baseline: OMPL RRTConnect (or RRT*) in SE(2) with FCL footprint checks on the same map and "
+        "people boxes as rmp, replanned at a set rate, followed by pure pursuit",
+        [](const baselines::navigation::OmplMapPlannerParams& p, const ComponentContext& c) {
+          return baselines::navigation::makeOmplMapPlanner(p, c.suite, c.seed);
         });
     reg.add<pipeline::OraclePathParams>(
         "oracle_path", "a scripted pure-pursuit drive along fixed world waypoints on the true pose (a test driver)",

@@ -197,6 +197,25 @@ TEST(FollowKind, TheRmpPlannersAreRegisteredAndBuild) {
   }
 }
 
+// The OMPL baseline is registered with its own Params (the planner's, the map's and the perception's, as
+// rmp's) and builds on the simulated robot's sensors without reading truth.
+TEST(FollowKind, TheOmplPlannerIsRegisteredAndBuilds) {
+  auto& planners = registry<navigation::LocalPlanner>();
+  const SceneExperimentParams p = readSceneSpec(specFile("scenes/open_field.yaml"), "", {"scene.duration_s=1"});
+  sim::SceneSimulator sim(p.scene, 1);
+  ComponentContext context;
+  context.suite = sim.sensors();
+  ASSERT_TRUE(planners.has("ompl"));
+  EXPECT_FALSE(planners.readsTruth("ompl"));
+  EXPECT_NE(planners.make(ComponentChoice<navigation::LocalPlanner>("ompl"), context), nullptr);
+  int documented = 0;
+  for (const FieldDoc& f : planners.fields("pipeline.planner", "beacon_only", "the planner"))
+    for (const char* field : {"max_iterations", "time_budget_s", "replan_period_s", "algorithm", "map.resolution_m",
+                              "perception.leader_radius_m"})
+      documented += f.path == std::string("pipeline.planner.ompl.") + field ? 1 : 0;
+  EXPECT_EQ(documented, 6);
+}
+
 // In the obstacle course, where the leader turns around a chair so that the straight line to the follow
 // point cuts it, the RMP planner on its own map (no truth) passes without touching the chair or anyone;
 // the no-avoidance follower walks into the chair. (A `...Long` suite: three whole 30 s closed-loop runs,
@@ -529,7 +548,7 @@ std::string validateError(const std::vector<std::string>& sets) {
 TEST(FollowSpec, PerTypeErrorsNameTheField) {
   EXPECT_EQ(validateError({"pipeline.planner.type=beacon"}),
             "--set pipeline.planner.type: unknown planner 'beacon'; did you mean beacon_only? (known: beacon_only, "
-            "oracle_follower, oracle_path, rmp, rmp_flat, test_spin)");
+            "ompl, oracle_follower, oracle_path, rmp, rmp_flat, test_spin)");
   EXPECT_EQ(validateError({"pipeline.planner.oracle_path.speed_mps=1"}),
             "--set pipeline.planner.oracle_path: a section for planner type oracle_path, but pipeline.planner.type is "
             "beacon_only (remove it, or set pipeline.planner.type: oracle_path)");
