@@ -4,7 +4,7 @@
 # every contact is the planner's. Every planner is fed the true leader (oracle_leader).
 # Without ../shared/datasets this spec does not validate (the replay file is missing).
 #
-# Variants (the same tracker, set-point and seeds): rmp, rmp_flat, beacon_only. A variant is three lines
+# Variants (the same tracker, set-point and seeds): rmp, rmp_flat, beacon_only, ompl. A variant is three lines
 # under `variants:` (name, description, set).
 #
 #   nice -n 10 leash run experiments/specs/nav_crowd.yaml --jobs 1
@@ -25,6 +25,9 @@ variants:
   beacon_only:
     description: the no-avoidance follower (turn to the leader, hold the distance)
     set: {pipeline.planner.type: beacon_only}
+  ompl:
+    description: the sampling baseline (OMPL RRTConnect in SE(2), FCL checks, pure pursuit) on the same map and people boxes
+    set: {pipeline.planner.type: ompl}
 
 cases:
   zara01:

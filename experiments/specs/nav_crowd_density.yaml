@@ -6,7 +6,7 @@
 # stops. Every planner is fed the true leader (oracle_leader). The walkers' start points and routes were
 # drawn once (uniformly along the edges, fixed here), so every seed and every planner meets the same routes.
 #
-# Variants (the same tracker, set-point and seeds): rmp, rmp_flat, beacon_only. A variant is three lines
+# Variants (the same tracker, set-point and seeds): rmp, rmp_flat, beacon_only, ompl. A variant is three lines
 # under `variants:` (name, description, set).
 #
 #   nice -n 10 leash run experiments/specs/nav_crowd_density.yaml --jobs 1
@@ -27,6 +27,9 @@ variants:
   beacon_only:
     description: the no-avoidance follower (turn to the leader, hold the distance)
     set: {pipeline.planner.type: beacon_only}
+  ompl:
+    description: the sampling baseline (OMPL RRTConnect in SE(2), FCL checks, pure pursuit) on the same map and people boxes
+    set: {pipeline.planner.type: ompl}
 
 cases:
   sparse:

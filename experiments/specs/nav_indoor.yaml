@@ -5,7 +5,7 @@
 # (oracle_leader) and plans on its own sensors.
 #
 # Variants (the same tracker, set-point and seeds): rmp (the paper's planner on its multi-resolution map),
-# rmp_flat (the single-resolution query), beacon_only (no avoidance). A variant is three lines under
+# rmp_flat (the single-resolution query), beacon_only (no avoidance), ompl (the sampling baseline). A variant is three lines under
 # `variants:` (name, description, set).
 #
 #   nice -n 10 leash run experiments/specs/nav_indoor.yaml --jobs 1
@@ -26,6 +26,9 @@ variants:
   beacon_only:
     description: the no-avoidance follower (turn to the leader, hold the distance)
     set: {pipeline.planner.type: beacon_only}
+  ompl:
+    description: the sampling baseline (OMPL RRTConnect in SE(2), FCL checks, pure pursuit) on the same map and people boxes
+    set: {pipeline.planner.type: ompl}
 
 cases:
   passersby:
