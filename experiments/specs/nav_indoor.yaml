@@ -5,8 +5,8 @@
 # (oracle_leader) and plans on its own sensors.
 #
 # Variants (the same tracker, set-point and seeds): rmp (the paper's planner on its multi-resolution map),
-# rmp_flat (the single-resolution query), beacon_only (no avoidance), ompl (the sampling baseline). A variant is three lines under
-# `variants:` (name, description, set).
+# rmp_flat (the single-resolution query), beacon_only (no avoidance), ompl (the sampling baseline). A
+# variant is three lines under `variants:` (name, description, set).
 #
 #   nice -n 10 leash run experiments/specs/nav_indoor.yaml --jobs 1
 experiment: nav_indoor
