@@ -6,17 +6,19 @@
 #   scripts/test.sh --sanitize [BUILD_DIR]   step 2: one clang build with AddressSanitizer and
 #                                            UndefinedBehaviorSanitizer (any UB finding is fatal) and the
 #                                            libFuzzer targets (LEASH_FUZZ), no benchmarks; every test
-#                                            except those labelled `long` or `reports`, then each fuzz target for
+#                                            except those labelled `long`, `reports`, `specs` or `install` and the
+#                                            `...Long` suites, then each fuzz target for
 #                                            LEASH_CI_FUZZ_SECONDS (default 15) through scripts/fuzz.sh.
 #                                            BUILD_DIR: build-sanitize
 #
 # Left out of step 2: the CTest label `long`, i.e. experiments.paper_claims (about 22 minutes under
 # ASan; it runs the AoA experiments end to end and reaches no reader the other tests miss), the label
-# `reports` (Python on fixture folders: no leash code to sanitize), and the gtest suites named `...Long`
-# (whole closed-loop experiments, 20-30x slower under ASan; the short closed-loop tests and the shipped
-# specs run the same components). All run in step 1. In step 2 the shipped specs run with one seed and
-# 1 s scenes (LEASH_SHIPPED_SPECS_SEEDS, LEASH_SHIPPED_SPECS_DURATION_S): every spec and component is still
-# built and run under the sanitizers, at a quarter of the simulated time.
+# `reports` (Python on fixture folders: no leash code to sanitize), the label `specs` (every shipped spec
+# end to end, 230-300 s under ASan and growing with each spec; every registered tracker and planner runs
+# under the sanitizers in TruthScrub.*, every kind in its own tests), the label `install` (the package
+# installed and an example project compiled against it: a build check, no leash code runs that the other
+# tests do not run), and the gtest suites named `...Long`
+# (whole closed-loop experiments, 20-30x slower under ASan). All of them run in step 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitize=0
@@ -35,7 +37,7 @@ else
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLEASH_WERROR=ON \
     -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF
   cmake --build "$build" -j "$(nproc)"
-  UBSAN_OPTIONS=print_stacktrace=1 LEASH_SHIPPED_SPECS_SEEDS=1 LEASH_SHIPPED_SPECS_DURATION_S=1 \
-    ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports" -E "^[A-Za-z0-9_]*Long[.]"
+  UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports|specs|install" -E "^[A-Za-z0-9_]*Long[.]"
   bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-15}" "$build"
 fi

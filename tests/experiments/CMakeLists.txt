@@ -6,6 +6,9 @@ add_dependencies(test_experiments leash)
 target_compile_definitions(test_experiments PRIVATE LEASH_EXE="$<TARGET_FILE:leash>")
 add_test(NAME experiments.shipped_specs_schema
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_shipped_specs.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
+# Label `specs`: every shipped spec end to end (reduced), in the Release step only; under the sanitizers every
+# registered component runs in TruthScrub.* and the kinds' own tests instead (scripts/test.sh).
+set_tests_properties(experiments.shipped_specs_schema PROPERTIES LABELS specs)
 add_test(NAME experiments.paper_claims
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paper_claims.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
 set_tests_properties(experiments.paper_claims PROPERTIES TIMEOUT 1800 LABELS long)

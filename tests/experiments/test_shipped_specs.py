@@ -20,15 +20,11 @@ LEASH, SRC = sys.argv[1], sys.argv[2]
 SCHEMA = os.path.join(SRC, "experiments", "schemas", "summary.schema.json")
 SHARED = os.path.join(SRC, "..", "shared", "schemas", "summary.schema.json")
 # Small enough for CI, large enough that every metric is computed (two seeds for the interval), per kind.
-# The sanitizer step of scripts/test.sh sets LEASH_SHIPPED_SPECS_SEEDS=1 and LEASH_SHIPPED_SPECS_DURATION_S=1:
-# every spec still runs every component, in a quarter of the simulated time.
-SEEDS = os.environ.get("LEASH_SHIPPED_SPECS_SEEDS", "2")
-DURATION_S = os.environ.get("LEASH_SHIPPED_SPECS_DURATION_S", "2")
 REDUCE = {
-    "aoa": ["--seeds", SEEDS, "--set", "protocol.duration_s=1", "--set", "protocol.bias_floor_step_deg=90",
+    "aoa": ["--seeds", "2", "--set", "protocol.duration_s=1", "--set", "protocol.bias_floor_step_deg=90",
             "--no-progress"],
-    "scene": ["--seeds", SEEDS, "--set", "scene.duration_s=" + DURATION_S, "--no-progress"],
-    "follow": ["--seeds", SEEDS, "--set", "scene.duration_s=" + DURATION_S, "--no-progress"],
+    "scene": ["--seeds", "2", "--set", "scene.duration_s=2", "--no-progress"],
+    "follow": ["--seeds", "2", "--set", "scene.duration_s=2", "--no-progress"],
 }
 ETHUCY = os.path.join(SRC, "..", "shared", "datasets", "ethucy")
 
