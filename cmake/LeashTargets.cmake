@@ -81,10 +81,11 @@ function(leash_add_test name)
     LEASH_SHARED_DIR="${LEASH_SHARED_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   leash_target_properties(${name})
-  # The test code itself at -O1 (after the build type's -O3) or, in the sanitizer build, -O0: the code
-  # under test lives in the libraries, built at the full level; the test files are mostly gtest macros,
-  # whose optimisation was the largest share of CI's build time (a test file compiles in about half the
-  # time with ASan at -O0 than at -O1, and in three quarters with GCC at -O1 than at -O3).
-  target_compile_options(${name} PRIVATE $<IF:$<BOOL:${LEASH_SANITIZE}>,-O0,-O1>)
+  # The test code itself at -O1 (after the build type's -O3; the sanitizer build is at -O1 already): the
+  # code under test lives in the libraries, built at the full level, and the test files are mostly gtest
+  # macros, whose optimisation took a large share of CI's build time (a test file compiles in about three
+  # quarters of the time with GCC at -O1 than at -O3). Not -O0 under ASan: the map's and the planner's
+  # inline code in the tests then runs tens of times slower.
+  target_compile_options(${name} PRIVATE -O1)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
