@@ -81,8 +81,8 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
     if (std::find(expected.begin(), expected.end(), n) == expected.end()) expected.push_back(n);
   expected.push_back("runtime_pipeline_cores");
   expected.push_back("obstacle_cells_mean");
-  for (const auto& n : TrackingStatistics::names()) expected.push_back(n);
   expected.push_back("runtime_navigation_cores");
+  for (const auto& n : TrackingStatistics::names()) expected.push_back(n);
   const MetricRegistry r = defaultRegistry();
   std::vector<std::string> names;
   for (const MetricInfo& m : r.all()) names.push_back(m.name);
