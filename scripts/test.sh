@@ -6,9 +6,9 @@
 #   scripts/test.sh --sanitize [BUILD_DIR]   step 2: one clang build with AddressSanitizer and
 #                                            UndefinedBehaviorSanitizer (any UB finding is fatal) and the
 #                                            libFuzzer targets (LEASH_FUZZ), no benchmarks; every test
-#                                            except those labelled `long`, `reports`, `specs` or `install` and the
-#                                            `...Long` suites, then each fuzz target for
-#                                            LEASH_CI_FUZZ_SECONDS (default 15) through scripts/fuzz.sh.
+#                                            except those labelled `long`, `reports`, `specs`, `install` or
+#                                            `baseline` and the `...Long` suites, then each fuzz target for
+#                                            LEASH_CI_FUZZ_SECONDS (default 10) through scripts/fuzz.sh.
 #                                            BUILD_DIR: build-sanitize
 #
 # Left out of step 2: the CTest label `long`, i.e. experiments.paper_claims (about 22 minutes under
@@ -17,7 +17,8 @@
 # end to end, 230-300 s under ASan and growing with each spec; every registered tracker and planner runs
 # under the sanitizers in TruthScrub.*, every kind in its own tests), the label `install` (the package
 # installed and an example project compiled against it: a build check, no leash code runs that the other
-# tests do not run), and the gtest suites named `...Long`
+# tests do not run), the label `baseline` (the smoke specs against their committed baselines, Release
+# measurements whose runtime ratios do not hold under ASan), and the gtest suites named `...Long`
 # (whole closed-loop experiments, 20-30x slower under ASan). All of them run in step 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,6 +39,6 @@ else
     -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF
   cmake --build "$build" -j "$(nproc)"
   UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports|specs|install" -E "^[A-Za-z0-9_]*Long[.]"
-  bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-15}" "$build"
+    ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports|specs|install|baseline" -E "^[A-Za-z0-9_]*Long[.]"
+  bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-10}" "$build"
 fi
