@@ -147,7 +147,8 @@ def navigation_views(maker):
 
 
 def navigation_boxplots(maker):
-    """Per case, a box per planner of each navigation metric over the seeds (cases without any: none)."""
+    """Per case whose variants choose the planner (`pipeline.planner.type`), a box per planner of each navigation
+    metric over the seeds (other cases: none)."""
     results = maker.results
     figures = []
     for case in results.case_names:
@@ -156,6 +157,8 @@ def navigation_boxplots(maker):
                  if any(_values(results, case, v, m) for v in variants)]
         if "obstacle_cells_mean" not in names and "runtime_navigation_cores" not in names:
             continue  # not a navigation experiment
+        if not any("pipeline.planner.type" in (results.entry(case, v).params or {}) for v in variants):
+            continue  # the variants compare something else (trackers): one robot motion, nothing per planner
         cols = 4
         rows = (len(names) + cols - 1) // cols
         fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols, 3.0 * rows), squeeze=False)

@@ -57,8 +57,9 @@ def write_run(run_dir, with_trace):
                     handle.write(f"{t:.2f},{x:.3f},{y:.3f},{z:.3f},{s:.3f}\n")
 
 
-def make_results(root, navigation):
-    """Variants rmp (with a planner trace) and beacon_only (headers only); navigation metrics if asked."""
+def make_results(root, navigation, variant_key="pipeline.planner.type"):
+    """Variants rmp (with a planner trace) and beacon_only (headers only), chosen through `variant_key`;
+    navigation metrics if asked."""
     os.makedirs(root)
     cases = []
     for variant in ("rmp", "beacon_only"):
@@ -69,7 +70,8 @@ def make_results(root, navigation):
             metrics["stuck_time_s"] = make_fixture.aggregate([1.0, 2.5])
             if variant == "rmp":
                 metrics["obstacle_cells_mean"] = make_fixture.aggregate([40.0, 55.0])
-        cases.append({"case": "door", "variant": variant, "params": {}, "seeds": 2, "seed_values": [1, 2],
+        cases.append({"case": "door", "variant": variant, "params": {variant_key: variant}, "seeds": 2,
+                      "seed_values": [1, 2],
                       "metrics": metrics})
         for seed in (1, 2):
             write_run(os.path.join(root, "runs", "door", variant, str(seed)), navigation and variant == "rmp")
@@ -132,6 +134,17 @@ class NavigationFigures(unittest.TestCase):
         proc = subprocess.run(["/usr/bin/python3", REPORT, root], capture_output=True, text=True, timeout=240)
         self.assertEqual(proc.returncode, 0, proc.stderr)
         self.assertEqual([n for n in os.listdir(os.path.join(root, "report")) if n.startswith("navigation_")], [])
+
+    def test_no_box_plots_where_the_variants_are_trackers(self):
+        # A tracking experiment moves the robot the same way in every variant: its navigation metrics are
+        # equal by construction and there is nothing to compare per planner.
+        from leash_report.figures import FigureMaker
+        from leash_report.nav_figures import navigation_boxplots
+        from leash_report.results import Results
+        root = os.path.join(self.tmp, "trackers")
+        make_results(root, navigation=True, variant_key="pipeline.tracker.type")
+        maker = FigureMaker(Results.load(root), tempfile.mkdtemp(dir=self.tmp))
+        self.assertEqual(navigation_boxplots(maker), [])
 
 
 if __name__ == "__main__":
