@@ -1,6 +1,8 @@
-// The gate's tests against reference values: exact enumeration, the normal approximations' textbook
-// formulas and exact hypergeometric sums, computed once by test_gate_stats_reference.py (Python standard
-// library; SciPy is not installed here) and the published critical-value tables. Agreement to 1e-6 or better.
+// The gate's tests against reference values computed once by test_gate_stats_reference.py and written
+// here: exact enumeration, the normal approximations' textbook formulas and exact hypergeometric sums
+// (Python's standard library), and SciPy 1.10.1's scipy.stats.wilcoxon / mannwhitneyu / fisher_exact
+// (alternative="greater"), which agree with those to 6e-17; plus the published critical-value tables.
+// Agreement to 1e-9 or better.
 #include <gtest/gtest.h>
 
 #include <limits>

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Reference values of tests/experiments/test_gate_stats.cc, computed once by this script and written into
-the test (SciPy is not installed on the project's machine, and pip is not used): Python's standard
-library only, by methods independent of gate_stats.cc.
+the test, two ways, both independent of gate_stats.cc:
 
+1. Python's standard library:
 - exact p-values by brute-force enumeration of the null distribution (every sign pattern for Wilcoxon,
   every assignment of ranks to the first sample for Mann-Whitney) with exact fractions;
 - normal approximations from their textbook formulas (SciPy's wilcoxon(..., alternative="greater",
@@ -12,7 +12,11 @@ library only, by methods independent of gate_stats.cc.
 - the published critical values: Wilcoxon n = 10, one-sided 5 %: T = 10 (P(T <= 10) <= 0.05 <
   P(T <= 11)); Mann-Whitney n1 = n2 = 9, one-sided 5 %: U = 21.
 
-Usage: python3 test_gate_stats_reference.py  (prints the values with 17 significant digits)
+2. SciPy (Debian's python3-scipy, 1.10.1 when the values were written; it is installed for
+   /usr/bin/python3), where it is importable: scipy.stats.wilcoxon, mannwhitneyu and fisher_exact with
+   alternative="greater". The script checks that both ways agree to 1e-12 and exits 1 otherwise.
+
+Usage: /usr/bin/python3 test_gate_stats_reference.py  (prints the values with 17 significant digits)
 """
 import itertools
 import math
@@ -95,6 +99,43 @@ MWU_Y = [2.0, 2.9, 1.6, 3.3, 2.4, 1.9, 3.0, 2.6, 1.2, 3.7]
 MWU_TIES_X = [1, 2, 2, 3, 3, 3, 4, 5, 5, 6]
 MWU_TIES_Y = [1, 1, 2, 2, 3, 3, 4, 4, 4]
 
+def scipy_check():
+    """Recomputes every value with SciPy and compares; prints why it is skipped if SciPy is absent."""
+    try:
+        import scipy
+        from scipy import stats
+    except ImportError:
+        print("scipy: not importable by this Python; run /usr/bin/python3 (Debian python3-scipy)")
+        return
+    table_a = [-1, -2, -3, -4, 5, 6, 7, 8, 9, 10]
+    table_b = [-1, -2, -3, 4, -5, 6, 7, 8, 9, 10]
+    mwu_a = ([7, 8, 9, 10, 11, 12, 13, 17, 18], [1, 2, 3, 4, 5, 6, 14, 15, 16])
+    mwu_b = ([7, 8, 9, 10, 11, 12, 13, 16, 18], [1, 2, 3, 4, 5, 6, 14, 15, 17])
+    wil = lambda d, m: stats.wilcoxon(d, alternative="greater", method=m, zero_method="wilcox",
+                                      correction=True).pvalue
+    mwu = lambda x, y, m: stats.mannwhitneyu(x, y, alternative="greater", method=m, use_continuity=True).pvalue
+    fish = lambda ea, ta, eb, tb: stats.fisher_exact([[ea, ta - ea], [eb, tb - eb]], alternative="greater")[1]
+    pairs = [
+        ("wilcoxon exact", wil(WILCOXON_EXACT, "exact"), float(wilcoxon_exact(WILCOXON_EXACT)[1])),
+        ("wilcoxon ties", wil(WILCOXON_TIES, "approx"), wilcoxon_approx(WILCOXON_TIES)[1]),
+        ("wilcoxon table T=10", wil(table_a, "exact"), 43 / 1024),
+        ("wilcoxon table T=11", wil(table_b, "exact"), 27 / 512),
+        ("mann-whitney exact", mwu(MWU_X, MWU_Y, "exact"), float(mwu_exact(MWU_X, MWU_Y)[1])),
+        ("mann-whitney ties", mwu(MWU_TIES_X, MWU_TIES_Y, "asymptotic"), mwu_approx(MWU_TIES_X, MWU_TIES_Y)[1]),
+        ("mann-whitney table U=21", mwu(*mwu_a, "exact"), float(mwu_exact(*mwu_a)[1])),
+        ("mann-whitney table U=22", mwu(*mwu_b, "exact"), float(mwu_exact(*mwu_b)[1])),
+    ]
+    for args in [(7, 20, 2, 22), (3, 240, 0, 240), (40, 240, 4, 240), (0, 10, 5, 10)]:
+        pairs.append(("fisher greater %r" % (args,), fish(*args), float(fisher_greater(*args))))
+    worst = 0.0
+    for name, sp, ours in pairs:
+        print("scipy %s %s: p = %.17g (standard library: %.17g)" % (scipy.__version__, name, sp, ours))
+        worst = max(worst, abs(sp - ours))
+    print("scipy: largest difference %.3g" % worst)
+    if worst > 1e-12:
+        raise SystemExit("scipy and the standard-library values disagree by more than 1e-12")
+
+
 if __name__ == "__main__":
     t, p = wilcoxon_exact(WILCOXON_EXACT)
     print("wilcoxon exact: T+ = %r, p = %s = %.17g" % (t, p, float(p)))
@@ -113,3 +154,4 @@ if __name__ == "__main__":
     print("mann-whitney 9x9: P(U <= 21) = %.17g, P(U <= 22) = %.17g" % (float(low(21)), float(low(22))))
     for args in [(7, 20, 2, 22), (3, 240, 0, 240), (40, 240, 4, 240), (0, 10, 5, 10)]:
         print("fisher greater %r: p = %.17g" % (args, float(fisher_greater(*args))))
+    scipy_check()
