@@ -30,8 +30,19 @@ leash_add_library(experiments
               nlohmann_json::nlohmann_json
   PRIVATE_DEPS leash::baselines_aoa leash::baselines_tracking leash::baselines_navigation SQLite::SQLite3
                $<BUILD_INTERFACE:${LEASH_EXPERIMENTS_BOOST}>)
+# What a run's context records of the build: runtime numbers of builds that differ in these are not
+# comparable (the sanitizers slow the tracker about six times more than the AoA cycle).
+if(LEASH_SANITIZE AND LEASH_FUZZ)
+  set(LEASH_SANITIZERS_TEXT "address,undefined,fuzzer-instrumented")
+elseif(LEASH_SANITIZE)
+  set(LEASH_SANITIZERS_TEXT "address,undefined")
+else()
+  set(LEASH_SANITIZERS_TEXT "none")
+endif()
 target_compile_definitions(leash_experiments PRIVATE
   LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LEASH_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  LEASH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  LEASH_SANITIZERS="${LEASH_SANITIZERS_TEXT}"
   LEASH_CONFIGURE_GIT_SHA="${LEASH_CONFIGURE_GIT_SHA}"
   LEASH_VERSION="${PROJECT_VERSION}")

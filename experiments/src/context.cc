@@ -56,7 +56,8 @@ std::string cpuModel() {
 }  // namespace
 
 nlohmann::json RunContext::toJson() const {
-  nlohmann::json j{{"git_sha", git_sha}, {"build_type", build_type}, {"host", host}, {"started_at", started_at},
+  nlohmann::json j{{"git_sha", git_sha},     {"build_type", build_type}, {"compiler", compiler},
+                   {"sanitizers", sanitizers}, {"host", host},             {"started_at", started_at},
                    {"cpu", cpu}, {"cores", cores}, {"command", command}, {"leash_version", leash_version}};
   if (!shard.empty()) j["shard"] = shard;
   return j;
@@ -82,6 +83,8 @@ RunContext currentContext(const std::string& command_line, const std::string& sh
     c.git_sha += "-dirty";
   }
   c.build_type = LEASH_BUILD_TYPE;
+  c.compiler = LEASH_COMPILER;
+  c.sanitizers = LEASH_SANITIZERS;
   char host[256] = {0};
   gethostname(host, sizeof host - 1);
   c.host = host;

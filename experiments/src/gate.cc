@@ -307,6 +307,17 @@ GateSummary loadGateSummary(const std::string& file) {
   if (!j.contains("experiment") || !j["experiment"].is_string()) throw bad("experiment", "a string");
   s.experiment = j["experiment"].get<std::string>();
   if (j.contains("spec")) s.spec = j["spec"];
+  if (j.contains("context")) {
+    const nlohmann::json& ctx = j["context"];
+    if (!ctx.is_object()) throw bad("context", "an object");
+    for (auto [key, out] : {std::pair<const char*, std::string*>{"build_type", &s.build.build_type},
+                            {"compiler", &s.build.compiler},
+                            {"sanitizers", &s.build.sanitizers}}) {
+      if (!ctx.contains(key)) continue;
+      if (!ctx[key].is_string()) throw bad(std::string("context.") + key, "a string");
+      *out = ctx[key].get<std::string>();
+    }
+  }
   if (!j.contains("cases") || !j["cases"].is_array()) throw bad("cases", "a list");
   std::set<std::pair<std::string, std::string>> seen;
   for (std::size_t i = 0; i < j["cases"].size(); ++i) {
@@ -620,10 +631,28 @@ nlohmann::json optJson(std::optional<double> v) { return v ? nlohmann::json(*v) 
 
 }  // namespace
 
+std::string GateSummary::Build::describe() const {
+  auto text = [](const std::string& v) { return v.empty() ? std::string("unrecorded") : v; };
+  return text(build_type) + ", " + text(compiler) + ", sanitizers " + text(sanitizers);
+}
+
 GateReport evaluateGate(const GateRules& rules, const GateSummary& current, const GateSummary& baseline) {
   if (current.experiment != baseline.experiment)
     throw InputError(current.file + " is experiment \"" + current.experiment + "\", the baseline " + baseline.file +
                      " is experiment \"" + baseline.experiment + "\": a baseline gates the experiment it came from");
+  const auto recorded = [](const GateSummary::Build& b) {
+    return !b.build_type.empty() && !b.compiler.empty() && !b.sanitizers.empty();
+  };
+  const bool same_build = current.build == baseline.build && recorded(current.build);
+  for (std::size_t i = 0; i < rules.rules.size(); ++i) {
+    const GateRule& r = rules.rules[i];
+    if (!r.info.runtime || same_build) continue;
+    throw InputError(r.location + ": rule " + std::to_string(i + 1) + " (" + r.metric +
+                     "): a runtime rule compares runs of one build, but " + current.file + " comes from " +
+                     current.build.describe() + " and the baseline " + baseline.file + " from " +
+                     baseline.build.describe() +
+                     ": run the gate from the baseline's build, or refresh the baseline from this one (--update)");
+  }
   GateReport report;
   report.results = current.file;
   report.baseline = baseline.file;
@@ -807,10 +836,27 @@ int runGateCommand(const GateCommand& command, std::ostream& out) {
     evaluateGate(rules, current, current);  // the rules apply to the new baseline (names, seed counts)
     if (have_baseline) {
       const GateSummary old = loadGateSummary(command.baseline);
+      GateRules comparable = rules;
+      std::vector<int> rule_number;  // comparable's rule i is rule rule_number[i] of `rules`
+      for (std::size_t i = 0; i < rules.rules.size(); ++i) rule_number.push_back(static_cast<int>(i + 1));
+      if (!(old.build == current.build)) {
+        // Runtime values of another build are no reference: say so, and compare the other rules.
+        comparable.rules.clear();
+        rule_number.clear();
+        for (std::size_t i = 0; i < rules.rules.size(); ++i) {
+          if (rules.rules[i].info.runtime) continue;
+          comparable.rules.push_back(rules.rules[i]);
+          rule_number.push_back(static_cast<int>(i + 1));
+        }
+        out << "leash: the old baseline comes from " << old.build.describe() << ", the results from "
+            << current.build.describe() << ": its runtime rules are not compared\n";
+      }
       GateReport changes;
       bool compared = true;
       try {
-        changes = evaluateGate(rules, current, old);
+        if (!comparable.rules.empty()) changes = evaluateGate(comparable, current, old);
+        for (auto& row : changes.rows)
+          if (row.rule > 0) row.rule = rule_number[static_cast<std::size_t>(row.rule - 1)];
       } catch (const InputError& e) {
         if (old.experiment != current.experiment) throw;
         // An old baseline the rules no longer apply to (fewer seeds, other cases) is replaced all the same.

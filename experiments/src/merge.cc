@@ -347,7 +347,7 @@ int mergeShards(const MergeOptions& options, std::ostream& out) {
                        first.folder.summary["experiment"].get<std::string>() + ": shards of different specs");
     if (const std::string key = firstDifference(sum["spec"], first.folder.summary["spec"]); !key.empty())
       throw InputError(dir + ": its spec differs from " + dir0 + "'s in field " + key + ": shards of different specs");
-    for (const char* key : {"git_sha", "build_type", "leash_version"}) {
+    for (const char* key : {"git_sha", "build_type", "compiler", "sanitizers", "leash_version"}) {
       const nlohmann::json a = sum["context"].value(key, nlohmann::json()), b = ctx0.value(key, nlohmann::json());
       if (a != b)
         throw InputError(dir + ": " + key + " " + (a.is_string() ? a.get<std::string>() : a.dump()) + ", but " + dir0 +

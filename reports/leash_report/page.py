@@ -97,6 +97,12 @@ def banners(page, results):
                  f"<p>These results come from a <b>{esc(build or 'unknown')}</b> build. Accuracy metrics "
                  "are still valid, but runtime numbers are not representative; re-run from a Release "
                  "build before quoting them.</p></div>")
+    sanitizers = ctx.get("sanitizers", "none")
+    if sanitizers and sanitizers != "none":
+        page.add('<div class="banner warn" id="warn-sanitizers"><h2>A sanitizer build</h2>'
+                 f"<p>These results come from a binary built with the sanitizers <b>{esc(sanitizers)}</b>. "
+                 "Accuracy metrics are still valid, but runtime numbers are several times slower, and by "
+                 "different factors per component, so not even their ratios are representative.</p></div>")
     if not results.cases:
         page.add('<div class="banner warn" id="no-cases"><h2>No cases</h2><p>summary.json lists no '
                  "cases: nothing ran (or this shard received no jobs).</p></div>")

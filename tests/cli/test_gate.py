@@ -128,6 +128,40 @@ class GateErrors(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assertIn("PASS: 0 of 1 rows regressed or missing", r.stdout)
 
+    def test_runtime_rules_gate_only_within_one_build(self):
+        rules = os.path.join(self.root, "runtime.yaml")
+        with open(rules, "w") as f:
+            f.write("gate:\n  rules:\n    - {metric: runtime_aoa_p50_ms, ratio_to: {variant: ref}}\n"
+                    "    - {metric: aoa_rmse_deg, tolerance: 0.1}\n")
+
+        def folder(name, compiler, sanitizers, rmse):
+            s = summary(values=[rmse] * 3, gate=False)
+            s["context"] = {"build_type": "Release", "compiler": compiler, "sanitizers": sanitizers}
+            ref = json.loads(json.dumps(s["cases"][0]))
+            ref["variant"] = "ref"
+            s["cases"].append(ref)
+            for c in s["cases"]:
+                c["metrics"]["runtime_aoa_p50_ms"] = {"values": [0.1] * 3}
+            return write_folder(self.root, name, s)
+        base = os.path.join(self.root, "b.json")
+        release = folder("release", "GNU 12.2.0", "none", 1.0)
+        self.assertEqual(leash("gate", release, "--update", "--baseline", base, "--rules", rules).returncode, 0)
+        asan = folder("asan", "Clang 14.0.6", "address,undefined", 1.5)
+        self.assertFails(["gate", asan, "--baseline", base, "--rules", rules], 2,
+                         rules + ":3: rule 1 (runtime_aoa_p50_ms): a runtime rule compares runs of one build, but " +
+                         os.path.join(asan, "summary.json") + " comes from Release, Clang 14.0.6, sanitizers "
+                         "address,undefined and the baseline " + base + " from Release, GNU 12.2.0, sanitizers none: "
+                         "run the gate from the baseline's build, or refresh the baseline from this one (--update)")
+        r = leash("gate", asan, "--update", "--baseline", base, "--rules", rules)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(r.stdout.splitlines()[:4],
+                         ["leash: the old baseline comes from Release, GNU 12.2.0, sanitizers none, the results from "
+                          "Release, Clang 14.0.6, sanitizers address,undefined: its runtime rules are not compared",
+                          "leash: changes against the old baseline %s:" % base,
+                          "  rule 2 aoa_rmse_deg c/v: 1 -> 1.5 (+0.5 (+50.0%), regressed)",
+                          "  rule 2 aoa_rmse_deg c/ref: 1 -> 1.5 (+0.5 (+50.0%), regressed)"])
+        self.assertEqual(leash("gate", asan, "--baseline", base, "--rules", rules).returncode, 0)
+
 
     def test_update_checks_the_rules_against_the_new_baseline_only(self):
         base = os.path.join(self.root, "b.json")

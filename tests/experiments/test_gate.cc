@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "leash/core/error.h"
+#include "leash/experiments/context.h"
 #include "leash/experiments/gate.h"
 
 namespace leash::experiments {
@@ -44,11 +45,15 @@ GateSummary::Case makeCase(const std::string& name, const std::string& variant, 
   return c;
 }
 
-GateSummary makeSummary(const std::string& file, std::vector<GateSummary::Case> cases, const std::string& experiment = "e") {
+const GateSummary::Build kReleaseGcc{"Release", "GNU 12.2.0", "none"};
+
+GateSummary makeSummary(const std::string& file, std::vector<GateSummary::Case> cases, const std::string& experiment = "e",
+                        const GateSummary::Build& build = kReleaseGcc) {
   GateSummary s;
   s.file = file;
   s.experiment = experiment;
   s.cases = std::move(cases);
+  s.build = build;
   return s;
 }
 
@@ -198,6 +203,45 @@ TEST_F(GateFiles, ASummaryIsCheckedBeforeItIsTrusted) {
   EXPECT_EQ(fileError(deep, true), deep + ": nested deeper than 64 levels");
   const std::string broken = write("broken.json", "{");
   EXPECT_NE(fileError(broken, true).find(broken + ": not valid JSON"), std::string::npos);
+  const std::string ctx = write("ctx.json", R"({"experiment": "e", "context": [], "cases": []})");
+  EXPECT_EQ(fileError(ctx, true), ctx + ": context: expected an object");
+  const std::string san = write("san.json", R"({"experiment": "e", "context": {"sanitizers": 1}, "cases": []})");
+  EXPECT_EQ(fileError(san, true), san + ": context.sanitizers: expected a string");
+}
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define LEASH_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define LEASH_TEST_ASAN 1
+#endif
+
+TEST(RunContext, RecordsTheCompilerAndTheSanitizersOfThisBuild) {
+  const RunContext c = currentContext("leash run x", "");
+#if defined(__clang__)
+  EXPECT_EQ(c.compiler.rfind("Clang ", 0), 0u) << c.compiler;
+#elif defined(__GNUC__)
+  EXPECT_EQ(c.compiler.rfind("GNU ", 0), 0u) << c.compiler;
+#endif
+#ifdef LEASH_TEST_ASAN
+  EXPECT_EQ(c.sanitizers.rfind("address,undefined", 0), 0u) << c.sanitizers;
+#else
+  EXPECT_EQ(c.sanitizers, "none");
+#endif
+  const nlohmann::json j = c.toJson();
+  EXPECT_EQ(j.at("compiler"), c.compiler);
+  EXPECT_EQ(j.at("sanitizers"), c.sanitizers);
+}
+
+TEST_F(GateFiles, TheSummaryRecordsItsBuild) {
+  const std::string f = write("b.json", R"({"experiment": "e", "context": {"build_type": "Release",
+      "compiler": "Clang 14.0.6", "sanitizers": "address,undefined", "host": "h"}, "cases": []})");
+  const GateSummary s = loadGateSummary(f);
+  EXPECT_EQ(s.build.describe(), "Release, Clang 14.0.6, sanitizers address,undefined");
+  const std::string old = write("old.json", R"({"experiment": "e", "context": {"build_type": "Release"}, "cases": []})");
+  EXPECT_EQ(loadGateSummary(old).build.describe(), "Release, unrecorded, sanitizers unrecorded");
 }
 
 TEST(GateEvaluate, ThresholdUsesTheAllowanceInTheMetricsBadDirection) {
@@ -349,6 +393,32 @@ TEST(GateEvaluate, RuntimeRatiosPairSeedsWithinOneFile) {
   const GateSummary no_ref = makeSummary("r", {makeCase("c", "paper", seeds(3), {{"runtime_aoa_p50_ms", {1, 1, 1}}})});
   EXPECT_EQ(evalError(r, no_ref, file("b", 0.2, 0.1)),
             "g.yaml: rule 1 (runtime_aoa_p50_ms): ratio_to: case c variant ref is not in r");
+}
+
+TEST(GateEvaluate, RuntimeRulesRefuseRunsOfAnotherBuild) {
+  // Under ASan the tracker / AoA runtime ratio of gate_smoke_follow is 2.40 against 0.41 in Release: a
+  // ratio is only comparable within one build.
+  const GateRules runtime =
+      rulesFrom("gate: {rules: [{metric: runtime_aoa_p50_ms, variants: [paper], ratio_to: {variant: ref}}]}");
+  const GateRules accuracy = rulesFrom("gate: {rules: [{metric: aoa_rmse_deg}]}");
+  auto file = [](const std::string& name, const GateSummary::Build& build) {
+    return makeSummary(name,
+                       {makeCase("c", "paper", seeds(3), {{"runtime_aoa_p50_ms", {1, 1, 1}}, {"aoa_rmse_deg", {2, 2, 2}}}),
+                        makeCase("c", "ref", seeds(3), {{"runtime_aoa_p50_ms", {1, 1, 1}}, {"aoa_rmse_deg", {2, 2, 2}}})},
+                       "e", build);
+  };
+  const GateSummary::Build asan{"Release", "Clang 14.0.6", "address,undefined"};
+  EXPECT_EQ(evalError(runtime, file("r", asan), file("b", kReleaseGcc)),
+            "g.yaml: rule 1 (runtime_aoa_p50_ms): a runtime rule compares runs of one build, but r comes from Release, "
+            "Clang 14.0.6, sanitizers address,undefined and the baseline b from Release, GNU 12.2.0, sanitizers none: "
+            "run the gate from the baseline's build, or refresh the baseline from this one (--update)");
+  EXPECT_EQ(evalError(runtime, file("r", kReleaseGcc), file("b", {"Release", "", ""})),
+            "g.yaml: rule 1 (runtime_aoa_p50_ms): a runtime rule compares runs of one build, but r comes from Release, "
+            "GNU 12.2.0, sanitizers none and the baseline b from Release, unrecorded, sanitizers unrecorded: run the "
+            "gate from the baseline's build, or refresh the baseline from this one (--update)");
+  EXPECT_EQ(evalError(runtime, file("r", kReleaseGcc), file("b", kReleaseGcc)), "no error");
+  // Accuracy metrics do not depend on the build: gated across builds as before.
+  EXPECT_EQ(evalError(accuracy, file("r", asan), file("b", kReleaseGcc)), "no error");
 }
 
 }  // namespace

@@ -188,6 +188,11 @@ class Merge(unittest.TestCase):
             sha = json.load(f)["context"]["git_sha"]
         self.refuse(self.shards[:3] + [other], "%s: git_sha 0123abc, but %s has %s: shards of different builds" % (
             other, self.shards[0], sha))
+        sanitized = self.copy_shard(4, "sanitized_build")
+        self.edit_summary(sanitized, lambda s: s["context"].update(sanitizers="address,undefined"))
+        self.refuse(self.shards[:3] + [sanitized],
+                    "%s: sanitizers address,undefined, but %s has none: shards of different builds" % (
+                        sanitized, self.shards[0]))
 
     def test_different_split(self):
         half = self.copy_shard(1, "half")

@@ -6,7 +6,7 @@
 aoa_paper: cases open_space and wall, variants paper and plain_music, seeds 1-3, with
 aoa_estimates.csv / aoa_bias.csv / run.json per run; wall/plain_music seed 3 failed. The errors are
 built so that plain_music wins open_space (small spread, few outliers) and paper wins wall.
-aoa_crb: an SNR sweep (scenario.snr_db = -10, 0, 10, 20) with summary.json only, Debug build.
+aoa_crb: an SNR sweep (scenario.snr_db = -10, 0, 10, 20) with summary.json only, Debug build with sanitizers.
 The metrics in summary.json are computed here from the CSVs, the way the harness defines them.
 """
 
@@ -224,7 +224,7 @@ def make_aoa_crb(root):
     write_summary(root, {
         "schema_version": 1, "experiment": "aoa_crb",
         "spec": {"description": "Fixture: RMSE against the Cramer-Rao bound over SNR."},
-        "context": dict(context("Debug"), shard="1/2"), "cases": cases, "metrics_info": METRICS_INFO})
+        "context": dict(context("Debug"), shard="1/2", sanitizers="address,undefined"), "cases": cases, "metrics_info": METRICS_INFO})
     return root
 
 

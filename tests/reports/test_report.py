@@ -175,6 +175,7 @@ class AoaPaperReport(unittest.TestCase):
         self.assertIn("fixture-host", text)
         self.assertIn("Fixture: paper AoA conditions", text)
         self.assertIsNone(self.by_id("warn-build"))
+        self.assertIsNone(self.by_id("warn-sanitizers"))
 
     def test_run_warnings_are_listed_per_message_with_their_seeds(self):
         banner = self.by_id("run-warnings")
@@ -275,7 +276,7 @@ class AoaPaperReport(unittest.TestCase):
 
 
 class SnrSweepReport(unittest.TestCase):
-    """A summary-only SNR sweep from a Debug build and one shard."""
+    """A summary-only SNR sweep from a Debug build with sanitizers and one shard."""
 
     @classmethod
     def setUpClass(cls):
@@ -299,6 +300,8 @@ class SnrSweepReport(unittest.TestCase):
                 self.assertEqual(handle.read(8), b"\x89PNG\r\n\x1a\n")
         text = self.doc.norm_text()
         self.assertIn("Not a Release build", text)
+        self.assertTrue(any(n.attrs.get("id") == "warn-sanitizers" for n in self.doc.iter()))
+        self.assertIn("built with the sanitizers address,undefined", text)
         self.assertIn("shard 1/2", text)
         self.assertNotIn("failed run", text)
         # plain MUSIC follows the bound from 0 dB up in the fixture, the paper variant never does

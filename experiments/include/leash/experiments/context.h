@@ -12,6 +12,8 @@ namespace leash::experiments {
 struct RunContext {
   std::string git_sha;      ///< commit of the source tree, "-dirty" appended if it had local changes
   std::string build_type;   ///< CMAKE_BUILD_TYPE the binary was built with
+  std::string compiler;     ///< C++ compiler id and version the binary was built with ("GNU 12.2.0")
+  std::string sanitizers;   ///< "none", or the sanitizers built in ("address,undefined", LEASH_SANITIZE)
   std::string host;         ///< hostname
   std::string started_at;   ///< ISO 8601 UTC time the sweep started
   std::string shard;        ///< "K/N" when sharded, else empty

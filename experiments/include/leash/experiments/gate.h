@@ -110,16 +110,27 @@ struct GateSummary {
     std::vector<std::pair<std::string, std::vector<std::optional<double>>>> metrics;  ///< in file order
     const std::vector<std::optional<double>>* find(const std::string& metric) const;
   };
+  /// The build the runs came from (summary.json context; empty where the file does not record it).
+  struct Build {
+    std::string build_type, compiler, sanitizers;
+    bool operator==(const Build& o) const {
+      return build_type == o.build_type && compiler == o.compiler && sanitizers == o.sanitizers;
+    }
+    /// "Release, GNU 12.2.0, sanitizers none" ("unrecorded" for each empty field).
+    std::string describe() const;
+  };
   std::string file;
   std::string experiment;
   nlohmann::json spec;  ///< the resolved spec (null if absent)
+  Build build;
   std::vector<Case> cases;
   const Case* find(const std::string& name, const std::string& variant) const;
 };
 
 /// Reads and checks a summary.json (at most kMaxSummaryBytes, nesting depth at most 64): throws
 /// InputError "FILE: cases[2].metrics.x.values: ..." for a missing or mistyped field, values whose
-/// count differs from seed_values, a duplicate seed or (case, variant), a non-snake_case metric name.
+/// count differs from seed_values, a duplicate seed or (case, variant), a non-snake_case metric name, a
+/// context that is not an object or whose build_type / compiler / sanitizers is not a string.
 GateSummary loadGateSummary(const std::string& file);
 
 /// One row of the verdict table.
@@ -154,7 +165,9 @@ struct GateReport {
 /// Compares `current` with `baseline` under `rules`. Throws InputError when the experiments differ,
 /// a rule's case or variant names none of either file's, a rule matches no row, a rank rule has fewer
 /// than kMinStatisticalSeeds values (pairs), wilcoxon finds no common seeds, fisher's events are no
-/// whole numbers (value x trials), or a ratio's reference is absent.
+/// whole numbers (value x trials), a ratio's reference is absent, or a rule on a runtime metric compares
+/// files whose builds differ or are unrecorded (runtime ratios move with the build: the sanitizers slow
+/// some components far more than others).
 GateReport evaluateGate(const GateRules& rules, const GateSummary& current, const GateSummary& baseline);
 
 /// What `leash gate` was asked.

@@ -53,8 +53,8 @@ struct MergeOptions {
 };
 
 /// Merges the shards: checks that they are the shards 1..N of one split (each once), of the same experiment,
-/// resolved spec, build (git_sha, build_type, leash_version), per-case overrides and run configurations and
-/// seeds, and that each run lies in the shard the sharding rule gives it; then writes OUT with
+/// resolved spec, build (git_sha, build_type, compiler, sanitizers, leash_version), per-case overrides and
+/// run configurations and seeds, and that each run lies in the shard the sharding rule gives it; then writes OUT with
 /// spec.resolved.json, results.sqlite (runs in sweep order, run_dir inside OUT), summary.json (statistics
 /// recomputed over all seeds, metrics_info of the shards) and runs/ copied from the shards. The context is
 /// the first shard's with started_at the earliest, command this merge, no shard, and `merged_shards` (each

@@ -3,8 +3,8 @@
 /// results.sqlite: every run and metric of a sweep, with the context (DESIGN.md "Results folder").
 ///
 /// Tables:
-/// - `context(key TEXT PRIMARY KEY, value TEXT)`: git_sha, build_type, host, started_at, shard, cpu,
-///   cores, command, leash_version, experiment, spec_json (the resolved spec);
+/// - `context(key TEXT PRIMARY KEY, value TEXT)`: git_sha, build_type, compiler, sanitizers, host,
+///   started_at, shard, cpu, cores, command, leash_version, experiment, spec_json (the resolved spec);
 /// - `runs(id INTEGER PRIMARY KEY, "case" TEXT, variant TEXT, seed INTEGER, params_json TEXT,
 ///   status TEXT ('ok' | 'failed'), error TEXT, wall_s REAL, cpu_s REAL, started_at TEXT, run_dir TEXT)`;
 ///   params_json is the run's complete typed configuration, defaults included;
