@@ -62,6 +62,27 @@ TEST(PlainMusic, IsTheMusicPipelineWithTheProductFrontEndAndNoSmoothing) {
   EXPECT_THROW(makeBartlett(bad_bartlett, setup), ParamError);
 }
 
+TEST(ClassicEstimators, BartlettAndPlainMusicAgreeOnARankOneCovariance) {
+  // Coherent paths (the direct path and its reflections share the beacon's tone) make the noise-free
+  // covariance rank one, R = b b^H with b = sum_i g_i a(phi_i): Bartlett's a^H R a = |a^H b|^2 and
+  // one-source MUSIC's 1 / (|a|^2 - |a^H b|^2 / |b|^2) peak at the same phi for the UCA's constant |a|.
+  // This is why the two feed the follow kind nearly the same bearings (its SNR is high).
+  test::SynthConfig c = test::paperConfig();
+  c.paths = {test::Path{test::sourceAt(deg2rad(40)), {1, 0}}, test::Path{test::sourceAt(deg2rad(95)), {0.6, 0.3}},
+             test::Path{test::sourceAt(deg2rad(-150)), {-0.4, 0.2}}};
+  Rng rng(5, "rank-one");
+  const AoaCycle coherent = test::synthesize(c, rng);
+  const auto plain = make("plain_music"), bartlett = make("bartlett");
+  const double agree_deg = rad2deg(angleDiff(plain->estimate(coherent).bearing_rad, bartlett->estimate(coherent).bearing_rad));
+  EXPECT_LT(std::abs(agree_deg), 1e-4);
+  // Noise (finite SNR, 8 snapshots per element) adds a full-rank sample covariance: they part.
+  c.snr_db = 0;
+  Rng rng2(5, "rank-full");
+  const AoaCycle noisy = test::synthesize(c, rng2);
+  const double part_deg = rad2deg(angleDiff(plain->estimate(noisy).bearing_rad, bartlett->estimate(noisy).bearing_rad));
+  EXPECT_GT(std::abs(part_deg), 1e-3);
+}
+
 TEST(ClassicEstimators, NoiseFreeEveryIntegerBearing) {
   test::SynthConfig c = test::paperConfig();
   c.slot_phase_jitter_rad = 0.8;
