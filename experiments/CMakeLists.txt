@@ -23,6 +23,7 @@ leash_add_library(experiments
     src/params_io.cc
     src/process.cc
     src/results_store.cc
+    src/bounded_read.cc
     src/runner.cc
     src/scene_experiment.cc
     src/spec.cc

@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "leash/core/error.h"
+#include "leash/experiments/bounded_read.h"
 #include "leash/experiments/gate_stats.h"
 #include "leash/experiments/params_io.h"
 #include "leash/experiments/spec.h"
@@ -37,7 +38,6 @@ std::string toString(GateTest test) {
 namespace {
 
 constexpr std::size_t kMaxGateFileBytes = 1 << 20;
-constexpr int kMaxJsonDepth = 64;
 
 using Locate = std::function<std::string(const std::string&)>;
 
@@ -200,24 +200,6 @@ GateRule parseRule(const YAML::Node& node, const std::string& path, double alpha
   return r;
 }
 
-std::string readFileLimited(const std::string& file, std::size_t limit, const std::string& what) {
-  std::error_code ec;
-  if (fs::is_directory(file, ec)) throw InputError(file + ": is a directory, not " + what);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot read " + what + " (no such file or no permission)");
-  // In chunks, no further than the limit: a large file (or /dev/zero) costs no more than the limit.
-  std::string text;
-  char chunk[1 << 16];
-  while (in) {
-    in.read(chunk, sizeof chunk);
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > limit)
-      throw InputError(file + ": larger than " + std::to_string(limit) + " bytes, the limit for " + what);
-  }
-  if (in.bad()) throw InputError(file + ": cannot read " + what);
-  return text;
-}
-
 void writeFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
   {
@@ -286,18 +268,7 @@ const GateSummary::Case* GateSummary::find(const std::string& name, const std::s
 }
 
 GateSummary loadGateSummary(const std::string& file) {
-  const std::string text = readFileLimited(file, kMaxSummaryBytes, "a summary.json");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text, [](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
-      if (depth > kMaxJsonDepth) throw InputError("nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
-      return true;
-    });
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(file + ": not valid JSON (" + std::string(e.what()) + ")");
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());
-  }
+  const nlohmann::json j = readSummaryFile(file);
   auto bad = [&](const std::string& field, const std::string& what) -> InputError {
     return InputError(file + ": " + field + ": expected " + what);
   };

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "leash/core/error.h"
+#include "leash/experiments/bounded_read.h"
 #include "leash/experiments/runner.h"
 #include "leash/experiments/spec.h"
 
@@ -46,18 +47,7 @@ nlohmann::json readSummaryJson(const std::string& dir) {
   if (!fs::is_directory(dir, ec)) throw InputError(dir + ": not a results folder (no such folder)");
   const std::string file = (fs::path(dir) / "summary.json").string();
   if (!fs::exists(file, ec)) throw InputError(dir + ": not a complete results folder (no summary.json)");
-  const std::uintmax_t size = fs::file_size(file, ec);
-  if (ec) throw InputError(file + ": cannot read: " + ec.message());
-  if (size > kMaxSummaryBytes)
-    throw InputError(file + ": larger than " + std::to_string(kMaxSummaryBytes) + " bytes, the limit for a summary");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file + ": cannot read");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = readSummaryFile(file);
   if (!j.is_object()) throw InputError(file + ": expected a JSON object (a leash summary)");
   const nlohmann::json& version = field(j, "schema_version", "integer", file, "");
   if (version != kSummarySchemaVersion)

@@ -202,7 +202,13 @@ TEST_F(GateFiles, ASummaryIsCheckedBeforeItIsTrusted) {
   const std::string deep = write("deep.json", std::string(100, '[') + std::string(100, ']'));
   EXPECT_EQ(fileError(deep, true), deep + ": nested deeper than 64 levels");
   const std::string broken = write("broken.json", "{");
-  EXPECT_NE(fileError(broken, true).find(broken + ": not valid JSON"), std::string::npos);
+  EXPECT_NE(fileError(broken, true).find(broken + ": not valid JSON ([json.exception.parse_error"), std::string::npos);
+  // A number out of double range is nlohmann's out_of_range, not a parse_error: bad input all the same.
+  const std::string huge = write("huge.json", R"({"experiment": "e", "cases": [{"case": "c", "variant": "v",
+      "seed_values": [1], "metrics": {"m": {"values": [1e999]}}}]})");
+  EXPECT_EQ(fileError(huge, true),
+            huge + ": not valid JSON ([json.exception.out_of_range.406] number overflow parsing '1e999')");
+  EXPECT_EQ(fileError(dir_.string(), true), dir_.string() + ": is a directory, not a summary.json");
   const std::string ctx = write("ctx.json", R"({"experiment": "e", "context": [], "cases": []})");
   EXPECT_EQ(fileError(ctx, true), ctx + ": context: expected an object");
   const std::string san = write("san.json", R"({"experiment": "e", "context": {"sanitizers": 1}, "cases": []})");

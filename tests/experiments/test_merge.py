@@ -239,7 +239,13 @@ class Merge(unittest.TestCase):
             f.write('{"schema_version": 1,')
         code, text = leash("merge", self.path("refused"), broken)
         self.assertEqual(code, 2)
-        self.assertTrue(text.startswith("leash: %s/summary.json: not valid JSON: " % broken), text)
+        self.assertTrue(text.startswith("leash: %s/summary.json: not valid JSON ([json.exception.parse_error" % broken),
+                        text)
+        with open(os.path.join(broken, "summary.json"), "w") as f:
+            f.write('{"schema_version": 1e999}')
+        code, text = leash("merge", self.path("refused"), broken)
+        self.assertEqual((code, text), (2, "leash: %s/summary.json: not valid JSON ([json.exception.out_of_range.406] "
+                                           "number overflow parsing '1e999')\n" % broken))
         no_db = self.copy_shard(1, "no_db")
         os.remove(os.path.join(no_db, "results.sqlite"))
         self.refuse([no_db], "%s: not a complete results folder (no results.sqlite)" % no_db)
