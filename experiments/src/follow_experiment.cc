@@ -171,7 +171,13 @@ MetricValues FollowKind::run(const RunRequest& req) const {
   tracking_scoring.identity_radius_m = p.scoring.identity_radius_m;
   tracking_scoring.wrong_lock_min_s = p.scoring.wrong_lock_min_s;
   TrackingStatisticsObserver tracking_stats(tracking_scoring);
-  std::vector<StepObserver*> observers{&scene_stats, &follow_stats, &cells, &tracking_stats};
+  TrackLog tracks(tracking_scoring.update_period_s, p.output.write_logs ? req.run_dir + "/tracks.csv" : "");
+  std::vector<StepObserver*> observers{&scene_stats, &follow_stats, &cells, &tracking_stats, &tracks};
+  std::unique_ptr<ScanPointsLog> scan_points;
+  if (p.output.write_logs && p.output.scan_points_period_s > 0 && suite.has_lidar) {
+    scan_points = std::make_unique<ScanPointsLog>(req.run_dir + "/scan_points.csv", suite, p.output.scan_points_period_s);
+    observers.push_back(scan_points.get());
+  }
   std::unique_ptr<TrajectoryLog> trajectories;
   std::unique_ptr<EstimateLog> estimates;
   std::unique_ptr<PlannerLog> planner_log;
@@ -201,7 +207,9 @@ MetricValues FollowKind::run(const RunRequest& req) const {
     for (const auto& [name, value] : follow_stats.statistics().toNamedValues(collisions)) m[name] = value;
     for (const auto& [name, value] : tracking_stats.statistics().toNamedValues()) m[name] = value;
   } else {
-    req.warn("the episode has no ground truth: only runtime metrics are reported");
+    req.warn("the episode has no ground truth: only the tracker's own tracks (track_count, ...) and runtime "
+             "metrics are reported");
+    for (const auto& [name, value] : tracks.segments().toNamedValues()) m[name] = value;
   }
   if (cells.any()) m["obstacle_cells_mean"] = cells.mean();
   if (!source->closedLoop()) req.warn("open loop on a recording: the pipeline's commands were not applied");

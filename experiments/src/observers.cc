@@ -81,6 +81,44 @@ void TrajectoryLog::onStep(const StepRecord& step) {
   out_ << line;
 }
 
+TrackLog::TrackLog(double update_period_s, const std::string& path)
+    : segments_(update_period_s), write_(!path.empty()) {
+  if (write_) out_ = openCsv(path, "t_s,track_id,x_m,y_m,vx_mps,vy_mps");
+}
+
+void TrackLog::onStep(const StepRecord& step) {
+  if (!step.pipeline.trackerRan()) return;
+  const tracking::LeaderEstimate& e = step.pipeline.estimate();
+  const int id = segments_.addUpdate(e.state == tracking::TrackState::kLocked, e.has_position, e.p_OL);
+  if (!write_ || id < 0) return;
+  char line[160];
+  std::snprintf(line, sizeof line, "%.4f,%d,%.4f,%.4f,%.4f,%.4f\n", nsToSeconds(e.t_ns), id, e.p_OL.x(), e.p_OL.y(),
+                e.v_OL.x(), e.v_OL.y());
+  out_ << line;
+}
+
+ScanPointsLog::ScanPointsLog(const std::string& path, const SensorSuite& suite, double period_s)
+    : out_(openCsv(path, "t_s,x_m,y_m")), X_RL_(suite.lidar.X_RL), period_ns_(secondsToNs(period_s)) {}
+
+void ScanPointsLog::onStep(const StepRecord& step) {
+  std::size_t next_odometry = 0;
+  for (const LidarScan& scan : step.frame.lidar) {
+    while (next_odometry < step.frame.odometry.size() && step.frame.odometry[next_odometry].t_ns <= scan.t_ns)
+      odometry_ = step.frame.odometry[next_odometry++];
+    if (last_ns_ && scan.t_ns - *last_ns_ < period_ns_) continue;
+    last_ns_ = scan.t_ns;
+    const Pose3 X_OL = (odometry_ ? odometry_->X_OR.toPose3() : Pose3::identity()) * X_RL_;
+    char line[96];
+    for (const LidarPoint& pt : scan.points) {
+      if (!pt.valid || !std::isfinite(pt.x) || !std::isfinite(pt.y) || !std::isfinite(pt.z)) continue;
+      const Eigen::Vector3d q = X_OL * Eigen::Vector3d(pt.x, pt.y, pt.z);
+      std::snprintf(line, sizeof line, "%.4f,%.4f,%.4f\n", nsToSeconds(scan.t_ns), q.x(), q.y());
+      out_ << line;
+    }
+  }
+  for (; next_odometry < step.frame.odometry.size(); ++next_odometry) odometry_ = step.frame.odometry[next_odometry];
+}
+
 EstimateLog::EstimateLog(const std::string& dir, const SensorSuite& suite, std::size_t history_steps,
                          double identity_radius_m)
     : estimates_(openCsv(dir + "/estimates.csv",

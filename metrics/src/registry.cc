@@ -304,6 +304,21 @@ void registerTrackingMetrics(MetricRegistry& r) {
       "covariance, over the updates from the first lock on with a positive-definite covariance (4 dof: a "
       "consistent filter averages 4)",
       "tracking", Better::kNone, Aggregation::kMean, false, 0, 0);
+  // Without ground truth (a recording): the tracker's own tracks (TrackSegments).
+  add("track_count", "count",
+      "runs without ground truth: the number of tracks, maximal runs of tracker updates in state locked (a "
+      "single-leader tracker starts a new one at each new lock)",
+      "tracking", Better::kNone, Aggregation::kMean, false, 0.15, 1);
+  add("track_length_mean_s", "s", "runs without ground truth: mean duration of a track (updates times the period)",
+      "tracking", Better::kHigher, Aggregation::kMean, false, 0.15, 0.3);
+  add("track_length_max_s", "s", "runs without ground truth: duration of the longest track", "tracking",
+      Better::kHigher, Aggregation::kMean, false, 0.15, 0.3);
+  add("track_path_max_m", "m",
+      "runs without ground truth: the largest path length of a track (how far the person it followed walked, in the "
+      "odometry frame)",
+      "tracking", Better::kNone, Aggregation::kMean, false, 0.15, 0.3);
+  add("locked_time_rate", kFractionUnit, "runs without ground truth: share of the tracker updates in state locked",
+      "tracking", Better::kHigher, Aggregation::kMean, false, 0, 0.02);
 }
 
 MetricRegistry defaultRegistry() {

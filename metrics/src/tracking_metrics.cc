@@ -124,4 +124,49 @@ std::vector<std::string> TrackingStatistics::names() {
           "track_loss_rate",    "time_to_lock_s",    "nees_mean"};
 }
 
+TrackSegments::TrackSegments(double update_period_s) : T_(update_period_s) {
+  if (!(update_period_s > 0)) throw std::invalid_argument("TrackSegments: update_period_s must be > 0");
+}
+
+int TrackSegments::addUpdate(bool locked, bool has_position, const Eigen::Vector2d& p_O) {
+  ++updates_;
+  if (!locked || !has_position || !p_O.allFinite()) {
+    in_track_ = false;
+    return -1;
+  }
+  ++locked_;
+  if (!in_track_) {
+    tracks_.push_back(Track{0, 0.0, p_O});
+    in_track_ = true;
+  }
+  Track& t = tracks_.back();
+  t.path_m += (p_O - t.last).norm();
+  t.last = p_O;
+  ++t.updates;
+  return static_cast<int>(tracks_.size()) - 1;
+}
+
+std::vector<std::pair<std::string, double>> TrackSegments::toNamedValues() const {
+  std::vector<std::pair<std::string, double>> m;
+  if (updates_ == 0) return m;
+  m.emplace_back("track_count", static_cast<double>(tracks_.size()));
+  if (!tracks_.empty()) {
+    double sum = 0.0, longest = 0.0, path = 0.0;
+    for (const Track& t : tracks_) {
+      sum += static_cast<double>(t.updates) * T_;
+      longest = std::max(longest, static_cast<double>(t.updates) * T_);
+      path = std::max(path, t.path_m);
+    }
+    m.emplace_back("track_length_mean_s", sum / static_cast<double>(tracks_.size()));
+    m.emplace_back("track_length_max_s", longest);
+    m.emplace_back("track_path_max_m", path);
+  }
+  m.emplace_back("locked_time_rate", static_cast<double>(locked_) / static_cast<double>(updates_));
+  return m;
+}
+
+std::vector<std::string> TrackSegments::names() {
+  return {"track_count", "track_length_mean_s", "track_length_max_s", "track_path_max_m", "locked_time_rate"};
+}
+
 }  // namespace leash::metrics

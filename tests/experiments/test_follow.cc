@@ -378,12 +378,13 @@ const bool kNearestRegistered = [] {
 }();
 
 // A real laser bag imported with `leash import-ros1` (no ground truth, no AoA) goes through the same
-// loop open loop: the pipeline runs on every step, only runtime metrics are reported, and the run says why.
-TEST(FollowKind, AnImportedBagWithoutTruthReplaysWithRuntimeMetricsOnly) {
+// loop open loop: the pipeline runs on every step, only the tracker's own tracks and runtime metrics are
+// reported, and the run says why.
+TEST(FollowKind, AnImportedBagWithoutTruthReplaysWithItsOwnTracksAndRuntimesOnly) {
   ASSERT_TRUE(kNearestRegistered && kSpinRegistered);
   const std::string bag =
-      std::string(LEASH_SOURCE_DIR) + "/../shared/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
-  if (!fs::exists(bag)) GTEST_SKIP() << "../shared/datasets/ros1_laser_people absent (fresh clone): real bag not tested";
+      std::string(LEASH_SHARED_DIR) + "/datasets/ros1_laser_people/demo_stationary_simple_environment.bag";
+  if (!fs::exists(bag)) GTEST_SKIP() << bag << " absent (fresh clone): real bag not tested";
   const fs::path episode = tempDir("bag_episode"), dir = tempDir("bag_replay");
   recorded::Ros1ImportOptions options;
   options.step_ns = 20'000'000;
@@ -394,12 +395,18 @@ TEST(FollowKind, AnImportedBagWithoutTruthReplaysWithRuntimeMetricsOnly) {
               {"source.type=recorded", "source.path=" + episode.string(), "pipeline.tracker.type=test_nearest_return",
                "pipeline.planner.type=test_spin"},
               dir, &warnings);
+  const std::vector<std::string> own_tracks = metrics::TrackSegments::names();
   for (const auto& [name, value] : m)
-    EXPECT_TRUE(name.rfind("runtime_", 0) == 0 || name == "realtime_factor") << name << " needs truth";
+    EXPECT_TRUE(name.rfind("runtime_", 0) == 0 || name == "realtime_factor" ||
+                std::find(own_tracks.begin(), own_tracks.end(), name) != own_tracks.end())
+        << name << " needs truth";
+  EXPECT_EQ(m.count("track_count"), 1u);
+  EXPECT_GT(m.at("locked_time_rate"), 0.9);  // the nearest return is always there
   EXPECT_EQ(m.count("runtime_tracker_p50_ms"), 1u);
   EXPECT_EQ(m.count("runtime_planner_max_ms"), 1u);
   EXPECT_GT(m.at("runtime_pipeline_cores"), 0.0);
-  EXPECT_EQ(warnings, (std::vector<std::string>{"the episode has no ground truth: only runtime metrics are reported",
+  EXPECT_EQ(warnings, (std::vector<std::string>{"the episode has no ground truth: only the tracker's own tracks "
+                                                "(track_count, ...) and runtime metrics are reported",
                                                 "open loop on a recording: the pipeline's commands were not applied"}));
   // One estimate row per tracker update at 10 Hz over the bag's ~126 s, the truth columns empty.
   std::ifstream in(dir / "estimates.csv");

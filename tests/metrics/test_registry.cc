@@ -83,6 +83,7 @@ TEST(Registry, HoldsExactlyTheAoaRuntimeAndSimMetrics) {
   expected.push_back("obstacle_cells_mean");
   expected.push_back("runtime_navigation_cores");
   for (const auto& n : TrackingStatistics::names()) expected.push_back(n);
+  for (const auto& n : TrackSegments::names()) expected.push_back(n);
   const MetricRegistry r = defaultRegistry();
   std::vector<std::string> names;
   for (const MetricInfo& m : r.all()) names.push_back(m.name);
@@ -104,6 +105,7 @@ TEST(Registry, NamedValuesCoverTheRegistry) {
   emitted.insert("runtime_pipeline_cores");  // a single value computed by the follow kind
   emitted.insert("obstacle_cells_mean");     // likewise, from the planner's obstacleCellsUsed()
   for (const auto& n : TrackingStatistics::names()) emitted.insert(n);
+  for (const auto& n : TrackSegments::names()) emitted.insert(n);
   emitted.insert("runtime_navigation_cores");  // likewise, from the planner's call times
   const MetricRegistry r = defaultRegistry();
   std::set<std::string> registered;

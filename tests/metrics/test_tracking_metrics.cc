@@ -213,5 +213,32 @@ TEST(TrackingStatistics, RejectsNonPositiveThresholds) {
   expectInvalidArgument([&] { TrackingStatistics t(s); }, "TrackingStatistics: wrong_lock_min_s must be > 0");
 }
 
+// Tracks without truth: a run of locked updates is a track, any other update ends it.
+TEST(TrackSegments, TracksAreRunsOfLockedUpdates) {
+  TrackSegments t(0.1);
+  EXPECT_TRUE(t.toNamedValues().empty());
+  EXPECT_EQ(t.addUpdate(false, false, {0, 0}), -1);  // searching
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(t.addUpdate(true, true, {0.5 * k, 0.0}), 0);  // 2 m walked
+  EXPECT_EQ(t.addUpdate(false, true, {2.0, 0.0}), -1);  // lost: the last position, no track
+  EXPECT_EQ(t.addUpdate(true, false, {0, 0}), -1);      // locked without a position: no track either
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(t.addUpdate(true, true, {1.0, 0.1 * k}), 1);
+  EXPECT_EQ(t.addUpdate(true, true, {NAN, 0.0}), -1);  // a non-finite position ends it
+  std::map<std::string, double> m;
+  for (const auto& [k, v] : t.toNamedValues()) m[k] = v;
+  EXPECT_EQ(m.size(), TrackSegments::names().size());
+  EXPECT_EQ(m.at("track_count"), 2.0);
+  EXPECT_NEAR(m.at("track_length_mean_s"), 0.4, 1e-12);
+  EXPECT_NEAR(m.at("track_length_max_s"), 0.5, 1e-12);
+  EXPECT_NEAR(m.at("track_path_max_m"), 2.0, 1e-12);
+  EXPECT_NEAR(m.at("locked_time_rate"), 8.0 / 12.0, 1e-12);
+
+  TrackSegments never(0.1);
+  never.addUpdate(false, false, {0, 0});
+  m.clear();
+  for (const auto& [k, v] : never.toNamedValues()) m[k] = v;
+  EXPECT_EQ(m, (std::map<std::string, double>{{"track_count", 0.0}, {"locked_time_rate", 0.0}}));
+  expectInvalidArgument([] { TrackSegments bad(0.0); }, "TrackSegments: update_period_s must be > 0");
+}
+
 }  // namespace
 }  // namespace leash::metrics

@@ -130,43 +130,113 @@ std::optional<perception::LeaderHypothesis> FusionTracker::hypothesisOf(const De
 }
 
 void FusionTracker::tryReacquire(const DetectionFrame& frame) {
-  auto h = hypothesisOf(frame, true);
-  if (!h || h->t_ns < filter_.time()) return;
+  if (auto h = hypothesisOf(frame, true)) reacquireWith(std::move(*h));
+}
+
+void FusionTracker::reacquireWith(perception::LeaderHypothesis h) {
+  if (h.t_ns < filter_.time()) return;
   Eigen::Vector4d x;
   Eigen::Matrix4d P;
-  filter_.predicted(h->t_ns, p_.accel_psd, x, P);
-  if ((h->p_O - x.head<2>()).norm() > p_.reacquire_max_distance_m) return;
-  filter_.predict(h->t_ns, p_.accel_psd);
-  if (filter_.nis(h->p_O, p_.measurement_std_m) > p_.nis_gate) return;
-  filter_.update(h->p_O, p_.measurement_std_m);
-  points_ = subsample(std::move(h->points_O), p_.max_leader_points);
-  last_measured_ns_ = h->t_ns;
+  filter_.predicted(h.t_ns, p_.accel_psd, x, P);
+  if ((h.p_O - x.head<2>()).norm() > p_.reacquire_max_distance_m) return;
+  filter_.predict(h.t_ns, p_.accel_psd);
+  if (filter_.nis(h.p_O, p_.measurement_std_m) > p_.nis_gate) return;
+  filter_.update(h.p_O, p_.measurement_std_m);
+  points_ = subsample(std::move(h.points_O), p_.max_leader_points);
+  last_measured_ns_ = h.t_ns;
   last_measured_p_ = filter_.x().head<2>();
   ++stats_.reacquired;
+}
+
+std::vector<perception::LeaderHypothesis> FusionTracker::scanHypotheses(const ScanEntry& entry, bool reacquire) {
+  std::optional<double> bearing;
+  if (useAoa()) {
+    bearing = bearingAt(entry.t_ns);
+    if (!bearing && !p_.select_without_aoa && !reacquire) return {};
+  }
+  const auto X_OR = poses_.at(entry.t_ns);
+  const Pose2 X_RO = X_OR ? X_OR->inverse() : Pose2{};
+  std::vector<std::pair<double, perception::LeaderHypothesis>> scored;
+  for (const perception::PlanarPerson& person : perception::extractPlanarPeople(*entry.scan, p_.scan_people)) {
+    perception::LeaderHypothesis h;
+    h.t_ns = entry.t_ns;
+    h.p_O = (entry.X_OL * Eigen::Vector3d(person.centre_L.x(), person.centre_L.y(), 0.0)).head<2>();
+    h.range_m = person.range_m;
+    h.points_O.reserve(person.points.size());
+    for (int i : person.points) {
+      const LidarPoint& pt = entry.scan->points[static_cast<std::size_t>(i)];
+      h.points_O.push_back((entry.X_OL * Eigen::Vector3d(pt.x, pt.y, pt.z)).cast<float>());
+    }
+    double score = h.range_m;
+    if (bearing) {
+      const Eigen::Vector2d d = X_RO * h.p_O - suite_.aoa.X_RA.p.head<2>();
+      score = std::abs(angleDiff(*bearing, std::atan2(d.y(), d.x())));
+      if (score > deg2rad(p_.gate_deg)) continue;
+    }
+    scored.emplace_back(score, std::move(h));
+  }
+  std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<perception::LeaderHypothesis> out;
+  out.reserve(scored.size());
+  for (auto& [score, h] : scored) out.push_back(std::move(h));
+  stats_.hypotheses += static_cast<int>(out.size());
+  return out;
+}
+
+bool FusionTracker::consistentPair(const perception::LeaderHypothesis& a, const perception::LeaderHypothesis& b) const {
+  const double dt = nsToSeconds(b.t_ns - a.t_ns);
+  const double d = (b.p_O - a.p_O).norm();
+  return dt >= p_.init_min_gap_s && dt <= p_.init_max_gap_s &&
+         d <= p_.init_position_tol_m + p_.init_max_speed_mps * dt && d >= p_.init_min_speed_mps * dt;
+}
+
+void FusionTracker::startTrack(const perception::LeaderHypothesis& first, perception::LeaderHypothesis second) {
+  filter_.initFromPair(first.p_O, first.t_ns, second.p_O, second.t_ns, p_.measurement_std_m, p_.accel_psd);
+  points_ = subsample(std::move(second.points_O), p_.max_leader_points);
+  last_planes_.clear();
+  last_measured_ns_ = second.t_ns;
+  last_measured_p_ = second.p_O;
+  diverging_since_.reset();
+  tentative_.reset();
+  scan_candidates_.clear();
+  lost_p_.reset();
+  ever_locked_ = true;
+  ++stats_.locks;
 }
 
 void FusionTracker::trySelect(const DetectionFrame& frame) {
   auto h = hypothesisOf(frame, false);
   if (!h) return;
   if (tentative_ && h->t_ns > tentative_->t_ns) {
-    const double dt = nsToSeconds(h->t_ns - tentative_->t_ns);
-    if (dt < p_.init_min_gap_s) return;  // too close in time for a velocity: keep the first
-    if (dt <= p_.init_max_gap_s &&
-        (h->p_O - tentative_->p_O).norm() <= p_.init_position_tol_m + p_.init_max_speed_mps * dt) {
-      filter_.initFromPair(tentative_->p_O, tentative_->t_ns, h->p_O, h->t_ns, p_.measurement_std_m, p_.accel_psd);
-      points_ = subsample(std::move(h->points_O), p_.max_leader_points);
-      last_planes_.clear();
-      last_measured_ns_ = h->t_ns;
-      last_measured_p_ = h->p_O;
-      diverging_since_.reset();
-      tentative_.reset();
-      lost_p_.reset();
-      ever_locked_ = true;
-      ++stats_.locks;
+    if (nsToSeconds(h->t_ns - tentative_->t_ns) < p_.init_min_gap_s) return;  // too close for a velocity: keep it
+    if (consistentPair(*tentative_, *h)) {
+      const perception::LeaderHypothesis first = *tentative_;
+      startTrack(first, std::move(*h));
       return;
     }
   }
   if (!tentative_ || h->t_ns >= tentative_->t_ns) tentative_ = std::move(h);
+}
+
+void FusionTracker::trySelectScan(const ScanEntry& entry) {
+  std::vector<perception::LeaderHypothesis> people = scanHypotheses(entry, false);
+  if (people.empty()) return;
+  if (!scan_candidates_.empty()) {
+    if (nsToSeconds(entry.t_ns - scan_candidates_.front().t_ns) < p_.init_min_gap_s) return;  // keep the earlier
+    // The first person (nearest, or nearest in bearing) with a consistent earlier one, the closest of those.
+    for (perception::LeaderHypothesis& h : people) {
+      const perception::LeaderHypothesis* first = nullptr;
+      for (const perception::LeaderHypothesis& a : scan_candidates_)
+        if (consistentPair(a, h) && (!first || (a.p_O - h.p_O).norm() < (first->p_O - h.p_O).norm())) first = &a;
+      if (first) {
+        const perception::LeaderHypothesis a = *first;
+        startTrack(a, std::move(h));
+        return;
+      }
+    }
+  }
+  tentative_ = people.front();
+  scan_candidates_ = std::move(people);
 }
 
 void FusionTracker::associate(const ScanEntry& entry) {
@@ -315,6 +385,7 @@ void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
   filter_.reset();
   points_.clear();
   tentative_.reset();
+  scan_candidates_.clear();
   diverging_since_.reset();
   last_planes_.clear();
   ++stats_.restarts;
@@ -377,19 +448,46 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
                       recent_boxes_.end());
   recent_boxes_.insert(recent_boxes_.end(), m.detections.begin(), m.detections.end());
 
-  if (!filter_.initialised())
-    for (const DetectionFrame& f : m.detections) {
-      trySelect(f);
-      if (filter_.initialised()) break;
+  if (!filter_.initialised()) {
+    if (p_.select_from_scan) {
+      for (const ScanEntry& e : scans_)
+        if (e.t_ns > selected_scan_ns_ && !filter_.initialised()) {
+          selected_scan_ns_ = e.t_ns;
+          trySelectScan(e);
+        }
+    } else {
+      for (const DetectionFrame& f : m.detections) {
+        trySelect(f);
+        if (filter_.initialised()) break;
+      }
     }
+  }
   if (filter_.initialised()) {
-    for (const ScanEntry& e : scans_)
-      if (e.t_ns > filter_.time()) associate(e);
-    if (nsToSeconds(m.t_ns - last_measured_ns_) >= p_.reacquire_after_s)
+    for (const ScanEntry& e : scans_) {
+      if (e.t_ns <= filter_.time()) continue;
+      associate(e);
+      if (p_.select_from_scan && nsToSeconds(e.t_ns - last_measured_ns_) >= p_.reacquire_after_s) {
+        // The scan's people nearest to the prediction first; the first that passes the gates re-seeds.
+        std::vector<perception::LeaderHypothesis> people = scanHypotheses(e, true);
+        const Eigen::Vector2d at = filter_.x().head<2>();
+        std::stable_sort(people.begin(), people.end(), [&](const auto& a, const auto& b) {
+          return (a.p_O - at).squaredNorm() < (b.p_O - at).squaredNorm();
+        });
+        for (perception::LeaderHypothesis& h : people) {
+          reacquireWith(std::move(h));
+          if (last_measured_ns_ == e.t_ns) break;
+        }
+      }
+    }
+    selected_scan_ns_ = scans_.empty() ? selected_scan_ns_ : scans_.back().t_ns;
+    if (!p_.select_from_scan && nsToSeconds(m.t_ns - last_measured_ns_) >= p_.reacquire_after_s)
       for (const DetectionFrame& f : m.detections) tryReacquire(f);
     if (nsToSeconds(m.t_ns - last_measured_ns_) > p_.max_coast_s) giveUp(m.t_ns, false);
   }
-  if (tentative_ && nsToSeconds(m.t_ns - tentative_->t_ns) > p_.init_max_gap_s) tentative_.reset();
+  if (tentative_ && nsToSeconds(m.t_ns - tentative_->t_ns) > p_.init_max_gap_s) {
+    tentative_.reset();
+    scan_candidates_.clear();
+  }
 
   LeaderEstimate& e = estimate_;
   e = LeaderEstimate{};

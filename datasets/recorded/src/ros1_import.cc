@@ -216,6 +216,24 @@ void importRos1Bag(const std::string& bag_path, const Ros1ImportOptions& options
   suite.lidar.X_RL = options.lidar_mount.toPose3();
   if (scans.empty() && odometry.empty())
     throw InputError(bag_path + ": nothing to import: the selected topics hold no messages");
+  if (options.start_s > 0 || options.duration_s > 0) {
+    TimeNs earliest = std::numeric_limits<TimeNs>::max();
+    for (const LidarScan& sc : scans) earliest = std::min(earliest, sc.t_ns);
+    for (const Odometry& o : odometry) earliest = std::min(earliest, o.t_ns);
+    // In double, then compared: a stamp minus the earliest fits an int64, the slice bounds may not.
+    auto outside = [&](TimeNs t) {
+      const double dt = nsToSeconds(t - earliest);
+      return dt < options.start_s || (options.duration_s > 0 && dt >= options.start_s + options.duration_s);
+    };
+    scans.erase(std::remove_if(scans.begin(), scans.end(), [&](const LidarScan& sc) { return outside(sc.t_ns); }),
+                scans.end());
+    odometry.erase(std::remove_if(odometry.begin(), odometry.end(), [&](const Odometry& o) { return outside(o.t_ns); }),
+                   odometry.end());
+    if (scans.empty() && odometry.empty())
+      throw InputError(bag_path + ": nothing to import: no message in the slice start_s = " +
+                       params::formatNumber(options.start_s) + " s, duration_s = " +
+                       params::formatNumber(options.duration_s) + " s");
+  }
 
   // Capture order, then the time origin: the earliest stamp becomes t = 0.
   std::stable_sort(scans.begin(), scans.end(), [](const LidarScan& a, const LidarScan& b) { return a.t_ns < b.t_ns; });

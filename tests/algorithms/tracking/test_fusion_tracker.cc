@@ -1,5 +1,6 @@
 // The paper's tracker: EKF consistency (NEES), selection by the AoA gate, tracking a walking leader,
-// the divergence restart and the no_aoa ablation, and the defined state after bad inputs.
+// the divergence restart and the no_aoa ablation, the defined state after bad inputs, and selection from
+// the people of a planar scan (no camera, no AoA: the imported ROS1 laser bag's setting).
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "leash/core/rng.h"
 #include "leash/tracking/cv_filter.h"
 #include "leash/tracking/fusion_tracker.h"
+#include "planar_scan.h"
 #include "synthetic_people.h"
 
 namespace leash::tracking {
@@ -260,6 +262,61 @@ TEST(FusionTracker, APersistentDivergenceRestartsSelectionButNotInTheAblation) {
       EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2);
     }
   }
+}
+
+// A planar laser (no camera, no AoA, no odometry): a static leg-sized post nearer than a person walking
+// across in front of a wall. `init_min_speed_mps` decides which one the first lock takes.
+struct PlanarRig {
+  SensorSuite suite;
+  std::unique_ptr<FusionTracker> tracker;
+  TimeNs t = 0;
+  static constexpr double kPostX = 1.5, kPostY = -1.0;
+
+  explicit PlanarRig(double init_min_speed_mps) {
+    suite.has_lidar = true;
+    suite.has_aoa = false;
+    suite.lidar.model.num_rings = 1;
+    suite.lidar.model.rate_hz = 10.0;
+    FusionTrackerParams p;
+    p.select_from_scan = true;
+    p.planes.max_planes = 0;
+    p.min_points = 3;
+    p.surface_to_centre_m = 0.05;
+    p.init_min_speed_mps = init_min_speed_mps;
+    tracker = std::make_unique<FusionTracker>(p, suite, nullptr);
+  }
+  static Eigen::Vector2d walker(TimeNs t) { return {3.0, 1.5 - 0.8 * nsToSeconds(t)}; }
+  LeaderEstimate step() {
+    t += secondsToNs(0.1);
+    std::vector<test::Circle> legs = test::legsAt(walker(t), 0.25);
+    legs.push_back(test::Circle{{kPostX, kPostY}, 0.05});
+    SensorFrame f;
+    f.t_ns = t;
+    f.lidar.push_back(test::planarScan(legs, {test::Segment{{4.5, -3.0}, {4.5, 3.0}}}));
+    f.lidar.back().t_ns = t;
+    return tracker->update(f);
+  }
+};
+
+TEST(FusionTracker, SelectsFromAPlanarScanTheFirstMovingPerson) {
+  PlanarRig rig(0.3);
+  LeaderEstimate e;
+  for (int k = 0; k < 30; ++k) e = rig.step();
+  ASSERT_EQ(e.state, TrackState::kLocked);
+  EXPECT_EQ(rig.tracker->stats().locks, 1);
+  EXPECT_LT((e.p_OL - PlanarRig::walker(rig.t)).norm(), 0.1) << e.p_OL.transpose();
+  EXPECT_LT((e.v_OL - Eigen::Vector2d(0.0, -0.8)).norm(), 0.15) << e.v_OL.transpose();
+  EXPECT_GT(rig.tracker->stats().measurements, 20);
+  EXPECT_EQ(rig.tracker->stats().coasted, 0);
+}
+
+TEST(FusionTracker, SelectsFromAPlanarScanTheNearestPersonWithoutASpeedCondition) {
+  PlanarRig rig(0.0);
+  LeaderEstimate e;
+  for (int k = 0; k < 30; ++k) e = rig.step();
+  ASSERT_EQ(e.state, TrackState::kLocked);
+  EXPECT_LT((e.p_OL - Eigen::Vector2d(PlanarRig::kPostX, PlanarRig::kPostY)).norm(), 0.1) << e.p_OL.transpose();
+  EXPECT_LT(e.v_OL.norm(), 0.1);
 }
 
 TEST(FusionTracker, ParamErrorsNameTheField) {

@@ -132,6 +132,35 @@ TEST_F(Ros1ImportTest, RealLaserBagImportsEveryScanAndReplaysItInOrder) {
               static_cast<long long>(ep.numSteps()));
 }
 
+// A slice of the real bag: the scans stamped 10 s to 15 s after the first, the first kept one at t = 0.
+TEST_F(Ros1ImportTest, ASliceOfTheRealBagKeepsItsScansFromTimeZero) {
+  if (!ros1BagSupported()) GTEST_SKIP() << "this build has no ROS1 bag support (LEASH_ROS1=OFF)";
+  if (!fs::exists(kBag)) GTEST_SKIP() << "ROS1 laser bag " << kBag << " is absent (a fresh clone has no ../shared)";
+  const std::vector<LaserScanMsg> msgs = Ros1Bag(kBag).readLaserScans("/scan");
+  TimeNs origin = msgs[0].stamp_ns;
+  for (const LaserScanMsg& m : msgs) origin = std::min(origin, m.stamp_ns);
+  std::vector<TimeNs> kept;
+  for (const LaserScanMsg& m : msgs)
+    if (m.stamp_ns - origin >= 10'000'000'000LL && m.stamp_ns - origin < 15'000'000'000LL) kept.push_back(m.stamp_ns);
+  std::sort(kept.begin(), kept.end());
+  ASSERT_GT(kept.size(), 45u);
+  Ros1ImportOptions options;
+  options.start_s = 10.0;
+  options.duration_s = 5.0;
+  importRos1Bag(kBag, options, out());
+  RecordedEpisode ep(out());
+  SensorFrame frame;
+  std::vector<TimeNs> got;
+  while (!ep.done()) {
+    ep.step({}, frame, nullptr);
+    for (const LidarScan& scan : frame.lidar) got.push_back(scan.t_ns + kept.front());
+  }
+  EXPECT_EQ(got, kept);
+  options.start_s = 200.0;  // the bag is 126 s long
+  EXPECT_EQ(importError(kBag, options, out()),
+            kBag + ": nothing to import: no message in the slice start_s = 200 s, duration_s = 5 s");
+}
+
 TEST_F(Ros1ImportTest, ErrorsNameTheBagAndTheProblem) {
   Ros1ImportOptions options;
   const std::string missing = (dir_ / "missing.bag").string();

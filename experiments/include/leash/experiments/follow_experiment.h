@@ -114,12 +114,13 @@ struct FollowOutputParams {
   double planner_cells_period_s = 1.0;  ///< time between the planner's cell snapshots in planner_cells.csv [s]
   bool picture = true;             ///< `leash record` draws EPISODE/scene.png
   bool record_depth = true;        ///< `leash record` keeps the depth images
+  double scan_points_period_s = 0;  ///< with write_logs, one LiDAR scan per this period to scan_points.csv [s]; 0 none
 
   template <class V>
   void visit(V& v) {
     v.field("write_logs", write_logs,
-            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv, aoa_bearings.csv, planner_log.csv and "
-            "planner_cells.csv (observers.h)");
+            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv, aoa_bearings.csv, planner_log.csv, "
+            "planner_cells.csv and tracks.csv (observers.h)");
     v.field("trajectory_rate_hz", trajectory_rate_hz, "rows per second of trajectories.csv [Hz]",
             params::inHalfOpenRange(0, 1000));
     v.field("planner_cells_period_s", planner_cells_period_s,
@@ -127,6 +128,10 @@ struct FollowOutputParams {
             "period [s] (its accelerations go to planner_log.csv at every call; observers.h)",
             params::inRange(0.02, 1e6));
     v.field("picture", picture, "`leash record` draws a top-down picture EPISODE/scene.png");
+    v.field("scan_points_period_s", scan_points_period_s,
+            "with write_logs, the valid returns of one LiDAR scan per this period go to scan_points.csv in the odometry "
+            "frame (the report's track figure draws them) [s]; 0 = none (a VLP-16 scan is 28,800 points)",
+            params::inRange(0, 1e6));
     v.field("record_depth", record_depth,
             "`leash record` writes the depth images (most of an episode's size); false = none, all else unchanged");
   }

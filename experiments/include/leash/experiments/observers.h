@@ -21,11 +21,18 @@
 ///   cells, cells_active, people_boxes; positions and directions of O are drawn in W through the
 ///   truth's X_WO (the planner's own view, odometry drift included);
 /// - planner_cells.csv: the cells of the first planner call, then of the first call at least
-///   `cells_period_s` after the previous snapshot: t_s, x_m, y_m, z_m (centre, W), size_m (edge).
+///   `cells_period_s` after the previous snapshot: t_s, x_m, y_m, z_m (centre, W), size_m (edge);
+/// - tracks.csv: one row per tracker update that is in a track (metrics::TrackSegments: a run of
+///   updates in state locked): t_s, track_id (0, 1, ... in the order the tracks start), x_m, y_m,
+///   vx_mps, vy_mps (the estimate in the tracker's odometry frame O: no truth needed);
+/// - scan_points.csv: the valid returns of one LiDAR scan every `period_s`: t_s (the scan's time), x_m,
+///   y_m (in O: X_OR of the latest odometry message at or before the scan, the identity without any,
+///   times the LiDAR mount X_RL).
 
 #include <cstdint>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "leash/experiments/episode_loop.h"
@@ -113,6 +120,37 @@ class PlannerLog final : public StepObserver {
   TimeNs next_cells_ns_ = 0;
   bool first_ = true;
   navigation::PlannerTrace trace_;
+};
+
+/// Feeds metrics::TrackSegments with every tracker update (the tracker's own tracks in O) and, given a
+/// path, writes tracks.csv there.
+class TrackLog final : public StepObserver {
+ public:
+  /// `update_period_s` (> 0): the tracker's period; `path` empty: no file. Throws InputError if the
+  /// file cannot be created.
+  TrackLog(double update_period_s, const std::string& path);
+  void onStep(const StepRecord& step) override;
+  const metrics::TrackSegments& segments() const { return segments_; }
+
+ private:
+  metrics::TrackSegments segments_;
+  std::ofstream out_;
+  bool write_;
+};
+
+/// Writes scan_points.csv: one LiDAR scan every `period_s` (> 0) [s], placed in O.
+class ScanPointsLog final : public StepObserver {
+ public:
+  /// Throws InputError if the file cannot be created.
+  ScanPointsLog(const std::string& path, const SensorSuite& suite, double period_s);
+  void onStep(const StepRecord& step) override;
+
+ private:
+  std::ofstream out_;
+  Pose3 X_RL_;
+  TimeNs period_ns_;
+  std::optional<TimeNs> last_ns_;
+  std::optional<Odometry> odometry_;
 };
 
 /// Writes estimates.csv and aoa_bearings.csv into a run folder.

@@ -93,4 +93,37 @@ class TrackingStatistics {
   std::vector<Record> records_;
 };
 
+/// The tracks of an episode without ground truth (a recording: nothing says who the leader is), from
+/// the tracker's own states, in its odometry frame O. A track is a maximal run of consecutive updates in
+/// state locked with a position; ids count from 0 in the order the tracks start. Each update stands for
+/// one update period T of time.
+/// - track_count: the number of tracks;
+/// - track_length_mean_s / track_length_max_s: T times the updates of a track, mean and largest;
+/// - track_path_max_m: the largest path length of a track (sum of the distances between its
+///   consecutive positions): how far the person it followed walked;
+/// - locked_time_rate: share of all updates in state locked with a position.
+/// Without an update nothing is emitted; without a track only track_count (0) and locked_time_rate (0).
+class TrackSegments {
+ public:
+  /// Throws std::invalid_argument "TrackSegments: update_period_s must be > 0" otherwise.
+  explicit TrackSegments(double update_period_s);
+  /// One update, in time order; returns the id of its track, or -1 if it is in none.
+  int addUpdate(bool locked, bool has_position, const Eigen::Vector2d& p_O);
+  /// The named values (registerTrackingMetrics).
+  std::vector<std::pair<std::string, double>> toNamedValues() const;
+  /// Every name toNamedValues can emit.
+  static std::vector<std::string> names();
+
+ private:
+  struct Track {
+    std::int64_t updates = 0;
+    double path_m = 0.0;
+    Eigen::Vector2d last = Eigen::Vector2d::Zero();
+  };
+  double T_;
+  std::int64_t updates_ = 0, locked_ = 0;
+  bool in_track_ = false;
+  std::vector<Track> tracks_;
+};
+
 }  // namespace leash::metrics

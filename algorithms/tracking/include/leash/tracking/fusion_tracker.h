@@ -8,7 +8,10 @@
 /// (perception::selectBoxByBearing, 20 deg) and the accepted box becomes a hypothesis in the LiDAR scan
 /// nearest to it in time (perception::hypothesisFromBox: frustum, planes removed, first large mass).
 /// Two consistent hypotheses (init_min_gap_s to init_max_gap_s apart, no farther apart than
-/// init_position_tol_m + init_max_speed_mps * dt) start the filter (velocity from the pair).
+/// init_position_tol_m + init_max_speed_mps * dt, and at least init_min_speed_mps * dt) start the filter
+/// (velocity from the pair). With select_from_scan, the hypotheses are instead the people of each LiDAR
+/// scan (perception::extractPlanarPeople; for a planar laser without cameras): a scan's people pair with
+/// an earlier scan's people, the nearest consistent one starting the filter.
 ///
 /// Tracking, per LiDAR scan (10 Hz): the filter predicts to the scan's time; the leader's points move
 /// with the predicted displacement (they are kept in O, and the scan is placed in O with the odometry
@@ -41,6 +44,7 @@
 #include "leash/core/params.h"
 #include "leash/perception/cloud_ops.h"
 #include "leash/perception/fusion.h"
+#include "leash/perception/planar_people.h"
 #include "leash/perception/pose_history.h"
 #include "leash/tracking/cv_filter.h"
 #include "leash/tracking/leader_tracker.h"
@@ -86,6 +90,9 @@ struct FusionTrackerParams {
   double max_coast_s = 4.0;            ///< prediction only for longer than this: the track is lost [s]
   double lost_hold_s = 5.0;            ///< lost without a new lock for this long: searching (no position) [s]
   bool select_without_aoa = false;     ///< with no AoA bearing, select the nearest person instead of waiting
+  bool select_from_scan = false;       ///< hypotheses from the people of a planar scan instead of camera boxes
+  perception::PlanarPeopleParams scan_people;  ///< how select_from_scan finds people in a scan
+  double init_min_speed_mps = 0.0;     ///< two hypotheses start the filter only if they show this speed [m/s]
 
   template <class V>
   void visit(V& v) {
@@ -186,6 +193,18 @@ struct FusionTrackerParams {
             params::inRange(0, 1e4));
     v.field("select_without_aoa", select_without_aoa,
             "with no AoA bearing (none yet, or no AoA sensor), select the nearest person's box instead of waiting");
+    v.field("select_from_scan", select_from_scan,
+            "leader hypotheses come from the people of each LiDAR scan (perception::extractPlanarPeople: a planar "
+            "laser without cameras, such as an imported ROS1 LaserScan bag) instead of camera boxes: with the AoA in "
+            "use the person within gate_deg of the bearing (seen from the array), else (no AoA sensor, the no_aoa "
+            "ablation after its first lock, or select_without_aoa) the nearest; re-acquisition likewise takes the "
+            "scan's person with the smallest NIS. Use planes.max_planes 0 with a planar scan (its points all lie in one "
+            "plane, which RANSAC would remove as the floor)");
+    v.field("scan_people", scan_people, "select_from_scan: the people extraction of a planar scan");
+    v.field("init_min_speed_mps", init_min_speed_mps,
+            "two hypotheses start the filter only if they are at least this speed times their time apart apart [m/s]: "
+            "a moving person, not a leg-sized static object (0 = any, the paper)",
+            params::inRange(0, 100));
   }
   /// Field bounds, then init_min_gap_s < init_max_gap_s and association_radius_m <= max_association_radius_m.
   void validate() const;
@@ -233,8 +252,17 @@ class FusionTracker final : public LeaderTracker {
   // the nearest person; with `reacquire`, of the boxes the gate lets through (all without a bearing), the
   // one with the smallest NIS against the filter's prediction.
   std::optional<perception::LeaderHypothesis> hypothesisOf(const DetectionFrame& frame, bool reacquire);
+  // The people of a scan as hypotheses in O (select_from_scan), nearest first; with the AoA in use only
+  // those within the gate of a current bearing, nearest in bearing first (none without a bearing unless
+  // select_without_aoa or `reacquire`).
+  std::vector<perception::LeaderHypothesis> scanHypotheses(const ScanEntry& entry, bool reacquire);
+  bool consistentPair(const perception::LeaderHypothesis& a, const perception::LeaderHypothesis& b) const;
+  void startTrack(const perception::LeaderHypothesis& first, perception::LeaderHypothesis second);
   void trySelect(const DetectionFrame& frame);
+  void trySelectScan(const ScanEntry& entry);
   void tryReacquire(const DetectionFrame& frame);
+  // Re-seeds a coasting track from `h` if it lies within reacquire_max_distance_m and the NIS gate.
+  void reacquireWith(perception::LeaderHypothesis h);
   void associate(const ScanEntry& scan);
   void monitor(TimeNs t_ns, double bearing_R);
   void giveUp(TimeNs t_ns, bool divergence);
@@ -250,6 +278,8 @@ class FusionTracker final : public LeaderTracker {
   std::optional<double> bearing_O_;   // latest filtered bearing, turned into O at its cycle's time [rad]
   TimeNs bearing_t_ns_ = 0;
   std::optional<perception::LeaderHypothesis> tentative_;
+  std::vector<perception::LeaderHypothesis> scan_candidates_;  // select_from_scan: the earlier scan's people
+  TimeNs selected_scan_ns_ = -1;      // select_from_scan: the last scan selection or tracking has seen
   ConstantVelocityFilter filter_;
   perception::Cloud points_;
   std::vector<Eigen::Vector4f> last_planes_;

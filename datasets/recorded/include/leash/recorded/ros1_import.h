@@ -23,6 +23,8 @@ struct Ros1ImportOptions {
   std::int64_t step_ns = 10'000'000;  ///< episode step [ns]
   PoseParams lidar_mount;          ///< the LiDAR (scan / cloud frame) in the robot frame: X_RL
   std::string name;                ///< episode name; "" = the bag file's name without .bag
+  double start_s = 0.0;            ///< import only messages at least this long after the earliest stamp [s]
+  double duration_s = 0.0;         ///< ... and less than start_s + this after it [s]; 0 = to the end
 
   template <class V>
   void visit(V& v) {
@@ -38,6 +40,14 @@ struct Ros1ImportOptions {
             "after t", params::inRange(1e3, 1e10));
     v.field("lidar_mount", lidar_mount, "pose of the LiDAR frame (the scan's / cloud's frame_id) in the robot frame");
     v.field("name", name, "episode name written to episode.json; empty = the bag file name without '.bag'");
+    v.field("start_s", start_s,
+            "a slice of the bag: only messages stamped at least this long after the earliest stamp of the selected "
+            "topics are imported, and the earliest kept stamp becomes t = 0 [s]",
+            params::inRange(0, 1e7));
+    v.field("duration_s", duration_s,
+            "the slice's length: messages stamped start_s + duration_s or later after the earliest stamp are left out "
+            "[s]; 0 = to the end of the bag",
+            params::inRange(0, 1e7));
   }
   void validate() const { params::checkFields(*this); }
 };
