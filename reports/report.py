@@ -36,6 +36,7 @@ _writable_config_dir()
 from leash_report import page as html_page  # noqa: E402
 from leash_report.figures import FigureMaker  # noqa: E402
 from leash_report.nav_figures import navigation_figures  # noqa: E402
+from leash_report.track_figures import track_views  # noqa: E402
 from leash_report.results import (AOA_BIAS_CSV, AOA_ESTIMATES_CSV, ESTIMATES_CSV, TRAJECTORIES_CSV,  # noqa: E402
                                   InputError, Results)
 from leash_report.tables import (default_paper_values_path, honest_statements, load_paper_values,  # noqa: E402
@@ -72,6 +73,7 @@ def build_report(results_dir, out_dir=None, paper_values_path=None):
         figures += maker.identity_timelines()
         figures += maker.position_errors()
     figures += navigation_figures(maker)
+    figures += track_views(maker)
     figures += maker.snr_sweep()
     figures += maker.tracking_sweep()
     figures += maker.elevation_sweep()

@@ -1,6 +1,7 @@
 #include "leash/experiments/follow_experiment.h"
 
 #include <malloc.h>
+#include <stdlib.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -25,6 +26,7 @@ void FollowSourceParams::validate() const {
   params::checkFields(*this);
   if (type == Type::kRecorded && path.empty())
     throw ParamError("path", "required when type is recorded (an episode folder)");
+  if (type == Type::kRos1Bag && path.empty()) throw ParamError("path", "required when type is ros1_bag (a ROS1 bag)");
 }
 
 namespace {
@@ -52,10 +54,55 @@ FollowExperimentParams parseFollow(const YAML::Node& body, const Origins& origin
   return readSceneBased<FollowExperimentParams>(body, origins, {"scene"});
 }
 
-/// The source of a run: the simulator with the run's seed, or the recorded episode.
+/// A ROS1 bag imported (recorded::importRos1Bag) into a temporary episode folder, replayed from there;
+/// the folder is removed with the source.
+class ImportedBag final : public Source {
+ public:
+  /// Throws InputError for a bag the importer cannot use (its message names the bag), std::runtime_error
+  /// if no temporary folder can be made.
+  ImportedBag(const std::string& bag, const recorded::Ros1ImportOptions& options) {
+    std::string pattern = (std::filesystem::temp_directory_path() / "leash_bag_XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary folder for " + bag);
+    dir_ = pattern;
+    try {
+      recorded::importRos1Bag(bag, options, dir_ + "/episode");
+      episode_ = std::make_unique<recorded::RecordedEpisode>(dir_ + "/episode");
+    } catch (...) {
+      removeDir();
+      throw;
+    }
+  }
+  ~ImportedBag() override {
+    episode_.reset();
+    removeDir();
+  }
+  ImportedBag(const ImportedBag&) = delete;
+  ImportedBag& operator=(const ImportedBag&) = delete;
+  const SensorSuite& sensors() const override { return episode_->sensors(); }
+  TimeNs stepNs() const override { return episode_->stepNs(); }
+  TimeNs now() const override { return episode_->now(); }
+  bool done() const override { return episode_->done(); }
+  bool closedLoop() const override { return false; }
+  bool hasGroundTruth() const override { return false; }
+  void step(const VelocityCommand& command, SensorFrame& frame, GroundTruth* truth) override {
+    episode_->step(command, frame, truth);
+  }
+
+ private:
+  void removeDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  std::string dir_;
+  std::unique_ptr<recorded::RecordedEpisode> episode_;
+};
+
+/// The source of a run: the simulator with the run's seed, the recorded episode, or the imported bag.
 std::unique_ptr<Source> makeSource(const FollowExperimentParams& p, const Origins& origins, std::int64_t seed) {
   if (p.source.type == FollowSourceParams::Type::kRecorded)
     return std::make_unique<recorded::RecordedEpisode>(resolveSpecPath(origins, "source.path", p.source.path));
+  if (p.source.type == FollowSourceParams::Type::kRos1Bag)
+    return std::make_unique<ImportedBag>(resolveSpecPath(origins, "source.path", p.source.path), p.source.ros1);
   try {
     return std::make_unique<sim::SceneSimulator>(p.scene, static_cast<std::uint64_t>(seed));
   } catch (const ParamError& e) {
@@ -130,6 +177,7 @@ void writeWorld(const Source& source, const FollowExperimentParams& p, const Run
     if (!w) throw InputError(out + ": cannot write");
     return;
   }
+  if (p.source.type != FollowSourceParams::Type::kRecorded) return;  // a bag has no world
   const std::string recorded = resolveSpecPath(req.origins, "source.path", p.source.path) + "/truth_world.json";
   std::error_code ec;
   if (std::filesystem::exists(recorded)) std::filesystem::copy_file(recorded, out, ec);

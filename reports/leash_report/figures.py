@@ -307,8 +307,10 @@ class FigureMaker:
         panel per variant, over the static world (world.json); contacts marked."""
         figures = []
         for case in self.results.case_names:
+            # Only runs with rows: a recording without truth writes the header alone (nothing to draw).
             variants = [v for v in self.results.variants_of(case)
-                        if self.results.load_csv(case, v, TRAJECTORIES_CSV)]
+                        if any(t.get("robot_x_m") is not None and t.get("robot_x_m").size
+                               for _, t in self.results.load_csv(case, v, TRAJECTORIES_CSV))]
             if not variants:
                 continue
             n = len(variants)

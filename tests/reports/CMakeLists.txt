@@ -14,3 +14,8 @@ add_test(NAME reports.nav_figures
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_nav_figures.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reports.nav_figures PROPERTIES TIMEOUT 120 LABELS "reports")
+# The track figure of follow runs without truth (reports/leash_report/track_figures.py) on a hand-made folder.
+add_test(NAME reports.track_figures
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_track_figures.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reports.track_figures PROPERTIES TIMEOUT 120 LABELS "reports")

@@ -6,8 +6,8 @@
 ///
 /// Sections: `scene_file` / `scene` (as the scene kind: the base scene's `scene:` under this spec's
 /// overrides), `pipeline` (the components, each chosen by name with its own section, and their rates),
-/// `source` (the simulator, or a recorded episode folder: then commands are ignored and only the
-/// metrics its truth allows are computed), `scoring` (thresholds of the metrics), `output` (logs).
+/// `source` (the simulator, a recorded episode folder or a ROS1 bag: then commands are ignored and only
+/// the metrics its truth allows are computed; without truth, the tracker's own tracks), `scoring` (thresholds of the metrics), `output` (logs).
 /// `leash record` writes the closed-loop run as an episode (datasets/recorded/EPISODE_FORMAT.md) that
 /// replays frame for frame.
 
@@ -18,6 +18,7 @@
 #include "leash/navigation/local_planner.h"
 #include "leash/navigation/set_point.h"
 #include "leash/pipeline/pipeline.h"
+#include "leash/recorded/ros1_import.h"
 #include "leash/sim/scene.h"
 #include "leash/tracking/leader_tracker.h"
 
@@ -42,20 +43,24 @@ struct FollowPipelineParams {
 
 /// Where the frames come from (YAML `source:`).
 struct FollowSourceParams {
-  enum class Type { kSim, kRecorded };
-  Type type = Type::kSim;  ///< the simulated scene, or a recorded episode
-  std::string path;        ///< the episode folder (type recorded)
+  enum class Type { kSim, kRecorded, kRos1Bag };
+  Type type = Type::kSim;  ///< the simulated scene, a recorded episode, or a ROS1 bag imported per run
+  std::string path;        ///< the episode folder (type recorded) or the bag (type ros1_bag)
+  recorded::Ros1ImportOptions ros1;  ///< how a ros1_bag is imported (as `leash import-ros1 --set`)
 
   template <class V>
   void visit(V& v) {
-    v.choice("type", type, {{Type::kSim, "sim"}, {Type::kRecorded, "recorded"}},
+    v.choice("type", type, {{Type::kSim, "sim"}, {Type::kRecorded, "recorded"}, {Type::kRos1Bag, "ros1_bag"}},
              "sim: the scene (`scene`, closed loop); recorded: the episode folder at `path` (open loop, commands "
-             "ignored, scored from its truth if it has any)");
+             "ignored, scored from its truth if it has any); ros1_bag: the ROS1 bag at `path`, imported by each run "
+             "into a temporary episode folder as `leash import-ros1` does (options `ros1`), then replayed as recorded "
+             "(no ground truth)");
     v.field("path", path,
-            "episode folder (type recorded: from `leash record` or `leash import-ros1`); relative paths resolve "
-            "against the spec's folder, or the current folder when given with --set");
+            "episode folder (type recorded: from `leash record` or `leash import-ros1`) or ROS1 bag (type ros1_bag); "
+            "relative paths resolve against the spec's folder, or the current folder when given with --set");
+    v.field("ros1", ros1, "type ros1_bag: the import options (topics, step, LiDAR mount, a time slice)");
   }
-  /// Field bounds, then a recorded source needs a path.
+  /// Field bounds, then a recorded source or a bag needs a path.
   void validate() const;
 };
 
