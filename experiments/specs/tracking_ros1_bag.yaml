@@ -8,9 +8,8 @@
 # Without a camera the leader hypotheses come from the scan itself (select_from_scan: the people of a
 # planar scan, perception::extractPlanarPeople: range gate, PCL Euclidean clusters in the scan plane,
 # leg-sized clusters paired into people); without a beacon there is no AoA gate or monitor, so the first
-# lock takes the nearest person of two consistent scans that moved at least init_min_speed_mps (a
-# leg-sized static object, the flickering end of a wall, does not), and after a track is lost the next
-# person starts a new one. The robot stands still (the set-point and planner run, their commands are not
+# lock takes the nearest person of two consistent scans (init_min_speed_mps could demand that they moved),
+# and after a track is lost the next person starts a new one. The robot stands still (the set-point and planner run, their commands are not
 # applied). What is measured without truth: the tracks (runs/<case>/<variant>/<seed>/tracks.csv, in the
 # laser's frame: time, track id, x, y, vx, vy), track_count, track_length_mean_s / _max_s,
 # track_path_max_m, locked_time_rate, and the tracker's time per update (runtime_tracker_*_ms);
@@ -48,11 +47,10 @@ pipeline:
     type: paper
     paper:
       select_from_scan: true
-      # people walk within 4 m of the scanner; the room's far walls (4-5.5 m) break into leg-sized pieces
-      # where the people's shadows cut them, and people at the 5.6 m range edge get a few beams only
+      # people walk within 4 m of the scanner; the room's far wall at 5.4 m flickers into person-sized
+      # pieces (with 8 m and init_min_speed_mps 0.2 the first lock took it for the whole bag)
       scan_people: {max_range_m: 5.0}
-      init_min_speed_mps: 0.3
-      # every point of a planar scan lies in one plane, which RANSAC would remove as the floor
+      # every point of a planar scan lies in one plane, which RANSAC would take for the floor
       planes: {max_planes: 0}
       # two legs at 3 m are 10-15 returns at 0.35 deg; the returns lie on the legs' fronts, 5 cm before their axes
       min_points: 3

@@ -21,3 +21,8 @@ set_tests_properties(experiments.export_ompl PROPERTIES TIMEOUT 120)
 leash_add_test(test_gate
   SOURCES test_gate_stats.cc test_gate.cc
   DEPS leash::experiments)
+# The paper's tracker open loop on the first 20 s of the real ROS1 laser bag (skips without ../shared).
+add_test(NAME experiments.tracking_ros1_bag
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tracking_ros1_bag.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR}
+          ${LEASH_SHARED_DIR})
+set_tests_properties(experiments.tracking_ros1_bag PROPERTIES TIMEOUT 120)

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Runs every shipped spec (experiments/specs/*.yaml and the scenes in experiments/specs/scenes/) in a
-reduced form and validates its summary.json
+reduced form (a recorded bag: its first 10 s) and validates its summary.json
 against the results schema. The schema is the repository's copy (experiments/schemas/); when the
 shared original is present (../shared/schemas/), the copy must equal it.
 
@@ -9,6 +9,7 @@ Usage: test_shipped_specs.py LEASH_EXE SOURCE_DIR
 import glob
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -24,9 +25,10 @@ REDUCE = {
     "aoa": ["--seeds", "2", "--set", "protocol.duration_s=1", "--set", "protocol.bias_floor_step_deg=90",
             "--no-progress"],
     "scene": ["--seeds", "2", "--set", "scene.duration_s=2", "--no-progress"],
-    "follow": ["--seeds", "2", "--set", "scene.duration_s=2", "--no-progress"],
+    "follow": ["--seeds", "2", "--set", "scene.duration_s=2", "--set", "source.ros1.duration_s=10", "--no-progress"],
 }
-ETHUCY = os.path.join(SRC, "..", "shared", "datasets", "ethucy")
+DATASETS = os.path.join(SRC, "..", "shared", "datasets")
+ETHUCY = os.path.join(DATASETS, "ethucy")
 
 
 def kind_of(spec):
@@ -35,6 +37,13 @@ def kind_of(spec):
             if line.startswith("kind:"):
                 return line.split(":", 1)[1].strip()
     return None
+
+
+def missing_datasets(spec):
+    """The ../shared/datasets folders the spec names (e.g. the ROS1 bag's) that are absent."""
+    with open(spec) as f:
+        names = set(re.findall(r"shared/datasets/([A-Za-z0-9_.-]+)/", f.read()))
+    return sorted(n for n in names if not os.path.isdir(os.path.join(DATASETS, n)))
 
 
 def needs_ethucy(spec):
@@ -60,6 +69,9 @@ class ShippedSpecs(unittest.TestCase):
             with self.subTest(spec=os.path.relpath(spec, SRC)), tempfile.TemporaryDirectory() as out:
                 if needs_ethucy(spec) and not os.path.isdir(ETHUCY):
                     self.skipTest("../shared/datasets/ethucy absent (fresh clone): " + os.path.basename(spec))
+                if missing_datasets(spec):
+                    self.skipTest("../shared/datasets/" + ", ".join(missing_datasets(spec)) +
+                                  " absent (fresh clone): " + os.path.basename(spec))
                 kind = kind_of(spec)
                 self.assertIn(kind, REDUCE, spec)
                 r = subprocess.run([LEASH, "run", spec, "--out", out] + REDUCE[kind], capture_output=True, text=True)
