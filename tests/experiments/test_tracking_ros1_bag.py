@@ -29,8 +29,12 @@ class TrackingRos1Bag(unittest.TestCase):
             raise unittest.SkipTest(f"{BAG} absent (fresh clone): the real laser bag is not tested")
         cls.tmp = tempfile.TemporaryDirectory(prefix="leash-ros1-bag-")
         cls.out = os.path.join(cls.tmp.name, "out")
+        # The runs' temporary episode folders go here (TMPDIR), so that the test can see them removed.
+        cls.scratch = os.path.join(cls.tmp.name, "scratch")
+        os.makedirs(cls.scratch)
         cls.proc = subprocess.run([LEASH, "run", SPEC, "--out", cls.out, "--no-progress", "--set", "source.path=" + BAG,
-                                  "--set", f"source.ros1.duration_s={SLICE_S}"], capture_output=True, text=True)
+                                  "--set", f"source.ros1.duration_s={SLICE_S}"], capture_output=True, text=True,
+                                  env=dict(os.environ, TMPDIR=cls.scratch))
         cls.run_dir = os.path.join(cls.out, "runs", "laser_people", "paper", "1")
 
     @classmethod
@@ -56,6 +60,10 @@ class TrackingRos1Bag(unittest.TestCase):
         # Walking speeds, both from the positions and from the filter's velocity.
         self.assertLess(np.percentile(np.hypot(np.diff(x), np.diff(y)) / 0.1, 95), 2.5)
         self.assertLess(np.percentile(np.hypot(t["vx_mps"][m], t["vy_mps"][m]), 95), 2.5)
+
+    def test_the_imported_episode_is_removed_after_the_run(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+        self.assertEqual(os.listdir(self.scratch), [])
 
     def test_tracks_stay_in_the_scanners_field_of_view(self):
         t = self.tracks()
@@ -99,6 +107,10 @@ class TrackingRos1Bag(unittest.TestCase):
         self.assertEqual(r.stderr.strip(), f"leash: {missing}: cannot read ROS1 bag: cannot open file "
                                            "(case laser_people, variant paper)")
         self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "bad")))
+        r = subprocess.run([LEASH, "validate", SPEC, "--set", "source.path=''"], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertEqual(r.stderr.strip(), "leash: --set source.path: required when type is ros1_bag (a ROS1 bag) "
+                                           "(case laser_people, variant paper)")
 
 
 if __name__ == "__main__":

@@ -48,10 +48,11 @@ struct PlanarPeopleParams {
             "legs apart",
             params::inHalfOpenRange(0, 10));
     v.field("min_cluster_points", min_cluster_points, "a cluster with fewer returns is noise",
-            params::inRange(1, 100000));
+            params::inRange(1, 10000));
     v.field("max_cluster_points", max_cluster_points,
-            "a cluster with more returns is no person (a wall near the scanner); must be >= min_cluster_points",
-            params::inRange(1, 1000000));
+            "a cluster with more returns is no person (a wall near the scanner); must be >= min_cluster_points (a "
+            "cluster's span is measured over all pairs of its returns, so this also bounds the time per cluster)",
+            params::inRange(1, 10000));
     v.field("min_leg_width_m", min_leg_width_m,
             "a cluster whose returns span less than this (largest distance between two of them) is no leg and no "
             "person (a thin pole, a spurious return) [m]",
