@@ -6,8 +6,8 @@
 ///
 /// Sections: `scene_file` / `scene` (as the scene kind: the base scene's `scene:` under this spec's
 /// overrides), `pipeline` (the components, each chosen by name with its own section, and their rates),
-/// `source` (the simulator, or a recorded episode folder: then commands are ignored and only the
-/// metrics its truth allows are computed), `scoring` (thresholds of the metrics), `output` (logs).
+/// `source` (the simulator, a recorded episode folder or a ROS1 bag: then commands are ignored and only
+/// the metrics its truth allows are computed; without truth, the tracker's own tracks), `scoring` (thresholds of the metrics), `output` (logs).
 /// `leash record` writes the closed-loop run as an episode (datasets/recorded/EPISODE_FORMAT.md) that
 /// replays frame for frame.
 
@@ -18,6 +18,7 @@
 #include "leash/navigation/local_planner.h"
 #include "leash/navigation/set_point.h"
 #include "leash/pipeline/pipeline.h"
+#include "leash/recorded/ros1_import.h"
 #include "leash/sim/scene.h"
 #include "leash/tracking/leader_tracker.h"
 
@@ -42,20 +43,24 @@ struct FollowPipelineParams {
 
 /// Where the frames come from (YAML `source:`).
 struct FollowSourceParams {
-  enum class Type { kSim, kRecorded };
-  Type type = Type::kSim;  ///< the simulated scene, or a recorded episode
-  std::string path;        ///< the episode folder (type recorded)
+  enum class Type { kSim, kRecorded, kRos1Bag };
+  Type type = Type::kSim;  ///< the simulated scene, a recorded episode, or a ROS1 bag imported per run
+  std::string path;        ///< the episode folder (type recorded) or the bag (type ros1_bag)
+  recorded::Ros1ImportOptions ros1;  ///< how a ros1_bag is imported (as `leash import-ros1 --set`)
 
   template <class V>
   void visit(V& v) {
-    v.choice("type", type, {{Type::kSim, "sim"}, {Type::kRecorded, "recorded"}},
+    v.choice("type", type, {{Type::kSim, "sim"}, {Type::kRecorded, "recorded"}, {Type::kRos1Bag, "ros1_bag"}},
              "sim: the scene (`scene`, closed loop); recorded: the episode folder at `path` (open loop, commands "
-             "ignored, scored from its truth if it has any)");
+             "ignored, scored from its truth if it has any); ros1_bag: the ROS1 bag at `path`, imported by each run "
+             "into a temporary episode folder as `leash import-ros1` does (options `ros1`), then replayed as recorded "
+             "(no ground truth)");
     v.field("path", path,
-            "episode folder (type recorded: from `leash record` or `leash import-ros1`); relative paths resolve "
-            "against the spec's folder, or the current folder when given with --set");
+            "episode folder (type recorded: from `leash record` or `leash import-ros1`) or ROS1 bag (type ros1_bag); "
+            "relative paths resolve against the spec's folder, or the current folder when given with --set");
+    v.field("ros1", ros1, "type ros1_bag: the import options (topics, step, LiDAR mount, a time slice)");
   }
-  /// Field bounds, then a recorded source needs a path.
+  /// Field bounds, then a recorded source or a bag needs a path.
   void validate() const;
 };
 
@@ -114,12 +119,13 @@ struct FollowOutputParams {
   double planner_cells_period_s = 1.0;  ///< time between the planner's cell snapshots in planner_cells.csv [s]
   bool picture = true;             ///< `leash record` draws EPISODE/scene.png
   bool record_depth = true;        ///< `leash record` keeps the depth images
+  double scan_points_period_s = 0;  ///< with write_logs, one LiDAR scan per this period to scan_points.csv [s]; 0 none
 
   template <class V>
   void visit(V& v) {
     v.field("write_logs", write_logs,
-            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv, aoa_bearings.csv, planner_log.csv and "
-            "planner_cells.csv (observers.h)");
+            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv, aoa_bearings.csv, planner_log.csv, "
+            "planner_cells.csv and tracks.csv (observers.h)");
     v.field("trajectory_rate_hz", trajectory_rate_hz, "rows per second of trajectories.csv [Hz]",
             params::inHalfOpenRange(0, 1000));
     v.field("planner_cells_period_s", planner_cells_period_s,
@@ -127,6 +133,10 @@ struct FollowOutputParams {
             "period [s] (its accelerations go to planner_log.csv at every call; observers.h)",
             params::inRange(0.02, 1e6));
     v.field("picture", picture, "`leash record` draws a top-down picture EPISODE/scene.png");
+    v.field("scan_points_period_s", scan_points_period_s,
+            "with write_logs, the valid returns of one LiDAR scan per this period go to scan_points.csv in the odometry "
+            "frame (the report's track figure draws them) [s]; 0 = none (a VLP-16 scan is 28,800 points)",
+            params::inRange(0, 1e6));
     v.field("record_depth", record_depth,
             "`leash record` writes the depth images (most of an episode's size); false = none, all else unchanged");
   }
