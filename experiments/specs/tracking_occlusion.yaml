@@ -1,11 +1,21 @@
-# Temporary occlusion of the leader (issue 9): in `crossing` a passer-by keeps crossing between the leader
-# and the robot in open space (the cross_between behaviour, every 2.5 s); in `walk_around` the leader
-# walks around (behind) the person standing on its left, out of the robot's sight for a moment (the
-# paper's leader-selection scene, scenes/leader_selection.yaml). The robot is moved by the oracle follower
-# (pipeline.planner oracle_follower, mode trail: 1.5 m behind the TRUE leader along the leader's own path, so
-# it passes people where the leader did), so every tracker sees the same robot motion: the tracker must keep or
-# regain the leader (recovery_time_s, the paper's "a few seconds"; leader_id_accuracy; wrong_lock_*), and
-# leader_pos_rmse_m gives the position error beside it.
+# Temporary occlusion of the leader (issue 9), in the cases a demanding user would try; every other person
+# walks a scripted `path`, so the contacts happen exactly as written:
+# - `crossing`: the leader walks away along x at 0.7 m/s; a passer-by zigzags across its path 0.6 m behind it
+#   (between the leader and the robot, the two bodies 0.1 m apart: the two point sets touch in the scan)
+#   five times, every 4 s, and leaves to the right;
+# - `walk_beside`: a passer-by joins the leader from the left and walks beside it for 5 s, 0.3 m behind and
+#   0.5 m to its left (bodies 0.08 m apart), then leaves forward-left: a tracker that slid onto it leaves
+#   with it;
+# - `walk_around`: the paper's three people side by side 3 m ahead (scenes/leader_selection.yaml); the
+#   leader walks around the one on its left, waits 5 s right behind it (on the robot's line of sight to it:
+#   fully hidden, the beacon's direct path blocked), steps out on its far side and stands 3 s 0.8 m from
+#   it at about the same range (12 deg apart from the robot), then walks away. Here the robot trails 3 m
+#   (it stands until the leader has walked 3 m, so it watches the walk-around from where it started).
+# The robot is moved by the oracle follower (pipeline.planner oracle_follower, mode trail: trail_distance_m
+# behind the TRUE leader along the leader's own path, so it passes people where the leader did), so every
+# tracker sees the same robot motion: the tracker must keep or regain the leader (recovery_time_s, the
+# paper's "a few seconds"; leader_id_accuracy; wrong_lock_*), and leader_pos_rmse_m gives the position error
+# beside it.
 #
 # Variants: paper (the paper's fusion tracker), nearest_person (vision + LiDAR, no beacon), no_aoa (the
 # paper's tracker without the AoA check after the first lock), beacon_only (AoA bearing + LiDAR range, no
@@ -37,19 +47,49 @@ variants:
 
 cases:
   crossing:
-    description: open space, the leader walks away along x, a passer-by crosses between it and the robot every 2.5 s
+    description: >-
+      open space, the leader walks away along x at 0.7 m/s; a passer-by zigzags across its path 0.6 m behind
+      it (between it and the robot, bodies 0.1 m apart) every 4 s, five times
     set:
       scene_file: scenes/open_field.yaml
       scene.duration_s: 30
       scene.people.people:
         - {id: 1, behaviour: path, x_m: 3.0, y_m: 0.0, start_s: 2.0,
            waypoints: [{x_m: 20.0, y_m: 0.0, speed_mps: 0.7}]}
-        - {id: 2, behaviour: cross_between, x_m: 2.0, y_m: 2.0, start_s: 3.0, period_s: 5.0, span_m: 3.0}
+        - {id: 2, behaviour: path, x_m: 3.8, y_m: 2.0, start_s: 4.0,
+           waypoints: [{x_m: 6.6, y_m: -2.0, speed_mps: 1.2207}, {x_m: 9.4, y_m: 2.0, speed_mps: 1.2207},
+                       {x_m: 12.2, y_m: -2.0, speed_mps: 1.2207}, {x_m: 15.0, y_m: 2.0, speed_mps: 1.2207},
+                       {x_m: 17.8, y_m: -2.0, speed_mps: 1.2207}, {x_m: 18.5, y_m: -4.0, speed_mps: 1.2}]}
+  walk_beside:
+    description: >-
+      open space, the leader walks away along x at 0.7 m/s; a passer-by joins it from the left, walks beside
+      it for 5 s (0.3 m behind, 0.5 m to its left: bodies 0.08 m apart) and leaves forward-left
+    set:
+      scene_file: scenes/open_field.yaml
+      scene.duration_s: 25
+      scene.people.people:
+        - {id: 1, behaviour: path, x_m: 3.0, y_m: 0.0, start_s: 2.0,
+           waypoints: [{x_m: 20.0, y_m: 0.0, speed_mps: 0.7}]}
+        - {id: 2, behaviour: path, x_m: 5.0, y_m: 2.5, start_s: 5.0,
+           waypoints: [{x_m: 6.9, y_m: 0.5, speed_mps: 0.92}, {x_m: 10.4, y_m: 0.5, speed_mps: 0.7},
+                       {x_m: 12.7, y_m: 3.65, speed_mps: 1.2}]}
   walk_around:
-    description: three people side by side 3 m ahead; the leader walks around (behind) the one on its left
+    description: >-
+      the paper's three people 3 m ahead (1 m apart); at 5 s the leader walks around the one on its left, waits
+      5 s right behind it (hidden from the robot), steps out on its far side and stands there 3 s, 0.8 m from
+      it at about the same range, then walks away; the robot trails 3 m behind (it stands until the leader
+      has walked 3 m, so it watches the whole walk-around from the start)
     set:
       scene_file: scenes/leader_selection.yaml
       scene.duration_s: 25
+      pipeline.planner.oracle_follower.trail_distance_m: 3.0
+      scene.people.people:
+        - {id: 1, behaviour: path, x_m: 3.0, y_m: 0.0, start_s: 5.0,
+           waypoints: [{x_m: 3.7, y_m: 0.1, speed_mps: 0.7}, {x_m: 3.66, y_m: 1.22, speed_mps: 0.7, stop_s: 5.0},
+                       {x_m: 3.7, y_m: 1.8, speed_mps: 0.7}, {x_m: 3.1, y_m: 1.8, speed_mps: 0.7, stop_s: 3.0},
+                       {x_m: 8.0, y_m: 1.8, speed_mps: 0.9}]}
+        - {id: 2, behaviour: stand, x_m: 3.0, y_m: 1.0}
+        - {id: 3, behaviour: stand, x_m: 3.0, y_m: -1.0}
 
 pipeline:
   follow:

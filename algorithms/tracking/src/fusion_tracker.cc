@@ -169,6 +169,53 @@ void FusionTracker::trySelect(const DetectionFrame& frame) {
   if (!tentative_ || h->t_ns >= tentative_->t_ns) tentative_ = std::move(h);
 }
 
+const Detection2D* FusionTracker::boxAround(const DetectionFrame& f, const Eigen::Vector3d& p_O, Pose3& X_OC) const {
+  if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) return nullptr;
+  const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
+  const auto X_OR = poses_.at(f.t_ns);
+  X_OC = (X_OR ? X_OR->toPose3() : Pose3::identity()) * cam.X_RC;
+  const Eigen::Vector3d q = X_OC.inverse() * p_O;
+  if (!(q.z() > 0.1)) return nullptr;
+  const CameraIntrinsics& k = cam.intrinsics;
+  const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
+  if (u < 0 || u > k.width - 1 || v < 0 || v > k.height - 1) return nullptr;
+  const Detection2D* box = nullptr;
+  double best_du = 0.0;
+  for (const Detection2D& d : f.detections) {
+    if (!perception::validBox(d) || d.score < p_.min_box_score) continue;
+    if (u < d.u_min - p_.box_margin_px || u > d.u_max + p_.box_margin_px) continue;
+    const double du = std::abs(u - 0.5 * (d.u_min + d.u_max));
+    if (!box || du < best_du) {
+      box = &d;
+      best_du = du;
+    }
+  }
+  return box;
+}
+
+bool FusionTracker::bearingPointsAtAnother(TimeNs t_ns, double bearing_R, const Eigen::Vector2d& track_O) const {
+  if (suite_.cameras.empty()) return true;  // nothing to check the bearing against
+  float z = 1.0f;
+  if (!points_.empty()) {
+    z = 0.0f;
+    for (const Eigen::Vector3f& q : points_) z += q.z();
+    z /= static_cast<float>(points_.size());
+  }
+  const Eigen::Vector3d track(track_O.x(), track_O.y(), z);
+  for (const DetectionFrame& f : recent_boxes_) {
+    if (std::abs(f.t_ns - t_ns) > kBoxSpanNs) continue;
+    if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) continue;
+    const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
+    Pose3 X_OC;
+    const Detection2D* own = boxAround(f, track, X_OC);
+    for (const Detection2D& d : f.detections) {
+      if (&d == own || !perception::validBox(d) || d.score < p_.min_box_score) continue;
+      if (perception::angleToBox(perception::boxBearing(d, cam), bearing_R) <= deg2rad(p_.gate_deg)) return true;
+    }
+  }
+  return false;
+}
+
 void FusionTracker::associate(const ScanEntry& entry) {
   const Eigen::Vector2d before = filter_.x().head<2>();
   filter_.predict(entry.t_ns, p_.accel_psd);
@@ -232,29 +279,13 @@ void FusionTracker::associate(const ScanEntry& entry) {
   if (p_.box_bound) {
     for (const DetectionFrame& f : recent_boxes_) {
       if (std::abs(nsToSeconds(f.t_ns - entry.t_ns)) > p_.max_box_scan_dt_s) continue;
-      if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) continue;
-      const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
-      const auto X_OR = poses_.at(f.t_ns);
-      const Pose3 X_OC = (X_OR ? X_OR->toPose3() : Pose3::identity()) * cam.X_RC;
-      const Eigen::Vector3d q = X_OC.inverse() * Eigen::Vector3d(centre.x(), centre.y(), mean_z);
-      if (!(q.z() > 0.1)) continue;
-      const CameraIntrinsics& k = cam.intrinsics;
-      const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
-      if (u < 0 || u > k.width - 1 || v < 0 || v > k.height - 1) continue;
-      const Detection2D* box = nullptr;
-      double best_du = 0.0;
-      for (const Detection2D& d : f.detections) {
-        if (!perception::validBox(d) || d.score < p_.min_box_score) continue;
-        if (u < d.u_min - p_.box_margin_px || u > d.u_max + p_.box_margin_px) continue;
-        const double du = std::abs(u - 0.5 * (d.u_min + d.u_max));
-        if (!box || du < best_du) {
-          box = &d;
-          best_du = du;
-        }
-      }
+      Pose3 X_OC;
+      const Detection2D* box = boxAround(f, Eigen::Vector3d(centre.x(), centre.y(), mean_z), X_OC);
       if (!box) continue;
+      const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
       allowed.assign(candidates.size(), 0);
-      for (int i : perception::frustumIndices(candidates, X_OC, k, *box, p_.box_margin_px, 1e9)) allowed[static_cast<std::size_t>(i)] = 1;
+      for (int i : perception::frustumIndices(candidates, X_OC, cam.intrinsics, *box, p_.box_margin_px, 1e9))
+        allowed[static_cast<std::size_t>(i)] = 1;
       break;
     }
   }
@@ -335,6 +366,9 @@ void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
     diverging_since_.reset();
     return;
   }
+  // A disagreeing bearing that points at nobody (a blocked direct path, multipath) does not start the
+  // count; once started, the count runs until an agreeing bearing.
+  if (!diverging_since_ && p_.divergence_needs_person && !bearingPointsAtAnother(t_ns, bearing_R, x.head<2>())) return;
   if (!diverging_since_) diverging_since_ = t_ns;
   if (nsToSeconds(t_ns - *diverging_since_) > p_.divergence_time_s) giveUp(t_ns, true);
 }
@@ -342,6 +376,10 @@ void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
 LeaderEstimate FusionTracker::update(const SensorFrame& m) {
   bearings_.clear();
   for (const Odometry& o : m.odometry) poses_.add(o);
+  recent_boxes_.erase(std::remove_if(recent_boxes_.begin(), recent_boxes_.end(),
+                                     [&](const DetectionFrame& f) { return m.t_ns - f.t_ns > kBoxSpanNs; }),
+                      recent_boxes_.end());
+  recent_boxes_.insert(recent_boxes_.end(), m.detections.begin(), m.detections.end());
   if (suite_.has_aoa && estimator_) {
     const double yaw_RA = yawOf(suite_.aoa.X_RA.R);
     for (const AoaCycle& cycle : m.aoa) {
@@ -372,10 +410,6 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
     while (scans_.size() > kMaxScans || (!scans_.empty() && scans_.back().t_ns - scans_.front().t_ns > kScanSpanNs))
       scans_.pop_front();
   }
-  recent_boxes_.erase(std::remove_if(recent_boxes_.begin(), recent_boxes_.end(),
-                                     [&](const DetectionFrame& f) { return m.t_ns - f.t_ns > kBoxSpanNs; }),
-                      recent_boxes_.end());
-  recent_boxes_.insert(recent_boxes_.end(), m.detections.begin(), m.detections.end());
 
   if (!filter_.initialised())
     for (const DetectionFrame& f : m.detections) {

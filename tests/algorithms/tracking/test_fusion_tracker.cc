@@ -262,6 +262,49 @@ TEST(FusionTracker, APersistentDivergenceRestartsSelectionButNotInTheAblation) {
   }
 }
 
+// A bearing that points at nobody for longer than divergence_time_s (the leader's direct path blocked by
+// the person it hides behind: the walls give a confident wrong bearing) is no evidence against the track:
+// the lock is kept; with divergence_needs_person off, the old rule gives the correct track up.
+TEST(FusionTracker, ABearingThatPointsAtNobodyDoesNotGiveTheTrackUp) {
+  for (bool needs_person : {true, false}) {
+    FusionTrackerParams p;
+    p.divergence_needs_person = needs_person;
+    Rig rig(p, threeInARow());
+    rig.pointAt(1);
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1);
+    *rig.bearing = deg2rad(70.0);  // nobody stands there
+    LeaderEstimate e;
+    for (int i = 0; i < static_cast<int>((p.divergence_time_s + 2.0) * 10); ++i) e = rig.step();
+    if (needs_person) {
+      EXPECT_EQ(rig.tracker->stats().divergence_restarts, 0);
+      ASSERT_EQ(e.state, TrackState::kLocked);
+      EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
+    } else {
+      EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1);
+      EXPECT_NE(e.state, TrackState::kLocked);
+    }
+  }
+}
+
+// Once a bearing at another person has started the count, bearings at nobody do not stop it: a track
+// on the wrong person is given up after divergence_time_s even if the leader's bearing flickers.
+TEST(FusionTracker, TheDivergenceCountRunsThroughBearingsAtNobody) {
+  Rig rig(FusionTrackerParams{}, threeInARow());
+  rig.pointAt(1);
+  for (int i = 0; i < 10; ++i) rig.step();
+  ASSERT_EQ(rig.tracker->stats().locks, 1);
+  LeaderEstimate e;
+  for (int i = 0; i < 50; ++i) {
+    if (i % 2 == 0)
+      rig.pointAt(0);
+    else
+      *rig.bearing = deg2rad(70.0);
+    e = rig.step();
+  }
+  EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1);
+}
+
 TEST(FusionTracker, ParamErrorsNameTheField) {
   FusionTrackerParams p;
   p.init_max_gap_s = 0.2;

@@ -21,7 +21,8 @@
 /// min_points (occluded), or a measurement outside the NIS gate: prediction only.
 ///
 /// Monitoring: the bearing of the track seen from the array is compared with every AoA bearing; when
-/// they differ by more than divergence_deg for longer than divergence_time_s without a break, or the
+/// they differ by more than divergence_deg for longer than divergence_time_s without a break (counted from
+/// a disagreeing bearing that points at another person's box, divergence_needs_person), or the
 /// track coasted for max_coast_s, the track is given up: state kLost at the last known position (the
 /// filter's position after its last fused measurement) while
 /// selection runs again, kSearching after lost_hold_s without a new lock.
@@ -79,6 +80,7 @@ struct FusionTrackerParams {
   bool aoa_after_first_lock = true;    ///< false (no_aoa): after the first lock, no monitoring and nearest-box re-selection
   double divergence_deg = 20.0;        ///< a bearing farther than this from the track's disagrees (the gate's 20 deg) [deg]
   double divergence_time_s = 3.0;      ///< disagreement without a break for longer than this restarts selection [s]
+  bool divergence_needs_person = true;  ///< the count starts only at a bearing within gate_deg of another person's box
   double reacquire_after_s = 0.3;      ///< after this long on prediction only, gated boxes may re-seed the points [s]
   double reacquire_max_distance_m = 1.0;  ///< ... with a hypothesis at most this far from the prediction [m]
   double coast_radius_growth_mps = 0.5;   ///< while coasting the association radius grows by this per second [m/s]
@@ -166,6 +168,11 @@ struct FusionTrackerParams {
             "disagreeing bearings without one agreeing for longer than this give the track up [s]; long enough to ride "
             "through the wrong bearings of a blocked direct path",
             params::inRange(0, 1e4));
+    v.field("divergence_needs_person", divergence_needs_person,
+            "the divergence count starts only at a disagreeing bearing that lies within gate_deg of a person box other "
+            "than the track's (in a detection frame of the last 0.6 s): a bearing pointing at nobody is a blocked "
+            "direct path or multipath, not evidence that the track is on someone else; once started the count runs "
+            "until an agreeing bearing (without cameras every disagreeing bearing counts)");
     v.field("reacquire_after_s", reacquire_after_s,
             "after this long on prediction only (occluded), a box accepted by the selection (AoA gate) whose hypothesis "
             "lies within nis_gate of the prediction re-seeds the leader's points and is fused [s]",
@@ -237,6 +244,13 @@ class FusionTracker final : public LeaderTracker {
   void tryReacquire(const DetectionFrame& frame);
   void associate(const ScanEntry& scan);
   void monitor(TimeNs t_ns, double bearing_R);
+  // The person box of frame `f` whose (margin-grown) columns contain the projection of p_O, nearest
+  // centre column first; null when the camera is unknown, the point is behind it or outside its image,
+  // or no box contains it. X_OC is set to the camera's pose at the frame's time whenever it is known.
+  const Detection2D* boxAround(const DetectionFrame& f, const Eigen::Vector3d& p_O, Pose3& X_OC) const;
+  // True if a person box of the last 0.6 s other than the one around the track at track_O (O) lies
+  // within gate_deg of bearing_R (R); always true without cameras.
+  bool bearingPointsAtAnother(TimeNs t_ns, double bearing_R, const Eigen::Vector2d& track_O) const;
   void giveUp(TimeNs t_ns, bool divergence);
   std::optional<double> bearingAt(TimeNs t_ns) const;
 
