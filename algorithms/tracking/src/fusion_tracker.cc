@@ -29,6 +29,7 @@ namespace {
 constexpr std::size_t kMaxScans = 8;
 const TimeNs kScanSpanNs = secondsToNs(0.6);
 const TimeNs kBoxSpanNs = secondsToNs(0.6);
+const TimeNs kEvidenceSpanNs = secondsToNs(0.2);  // detection frames this close to a bearing are compared with it
 
 Cloud subsample(Cloud points, int max_points) {
   const std::size_t n = points.size(), m = static_cast<std::size_t>(max_points);
@@ -145,6 +146,49 @@ void FusionTracker::tryReacquire(const DetectionFrame& frame) {
   ++stats_.reacquired;
 }
 
+namespace {
+
+// Share of the points of `mass` (evenly subsampled to 64) that are not within r of `other` (the other
+// hypothesis's mass) but within r of a point of `scan` above `ground_m` [0, 1].
+double occupiedShare(const Cloud& mass, const Cloud& other, const Cloud& scan, double r_m, double ground_m) {
+  if (mass.empty()) return 0.0;
+  const float r = static_cast<float>(r_m), r2 = r * r;
+  Eigen::Vector3f lo = mass.front(), hi = mass.front();
+  for (const Eigen::Vector3f& q : mass) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  lo.array() -= r;
+  hi.array() += r;
+  Cloud near;
+  for (const Eigen::Vector3f& q : scan)
+    if (q.z() >= static_cast<float>(ground_m) && (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all())
+      near.push_back(q);
+  const Cloud a = subsample(mass, 64), b = subsample(other, 64);
+  const auto within = [&](const Eigen::Vector3f& q, const Cloud& set) {
+    return std::any_of(set.begin(), set.end(), [&](const Eigen::Vector3f& s) { return (s - q).squaredNorm() <= r2; });
+  };
+  std::size_t occupied = 0;
+  for (const Eigen::Vector3f& q : a)
+    if (!within(q, b) && within(q, near)) ++occupied;
+  return static_cast<double>(occupied) / static_cast<double>(a.size());
+}
+
+}  // namespace
+
+bool FusionTracker::twoPeople(const perception::LeaderHypothesis& second) const {
+  const perception::LeaderHypothesis& first = *tentative_;
+  if ((second.p_O - first.p_O).norm() <= p_.init_position_tol_m || !tentative_scan_) return false;
+  const ScanEntry* entry = nullptr;
+  for (const ScanEntry& e : scans_)
+    if (e.t_ns == second.t_ns) entry = &e;
+  if (!entry) return false;
+  const double r = p_.init_occupied_radius_m, ground = p_.selection.ground_band_m;
+  // The first body still standing in the second's scan, or the second body already there in the first's.
+  return occupiedShare(first.points_O, second.points_O, cloudOf(*entry), r, ground) > p_.init_max_occupied_share ||
+         occupiedShare(second.points_O, first.points_O, *tentative_scan_, r, ground) > p_.init_max_occupied_share;
+}
+
 void FusionTracker::trySelect(const DetectionFrame& frame) {
   auto h = hypothesisOf(frame, false);
   if (!h) return;
@@ -152,7 +196,8 @@ void FusionTracker::trySelect(const DetectionFrame& frame) {
     const double dt = nsToSeconds(h->t_ns - tentative_->t_ns);
     if (dt < p_.init_min_gap_s) return;  // too close in time for a velocity: keep the first
     if (dt <= p_.init_max_gap_s &&
-        (h->p_O - tentative_->p_O).norm() <= p_.init_position_tol_m + p_.init_max_speed_mps * dt) {
+        (h->p_O - tentative_->p_O).norm() <= p_.init_position_tol_m + p_.init_max_speed_mps * dt &&
+        !twoPeople(*h)) {
       filter_.initFromPair(tentative_->p_O, tentative_->t_ns, h->p_O, h->t_ns, p_.measurement_std_m, p_.accel_psd);
       points_ = subsample(std::move(h->points_O), p_.max_leader_points);
       last_planes_.clear();
@@ -160,13 +205,22 @@ void FusionTracker::trySelect(const DetectionFrame& frame) {
       last_measured_p_ = h->p_O;
       diverging_since_.reset();
       tentative_.reset();
+      tentative_scan_.reset();
       lost_p_.reset();
       ever_locked_ = true;
       ++stats_.locks;
       return;
     }
   }
-  if (!tentative_ || h->t_ns >= tentative_->t_ns) tentative_ = std::move(h);
+  if (!tentative_ || h->t_ns >= tentative_->t_ns) {
+    tentative_scan_.reset();
+    for (const ScanEntry& e : scans_)
+      if (e.t_ns == h->t_ns) {
+        cloudOf(e);
+        tentative_scan_ = e.cloud;
+      }
+    tentative_ = std::move(h);
+  }
 }
 
 const Detection2D* FusionTracker::boxAround(const DetectionFrame& f, const Eigen::Vector3d& p_O, Pose3& X_OC) const {
@@ -193,8 +247,13 @@ const Detection2D* FusionTracker::boxAround(const DetectionFrame& f, const Eigen
   return box;
 }
 
-bool FusionTracker::bearingPointsAtAnother(TimeNs t_ns, double bearing_R, const Eigen::Vector2d& track_O) const {
-  if (suite_.cameras.empty()) return true;  // nothing to check the bearing against
+FusionTracker::BearingEvidence FusionTracker::evidenceOf(TimeNs t_ns, double bearing_R,
+                                                        const Eigen::Vector2d& track_O) const {
+  BearingEvidence ev;
+  if (suite_.cameras.empty()) {
+    ev.near_other = true;  // nothing to check the bearing against
+    return ev;
+  }
   float z = 1.0f;
   if (!points_.empty()) {
     z = 0.0f;
@@ -202,18 +261,25 @@ bool FusionTracker::bearingPointsAtAnother(TimeNs t_ns, double bearing_R, const 
     z /= static_cast<float>(points_.size());
   }
   const Eigen::Vector3d track(track_O.x(), track_O.y(), z);
+  const double gate = deg2rad(p_.gate_deg);
   for (const DetectionFrame& f : recent_boxes_) {
-    if (std::abs(f.t_ns - t_ns) > kBoxSpanNs) continue;
+    if (std::abs(f.t_ns - t_ns) > kEvidenceSpanNs) continue;
     if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) continue;
     const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
     Pose3 X_OC;
     const Detection2D* own = boxAround(f, track, X_OC);
     for (const Detection2D& d : f.detections) {
-      if (&d == own || !perception::validBox(d) || d.score < p_.min_box_score) continue;
-      if (perception::angleToBox(perception::boxBearing(d, cam), bearing_R) <= deg2rad(p_.gate_deg)) return true;
+      if (!perception::validBox(d) || d.score < p_.min_box_score) continue;
+      const double off = perception::angleToBox(perception::boxBearing(d, cam), bearing_R);
+      if (&d == own) {
+        ev.own_off_rad = std::min(ev.own_off_rad, off);
+        continue;
+      }
+      ev.near_other |= off <= gate;
+      ev.other_off_rad = std::min(ev.other_off_rad, off);
     }
   }
-  return false;
+  return ev;
 }
 
 void FusionTracker::associate(const ScanEntry& entry) {
@@ -346,6 +412,7 @@ void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
   filter_.reset();
   points_.clear();
   tentative_.reset();
+  tentative_scan_.reset();
   diverging_since_.reset();
   last_planes_.clear();
   ++stats_.restarts;
@@ -362,13 +429,18 @@ void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
   const Eigen::Vector2d d = p_R - suite_.aoa.X_RA.p.head<2>();
   if (d.norm() < 1e-3) return;
   const double track = std::atan2(d.y(), d.x());
-  if (std::abs(angleDiff(bearing_R, track)) <= deg2rad(p_.divergence_deg)) {
+  const BearingEvidence ev = evidenceOf(t_ns, bearing_R, x.head<2>());
+  const bool own_known = std::isfinite(ev.own_off_rad);
+  const bool nearer_other = own_known ? ev.other_off_rad < ev.own_off_rad : ev.other_off_rad <= 0.0;
+  const bool disagrees =
+      std::abs(angleDiff(bearing_R, track)) > deg2rad(p_.divergence_deg) || (p_.divergence_nearest_box && nearer_other);
+  if (!disagrees) {
     diverging_since_.reset();
     return;
   }
   // A disagreeing bearing that points at nobody (a blocked direct path, multipath) does not start the
   // count; once started, the count runs until an agreeing bearing.
-  if (!diverging_since_ && p_.divergence_needs_person && !bearingPointsAtAnother(t_ns, bearing_R, x.head<2>())) return;
+  if (!diverging_since_ && p_.divergence_needs_person && !ev.near_other) return;
   if (!diverging_since_) diverging_since_ = t_ns;
   if (nsToSeconds(t_ns - *diverging_since_) > p_.divergence_time_s) giveUp(t_ns, true);
 }
@@ -421,9 +493,14 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
       if (e.t_ns > filter_.time()) associate(e);
     if (nsToSeconds(m.t_ns - last_measured_ns_) >= p_.reacquire_after_s)
       for (const DetectionFrame& f : m.detections) tryReacquire(f);
-    if (nsToSeconds(m.t_ns - last_measured_ns_) > p_.max_coast_s) giveUp(m.t_ns, false);
+    if (nsToSeconds(m.t_ns - last_measured_ns_) > p_.max_coast_s) {
+      giveUp(m.t_ns, false);
+    }
   }
-  if (tentative_ && nsToSeconds(m.t_ns - tentative_->t_ns) > p_.init_max_gap_s) tentative_.reset();
+  if (tentative_ && nsToSeconds(m.t_ns - tentative_->t_ns) > p_.init_max_gap_s) {
+    tentative_.reset();
+    tentative_scan_.reset();
+  }
 
   LeaderEstimate& e = estimate_;
   e = LeaderEstimate{};

@@ -305,6 +305,91 @@ TEST(FusionTracker, TheDivergenceCountRunsThroughBearingsAtNobody) {
   EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1);
 }
 
+// Two people 0.8 m apart at 3.5 m (13 deg: closer than divergence_deg): a lock on the wrong one is given
+// up once the bearing is nearer to the other's box than to the track's, inside that box or between the
+// two boxes (7.5 deg: 1.3 deg from the other's box, 3.4 deg from the track's), and the person the
+// bearing points at is locked; with divergence_nearest_box off the wrong lock stays.
+TEST(FusionTracker, ABearingNearerToAnotherPersonsBoxGivesUpAWrongLockCloserThanTheGate) {
+  for (bool nearest_box : {true, false}) {
+    for (bool inside : {true, false}) {
+      FusionTrackerParams p;
+      p.divergence_nearest_box = nearest_box;
+      Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.5, 0.8}}, Cylinder{{3.0, -1.5}}});
+      rig.pointAt(0);
+      for (int i = 0; i < 10; ++i) rig.step();
+      ASSERT_EQ(rig.tracker->stats().locks, 1);
+      if (inside)
+        rig.pointAt(1);
+      else
+        *rig.bearing = deg2rad(7.5);
+      LeaderEstimate e;
+      for (int i = 0; i < static_cast<int>((p.divergence_time_s + 2.0) * 10); ++i) e = rig.step();
+      ASSERT_EQ(e.state, TrackState::kLocked) << nearest_box << inside;
+      if (nearest_box) {
+        EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1) << inside;
+        EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2) << inside;
+      } else {
+        EXPECT_EQ(rig.tracker->stats().divergence_restarts, 0) << inside;
+        EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2) << inside;
+      }
+    }
+  }
+}
+
+// The leader steps out 0.7 m beside the person who hid it and the bearing moves from that person to the
+// leader between the two hypotheses of a selection: the pair passes the distance test (0.7 m in 0.3 s) but
+// the first body is still standing where it was, so it is two people, not one walking at 2.3 m/s; the lock
+// comes from the next pair, on the leader, standing. With the check off (share 1) the pair of two
+// people starts the filter with their distance as a velocity.
+TEST(FusionTracker, APairOfTwoPeopleDoesNotStartTheFilter) {
+  for (double share : {FusionTrackerParams{}.init_max_occupied_share, 1.0}) {
+    FusionTrackerParams p;
+    p.init_max_occupied_share = share;
+    Rig rig(p, {Cylinder{{3.0, 0.6}}, Cylinder{{3.0, 1.3}}, Cylinder{{3.0, -1.5}}});
+    rig.pointAt(0);
+    rig.step();  // the first hypothesis: the person who hid the leader
+    rig.pointAt(1);
+    LeaderEstimate e, first_lock;
+    for (int i = 0; i < 15; ++i) {
+      e = rig.step();
+      if (e.state == TrackState::kLocked && first_lock.state != TrackState::kLocked) first_lock = e;
+    }
+    ASSERT_EQ(e.state, TrackState::kLocked) << share;
+    EXPECT_EQ(rig.tracker->stats().locks, 1);
+    if (share < 1.0) {
+      EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
+      EXPECT_LT(first_lock.v_OL.norm(), 0.3);
+    } else {
+      EXPECT_GT(first_lock.v_OL.norm(), 1.0);
+    }
+  }
+}
+
+// The other way round: the first hypothesis is a person who then walks off, the second the person who
+// already stood 0.7 m beside it in the first's scan; that pair is two people too.
+TEST(FusionTracker, APairWhoseSecondBodyWasAlreadyThereDoesNotStartTheFilter) {
+  for (double share : {FusionTrackerParams{}.init_max_occupied_share, 1.0}) {
+    FusionTrackerParams p;
+    p.init_max_occupied_share = share;
+    Rig rig(p, {Cylinder{{3.0, 1.3}}, Cylinder{{3.0, 0.6}}, Cylinder{{3.0, -1.5}}});
+    rig.pointAt(0);
+    rig.step();  // the first hypothesis
+    rig.world.people[0].p = {4.5, 2.5};  // walks off
+    rig.pointAt(1);
+    LeaderEstimate e, first_lock;
+    for (int i = 0; i < 15; ++i) {
+      e = rig.step();
+      if (e.state == TrackState::kLocked && first_lock.state != TrackState::kLocked) first_lock = e;
+    }
+    ASSERT_EQ(e.state, TrackState::kLocked) << share;
+    EXPECT_EQ(rig.tracker->stats().locks, 1);
+    if (share < 1.0)
+      EXPECT_LT(first_lock.v_OL.norm(), 0.3);
+    else
+      EXPECT_GT(first_lock.v_OL.norm(), 1.0);
+  }
+}
+
 TEST(FusionTracker, ParamErrorsNameTheField) {
   FusionTrackerParams p;
   p.init_max_gap_s = 0.2;

@@ -8,7 +8,9 @@
 /// (perception::selectBoxByBearing, 20 deg) and the accepted box becomes a hypothesis in the LiDAR scan
 /// nearest to it in time (perception::hypothesisFromBox: frustum, planes removed, first large mass).
 /// Two consistent hypotheses (init_min_gap_s to init_max_gap_s apart, no farther apart than
-/// init_position_tol_m + init_max_speed_mps * dt) start the filter (velocity from the pair).
+/// init_position_tol_m + init_max_speed_mps * dt, and, when farther apart than init_position_tol_m, not
+/// two bodies: neither the first still standing where it was in the second's scan nor the second already
+/// standing there in the first's) start the filter (velocity from the pair).
 ///
 /// Tracking, per LiDAR scan (10 Hz): the filter predicts to the scan's time; the leader's points move
 /// with the predicted displacement (they are kept in O, and the scan is placed in O with the odometry
@@ -21,8 +23,9 @@
 /// min_points (occluded), or a measurement outside the NIS gate: prediction only.
 ///
 /// Monitoring: the bearing of the track seen from the array is compared with every AoA bearing; when
-/// they differ by more than divergence_deg for longer than divergence_time_s without a break (counted from
-/// a disagreeing bearing that points at another person's box, divergence_needs_person), or the
+/// they differ by more than divergence_deg, or the bearing is nearer to another person's box than to the
+/// track's (divergence_nearest_box), for longer than divergence_time_s without a break (counted from a
+/// disagreeing bearing that points at another person's box, divergence_needs_person), or the
 /// track coasted for max_coast_s, the track is given up: state kLost at the last known position (the
 /// filter's position after its last fused measurement) while
 /// selection runs again, kSearching after lost_hold_s without a new lock.
@@ -30,6 +33,7 @@
 /// Frames: O (state, points), R (bearings), A (the array), L, C (core/messages.h).
 
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -62,6 +66,8 @@ struct FusionTrackerParams {
   double init_max_gap_s = 1.5;         ///< ... and at most this far [s]
   double init_position_tol_m = 0.3;    ///< consistency: |p2 - p1| <= tol + init_max_speed_mps * dt [m]
   double init_max_speed_mps = 2.5;     ///< fastest walking speed the pair may show [m/s]
+  double init_occupied_radius_m = 0.1;    ///< a mass point is occupied in the other hypothesis's scan by a point this close [m]
+  double init_max_occupied_share = 0.5;   ///< ... a pair with a larger occupied share of either mass is two people
   double accel_psd = 0.5;              ///< white-acceleration density q of the constant-velocity model [m^2/s^3]
   double measurement_std_m = 0.08;     ///< std of the measured centre per axis [m]
   double crop_radius_m = 1.0;          ///< scan points within this x-y distance of the prediction are searched [m]
@@ -81,6 +87,7 @@ struct FusionTrackerParams {
   double divergence_deg = 20.0;        ///< a bearing farther than this from the track's disagrees (the gate's 20 deg) [deg]
   double divergence_time_s = 3.0;      ///< disagreement without a break for longer than this restarts selection [s]
   bool divergence_needs_person = true;  ///< the count starts only at a bearing within gate_deg of another person's box
+  bool divergence_nearest_box = true;   ///< a bearing nearer to another person's box than to the track's disagrees
   double reacquire_after_s = 0.3;      ///< after this long on prediction only, gated boxes may re-seed the points [s]
   double reacquire_max_distance_m = 1.0;  ///< ... with a hypothesis at most this far from the prediction [m]
   double coast_radius_growth_mps = 0.5;   ///< while coasting the association radius grows by this per second [m/s]
@@ -114,6 +121,16 @@ struct FusionTrackerParams {
             "two hypotheses are consistent if |p2 - p1| <= this + init_max_speed_mps * dt [m]", params::inRange(0, 100));
     v.field("init_max_speed_mps", init_max_speed_mps, "the fastest leader speed two consistent hypotheses may show [m/s]",
             params::inRange(0, 100));
+    v.field("init_occupied_radius_m", init_occupied_radius_m,
+            "pair check: a point of one hypothesis's mass that is not within this distance of the other mass is occupied "
+            "when the other hypothesis's scan has a point above the ground band within this distance of it [m]",
+            params::inHalfOpenRange(0, 10));
+    v.field("init_max_occupied_share", init_max_occupied_share,
+            "pair check: two hypotheses farther apart than init_position_tol_m are one person only if at most this share "
+            "of each mass's points is occupied in the other's scan (else the first body still stands where it was, or "
+            "the second already stood there: two people, e.g. the leader stepping out beside the person who hid it; "
+            "1 = no check)",
+            params::inRange(0, 1));
     v.field("accel_psd", accel_psd,
             "constant-velocity model: white-acceleration spectral density q per axis [m^2/s^3]; 0.5 allows turns and "
             "stops of about 1 m/s^2 within a second",
@@ -170,9 +187,14 @@ struct FusionTrackerParams {
             params::inRange(0, 1e4));
     v.field("divergence_needs_person", divergence_needs_person,
             "the divergence count starts only at a disagreeing bearing that lies within gate_deg of a person box other "
-            "than the track's (in a detection frame of the last 0.6 s): a bearing pointing at nobody is a blocked "
+            "than the track's (in a detection frame within 0.2 s of it): a bearing pointing at nobody is a blocked "
             "direct path or multipath, not evidence that the track is on someone else; once started the count runs "
             "until an agreeing bearing (without cameras every disagreeing bearing counts)");
+    v.field("divergence_nearest_box", divergence_nearest_box,
+            "a bearing nearer (angle to the box's bearing interval) to another person's box than to the box around the "
+            "track disagrees even within divergence_deg (the selection would take that person now; without a box around "
+            "the track: a bearing inside another person's box), so a lock on someone standing closer than "
+            "divergence_deg to the leader (0.8 m apart at 3.5 m: 13 deg) is given up after divergence_time_s");
     v.field("reacquire_after_s", reacquire_after_s,
             "after this long on prediction only (occluded), a box accepted by the selection (AoA gate) whose hypothesis "
             "lies within nis_gate of the prediction re-seeds the leader's points and is fused [s]",
@@ -241,6 +263,10 @@ class FusionTracker final : public LeaderTracker {
   // one with the smallest NIS against the filter's prediction.
   std::optional<perception::LeaderHypothesis> hypothesisOf(const DetectionFrame& frame, bool reacquire);
   void trySelect(const DetectionFrame& frame);
+  // True if `second` lies farther than init_position_tol_m from the tentative hypothesis and either the
+  // tentative body still stands where it was in `second`'s scan or `second`'s body already stood there
+  // in the tentative's scan (init_max_occupied_share): two people, not one who walked.
+  bool twoPeople(const perception::LeaderHypothesis& second) const;
   void tryReacquire(const DetectionFrame& frame);
   void associate(const ScanEntry& scan);
   void monitor(TimeNs t_ns, double bearing_R);
@@ -248,9 +274,15 @@ class FusionTracker final : public LeaderTracker {
   // centre column first; null when the camera is unknown, the point is behind it or outside its image,
   // or no box contains it. X_OC is set to the camera's pose at the frame's time whenever it is known.
   const Detection2D* boxAround(const DetectionFrame& f, const Eigen::Vector3d& p_O, Pose3& X_OC) const;
-  // True if a person box of the last 0.6 s other than the one around the track at track_O (O) lies
-  // within gate_deg of bearing_R (R); always true without cameras.
-  bool bearingPointsAtAnother(TimeNs t_ns, double bearing_R, const Eigen::Vector2d& track_O) const;
+  // Where an AoA bearing (R) points among the person boxes of the frames within 0.2 s of it: its angle
+  // to the box around the track at track_O (O) and to the nearest other person's box (angleToBox, 0
+  // inside; infinite when there is none), and whether another's box lies within gate_deg.
+  struct BearingEvidence {
+    double own_off_rad = std::numeric_limits<double>::infinity();
+    double other_off_rad = std::numeric_limits<double>::infinity();
+    bool near_other = false;  // always true without cameras
+  };
+  BearingEvidence evidenceOf(TimeNs t_ns, double bearing_R, const Eigen::Vector2d& track_O) const;
   void giveUp(TimeNs t_ns, bool divergence);
   std::optional<double> bearingAt(TimeNs t_ns) const;
 
@@ -264,6 +296,7 @@ class FusionTracker final : public LeaderTracker {
   std::optional<double> bearing_O_;   // latest filtered bearing, turned into O at its cycle's time [rad]
   TimeNs bearing_t_ns_ = 0;
   std::optional<perception::LeaderHypothesis> tentative_;
+  std::shared_ptr<const perception::Cloud> tentative_scan_;  // the tentative hypothesis's scan in O
   ConstantVelocityFilter filter_;
   perception::Cloud points_;
   std::vector<Eigen::Vector4f> last_planes_;
