@@ -146,8 +146,8 @@ std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
 TEST(FollowKind, TrackersSeeTheSameRobotMotionAndAreScoredOnIdentity) {
   const std::vector<std::string> sets{"scene.duration_s=12"};
   const fs::path oracle_dir = tempDir("tracking_oracle"), beacon_dir = tempDir("tracking_beacon");
-  const MetricValues oracle = runCase(specFile("tracking_occlusion.yaml"), "walk_around", "oracle_leader", sets, oracle_dir);
-  const MetricValues beacon = runCase(specFile("tracking_occlusion.yaml"), "walk_around", "beacon_only", sets, beacon_dir);
+  const MetricValues oracle = runCase(specFile("tracking_occlusion.yaml"), "walk_beside", "oracle_leader", sets, oracle_dir);
+  const MetricValues beacon = runCase(specFile("tracking_occlusion.yaml"), "walk_beside", "beacon_only", sets, beacon_dir);
   for (const char* name : {"leader_id_accuracy", "wrong_lock_events", "wrong_lock_time_s", "leader_pos_rmse_m",
                            "track_loss_rate", "time_to_lock_s", "runtime_tracker_p50_ms", "runtime_tracker_p95_ms"}) {
     EXPECT_EQ(oracle.count(name), 1u) << name;
