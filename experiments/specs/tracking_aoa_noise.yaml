@@ -10,8 +10,9 @@
 # Variants: paper (the paper's fusion tracker), nearest_person (vision + LiDAR, no beacon), no_aoa (the
 # paper's tracker without the AoA check after the first lock) and beacon_only (AoA bearing + LiDAR range, no
 # identity); the truth (oracle_leader) is left out, since the AoA level does not touch it
-# (tracking_occlusion.yaml's walk_around is this scene at -15 dB with it). Adding a tracker is a 3-line
-# variant (description, set: {pipeline.tracker.type: NAME}); the sweep and the planner stay as they are.
+# (tracking_occlusion.yaml's walk_around has this scene's three people, the leader hiding behind one, with
+# it). Adding a tracker is a 3-line variant (description, set: {pipeline.tracker.type: NAME}); the sweep
+# and the planner stay as they are.
 experiment: tracking_aoa_noise
 kind: follow
 description: >-
