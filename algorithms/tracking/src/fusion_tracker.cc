@@ -29,6 +29,7 @@ namespace {
 constexpr std::size_t kMaxScans = 8;
 const TimeNs kScanSpanNs = secondsToNs(0.6);
 const TimeNs kBoxSpanNs = secondsToNs(0.6);
+const TimeNs kEvidenceSpanNs = secondsToNs(0.2);  // detection frames this close to a bearing are compared with it
 
 Cloud subsample(Cloud points, int max_points) {
   const std::size_t n = points.size(), m = static_cast<std::size_t>(max_points);
@@ -148,6 +149,49 @@ void FusionTracker::reacquireWith(perception::LeaderHypothesis h) {
   ++stats_.reacquired;
 }
 
+namespace {
+
+// Share of the points of `mass` (evenly subsampled to 64) that are not within r of `other` (the other
+// hypothesis's mass) but within r of a point of `scan` above `ground_m` [0, 1].
+double occupiedShare(const Cloud& mass, const Cloud& other, const Cloud& scan, double r_m, double ground_m) {
+  if (mass.empty()) return 0.0;
+  const float r = static_cast<float>(r_m), r2 = r * r;
+  Eigen::Vector3f lo = mass.front(), hi = mass.front();
+  for (const Eigen::Vector3f& q : mass) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  lo.array() -= r;
+  hi.array() += r;
+  Cloud near;
+  for (const Eigen::Vector3f& q : scan)
+    if (q.z() >= static_cast<float>(ground_m) && (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all())
+      near.push_back(q);
+  const Cloud a = subsample(mass, 64), b = subsample(other, 64);
+  const auto within = [&](const Eigen::Vector3f& q, const Cloud& set) {
+    return std::any_of(set.begin(), set.end(), [&](const Eigen::Vector3f& s) { return (s - q).squaredNorm() <= r2; });
+  };
+  std::size_t occupied = 0;
+  for (const Eigen::Vector3f& q : a)
+    if (!within(q, b) && within(q, near)) ++occupied;
+  return static_cast<double>(occupied) / static_cast<double>(a.size());
+}
+
+}  // namespace
+
+bool FusionTracker::twoPeople(const perception::LeaderHypothesis& second) const {
+  const perception::LeaderHypothesis& first = *tentative_;
+  if ((second.p_O - first.p_O).norm() <= p_.init_position_tol_m || !tentative_scan_) return false;
+  const ScanEntry* entry = nullptr;
+  for (const ScanEntry& e : scans_)
+    if (e.t_ns == second.t_ns) entry = &e;
+  if (!entry) return false;
+  const double r = p_.init_occupied_radius_m, ground = p_.selection.ground_band_m;
+  // The first body still standing in the second's scan, or the second body already there in the first's.
+  return occupiedShare(first.points_O, second.points_O, cloudOf(*entry), r, ground) > p_.init_max_occupied_share ||
+         occupiedShare(second.points_O, first.points_O, *tentative_scan_, r, ground) > p_.init_max_occupied_share;
+}
+
 std::vector<perception::LeaderHypothesis> FusionTracker::scanHypotheses(const ScanEntry& entry, bool reacquire) {
   std::optional<double> bearing;
   if (useAoa()) {
@@ -198,6 +242,7 @@ void FusionTracker::startTrack(const perception::LeaderHypothesis& first, percep
   last_measured_p_ = second.p_O;
   diverging_since_.reset();
   tentative_.reset();
+  tentative_scan_.reset();
   scan_candidates_.clear();
   lost_p_.reset();
   ever_locked_ = true;
@@ -209,13 +254,80 @@ void FusionTracker::trySelect(const DetectionFrame& frame) {
   if (!h) return;
   if (tentative_ && h->t_ns > tentative_->t_ns) {
     if (nsToSeconds(h->t_ns - tentative_->t_ns) < p_.init_min_gap_s) return;  // too close for a velocity: keep it
-    if (consistentPair(*tentative_, *h)) {
+    if (consistentPair(*tentative_, *h) && !twoPeople(*h)) {
       const perception::LeaderHypothesis first = *tentative_;
       startTrack(first, std::move(*h));
       return;
     }
   }
-  if (!tentative_ || h->t_ns >= tentative_->t_ns) tentative_ = std::move(h);
+  if (!tentative_ || h->t_ns >= tentative_->t_ns) {
+    tentative_scan_.reset();
+    for (const ScanEntry& e : scans_)
+      if (e.t_ns == h->t_ns) {
+        cloudOf(e);
+        tentative_scan_ = e.cloud;
+      }
+    tentative_ = std::move(h);
+  }
+}
+
+const Detection2D* FusionTracker::boxAround(const DetectionFrame& f, const Eigen::Vector3d& p_O, Pose3& X_OC) const {
+  if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) return nullptr;
+  const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
+  const auto X_OR = poses_.at(f.t_ns);
+  X_OC = (X_OR ? X_OR->toPose3() : Pose3::identity()) * cam.X_RC;
+  const Eigen::Vector3d q = X_OC.inverse() * p_O;
+  if (!(q.z() > 0.1)) return nullptr;
+  const CameraIntrinsics& k = cam.intrinsics;
+  const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
+  if (u < 0 || u > k.width - 1 || v < 0 || v > k.height - 1) return nullptr;
+  const Detection2D* box = nullptr;
+  double best_du = 0.0;
+  for (const Detection2D& d : f.detections) {
+    if (!perception::validBox(d) || d.score < p_.min_box_score) continue;
+    if (u < d.u_min - p_.box_margin_px || u > d.u_max + p_.box_margin_px) continue;
+    const double du = std::abs(u - 0.5 * (d.u_min + d.u_max));
+    if (!box || du < best_du) {
+      box = &d;
+      best_du = du;
+    }
+  }
+  return box;
+}
+
+FusionTracker::BearingEvidence FusionTracker::evidenceOf(TimeNs t_ns, double bearing_R,
+                                                        const Eigen::Vector2d& track_O) const {
+  BearingEvidence ev;
+  if (suite_.cameras.empty()) {
+    ev.near_other = true;  // nothing to check the bearing against
+    return ev;
+  }
+  float z = 1.0f;
+  if (!points_.empty()) {
+    z = 0.0f;
+    for (const Eigen::Vector3f& q : points_) z += q.z();
+    z /= static_cast<float>(points_.size());
+  }
+  const Eigen::Vector3d track(track_O.x(), track_O.y(), z);
+  const double gate = deg2rad(p_.gate_deg);
+  for (const DetectionFrame& f : recent_boxes_) {
+    if (std::abs(f.t_ns - t_ns) > kEvidenceSpanNs) continue;
+    if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) continue;
+    const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
+    Pose3 X_OC;
+    const Detection2D* own = boxAround(f, track, X_OC);
+    for (const Detection2D& d : f.detections) {
+      if (!perception::validBox(d) || d.score < p_.min_box_score) continue;
+      const double off = perception::angleToBox(perception::boxBearing(d, cam), bearing_R);
+      if (&d == own) {
+        ev.own_off_rad = std::min(ev.own_off_rad, off);
+        continue;
+      }
+      ev.near_other |= off <= gate;
+      ev.other_off_rad = std::min(ev.other_off_rad, off);
+    }
+  }
+  return ev;
 }
 
 void FusionTracker::trySelectScan(const ScanEntry& entry) {
@@ -302,29 +414,13 @@ void FusionTracker::associate(const ScanEntry& entry) {
   if (p_.box_bound) {
     for (const DetectionFrame& f : recent_boxes_) {
       if (std::abs(nsToSeconds(f.t_ns - entry.t_ns)) > p_.max_box_scan_dt_s) continue;
-      if (f.camera < 0 || static_cast<std::size_t>(f.camera) >= suite_.cameras.size()) continue;
-      const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
-      const auto X_OR = poses_.at(f.t_ns);
-      const Pose3 X_OC = (X_OR ? X_OR->toPose3() : Pose3::identity()) * cam.X_RC;
-      const Eigen::Vector3d q = X_OC.inverse() * Eigen::Vector3d(centre.x(), centre.y(), mean_z);
-      if (!(q.z() > 0.1)) continue;
-      const CameraIntrinsics& k = cam.intrinsics;
-      const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
-      if (u < 0 || u > k.width - 1 || v < 0 || v > k.height - 1) continue;
-      const Detection2D* box = nullptr;
-      double best_du = 0.0;
-      for (const Detection2D& d : f.detections) {
-        if (!perception::validBox(d) || d.score < p_.min_box_score) continue;
-        if (u < d.u_min - p_.box_margin_px || u > d.u_max + p_.box_margin_px) continue;
-        const double du = std::abs(u - 0.5 * (d.u_min + d.u_max));
-        if (!box || du < best_du) {
-          box = &d;
-          best_du = du;
-        }
-      }
+      Pose3 X_OC;
+      const Detection2D* box = boxAround(f, Eigen::Vector3d(centre.x(), centre.y(), mean_z), X_OC);
       if (!box) continue;
+      const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(f.camera)];
       allowed.assign(candidates.size(), 0);
-      for (int i : perception::frustumIndices(candidates, X_OC, k, *box, p_.box_margin_px, 1e9)) allowed[static_cast<std::size_t>(i)] = 1;
+      for (int i : perception::frustumIndices(candidates, X_OC, cam.intrinsics, *box, p_.box_margin_px, 1e9))
+        allowed[static_cast<std::size_t>(i)] = 1;
       break;
     }
   }
@@ -385,6 +481,7 @@ void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
   filter_.reset();
   points_.clear();
   tentative_.reset();
+  tentative_scan_.reset();
   scan_candidates_.clear();
   diverging_since_.reset();
   last_planes_.clear();
@@ -402,10 +499,18 @@ void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
   const Eigen::Vector2d d = p_R - suite_.aoa.X_RA.p.head<2>();
   if (d.norm() < 1e-3) return;
   const double track = std::atan2(d.y(), d.x());
-  if (std::abs(angleDiff(bearing_R, track)) <= deg2rad(p_.divergence_deg)) {
+  const BearingEvidence ev = evidenceOf(t_ns, bearing_R, x.head<2>());
+  const bool own_known = std::isfinite(ev.own_off_rad);
+  const bool nearer_other = own_known ? ev.other_off_rad < ev.own_off_rad : ev.other_off_rad <= 0.0;
+  const bool disagrees =
+      std::abs(angleDiff(bearing_R, track)) > deg2rad(p_.divergence_deg) || (p_.divergence_nearest_box && nearer_other);
+  if (!disagrees) {
     diverging_since_.reset();
     return;
   }
+  // A disagreeing bearing that points at nobody (a blocked direct path, multipath) does not start the
+  // count; once started, the count runs until an agreeing bearing.
+  if (!diverging_since_ && p_.divergence_needs_person && !ev.near_other) return;
   if (!diverging_since_) diverging_since_ = t_ns;
   if (nsToSeconds(t_ns - *diverging_since_) > p_.divergence_time_s) giveUp(t_ns, true);
 }
@@ -413,6 +518,10 @@ void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
 LeaderEstimate FusionTracker::update(const SensorFrame& m) {
   bearings_.clear();
   for (const Odometry& o : m.odometry) poses_.add(o);
+  recent_boxes_.erase(std::remove_if(recent_boxes_.begin(), recent_boxes_.end(),
+                                     [&](const DetectionFrame& f) { return m.t_ns - f.t_ns > kBoxSpanNs; }),
+                      recent_boxes_.end());
+  recent_boxes_.insert(recent_boxes_.end(), m.detections.begin(), m.detections.end());
   if (suite_.has_aoa && estimator_) {
     const double yaw_RA = yawOf(suite_.aoa.X_RA.R);
     for (const AoaCycle& cycle : m.aoa) {
@@ -443,10 +552,6 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
     while (scans_.size() > kMaxScans || (!scans_.empty() && scans_.back().t_ns - scans_.front().t_ns > kScanSpanNs))
       scans_.pop_front();
   }
-  recent_boxes_.erase(std::remove_if(recent_boxes_.begin(), recent_boxes_.end(),
-                                     [&](const DetectionFrame& f) { return m.t_ns - f.t_ns > kBoxSpanNs; }),
-                      recent_boxes_.end());
-  recent_boxes_.insert(recent_boxes_.end(), m.detections.begin(), m.detections.end());
 
   if (!filter_.initialised()) {
     if (p_.select_from_scan) {
@@ -482,10 +587,13 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
     selected_scan_ns_ = scans_.empty() ? selected_scan_ns_ : scans_.back().t_ns;
     if (!p_.select_from_scan && nsToSeconds(m.t_ns - last_measured_ns_) >= p_.reacquire_after_s)
       for (const DetectionFrame& f : m.detections) tryReacquire(f);
-    if (nsToSeconds(m.t_ns - last_measured_ns_) > p_.max_coast_s) giveUp(m.t_ns, false);
+    if (nsToSeconds(m.t_ns - last_measured_ns_) > p_.max_coast_s) {
+      giveUp(m.t_ns, false);
+    }
   }
   if (tentative_ && nsToSeconds(m.t_ns - tentative_->t_ns) > p_.init_max_gap_s) {
     tentative_.reset();
+    tentative_scan_.reset();
     scan_candidates_.clear();
   }
 

@@ -8,10 +8,12 @@
 /// (perception::selectBoxByBearing, 20 deg) and the accepted box becomes a hypothesis in the LiDAR scan
 /// nearest to it in time (perception::hypothesisFromBox: frustum, planes removed, first large mass).
 /// Two consistent hypotheses (init_min_gap_s to init_max_gap_s apart, no farther apart than
-/// init_position_tol_m + init_max_speed_mps * dt, and at least init_min_speed_mps * dt) start the filter
-/// (velocity from the pair). With select_from_scan, the hypotheses are instead the people of each LiDAR
-/// scan (perception::extractPlanarPeople; for a planar laser without cameras): a scan's people pair with
-/// an earlier scan's people, the nearest consistent one starting the filter.
+/// init_position_tol_m + init_max_speed_mps * dt, and at least init_min_speed_mps * dt; and, when farther
+/// apart than init_position_tol_m, not two bodies: neither the first still standing where it was in the
+/// second's scan nor the second already standing there in the first's) start the filter (velocity from
+/// the pair). With select_from_scan, the hypotheses are instead the people of each LiDAR scan
+/// (perception::extractPlanarPeople; for a planar laser without cameras): a scan's people pair with an
+/// earlier scan's people, the nearest consistent one starting the filter.
 ///
 /// Tracking, per LiDAR scan (10 Hz): the filter predicts to the scan's time; the leader's points move
 /// with the predicted displacement (they are kept in O, and the scan is placed in O with the odometry
@@ -24,7 +26,9 @@
 /// min_points (occluded), or a measurement outside the NIS gate: prediction only.
 ///
 /// Monitoring: the bearing of the track seen from the array is compared with every AoA bearing; when
-/// they differ by more than divergence_deg for longer than divergence_time_s without a break, or the
+/// they differ by more than divergence_deg, or the bearing is nearer to another person's box than to the
+/// track's (divergence_nearest_box), for longer than divergence_time_s without a break (counted from a
+/// disagreeing bearing that points at another person's box, divergence_needs_person), or the
 /// track coasted for max_coast_s, the track is given up: state kLost at the last known position (the
 /// filter's position after its last fused measurement) while
 /// selection runs again, kSearching after lost_hold_s without a new lock.
@@ -32,6 +36,7 @@
 /// Frames: O (state, points), R (bearings), A (the array), L, C (core/messages.h).
 
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -65,6 +70,8 @@ struct FusionTrackerParams {
   double init_max_gap_s = 1.5;         ///< ... and at most this far [s]
   double init_position_tol_m = 0.3;    ///< consistency: |p2 - p1| <= tol + init_max_speed_mps * dt [m]
   double init_max_speed_mps = 2.5;     ///< fastest walking speed the pair may show [m/s]
+  double init_occupied_radius_m = 0.1;    ///< a mass point is occupied in the other hypothesis's scan by a point this close [m]
+  double init_max_occupied_share = 0.5;   ///< ... a pair with a larger occupied share of either mass is two people
   double accel_psd = 0.5;              ///< white-acceleration density q of the constant-velocity model [m^2/s^3]
   double measurement_std_m = 0.08;     ///< std of the measured centre per axis [m]
   double crop_radius_m = 1.0;          ///< scan points within this x-y distance of the prediction are searched [m]
@@ -83,6 +90,8 @@ struct FusionTrackerParams {
   bool aoa_after_first_lock = true;    ///< false (no_aoa): after the first lock, no monitoring and nearest-box re-selection
   double divergence_deg = 20.0;        ///< a bearing farther than this from the track's disagrees (the gate's 20 deg) [deg]
   double divergence_time_s = 3.0;      ///< disagreement without a break for longer than this restarts selection [s]
+  bool divergence_needs_person = true;  ///< the count starts only at a bearing within gate_deg of another person's box
+  bool divergence_nearest_box = true;   ///< a bearing nearer to another person's box than to the track's disagrees
   double reacquire_after_s = 0.3;      ///< after this long on prediction only, gated boxes may re-seed the points [s]
   double reacquire_max_distance_m = 1.0;  ///< ... with a hypothesis at most this far from the prediction [m]
   double coast_radius_growth_mps = 0.5;   ///< while coasting the association radius grows by this per second [m/s]
@@ -119,6 +128,16 @@ struct FusionTrackerParams {
             "two hypotheses are consistent if |p2 - p1| <= this + init_max_speed_mps * dt [m]", params::inRange(0, 100));
     v.field("init_max_speed_mps", init_max_speed_mps, "the fastest leader speed two consistent hypotheses may show [m/s]",
             params::inRange(0, 100));
+    v.field("init_occupied_radius_m", init_occupied_radius_m,
+            "pair check: a point of one hypothesis's mass that is not within this distance of the other mass is occupied "
+            "when the other hypothesis's scan has a point above the ground band within this distance of it [m]",
+            params::inHalfOpenRange(0, 10));
+    v.field("init_max_occupied_share", init_max_occupied_share,
+            "pair check: two hypotheses farther apart than init_position_tol_m are one person only if at most this share "
+            "of each mass's points is occupied in the other's scan (else the first body still stands where it was, or "
+            "the second already stood there: two people, e.g. the leader stepping out beside the person who hid it; "
+            "1 = no check)",
+            params::inRange(0, 1));
     v.field("accel_psd", accel_psd,
             "constant-velocity model: white-acceleration spectral density q per axis [m^2/s^3]; 0.5 allows turns and "
             "stops of about 1 m/s^2 within a second",
@@ -173,6 +192,16 @@ struct FusionTrackerParams {
             "disagreeing bearings without one agreeing for longer than this give the track up [s]; long enough to ride "
             "through the wrong bearings of a blocked direct path",
             params::inRange(0, 1e4));
+    v.field("divergence_needs_person", divergence_needs_person,
+            "the divergence count starts only at a disagreeing bearing that lies within gate_deg of a person box other "
+            "than the track's (in a detection frame within 0.2 s of it): a bearing pointing at nobody is a blocked "
+            "direct path or multipath, not evidence that the track is on someone else; once started the count runs "
+            "until an agreeing bearing (without cameras every disagreeing bearing counts)");
+    v.field("divergence_nearest_box", divergence_nearest_box,
+            "a bearing nearer (angle to the box's bearing interval) to another person's box than to the box around the "
+            "track disagrees even within divergence_deg (the selection would take that person now; without a box around "
+            "the track: a bearing inside another person's box), so a lock on someone standing closer than "
+            "divergence_deg to the leader (0.8 m apart at 3.5 m: 13 deg) is given up after divergence_time_s");
     v.field("reacquire_after_s", reacquire_after_s,
             "after this long on prediction only (occluded), a box accepted by the selection (AoA gate) whose hypothesis "
             "lies within nis_gate of the prediction re-seeds the leader's points and is fused [s]",
@@ -260,11 +289,28 @@ class FusionTracker final : public LeaderTracker {
   void startTrack(const perception::LeaderHypothesis& first, perception::LeaderHypothesis second);
   void trySelect(const DetectionFrame& frame);
   void trySelectScan(const ScanEntry& entry);
+  // True if `second` lies farther than init_position_tol_m from the tentative hypothesis and either the
+  // tentative body still stands where it was in `second`'s scan or `second`'s body already stood there
+  // in the tentative's scan (init_max_occupied_share): two people, not one who walked.
+  bool twoPeople(const perception::LeaderHypothesis& second) const;
   void tryReacquire(const DetectionFrame& frame);
   // Re-seeds a coasting track from `h` if it lies within reacquire_max_distance_m and the NIS gate.
   void reacquireWith(perception::LeaderHypothesis h);
   void associate(const ScanEntry& scan);
   void monitor(TimeNs t_ns, double bearing_R);
+  // The person box of frame `f` whose (margin-grown) columns contain the projection of p_O, nearest
+  // centre column first; null when the camera is unknown, the point is behind it or outside its image,
+  // or no box contains it. X_OC is set to the camera's pose at the frame's time whenever it is known.
+  const Detection2D* boxAround(const DetectionFrame& f, const Eigen::Vector3d& p_O, Pose3& X_OC) const;
+  // Where an AoA bearing (R) points among the person boxes of the frames within 0.2 s of it: its angle
+  // to the box around the track at track_O (O) and to the nearest other person's box (angleToBox, 0
+  // inside; infinite when there is none), and whether another's box lies within gate_deg.
+  struct BearingEvidence {
+    double own_off_rad = std::numeric_limits<double>::infinity();
+    double other_off_rad = std::numeric_limits<double>::infinity();
+    bool near_other = false;  // always true without cameras
+  };
+  BearingEvidence evidenceOf(TimeNs t_ns, double bearing_R, const Eigen::Vector2d& track_O) const;
   void giveUp(TimeNs t_ns, bool divergence);
   std::optional<double> bearingAt(TimeNs t_ns) const;
 
@@ -280,6 +326,7 @@ class FusionTracker final : public LeaderTracker {
   std::optional<perception::LeaderHypothesis> tentative_;
   std::vector<perception::LeaderHypothesis> scan_candidates_;  // select_from_scan: the earlier scan's people
   TimeNs selected_scan_ns_ = -1;      // select_from_scan: the last scan selection or tracking has seen
+  std::shared_ptr<const perception::Cloud> tentative_scan_;  // the tentative hypothesis's scan in O
   ConstantVelocityFilter filter_;
   perception::Cloud points_;
   std::vector<Eigen::Vector4f> last_planes_;
