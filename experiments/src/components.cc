@@ -50,6 +50,15 @@ ComponentRegistry<LeaderTracker>& registryOf(const LeaderTracker*) {
           return std::make_unique<tracking::FusionTracker>(
               p, c.suite, c.suite.has_aoa ? registry<aoa::Estimator>().make(p.estimator, c) : nullptr);
         });
+    reg.add<tracking::PaperCandidatesTrackerParams>(
+        "paper_candidates",
+        "beyond the paper: the paper's tracker on the estimator's bearing candidates (candidates estimator by "
+        "default): a box within the gate of any candidate, scored by its angle plus a penalty for a weaker "
+        "candidate; the divergence monitor takes the nearest candidate",
+        [](const tracking::PaperCandidatesTrackerParams& p, const ComponentContext& c) {
+          return std::make_unique<tracking::FusionTracker>(
+              p, c.suite, c.suite.has_aoa ? registry<aoa::Estimator>().make(p.estimator, c) : nullptr);
+        });
     reg.add<baselines::tracking::NearestPersonParams>(
         "nearest_person",
         "vision and LiDAR without the beacon: the nearest person box's first large mass in the LiDAR scan, at every "

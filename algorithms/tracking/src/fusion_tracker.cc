@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -22,6 +23,32 @@ void FusionTrackerParams::validate() const {
     throw ParamError("max_association_radius_m", "expected a number >= association_radius_m = " +
                                                      params::formatNumber(association_radius_m) + ", got " +
                                                      params::formatNumber(max_association_radius_m));
+}
+
+void PaperCandidatesTrackerParams::validate() const {
+  FusionTrackerParams::validate();
+  params::checkFields(*this);
+}
+
+std::optional<CandidateBoxChoice> selectBoxByCandidates(const DetectionFrame& frame, const SensorSuite& suite,
+                                                        const std::vector<GateBearing>& bearings, double gate_rad,
+                                                        double min_score, double penalty_rad) {
+  std::optional<CandidateBoxChoice> best;
+  if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= suite.cameras.size()) return best;
+  const CameraInfo& cam = suite.cameras[static_cast<std::size_t>(frame.camera)];
+  for (std::size_t d = 0; d < frame.detections.size(); ++d) {
+    const Detection2D& box = frame.detections[d];
+    if (!perception::validBox(box) || box.score < min_score) continue;
+    const perception::BoxBearing b = perception::boxBearing(box, cam);
+    for (std::size_t k = 0; k < bearings.size(); ++k) {
+      const GateBearing& g = bearings[k];
+      if (!std::isfinite(g.bearing_R_rad) || perception::angleToBox(b, g.bearing_R_rad) > gate_rad) continue;
+      const double score =
+          std::abs(angleDiff(g.bearing_R_rad, b.centre_rad)) + penalty_rad * (1.0 - std::clamp(g.relative_power, 0.0, 1.0));
+      if (!best || score < best->score_rad) best = CandidateBoxChoice{d, k, score};
+    }
+  }
+  return best;
 }
 
 namespace {
@@ -45,7 +72,17 @@ double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 FusionTracker::FusionTracker(const FusionTrackerParams& params, const SensorSuite& suite,
                              std::unique_ptr<aoa::Estimator> estimator)
-    : p_(params), suite_(suite), estimator_(std::move(estimator)), median_(params.median_window) {
+    : FusionTracker(params, CandidateUse{}, suite, std::move(estimator)) {}
+
+FusionTracker::FusionTracker(const PaperCandidatesTrackerParams& params, const SensorSuite& suite,
+                             std::unique_ptr<aoa::Estimator> estimator)
+    : FusionTracker((params.validate(), static_cast<const FusionTrackerParams&>(params)),
+                    CandidateUse{params.max_candidates, params.min_relative_power, deg2rad(params.candidate_penalty_deg)},
+                    suite, std::move(estimator)) {}
+
+FusionTracker::FusionTracker(const FusionTrackerParams& params, const CandidateUse& use, const SensorSuite& suite,
+                             std::unique_ptr<aoa::Estimator> estimator)
+    : p_(params), suite_(suite), estimator_(std::move(estimator)), median_(params.median_window), use_(use) {
   p_.validate();
   if (suite_.has_aoa && !estimator_) throw std::invalid_argument("FusionTracker: no AoA estimator");
 }
@@ -57,22 +94,24 @@ const Cloud& FusionTracker::cloudOf(const ScanEntry& e) const {
   return *e.cloud;
 }
 
-std::optional<double> FusionTracker::bearingAt(TimeNs t_ns) const {
-  if (!bearing_O_) return std::nullopt;
-  if (std::abs(nsToSeconds(t_ns - bearing_t_ns_)) > p_.aoa_max_age_s) return std::nullopt;
+const std::vector<GateBearing>& FusionTracker::bearingsAt(TimeNs t_ns) {
+  bearings_R_.clear();
+  if (bearings_O_.empty() || std::abs(nsToSeconds(t_ns - bearing_t_ns_)) > p_.aoa_max_age_s) return bearings_R_;
   const auto X_OR = poses_.at(t_ns);
-  return wrapToPi(*bearing_O_ - (X_OR ? X_OR->yaw : 0.0));
+  const double yaw = X_OR ? X_OR->yaw : 0.0;
+  for (const GateBearing& g : bearings_O_) bearings_R_.push_back({wrapToPi(g.bearing_R_rad - yaw), g.relative_power});
+  return bearings_R_;
 }
 
 std::optional<perception::LeaderHypothesis> FusionTracker::hypothesisOf(const DetectionFrame& frame, bool reacquire) {
   if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= suite_.cameras.size()) return std::nullopt;
   const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(frame.camera)];
   // The box: gated by the bearing while the AoA is in use, else the nearest person (when allowed).
-  std::optional<double> bearing;
+  const std::vector<GateBearing>* bearings = nullptr;
   bool nearest = false;
   if (useAoa()) {
-    bearing = bearingAt(frame.t_ns);
-    if (!bearing) {
+    if (!bearingsAt(frame.t_ns).empty()) bearings = &bearings_R_;
+    if (!bearings) {
       if (!p_.select_without_aoa && !reacquire) return std::nullopt;
       nearest = true;
     }
@@ -92,17 +131,23 @@ std::optional<perception::LeaderHypothesis> FusionTracker::hypothesisOf(const De
   const Eigen::Vector3d lidar_O = best->X_OL.p;
   std::optional<perception::LeaderHypothesis> h;
   if (!nearest && !reacquire) {
-    const std::vector<DetectionFrame> one{frame};
-    const auto choice =
-        perception::selectBoxByBearing(one, suite_, *bearing, deg2rad(p_.gate_deg), p_.min_box_score);
+    const auto choice = selectBoxByCandidates(frame, suite_, *bearings, deg2rad(p_.gate_deg), p_.min_box_score,
+                                              use_.penalty_rad);
     if (!choice) return std::nullopt;
     h = perception::hypothesisFromBox(cloud, best->t_ns, lidar_O, X_OC, cam.intrinsics,
                                       frame.detections[choice->detection], p_.selection);
+    if (h && choice->candidate > 0) ++stats_.later_candidate_selections;
   } else {
     double best_score = 0.0;
     for (const Detection2D& box : frame.detections) {
       if (!perception::validBox(box) || box.score < p_.min_box_score) continue;
-      if (bearing && perception::angleToBox(perception::boxBearing(box, cam), *bearing) > deg2rad(p_.gate_deg)) continue;
+      if (bearings) {
+        const perception::BoxBearing bb = perception::boxBearing(box, cam);
+        const bool gated = std::any_of(bearings->begin(), bearings->end(), [&](const GateBearing& g) {
+          return perception::angleToBox(bb, g.bearing_R_rad) <= deg2rad(p_.gate_deg);
+        });
+        if (!gated) continue;
+      }
       // Selecting: the box's first mass, nearest wins; re-acquiring: any mass (the first may be the
       // occluder), smallest NIS wins.
       auto masses = perception::hypothesesFromBox(cloud, best->t_ns, lidar_O, X_OC, cam.intrinsics, box, p_.selection);
@@ -321,7 +366,7 @@ void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
   if (divergence) ++stats_.divergence_restarts;
 }
 
-void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
+void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearings_R) {
   if (!filter_.initialised() || !p_.aoa_monitor || !p_.aoa_after_first_lock) return;
   Eigen::Vector4d x;
   Eigen::Matrix4d P;
@@ -331,7 +376,18 @@ void FusionTracker::monitor(TimeNs t_ns, double bearing_R) {
   const Eigen::Vector2d d = p_R - suite_.aoa.X_RA.p.head<2>();
   if (d.norm() < 1e-3) return;
   const double track = std::atan2(d.y(), d.x());
-  if (std::abs(angleDiff(bearing_R, track)) <= deg2rad(p_.divergence_deg)) {
+  std::size_t nearest = 0;
+  double nearest_rad = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < bearings_R.size(); ++k) {
+    const double a = std::abs(angleDiff(bearings_R[k].bearing_R_rad, track));
+    if (a < nearest_rad) {
+      nearest_rad = a;
+      nearest = k;
+    }
+  }
+  if (nearest_rad <= deg2rad(p_.divergence_deg)) {
+    if (nearest > 0 && std::abs(angleDiff(bearings_R[0].bearing_R_rad, track)) > deg2rad(p_.divergence_deg))
+      ++stats_.later_candidate_agreements;
     diverging_since_.reset();
     return;
   }
@@ -352,11 +408,18 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
       if (b.valid) {
         b.raw_A_rad = e.bearing_rad;
         b.used_A_rad = median_.push(e.bearing_rad);
-        const double bearing_R = wrapToPi(b.used_A_rad + yaw_RA);
         const auto X_OR = poses_.at(cycle.t_ns);
-        bearing_O_ = wrapToPi(bearing_R + (X_OR ? X_OR->yaw : 0.0));
+        const double yaw_OA = yaw_RA + (X_OR ? X_OR->yaw : 0.0);
+        bearings_O_.clear();
+        bearings_O_.push_back({wrapToPi(b.used_A_rad + yaw_OA), 1.0});
+        const int n = std::min({e.num_candidates, use_.max_candidates, aoa::kMaxBearingCandidates});
+        for (int k = 1; k < n; ++k) {
+          const aoa::BearingCandidate& c = e.candidates[static_cast<std::size_t>(k)];
+          if (!std::isfinite(c.bearing_rad) || !(c.relative_power >= use_.min_relative_power)) continue;
+          bearings_O_.push_back({wrapToPi(c.bearing_rad + yaw_OA), std::clamp(c.relative_power, 0.0, 1.0)});
+        }
         bearing_t_ns_ = cycle.t_ns;
-        if (useAoa()) monitor(cycle.t_ns, bearing_R);
+        if (useAoa()) monitor(cycle.t_ns, bearingsAt(cycle.t_ns));
       }
       bearings_.push_back(b);
     }

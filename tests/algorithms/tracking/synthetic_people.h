@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -146,6 +147,35 @@ class FixedBearingEstimator final : public aoa::Estimator {
 
  private:
   std::shared_ptr<std::optional<double>> bearing_;
+  std::vector<double> none_;
+};
+
+// An estimator that returns the set candidates (bearing in frame A [rad], relative power), strongest
+// first, for every cycle; an empty list: invalid.
+class CandidateListEstimator final : public aoa::Estimator {
+ public:
+  using List = std::vector<std::pair<double, double>>;
+  explicit CandidateListEstimator(std::shared_ptr<List> candidates) : candidates_(std::move(candidates)) {}
+  aoa::Estimate estimate(const AoaCycle&) override {
+    aoa::Estimate e;
+    e.valid = !candidates_->empty();
+    for (const auto& [bearing, power] : *candidates_) {
+      if (e.num_candidates == aoa::kMaxBearingCandidates) break;
+      aoa::BearingCandidate& c = e.candidates[static_cast<std::size_t>(e.num_candidates++)];
+      c.bearing_rad = bearing;
+      c.relative_power = power;
+      c.quality = power;
+    }
+    if (e.valid) e.bearing_rad = e.candidates[0].bearing_rad;
+    return e;
+  }
+  const std::vector<double>& lastSpectrumDb() const override { return none_; }
+  std::vector<double> spectrumGridRad() const override { return {}; }
+  std::string name() const override { return "candidate_list"; }
+  int snapshotsPerSlot() const override { return 1; }
+
+ private:
+  std::shared_ptr<List> candidates_;
   std::vector<double> none_;
 };
 

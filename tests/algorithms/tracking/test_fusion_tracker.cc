@@ -1,9 +1,11 @@
 // The paper's tracker: EKF consistency (NEES), selection by the AoA gate, tracking a walking leader,
-// the divergence restart and the no_aoa ablation, and the defined state after bad inputs.
+// the divergence restart and the no_aoa ablation, the defined state after bad inputs, and
+// paper_candidates' gate and monitor on several bearing candidates.
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -260,6 +262,135 @@ TEST(FusionTracker, APersistentDivergenceRestartsSelectionButNotInTheAblation) {
       EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2);
     }
   }
+}
+
+// A tracker on the synthetic world whose estimator returns the candidate list the test sets.
+struct CandidateRig {
+  SyntheticWorld world;
+  SensorSuite suite;
+  std::shared_ptr<test::CandidateListEstimator::List> candidates = std::make_shared<test::CandidateListEstimator::List>();
+  std::unique_ptr<FusionTracker> tracker;
+  TimeNs t = 0;
+
+  // `candidates_on`: paper_candidates with `p`; else the paper's tracker with p's FusionTrackerParams.
+  CandidateRig(const PaperCandidatesTrackerParams& p, bool candidates_on, std::vector<Cylinder> people) {
+    world.people = std::move(people);
+    world.wall_x_m = 8.0;
+    world.azimuth_step_deg = 0.4;
+    suite = test::syntheticSuite(world);
+    auto estimator = std::make_unique<test::CandidateListEstimator>(candidates);
+    tracker = candidates_on ? std::make_unique<FusionTracker>(p, suite, std::move(estimator))
+                            : std::make_unique<FusionTracker>(static_cast<const FusionTrackerParams&>(p), suite,
+                                                              std::move(estimator));
+  }
+  double bearingOf(std::size_t i) const { return std::atan2(world.people[i].p.y(), world.people[i].p.x()); }
+  LeaderEstimate step() {
+    t += secondsToNs(0.1);
+    return tracker->update(test::syntheticFrame(world, suite, t));
+  }
+};
+
+// A bystander at -21.8 deg, the leader at +21.8 deg (3 m ahead, 2.4 m apart).
+std::vector<Cylinder> bystanderAndLeader() { return {Cylinder{{3.0, -1.2}}, Cylinder{{3.0, 1.2}}}; }
+
+// The first candidate is wrong, a weaker second (relative power 0.5) points at the leader and only the
+// leader's box is near it. First candidate where nobody stands: the paper's tracker waits, and with
+// candidates the leader is locked. First candidate 13.8 deg beside the bystander (within the gate of its
+// box, 25 deg from the leader's): the paper's tracker locks the bystander; with candidates the leader's
+// score (0 + 20 * 0.5 = 10 deg) beats the bystander's (13.8 deg).
+TEST(PaperCandidates, AWeakerSecondCandidateFindsTheLeaderTheFirstMisses) {
+  for (const double first_deg : {-60.0, -8.0}) {
+    for (const bool candidates_on : {false, true}) {
+      CandidateRig rig(PaperCandidatesTrackerParams{}, candidates_on, bystanderAndLeader());
+      *rig.candidates = {{deg2rad(first_deg), 1.0}, {rig.bearingOf(1), 0.5}};
+      LeaderEstimate e;
+      for (int i = 0; i < 15; ++i) e = rig.step();
+      const std::string what = "first " + std::to_string(first_deg) + (candidates_on ? " paper_candidates" : " paper");
+      if (!candidates_on && first_deg < -30) {
+        EXPECT_EQ(e.state, TrackState::kSearching) << what;
+        EXPECT_EQ(rig.tracker->stats().hypotheses, 0) << what;
+        continue;
+      }
+      ASSERT_EQ(e.state, TrackState::kLocked) << what;
+      const std::size_t expected = candidates_on ? 1 : 0;
+      EXPECT_LT((e.p_OL - rig.world.people[expected].p).norm(), 0.2) << what;
+      EXPECT_GE(rig.tracker->stats().hypotheses, 2) << what;
+      EXPECT_EQ(rig.tracker->stats().later_candidate_selections, candidates_on ? rig.tracker->stats().hypotheses : 0)
+          << what;
+    }
+  }
+}
+
+// A second candidate weaker than min_relative_power is not used: the tracker waits like the paper's.
+TEST(PaperCandidates, CandidatesBelowTheMinimumPowerAreIgnored) {
+  PaperCandidatesTrackerParams p;
+  p.min_relative_power = 0.6;
+  CandidateRig rig(p, true, bystanderAndLeader());
+  *rig.candidates = {{deg2rad(-60.0), 1.0}, {rig.bearingOf(1), 0.5}};
+  LeaderEstimate e;
+  for (int i = 0; i < 15; ++i) e = rig.step();
+  EXPECT_EQ(e.state, TrackState::kSearching);
+  EXPECT_EQ(rig.tracker->stats().hypotheses, 0);
+}
+
+// Locked on the leader, the first candidate then points at the bystander (43.6 deg from the track) for 6 s
+// (twice divergence_time_s). A second candidate on the leader keeps the track (the paper's tracker,
+// seeing only the first, restarts); when no candidate agrees, the track is given up after
+// divergence_time_s, not before, and selection locks the person the first candidate points at.
+TEST(PaperCandidates, TheMonitorTakesTheNearestCandidate) {
+  for (const bool second_agrees : {true, false}) {
+    for (const bool candidates_on : {false, true}) {
+      const std::string what = std::string(second_agrees ? "second agrees" : "none agrees") +
+                               (candidates_on ? " paper_candidates" : " paper");
+      PaperCandidatesTrackerParams p;
+      CandidateRig rig(p, candidates_on, bystanderAndLeader());
+      *rig.candidates = {{rig.bearingOf(1), 1.0}};
+      for (int i = 0; i < 10; ++i) rig.step();
+      ASSERT_EQ(rig.tracker->stats().locks, 1) << what;
+      *rig.candidates = {{rig.bearingOf(0), 1.0}, {second_agrees ? rig.bearingOf(1) : deg2rad(-60.0), 0.5}};
+      LeaderEstimate e;
+      int first_lost_step = -1;
+      for (int i = 0; i < 60; ++i) {
+        e = rig.step();
+        if (e.state == TrackState::kLost && first_lost_step < 0) first_lost_step = i;
+      }
+      if (second_agrees && candidates_on) {
+        EXPECT_EQ(first_lost_step, -1) << what;
+        EXPECT_EQ(rig.tracker->stats().restarts, 0) << what;
+        EXPECT_GE(rig.tracker->stats().later_candidate_agreements, 55) << what;
+        ASSERT_EQ(e.state, TrackState::kLocked) << what;
+        EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2) << what;
+      } else {
+        // The median needs 2 of 3 cycles to turn, then more than divergence_time_s (3 s) pass.
+        EXPECT_GE(first_lost_step, static_cast<int>(p.divergence_time_s * 10)) << what;
+        EXPECT_LE(first_lost_step, static_cast<int>(p.divergence_time_s * 10) + 3) << what;
+        EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1) << what;
+        ASSERT_EQ(e.state, TrackState::kLocked) << what;
+        EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2) << what;
+      }
+    }
+  }
+}
+
+TEST(PaperCandidates, DefaultsAndParamErrors) {
+  const PaperCandidatesTrackerParams p;
+  EXPECT_EQ(p.estimator.type, "candidates");
+  EXPECT_EQ(FusionTrackerParams{}.estimator.type, "plain_music");
+  PaperCandidatesTrackerParams bad;
+  bad.max_candidates = 0;
+  try {
+    bad.validate();
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.field(), "max_candidates");
+    EXPECT_STREQ(e.what(), "max_candidates: expected an integer in [1, 8], got 0");
+  }
+  bad = PaperCandidatesTrackerParams{};
+  bad.init_max_gap_s = 0.2;  // the paper tracker's own checks run too
+  EXPECT_THROW(bad.validate(), ParamError);
+  SensorSuite suite;
+  suite.has_aoa = true;
+  EXPECT_THROW(FusionTracker(PaperCandidatesTrackerParams{}, suite, nullptr), std::invalid_argument);
 }
 
 TEST(FusionTracker, ParamErrorsNameTheField) {

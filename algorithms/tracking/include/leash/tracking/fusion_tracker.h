@@ -1,7 +1,8 @@
 #pragma once
 /// @file fusion_tracker.h
 /// The paper's leader tracker ("Sensor Fusion", "Leader Tracking"), registered as `paper` (and, with
-/// the AoA check off after the first lock, as the `no_aoa` ablation).
+/// the AoA check off after the first lock, as the `no_aoa` ablation; with the estimator's bearing
+/// candidates in the gate and the monitor, as `paper_candidates`: PaperCandidatesTrackerParams).
 ///
 /// Selection: each AoA cycle gives a bearing (an estimator chosen by name, then the circular median
 /// filter). While no leader is tracked, every new detection frame is gated against the latest bearing
@@ -196,6 +197,66 @@ struct NoAoaTrackerParams : FusionTrackerParams {
   NoAoaTrackerParams() { aoa_after_first_lock = false; }
 };
 
+/// `tracker: {type: paper_candidates, paper_candidates: {...}}` (beyond the paper; issue 12): the paper
+/// tracker's fields, the `candidates` estimator by default, and how its bearing candidates are used.
+///
+/// The bearings of a cycle: the median of the first candidates (as in `paper`), with relative power 1,
+/// then candidates 2 .. max_candidates of that same cycle as the estimator gave them (their own raw
+/// bearings, unfiltered), those with relative power below min_relative_power dropped. The raw first
+/// candidate is not kept beside its median.
+///
+/// Gate: a box is accepted when its bearing interval comes within gate_deg of ANY of these bearings.
+/// Its score is min over those accepting candidates k of
+///   |bearing_k - box centre bearing| [deg] + candidate_penalty_deg * (1 - relative_power_k);
+/// the accepted box with the smallest score wins (ties: the first). With one candidate this is the
+/// paper's gate. Monitor: the track's bearing is compared with the NEAREST of them; a cycle agrees
+/// when any is within divergence_deg. Re-acquisition gates its boxes by any of them too.
+struct PaperCandidatesTrackerParams : FusionTrackerParams {
+  PaperCandidatesTrackerParams() { estimator = ComponentChoice<aoa::Estimator>("candidates"); }
+  int max_candidates = 4;              ///< candidates of a cycle used, the median first included
+  double min_relative_power = 0.2;     ///< weaker candidates (relative to the first) are ignored
+  double candidate_penalty_deg = 20.0; ///< the score's penalty per unit of relative power below 1 [deg]
+
+  template <class V>
+  void visit(V& v) {
+    FusionTrackerParams::visit(v);
+    v.field("max_candidates", max_candidates,
+            "bearing candidates of each cycle used by the gate and the monitor, the first (median-filtered) one "
+            "included; 1 = the paper's tracker",
+            params::inRange(1, aoa::kMaxBearingCandidates));
+    v.field("min_relative_power", min_relative_power,
+            "candidates after the first whose relative power (the estimator's, first = 1) is below this are ignored",
+            params::inRange(0, 1));
+    v.field("candidate_penalty_deg", candidate_penalty_deg,
+            "a box's score is its angle to a candidate plus this times (1 - the candidate's relative power); the "
+            "lowest score wins [deg]: with 20, a box exactly on a candidate of relative power 0.5 ties with one 10 "
+            "deg off the first",
+            params::inRange(0, 360));
+  }
+  /// The paper tracker's checks, then these fields' bounds. Throws ParamError.
+  void validate() const;
+};
+
+/// One bearing the candidate gate tests boxes against.
+struct GateBearing {
+  double bearing_R_rad = 0.0;   ///< direction in frame R, CCW from +x_R [rad]
+  double relative_power = 1.0;  ///< the candidate's power relative to the first, in [0, 1]
+};
+
+/// The box the candidate gate chose in one detection frame.
+struct CandidateBoxChoice {
+  std::size_t detection = 0;  ///< index into the frame's detections
+  std::size_t candidate = 0;  ///< index into the bearings of the candidate whose score it won with
+  double score_rad = 0.0;     ///< its score [rad] (see PaperCandidatesTrackerParams)
+};
+
+/// The candidate gate (PaperCandidatesTrackerParams' doc) on the valid person boxes with score >=
+/// min_score of `frame` (camera of `suite`): nullopt if the camera is unknown, `bearings` is empty or no
+/// box comes within gate_rad of any bearing. penalty_rad is candidate_penalty_deg in radians.
+std::optional<CandidateBoxChoice> selectBoxByCandidates(const DetectionFrame& frame, const SensorSuite& suite,
+                                                        const std::vector<GateBearing>& bearings, double gate_rad,
+                                                        double min_score, double penalty_rad);
+
 /// Counters of what the tracker did, for tests and logs.
 struct FusionTrackerStats {
   int hypotheses = 0;      ///< leader hypotheses extracted
@@ -205,6 +266,8 @@ struct FusionTrackerStats {
   int reacquired = 0;      ///< coasting tracks re-seeded from a gated box
   int restarts = 0;        ///< tracks given up (divergence or coasting)
   int divergence_restarts = 0;  ///< of which by AoA divergence
+  int later_candidate_selections = 0;  ///< hypotheses whose box won with a candidate after the first
+  int later_candidate_agreements = 0;  ///< monitored cycles where only a candidate after the first agreed
 };
 
 /// The tracker. `estimator` may be null only if the suite has no AoA sensor.
@@ -213,6 +276,9 @@ class FusionTracker final : public LeaderTracker {
   /// Throws ParamError for invalid params, std::invalid_argument for a null estimator with an AoA
   /// sensor in the suite.
   FusionTracker(const FusionTrackerParams& params, const SensorSuite& suite, std::unique_ptr<aoa::Estimator> estimator);
+  /// `paper_candidates`: the same, with the estimator's bearing candidates in the gate and the monitor.
+  FusionTracker(const PaperCandidatesTrackerParams& params, const SensorSuite& suite,
+                std::unique_ptr<aoa::Estimator> estimator);
   LeaderEstimate update(const SensorFrame& messages) override;
   const std::vector<AoaBearing>& lastBearings() const override { return bearings_; }
 
@@ -228,6 +294,13 @@ class FusionTracker final : public LeaderTracker {
     mutable std::shared_ptr<perception::Cloud> cloud;  // the scan in O, built on first use
   };
   const perception::Cloud& cloudOf(const ScanEntry& e) const;
+  struct CandidateUse {
+    int max_candidates = 1;
+    double min_relative_power = 0.0;
+    double penalty_rad = 0.0;
+  };
+  FusionTracker(const FusionTrackerParams& params, const CandidateUse& use, const SensorSuite& suite,
+                std::unique_ptr<aoa::Estimator> estimator);
   bool useAoa() const;
   // The hypothesis of `frame`'s boxes: the AoA-gated box closest in bearing while the AoA is in use, else
   // the nearest person; with `reacquire`, of the boxes the gate lets through (all without a bearing), the
@@ -236,9 +309,11 @@ class FusionTracker final : public LeaderTracker {
   void trySelect(const DetectionFrame& frame);
   void tryReacquire(const DetectionFrame& frame);
   void associate(const ScanEntry& scan);
-  void monitor(TimeNs t_ns, double bearing_R);
+  void monitor(TimeNs t_ns, const std::vector<GateBearing>& bearings_R);
   void giveUp(TimeNs t_ns, bool divergence);
-  std::optional<double> bearingAt(TimeNs t_ns) const;
+  // The latest cycle's bearings (first: the median) turned into R at t_ns; empty when there are none or
+  // they are older than aoa_max_age_s.
+  const std::vector<GateBearing>& bearingsAt(TimeNs t_ns);
 
   FusionTrackerParams p_;
   SensorSuite suite_;
@@ -247,7 +322,9 @@ class FusionTracker final : public LeaderTracker {
   std::vector<AoaBearing> bearings_;
   perception::PoseHistory poses_;
   std::deque<ScanEntry> scans_;
-  std::optional<double> bearing_O_;   // latest filtered bearing, turned into O at its cycle's time [rad]
+  CandidateUse use_;
+  std::vector<GateBearing> bearings_O_;  // latest cycle's bearings (first filtered), in O at its time [rad]
+  std::vector<GateBearing> bearings_R_;  // bearingsAt's result
   TimeNs bearing_t_ns_ = 0;
   std::optional<perception::LeaderHypothesis> tentative_;
   ConstantVelocityFilter filter_;
