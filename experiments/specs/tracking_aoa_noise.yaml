@@ -8,7 +8,8 @@
 # aoa_abs_error_* give the bearing's quality at each level beside leader_id_accuracy.
 #
 # Variants: paper (the paper's fusion tracker), nearest_person (vision + LiDAR, no beacon), no_aoa (the
-# paper's tracker without the AoA check after the first lock) and beacon_only (AoA bearing + LiDAR range, no
+# paper's tracker without the AoA check after the first lock), paper_candidates (the paper's tracker on the
+# candidates estimator's bearing candidates, issue 12) and beacon_only (AoA bearing + LiDAR range, no
 # identity); the truth (oracle_leader) is left out, since the AoA level does not touch it
 # (tracking_occlusion.yaml's walk_around is this scene at -15 dB with it). Adding a tracker is a 3-line
 # variant (description, set: {pipeline.tracker.type: NAME}); the sweep and the planner stay as they are.
@@ -29,6 +30,9 @@ variants:
   no_aoa:
     description: the paper's tracker with the AoA check switched off after the first lock (ablation)
     set: {pipeline.tracker.type: no_aoa}
+  paper_candidates:
+    description: the paper's tracker on the bearing candidates of the candidates estimator (gate on any candidate, weighted by power; monitor on the nearest)
+    set: {pipeline.tracker.type: paper_candidates}
   beacon_only:
     description: the beacon-only tracker (plain MUSIC bearing + LiDAR sector range), no identity
     set: {pipeline.tracker.type: beacon_only}

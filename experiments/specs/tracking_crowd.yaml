@@ -11,7 +11,8 @@
 # spread over seeds is the report's headline here. Needs ../shared/datasets (not shipped with leash).
 #
 # Variants: paper (the paper's fusion tracker), nearest_person (vision + LiDAR, no beacon), no_aoa (the
-# paper's tracker without the AoA check after the first lock), beacon_only (AoA bearing + LiDAR range, no
+# paper's tracker without the AoA check after the first lock), paper_candidates (the paper's tracker on
+# the candidates estimator's bearing candidates, issue 12), beacon_only (AoA bearing + LiDAR range, no
 # identity) and oracle_leader (the truth: the metrics' reference). Adding a tracker is a 3-line variant
 # (description, set: {pipeline.tracker.type: NAME}); the planner and the case stay as they are.
 experiment: tracking_crowd
@@ -32,6 +33,9 @@ variants:
   no_aoa:
     description: the paper's tracker with the AoA check switched off after the first lock (ablation)
     set: {pipeline.tracker.type: no_aoa}
+  paper_candidates:
+    description: the paper's tracker on the bearing candidates of the candidates estimator (gate on any candidate, weighted by power; monitor on the nearest)
+    set: {pipeline.tracker.type: paper_candidates}
   beacon_only:
     description: the beacon-only tracker (plain MUSIC bearing + LiDAR sector range), no identity
     set: {pipeline.tracker.type: beacon_only}

@@ -28,6 +28,9 @@ variants:
   no_aoa:
     description: the paper's tracker with the AoA check switched off after the first lock (ablation)
     set: {pipeline.tracker.type: no_aoa}
+  paper_candidates:
+    description: the paper's tracker on the bearing candidates of the candidates estimator (gate on any candidate, weighted by power; monitor on the nearest)
+    set: {pipeline.tracker.type: paper_candidates}
   beacon_only:
     description: the beacon-only tracker (plain MUSIC bearing + LiDAR sector range), no identity
     set: {pipeline.tracker.type: beacon_only}
