@@ -87,7 +87,7 @@ EstimateLog::EstimateLog(const std::string& dir, const SensorSuite& suite, std::
                          "t_s,state,has_position,est_x_m,est_y_m,est_vx_mps,est_vy_mps,true_x_m,true_y_m,goal_valid,"
                          "goal_x_m,goal_y_m,cmd_vx_mps,cmd_vy_mps,cmd_yaw_rate_radps,tracker_ran,leader_id,on_id,"
                          "error_m")),
-      bearings_(openCsv(dir + "/aoa_bearings.csv", "t_s,valid,raw_deg,used_deg,true_deg,error_deg")),
+      bearings_(openCsv(dir + "/aoa_bearings.csv", "t_s,valid,raw_deg,used_deg,true_deg,error_deg,more_deg")),
       X_RA_(suite.aoa.X_RA),
       identity_radius_m_(identity_radius_m),
       history_(history_steps) {}
@@ -102,7 +102,9 @@ void EstimateLog::onStep(const StepRecord& step) {
     const bool scored = std::isfinite(true_rad) && b.valid;
     bearings_ << num(nsToSeconds(b.t_ns)) << "," << (b.valid ? 1 : 0) << "," << num(rad2deg(b.raw_A_rad), b.valid) << ","
               << num(rad2deg(b.used_A_rad), b.valid) << "," << num(rad2deg(true_rad)) << ","
-              << num(scored ? rad2deg(angleDiff(b.used_A_rad, true_rad)) : NAN) << "\n";
+              << num(scored ? rad2deg(angleDiff(b.used_A_rad, true_rad)) : NAN) << ",";
+    for (std::size_t k = 0; k < b.more_A_rad.size(); ++k) bearings_ << (k ? ";" : "") << num(rad2deg(b.more_A_rad[k]));
+    bearings_ << "\n";
   }
   if (!p.trackerRan() && !p.plannerRan()) return;
   const auto& e = p.estimate();

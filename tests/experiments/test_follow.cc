@@ -96,6 +96,14 @@ TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
   EXPECT_LT(m.at("follow_distance_error_mean_m"), 1.0);
   EXPECT_GT(m.at("aoa_in_gate_rate"), 0.9);
   for (const char* log : {"trajectories.csv", "estimates.csv", "aoa_bearings.csv"}) EXPECT_TRUE(fs::exists(dir / log)) << log;
+  // One bearing per cycle: the candidates column stays empty.
+  std::ifstream bearings(dir / "aoa_bearings.csv");
+  std::string header, first;
+  std::getline(bearings, header);
+  std::getline(bearings, first);
+  EXPECT_EQ(header, "t_s,valid,raw_deg,used_deg,true_deg,error_deg,more_deg");
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(first.back(), ',') << first;
 }
 
 // The estimate in O mapped into W for the tracking metrics: the position through X_WO, the velocity and

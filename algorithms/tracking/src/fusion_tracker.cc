@@ -417,6 +417,7 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
           const aoa::BearingCandidate& c = e.candidates[static_cast<std::size_t>(k)];
           if (!std::isfinite(c.bearing_rad) || !(c.relative_power >= use_.min_relative_power)) continue;
           bearings_O_.push_back({wrapToPi(c.bearing_rad + yaw_OA), std::clamp(c.relative_power, 0.0, 1.0)});
+          b.more_A_rad.push_back(c.bearing_rad);
         }
         bearing_t_ns_ = cycle.t_ns;
         if (useAoa()) monitor(cycle.t_ns, bearingsAt(cycle.t_ns));

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -306,6 +307,9 @@ TEST(PaperCandidates, AWeakerSecondCandidateFindsTheLeaderTheFirstMisses) {
       LeaderEstimate e;
       for (int i = 0; i < 15; ++i) e = rig.step();
       const std::string what = "first " + std::to_string(first_deg) + (candidates_on ? " paper_candidates" : " paper");
+      ASSERT_EQ(rig.tracker->lastBearings().size(), 1u) << what;
+      const std::vector<double>& more = rig.tracker->lastBearings()[0].more_A_rad;
+      EXPECT_EQ(more, candidates_on ? std::vector<double>{rig.bearingOf(1)} : std::vector<double>{}) << what;
       if (!candidates_on && first_deg < -30) {
         EXPECT_EQ(e.state, TrackState::kSearching) << what;
         EXPECT_EQ(rig.tracker->stats().hypotheses, 0) << what;

@@ -14,7 +14,9 @@
 ///   of the person the estimate is on: metrics::personOn within the identity radius, empty for nobody or
 ///   without a position), error_m (|estimate - true leader| in W);
 /// - aoa_bearings.csv: one row per AoA cycle the tracker used: t_s (capture), valid, raw_deg, used_deg
-///   (frame A), true_deg (the beacon's true bearing in A, empty when unknown), error_deg (used - true);
+///   (frame A), true_deg (the beacon's true bearing in A, empty when unknown), error_deg (used - true),
+///   more_deg (the further candidates the tracker used, AoaBearing::more_A_rad, ';'-separated, frame A;
+///   empty for one-bearing trackers);
 /// - planner_log.csv: one row per planner call of a planner that keeps a trace
 ///   (LocalPlanner::lastTrace): t_s, robot_x_m, robot_y_m, robot_yaw_rad (true, W), planned, goal_x_m,
 ///   goal_y_m, then the planar accelerations a_goal, a_static, a_people, a_total (_x/_y, m/s^2, W),
