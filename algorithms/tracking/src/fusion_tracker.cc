@@ -77,7 +77,8 @@ FusionTracker::FusionTracker(const FusionTrackerParams& params, const SensorSuit
 FusionTracker::FusionTracker(const PaperCandidatesTrackerParams& params, const SensorSuite& suite,
                              std::unique_ptr<aoa::Estimator> estimator)
     : FusionTracker((params.validate(), static_cast<const FusionTrackerParams&>(params)),
-                    CandidateUse{params.max_candidates, params.min_relative_power, deg2rad(params.candidate_penalty_deg)},
+                    CandidateUse{params.max_candidates, params.min_relative_power, deg2rad(params.candidate_penalty_deg),
+                                 params.later_agreement_resets},
                     suite, std::move(estimator)) {}
 
 FusionTracker::FusionTracker(const FusionTrackerParams& params, const CandidateUse& use, const SensorSuite& suite,
@@ -386,13 +387,26 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
     }
   }
   if (nearest_rad <= deg2rad(p_.divergence_deg)) {
-    if (nearest > 0 && std::abs(angleDiff(bearings_R[0].bearing_R_rad, track)) > deg2rad(p_.divergence_deg))
-      ++stats_.later_candidate_agreements;
-    diverging_since_.reset();
+    const bool first_agrees =
+        nearest == 0 || std::abs(angleDiff(bearings_R[0].bearing_R_rad, track)) <= deg2rad(p_.divergence_deg);
+    if (first_agrees || use_.later_agreement_resets) {
+      if (!first_agrees) ++stats_.later_candidate_agreements;
+      diverging_since_.reset();
+      return;
+    }
+    // Only a later candidate agrees: the disagreement time holds (this interval does not count).
+    ++stats_.later_candidate_agreements;
+    last_monitored_ns_ = t_ns;
     return;
   }
-  if (!diverging_since_) diverging_since_ = t_ns;
-  if (nsToSeconds(t_ns - *diverging_since_) > p_.divergence_time_s) giveUp(t_ns, true);
+  if (!diverging_since_) {
+    diverging_since_ = t_ns;
+    diverged_ns_ = 0;
+  } else {
+    diverged_ns_ += t_ns - last_monitored_ns_;
+  }
+  last_monitored_ns_ = t_ns;
+  if (nsToSeconds(diverged_ns_) > p_.divergence_time_s) giveUp(t_ns, true);
 }
 
 LeaderEstimate FusionTracker::update(const SensorFrame& m) {

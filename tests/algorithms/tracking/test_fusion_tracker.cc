@@ -376,6 +376,33 @@ TEST(PaperCandidates, TheMonitorTakesTheNearestCandidate) {
   }
 }
 
+// The first candidate on the bystander, the second on the leader only in every other cycle (nobody in
+// between): a later candidate's agreement holds the disagreement time, so it takes twice
+// divergence_time_s to give the track up; with later_agreement_resets it never is.
+TEST(PaperCandidates, ALaterCandidatesAgreementHoldsTheDisagreementTime) {
+  for (const bool resets : {false, true}) {
+    PaperCandidatesTrackerParams p;
+    p.later_agreement_resets = resets;
+    CandidateRig rig(p, true, bystanderAndLeader());
+    *rig.candidates = {{rig.bearingOf(1), 1.0}};
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1) << resets;
+    int first_lost_step = -1;
+    for (int i = 0; i < 100; ++i) {
+      *rig.candidates = {{rig.bearingOf(0), 1.0}, {i % 2 ? rig.bearingOf(1) : deg2rad(-60.0), 0.5}};
+      if (rig.step().state == TrackState::kLost && first_lost_step < 0) first_lost_step = i;
+    }
+    if (resets) {
+      EXPECT_EQ(first_lost_step, -1);
+      EXPECT_EQ(rig.tracker->stats().restarts, 0);
+    } else {
+      EXPECT_GE(first_lost_step, static_cast<int>(2 * p.divergence_time_s * 10)) << first_lost_step;
+      EXPECT_LE(first_lost_step, static_cast<int>(2 * p.divergence_time_s * 10) + 4) << first_lost_step;
+      EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1);
+    }
+  }
+}
+
 TEST(PaperCandidates, DefaultsAndParamErrors) {
   const PaperCandidatesTrackerParams p;
   EXPECT_EQ(p.estimator.type, "candidates");

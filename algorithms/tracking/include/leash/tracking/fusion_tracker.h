@@ -209,13 +209,21 @@ struct NoAoaTrackerParams : FusionTrackerParams {
 /// Its score is min over those accepting candidates k of
 ///   |bearing_k - box centre bearing| [deg] + candidate_penalty_deg * (1 - relative_power_k);
 /// the accepted box with the smallest score wins (ties: the first). With one candidate this is the
-/// paper's gate. Monitor: the track's bearing is compared with the NEAREST of them; a cycle agrees
-/// when any is within divergence_deg. Re-acquisition gates its boxes by any of them too.
+/// paper's gate. Re-acquisition gates its boxes by any of them too.
+///
+/// Monitor: the track's bearing is compared with the NEAREST of them. A cycle whose first (median)
+/// bearing is within divergence_deg agrees and resets the disagreement time, as in `paper`; one where
+/// none is within it adds the interval since the previous monitored cycle; one where only a later
+/// candidate is within it holds the time (adds nothing), or resets it with later_agreement_resets.
+/// The track is given up when the disagreement time exceeds divergence_time_s. Holding, not
+/// resetting, because a later candidate lies within 20 deg of a wrong track almost as often as it
+/// rescues a right one (tracking_indoor: 19 % against 16 % of the cycles, algorithms/tracking/README.md).
 struct PaperCandidatesTrackerParams : FusionTrackerParams {
   PaperCandidatesTrackerParams() { estimator = ComponentChoice<aoa::Estimator>("candidates"); }
   int max_candidates = 4;              ///< candidates of a cycle used, the median first included
   double min_relative_power = 0.2;     ///< weaker candidates (relative to the first) are ignored
   double candidate_penalty_deg = 20.0; ///< the score's penalty per unit of relative power below 1 [deg]
+  bool later_agreement_resets = false; ///< a cycle where only a later candidate agrees resets the disagreement
 
   template <class V>
   void visit(V& v) {
@@ -232,6 +240,10 @@ struct PaperCandidatesTrackerParams : FusionTrackerParams {
             "lowest score wins [deg]: with 20, a box exactly on a candidate of relative power 0.5 ties with one 10 "
             "deg off the first",
             params::inRange(0, 360));
+    v.field("later_agreement_resets", later_agreement_resets,
+            "monitor: a cycle where only a candidate after the first agrees with the track resets the disagreement "
+            "time like an agreeing first (true), or holds it: that cycle's interval does not count, but the time "
+            "gathered so far stays (false)");
   }
   /// The paper tracker's checks, then these fields' bounds. Throws ParamError.
   void validate() const;
@@ -298,6 +310,7 @@ class FusionTracker final : public LeaderTracker {
     int max_candidates = 1;
     double min_relative_power = 0.0;
     double penalty_rad = 0.0;
+    bool later_agreement_resets = false;
   };
   FusionTracker(const FusionTrackerParams& params, const CandidateUse& use, const SensorSuite& suite,
                 std::unique_ptr<aoa::Estimator> estimator);
@@ -333,7 +346,9 @@ class FusionTracker final : public LeaderTracker {
   std::vector<DetectionFrame> recent_boxes_;  // detection frames of the last update, for the box bound
   TimeNs last_measured_ns_ = 0;
   Eigen::Vector2d last_measured_p_ = Eigen::Vector2d::Zero();  // the filter's position after its last measurement
-  std::optional<TimeNs> diverging_since_;
+  std::optional<TimeNs> diverging_since_;  // first cycle of the current disagreement
+  TimeNs diverged_ns_ = 0;                 // disagreement time since then, held intervals left out
+  TimeNs last_monitored_ns_ = 0;           // the previous monitored cycle while disagreeing
   bool ever_locked_ = false;
   std::optional<Eigen::Vector2d> lost_p_;
   TimeNs lost_since_ns_ = 0;
