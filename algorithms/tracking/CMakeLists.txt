@@ -5,4 +5,5 @@ leash_add_library(tracking
     src/cv_filter.cc
     src/fusion_tracker.cc
     src/leader_tracker.cc
+    src/lidar_walls.cc
   PUBLIC_DEPS leash::core leash::aoa leash::perception)

@@ -3,6 +3,5 @@
 leash_add_library(baselines_tracking
   SOURCES
     src/beacon_only.cc
-    src/lidar_walls.cc
     src/nearest_person.cc
   PUBLIC_DEPS leash::tracking leash::aoa leash::perception)

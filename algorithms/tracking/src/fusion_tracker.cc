@@ -78,7 +78,8 @@ FusionTracker::FusionTracker(const PaperCandidatesTrackerParams& params, const S
                              std::unique_ptr<aoa::Estimator> estimator)
     : FusionTracker((params.validate(), static_cast<const FusionTrackerParams&>(params)),
                     CandidateUse{params.max_candidates, params.min_relative_power, deg2rad(params.candidate_penalty_deg),
-                                 params.later_agreement_resets},
+                                 params.later_agreement_resets, params.lidar_walls, params.wall_range_margin_m,
+                                 params.walls},
                     suite, std::move(estimator)) {}
 
 FusionTracker::FusionTracker(const FusionTrackerParams& params, const CandidateUse& use, const SensorSuite& suite,
@@ -413,6 +414,19 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
   bearings_.clear();
   for (const Odometry& o : m.odometry) poses_.add(o);
   if (suite_.has_aoa && estimator_) {
+    if (use_.lidar_walls && suite_.has_lidar && !m.lidar.empty() && !m.aoa.empty() && estimator_->usesKnownWalls()) {
+      estimator_->setKnownWalls(wallsFromScan(m.lidar.back(), suite_.lidar.X_RL, suite_.aoa.X_RA, use_.walls, wall_rng_));
+      // A leader standing in front of a wall is not behind it: with a track, the wall test looks near its range.
+      double lo = 0.0, hi = 0.0;  // lo >= hi: the estimator's own window
+      if (filter_.initialised()) {
+        const auto X_OR = poses_.at(m.t_ns);
+        const Eigen::Vector2d p_R = (X_OR ? X_OR->inverse() : Pose2{}) * Eigen::Vector2d(filter_.x().head<2>());
+        const double r = (p_R - suite_.aoa.X_RA.p.head<2>()).norm();
+        lo = std::max(0.0, r - use_.wall_range_margin_m);
+        hi = r + use_.wall_range_margin_m;
+      }
+      estimator_->setRangeHint(lo, hi);
+    }
     const double yaw_RA = yawOf(suite_.aoa.X_RA.R);
     for (const AoaCycle& cycle : m.aoa) {
       const aoa::Estimate e = estimator_->estimate(cycle);

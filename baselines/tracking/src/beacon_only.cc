@@ -69,7 +69,7 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
   const double yaw_RA = std::atan2(R_RA(1, 0), R_RA(0, 0));
   if (p_.lidar_walls && suite_.has_lidar && !messages.lidar.empty() && !messages.aoa.empty() &&
       estimator_->usesKnownWalls()) {
-    estimator_->setKnownWalls(wallsFromScan(messages.lidar.back(), suite_.lidar.X_RL, suite_.aoa.X_RA, p_.walls, wall_rng_));
+    estimator_->setKnownWalls(leash::tracking::wallsFromScan(messages.lidar.back(), suite_.lidar.X_RL, suite_.aoa.X_RA, p_.walls, wall_rng_));
     // A leader standing in front of a wall is not behind it: the wall test looks near the known range.
     if (range_m_) estimator_->setRangeHint(std::max(0.0, *range_m_ - p_.wall_range_margin_m), *range_m_ + p_.wall_range_margin_m);
   }

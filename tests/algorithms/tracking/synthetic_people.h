@@ -151,7 +151,8 @@ class FixedBearingEstimator final : public aoa::Estimator {
 };
 
 // An estimator that returns the set candidates (bearing in frame A [rad], relative power), strongest
-// first, for every cycle; an empty list: invalid.
+// first, for every cycle; an empty list: invalid. With `uses_walls` it asks for a map of reflectors and
+// keeps the last walls and range hint it was given.
 class CandidateListEstimator final : public aoa::Estimator {
  public:
   using List = std::vector<std::pair<double, double>>;
@@ -173,6 +174,20 @@ class CandidateListEstimator final : public aoa::Estimator {
   std::vector<double> spectrumGridRad() const override { return {}; }
   std::string name() const override { return "candidate_list"; }
   int snapshotsPerSlot() const override { return 1; }
+  void setKnownWalls(const std::vector<aoa::KnownWall>& walls) override {
+    walls_ = walls;
+    ++wall_calls_;
+  }
+  void setRangeHint(double min_m, double max_m) override {
+    hint_min_m_ = min_m;
+    hint_max_m_ = max_m;
+  }
+  bool usesKnownWalls() const override { return uses_walls; }
+
+  bool uses_walls = false;
+  std::vector<aoa::KnownWall> walls_;
+  int wall_calls_ = 0;
+  double hint_min_m_ = 0.0, hint_max_m_ = 0.0;
 
  private:
   std::shared_ptr<List> candidates_;

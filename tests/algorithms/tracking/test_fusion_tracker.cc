@@ -274,12 +274,17 @@ struct CandidateRig {
   TimeNs t = 0;
 
   // `candidates_on`: paper_candidates with `p`; else the paper's tracker with p's FusionTrackerParams.
-  CandidateRig(const PaperCandidatesTrackerParams& p, bool candidates_on, std::vector<Cylinder> people) {
+  test::CandidateListEstimator* estimator_view = nullptr;  // owned by the tracker
+
+  CandidateRig(const PaperCandidatesTrackerParams& p, bool candidates_on, std::vector<Cylinder> people,
+               bool estimator_uses_walls = false) {
     world.people = std::move(people);
     world.wall_x_m = 8.0;
     world.azimuth_step_deg = 0.4;
     suite = test::syntheticSuite(world);
     auto estimator = std::make_unique<test::CandidateListEstimator>(candidates);
+    estimator->uses_walls = estimator_uses_walls;
+    estimator_view = estimator.get();
     tracker = candidates_on ? std::make_unique<FusionTracker>(p, suite, std::move(estimator))
                             : std::make_unique<FusionTracker>(static_cast<const FusionTrackerParams&>(p), suite,
                                                               std::move(estimator));
@@ -403,6 +408,35 @@ TEST(PaperCandidates, ALaterCandidatesAgreementHoldsTheDisagreementTime) {
   }
 }
 
+// paper_candidates hands the wall its LiDAR sees (x = 8 m ahead) to an estimator that uses a map, and once
+// locked the track's range +- wall_range_margin_m; the paper's tracker, lidar_walls off, or an estimator
+// without a map get none.
+TEST(PaperCandidates, TheLidarsWallsReachAnEstimatorThatUsesAMap) {
+  struct Setup {
+    bool candidates_on, lidar_walls, uses_walls;
+  };
+  for (const Setup s : {Setup{true, true, true}, Setup{false, true, true}, Setup{true, false, true}, Setup{true, true, false}}) {
+    PaperCandidatesTrackerParams p;
+    p.lidar_walls = s.lidar_walls;
+    CandidateRig rig(p, s.candidates_on, bystanderAndLeader(), s.uses_walls);
+    *rig.candidates = {{rig.bearingOf(1), 1.0}};
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1);
+    const test::CandidateListEstimator& est = *rig.estimator_view;
+    if (!(s.candidates_on && s.lidar_walls && s.uses_walls)) {
+      EXPECT_EQ(est.wall_calls_, 0) << s.candidates_on << s.lidar_walls << s.uses_walls;
+      continue;
+    }
+    EXPECT_EQ(est.wall_calls_, 10);
+    ASSERT_FALSE(est.walls_.empty());
+    EXPECT_NEAR(est.walls_[0].distance_m, 8.0, 0.05);
+    EXPECT_NEAR(std::abs(angleDiff(deg2rad(est.walls_[0].azimuth_deg), 0.0)), 0.0, deg2rad(1.0));
+    const double range = rig.world.people[1].p.norm();
+    EXPECT_NEAR(est.hint_min_m_, range - p.wall_range_margin_m, 0.2);
+    EXPECT_NEAR(est.hint_max_m_, range + p.wall_range_margin_m, 0.2);
+  }
+}
+
 TEST(PaperCandidates, DefaultsAndParamErrors) {
   const PaperCandidatesTrackerParams p;
   EXPECT_EQ(p.estimator.type, "candidates");
@@ -421,6 +455,14 @@ TEST(PaperCandidates, DefaultsAndParamErrors) {
   EXPECT_THROW(bad.validate(), ParamError);
   SensorSuite suite;
   suite.has_aoa = true;
+  bad = PaperCandidatesTrackerParams{};
+  bad.walls.max_height_m = 0.1;  // the wall search's own check
+  try {
+    bad.validate();
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_STREQ(e.what(), "walls.max_height_m: expected a number > min_height_m = 0.3, got 0.1");
+  }
   EXPECT_THROW(FusionTracker(PaperCandidatesTrackerParams{}, suite, nullptr), std::invalid_argument);
 }
 

@@ -1,1 +1,1 @@
-leash_add_test(test_baselines_tracking SOURCES test_beacon_only.cc test_lidar_walls.cc DEPS leash::baselines_tracking)
+leash_add_test(test_baselines_tracking SOURCES test_beacon_only.cc DEPS leash::baselines_tracking)

@@ -40,11 +40,13 @@
 #include "leash/aoa/median_filter.h"
 #include "leash/core/component_choice.h"
 #include "leash/core/params.h"
+#include "leash/core/rng.h"
 #include "leash/perception/cloud_ops.h"
 #include "leash/perception/fusion.h"
 #include "leash/perception/pose_history.h"
 #include "leash/tracking/cv_filter.h"
 #include "leash/tracking/leader_tracker.h"
+#include "leash/tracking/lidar_walls.h"
 
 namespace leash::tracking {
 
@@ -220,17 +222,21 @@ struct NoAoaTrackerParams : FusionTrackerParams {
 /// rescues a right one (tracking_indoor: 19 % against 16 % of the cycles, algorithms/tracking/README.md).
 struct PaperCandidatesTrackerParams : FusionTrackerParams {
   PaperCandidatesTrackerParams() { estimator = ComponentChoice<aoa::Estimator>("candidates"); }
-  int max_candidates = 4;              ///< candidates of a cycle used, the median first included
+  int max_candidates = 2;              ///< candidates of a cycle used, the median first included
   double min_relative_power = 0.2;     ///< weaker candidates (relative to the first) are ignored
   double candidate_penalty_deg = 20.0; ///< the score's penalty per unit of relative power below 1 [deg]
   bool later_agreement_resets = false; ///< a cycle where only a later candidate agrees resets the disagreement
+  bool lidar_walls = true;             ///< pass the walls of the latest scan to an estimator that uses a map
+  double wall_range_margin_m = 1.0;    ///< with walls and a track: its range +- this is where the beacon can be [m]
+  LidarWallParams walls;               ///< how walls are found in the scan
 
   template <class V>
   void visit(V& v) {
     FusionTrackerParams::visit(v);
     v.field("max_candidates", max_candidates,
             "bearing candidates of each cycle used by the gate and the monitor, the first (median-filtered) one "
-            "included; 1 = the paper's tracker",
+            "included; 1 = the paper's tracker; 2 because more let more bystanders through the gate and agree with "
+            "wrong tracks (tracking_indoor, algorithms/tracking/README.md)",
             params::inRange(1, aoa::kMaxBearingCandidates));
     v.field("min_relative_power", min_relative_power,
             "candidates after the first whose relative power (the estimator's, first = 1) is below this are ignored",
@@ -244,8 +250,16 @@ struct PaperCandidatesTrackerParams : FusionTrackerParams {
             "monitor: a cycle where only a candidate after the first agrees with the track resets the disagreement "
             "time like an agreeing first (true), or holds it: that cycle's interval does not count, but the time "
             "gathered so far stays (false)");
+    v.field("lidar_walls", lidar_walls,
+            "find walls in the latest LiDAR scan and pass them to the estimator as its map of reflectors, when the "
+            "estimator uses one (candidates; the others ignore walls and none are searched), as beacon_only does");
+    v.field("wall_range_margin_m", wall_range_margin_m,
+            "lidar_walls: while a track exists, the estimator judges what lies behind a wall for a beacon within "
+            "this of the track's range from the array [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("walls", walls, "the wall search in the LiDAR scan (lidar_walls)");
   }
-  /// The paper tracker's checks, then these fields' bounds. Throws ParamError.
+  /// The paper tracker's checks, then these fields' bounds (the wall search's checks included). Throws ParamError.
   void validate() const;
 };
 
@@ -311,6 +325,9 @@ class FusionTracker final : public LeaderTracker {
     double min_relative_power = 0.0;
     double penalty_rad = 0.0;
     bool later_agreement_resets = false;
+    bool lidar_walls = false;
+    double wall_range_margin_m = 1.0;
+    LidarWallParams walls;
   };
   FusionTracker(const FusionTrackerParams& params, const CandidateUse& use, const SensorSuite& suite,
                 std::unique_ptr<aoa::Estimator> estimator);
@@ -352,6 +369,7 @@ class FusionTracker final : public LeaderTracker {
   bool ever_locked_ = false;
   std::optional<Eigen::Vector2d> lost_p_;
   TimeNs lost_since_ns_ = 0;
+  Rng wall_rng_{0, "tracking/paper_candidates/lidar_walls"};  // RANSAC pairs: same draws in every run
   FusionTrackerStats stats_;
   LeaderEstimate estimate_;
 };

@@ -27,7 +27,7 @@
 #include "leash/aoa/median_filter.h"
 #include "leash/core/component_choice.h"
 #include "leash/core/params.h"
-#include "leash/baselines/tracking/lidar_walls.h"
+#include "leash/tracking/lidar_walls.h"
 #include "leash/tracking/leader_tracker.h"
 
 namespace leash::baselines::tracking {
@@ -52,7 +52,7 @@ struct BeaconOnlyParams {
   double velocity_time_constant_s = 0.5; ///< low-pass of the finite-difference velocity [s]
   bool lidar_walls = true;               ///< pass the walls of the latest scan to an estimator that uses a map
   double wall_range_margin_m = 1.0;      ///< with walls: the leader's range +- this is where the beacon can be [m]
-  LidarWallParams walls;                 ///< how walls are found in the scan
+  leash::tracking::LidarWallParams walls;                 ///< how walls are found in the scan
 
   template <class V>
   void visit(V& v) {

@@ -6,11 +6,11 @@
 #include <string>
 
 #include "leash/aoa/estimator.h"
-#include "leash/baselines/tracking/lidar_walls.h"
+#include "leash/tracking/lidar_walls.h"
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
 
-namespace leash::baselines::tracking {
+namespace leash::tracking {
 namespace {
 
 void addPoint(LidarScan& scan, double x, double y, double z) {
@@ -107,4 +107,4 @@ TEST(LidarWallParams, Messages) {
 }
 
 }  // namespace
-}  // namespace leash::baselines::tracking
+}  // namespace leash::tracking

@@ -16,9 +16,9 @@
 #include "leash/core/pose.h"
 #include "leash/core/rng.h"
 
-namespace leash::baselines::tracking {
+namespace leash::tracking {
 
-/// Parameters of the wall search (a section of the beacon-only tracker's params).
+/// Parameters of the wall search (a section of the beacon-only and paper_candidates trackers' params).
 struct LidarWallParams {
   double min_height_m = 0.3;   ///< returns lower than this are ignored (the floor) [m]
   double max_height_m = 2.0;   ///< returns higher than this are ignored [m]
@@ -60,4 +60,4 @@ struct LidarWallParams {
 std::vector<aoa::KnownWall> wallsFromScan(const LidarScan& scan, const Pose3& X_RL, const Pose3& X_RA,
                                           const LidarWallParams& params, Rng& rng);
 
-}  // namespace leash::baselines::tracking
+}  // namespace leash::tracking

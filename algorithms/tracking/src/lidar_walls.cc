@@ -1,4 +1,4 @@
-#include "leash/baselines/tracking/lidar_walls.h"
+#include "leash/tracking/lidar_walls.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
 
-namespace leash::baselines::tracking {
+namespace leash::tracking {
 
 void LidarWallParams::validate() const {
   params::checkFields(*this);
@@ -110,4 +110,4 @@ std::vector<aoa::KnownWall> wallsFromScan(const LidarScan& scan, const Pose3& X_
   return walls;
 }
 
-}  // namespace leash::baselines::tracking
+}  // namespace leash::tracking
