@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -146,6 +147,50 @@ class FixedBearingEstimator final : public aoa::Estimator {
 
  private:
   std::shared_ptr<std::optional<double>> bearing_;
+  std::vector<double> none_;
+};
+
+// An estimator that returns the set candidates (bearing in frame A [rad], relative power), strongest
+// first, for every cycle; an empty list: invalid. With `uses_walls` it asks for a map of reflectors and
+// keeps the last walls and range hint it was given.
+class CandidateListEstimator final : public aoa::Estimator {
+ public:
+  using List = std::vector<std::pair<double, double>>;
+  explicit CandidateListEstimator(std::shared_ptr<List> candidates) : candidates_(std::move(candidates)) {}
+  aoa::Estimate estimate(const AoaCycle&) override {
+    aoa::Estimate e;
+    e.valid = !candidates_->empty();
+    for (const auto& [bearing, power] : *candidates_) {
+      if (e.num_candidates == aoa::kMaxBearingCandidates) break;
+      aoa::BearingCandidate& c = e.candidates[static_cast<std::size_t>(e.num_candidates++)];
+      c.bearing_rad = bearing;
+      c.relative_power = power;
+      c.quality = power;
+    }
+    if (e.valid) e.bearing_rad = e.candidates[0].bearing_rad;
+    return e;
+  }
+  const std::vector<double>& lastSpectrumDb() const override { return none_; }
+  std::vector<double> spectrumGridRad() const override { return {}; }
+  std::string name() const override { return "candidate_list"; }
+  int snapshotsPerSlot() const override { return 1; }
+  void setKnownWalls(const std::vector<aoa::KnownWall>& walls) override {
+    walls_ = walls;
+    ++wall_calls_;
+  }
+  void setRangeHint(double min_m, double max_m) override {
+    hint_min_m_ = min_m;
+    hint_max_m_ = max_m;
+  }
+  bool usesKnownWalls() const override { return uses_walls; }
+
+  bool uses_walls = false;
+  std::vector<aoa::KnownWall> walls_;
+  int wall_calls_ = 0;
+  double hint_min_m_ = 0.0, hint_max_m_ = 0.0;
+
+ private:
+  std::shared_ptr<List> candidates_;
   std::vector<double> none_;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 /// @file fusion_tracker.h
 /// The paper's leader tracker ("Sensor Fusion", "Leader Tracking"), registered as `paper` (and, with
-/// the AoA check off after the first lock, as the `no_aoa` ablation).
+/// the AoA check off after the first lock, as the `no_aoa` ablation; with the estimator's bearing
+/// candidates in the gate and the monitor, as `paper_candidates`: PaperCandidatesTrackerParams).
 ///
 /// Selection: each AoA cycle gives a bearing (an estimator chosen by name, then the circular median
 /// filter). While no leader is tracked, every new detection frame is gated against the latest bearing
@@ -47,12 +48,14 @@
 #include "leash/aoa/median_filter.h"
 #include "leash/core/component_choice.h"
 #include "leash/core/params.h"
+#include "leash/core/rng.h"
 #include "leash/perception/cloud_ops.h"
 #include "leash/perception/fusion.h"
 #include "leash/perception/planar_people.h"
 #include "leash/perception/pose_history.h"
 #include "leash/tracking/cv_filter.h"
 #include "leash/tracking/leader_tracker.h"
+#include "leash/tracking/lidar_walls.h"
 
 namespace leash::tracking {
 
@@ -244,6 +247,90 @@ struct NoAoaTrackerParams : FusionTrackerParams {
   NoAoaTrackerParams() { aoa_after_first_lock = false; }
 };
 
+/// `tracker: {type: paper_candidates, paper_candidates: {...}}` (beyond the paper; issue 12): the paper
+/// tracker's fields, the `candidates` estimator by default, and how its bearing candidates are used.
+///
+/// The bearings of a cycle: the median of the first candidates (as in `paper`), with relative power 1,
+/// then candidates 2 .. max_candidates of that same cycle as the estimator gave them (their own raw
+/// bearings, unfiltered), those with relative power below min_relative_power dropped. The raw first
+/// candidate is not kept beside its median.
+///
+/// Gate: a box is accepted when its bearing interval comes within gate_deg of ANY of these bearings.
+/// Its score is min over those accepting candidates k of
+///   |bearing_k - box centre bearing| [deg] + candidate_penalty_deg * (1 - relative_power_k);
+/// the accepted box with the smallest score wins (ties: the first). With one candidate this is the
+/// paper's gate. Re-acquisition gates its boxes by any of them too.
+///
+/// Monitor: the track's bearing is compared with the NEAREST of them. A cycle whose first (median)
+/// bearing is within divergence_deg agrees and resets the disagreement time, as in `paper`; one where
+/// none is within it adds the interval since the previous monitored cycle; one where only a later
+/// candidate is within it holds the time (adds nothing), or resets it with later_agreement_resets.
+/// The track is given up when the disagreement time exceeds divergence_time_s. Holding, not
+/// resetting, because a later candidate lies within 20 deg of a wrong track almost as often as it
+/// rescues a right one (tracking_indoor: 19 % against 16 % of the cycles, algorithms/tracking/README.md).
+struct PaperCandidatesTrackerParams : FusionTrackerParams {
+  PaperCandidatesTrackerParams() { estimator = ComponentChoice<aoa::Estimator>("candidates"); }
+  int max_candidates = 2;              ///< candidates of a cycle used, the median first included
+  double min_relative_power = 0.2;     ///< weaker candidates (relative to the first) are ignored
+  double candidate_penalty_deg = 20.0; ///< the score's penalty per unit of relative power below 1 [deg]
+  bool later_agreement_resets = false; ///< a cycle where only a later candidate agrees resets the disagreement
+  bool lidar_walls = true;             ///< pass the walls of the latest scan to an estimator that uses a map
+  double wall_range_margin_m = 1.0;    ///< with walls and a track: its range +- this is where the beacon can be [m]
+  LidarWallParams walls;               ///< how walls are found in the scan
+
+  template <class V>
+  void visit(V& v) {
+    FusionTrackerParams::visit(v);
+    v.field("max_candidates", max_candidates,
+            "bearing candidates of each cycle used by the gate and the monitor, the first (median-filtered) one "
+            "included; 1 = the paper's tracker; 2 because more let more bystanders through the gate and agree with "
+            "wrong tracks (tracking_indoor, algorithms/tracking/README.md)",
+            params::inRange(1, aoa::kMaxBearingCandidates));
+    v.field("min_relative_power", min_relative_power,
+            "candidates after the first whose relative power (the estimator's, first = 1) is below this are ignored",
+            params::inRange(0, 1));
+    v.field("candidate_penalty_deg", candidate_penalty_deg,
+            "a box's score is its angle to a candidate plus this times (1 - the candidate's relative power); the "
+            "lowest score wins [deg]: with 20, a box exactly on a candidate of relative power 0.5 ties with one 10 "
+            "deg off the first",
+            params::inRange(0, 360));
+    v.field("later_agreement_resets", later_agreement_resets,
+            "monitor: a cycle where only a candidate after the first agrees with the track resets the disagreement "
+            "time like an agreeing first (true), or holds it: that cycle's interval does not count, but the time "
+            "gathered so far stays (false)");
+    v.field("lidar_walls", lidar_walls,
+            "find walls in the latest LiDAR scan and pass them to the estimator as its map of reflectors, when the "
+            "estimator uses one (candidates; the others ignore walls and none are searched), as beacon_only does");
+    v.field("wall_range_margin_m", wall_range_margin_m,
+            "lidar_walls: while a track exists, the estimator judges what lies behind a wall for a beacon within "
+            "this of the track's range from the array [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("walls", walls, "the wall search in the LiDAR scan (lidar_walls)");
+  }
+  /// The paper tracker's checks, then these fields' bounds (the wall search's checks included). Throws ParamError.
+  void validate() const;
+};
+
+/// One bearing the candidate gate tests boxes against.
+struct GateBearing {
+  double bearing_R_rad = 0.0;   ///< direction in frame R, CCW from +x_R [rad]
+  double relative_power = 1.0;  ///< the candidate's power relative to the first, in [0, 1]
+};
+
+/// The box the candidate gate chose in one detection frame.
+struct CandidateBoxChoice {
+  std::size_t detection = 0;  ///< index into the frame's detections
+  std::size_t candidate = 0;  ///< index into the bearings of the candidate whose score it won with
+  double score_rad = 0.0;     ///< its score [rad] (see PaperCandidatesTrackerParams)
+};
+
+/// The candidate gate (PaperCandidatesTrackerParams' doc) on the valid person boxes with score >=
+/// min_score of `frame` (camera of `suite`): nullopt if the camera is unknown, `bearings` is empty or no
+/// box comes within gate_rad of any bearing. penalty_rad is candidate_penalty_deg in radians.
+std::optional<CandidateBoxChoice> selectBoxByCandidates(const DetectionFrame& frame, const SensorSuite& suite,
+                                                        const std::vector<GateBearing>& bearings, double gate_rad,
+                                                        double min_score, double penalty_rad);
+
 /// Counters of what the tracker did, for tests and logs.
 struct FusionTrackerStats {
   int hypotheses = 0;      ///< leader hypotheses extracted
@@ -253,6 +340,8 @@ struct FusionTrackerStats {
   int reacquired = 0;      ///< coasting tracks re-seeded from a gated box
   int restarts = 0;        ///< tracks given up (divergence or coasting)
   int divergence_restarts = 0;  ///< of which by AoA divergence
+  int later_candidate_selections = 0;  ///< hypotheses whose box won with a candidate after the first
+  int later_candidate_agreements = 0;  ///< monitored cycles where only a candidate after the first agreed
 };
 
 /// The tracker. `estimator` may be null only if the suite has no AoA sensor.
@@ -261,6 +350,9 @@ class FusionTracker final : public LeaderTracker {
   /// Throws ParamError for invalid params, std::invalid_argument for a null estimator with an AoA
   /// sensor in the suite.
   FusionTracker(const FusionTrackerParams& params, const SensorSuite& suite, std::unique_ptr<aoa::Estimator> estimator);
+  /// `paper_candidates`: the same, with the estimator's bearing candidates in the gate and the monitor.
+  FusionTracker(const PaperCandidatesTrackerParams& params, const SensorSuite& suite,
+                std::unique_ptr<aoa::Estimator> estimator);
   LeaderEstimate update(const SensorFrame& messages) override;
   const std::vector<AoaBearing>& lastBearings() const override { return bearings_; }
 
@@ -276,6 +368,17 @@ class FusionTracker final : public LeaderTracker {
     mutable std::shared_ptr<perception::Cloud> cloud;  // the scan in O, built on first use
   };
   const perception::Cloud& cloudOf(const ScanEntry& e) const;
+  struct CandidateUse {
+    int max_candidates = 1;
+    double min_relative_power = 0.0;
+    double penalty_rad = 0.0;
+    bool later_agreement_resets = false;
+    bool lidar_walls = false;
+    double wall_range_margin_m = 1.0;
+    LidarWallParams walls;
+  };
+  FusionTracker(const FusionTrackerParams& params, const CandidateUse& use, const SensorSuite& suite,
+                std::unique_ptr<aoa::Estimator> estimator);
   bool useAoa() const;
   // The hypothesis of `frame`'s boxes: the AoA-gated box closest in bearing while the AoA is in use, else
   // the nearest person; with `reacquire`, of the boxes the gate lets through (all without a bearing), the
@@ -297,7 +400,7 @@ class FusionTracker final : public LeaderTracker {
   // Re-seeds a coasting track from `h` if it lies within reacquire_max_distance_m and the NIS gate.
   void reacquireWith(perception::LeaderHypothesis h);
   void associate(const ScanEntry& scan);
-  void monitor(TimeNs t_ns, double bearing_R);
+  void monitor(TimeNs t_ns, const std::vector<GateBearing>& bearings_R);
   // The person box of frame `f` whose (margin-grown) columns contain the projection of p_O, nearest
   // centre column first; null when the camera is unknown, the point is behind it or outside its image,
   // or no box contains it. X_OC is set to the camera's pose at the frame's time whenever it is known.
@@ -312,7 +415,9 @@ class FusionTracker final : public LeaderTracker {
   };
   BearingEvidence evidenceOf(TimeNs t_ns, double bearing_R, const Eigen::Vector2d& track_O) const;
   void giveUp(TimeNs t_ns, bool divergence);
-  std::optional<double> bearingAt(TimeNs t_ns) const;
+  // The latest cycle's bearings (first: the median) turned into R at t_ns; empty when there are none or
+  // they are older than aoa_max_age_s.
+  const std::vector<GateBearing>& bearingsAt(TimeNs t_ns);
 
   FusionTrackerParams p_;
   SensorSuite suite_;
@@ -321,7 +426,9 @@ class FusionTracker final : public LeaderTracker {
   std::vector<AoaBearing> bearings_;
   perception::PoseHistory poses_;
   std::deque<ScanEntry> scans_;
-  std::optional<double> bearing_O_;   // latest filtered bearing, turned into O at its cycle's time [rad]
+  CandidateUse use_;
+  std::vector<GateBearing> bearings_O_;  // latest cycle's bearings (first filtered), in O at its time [rad]
+  std::vector<GateBearing> bearings_R_;  // bearingsAt's result
   TimeNs bearing_t_ns_ = 0;
   std::optional<perception::LeaderHypothesis> tentative_;
   std::vector<perception::LeaderHypothesis> scan_candidates_;  // select_from_scan: the earlier scan's people
@@ -333,10 +440,13 @@ class FusionTracker final : public LeaderTracker {
   std::vector<DetectionFrame> recent_boxes_;  // detection frames of the last update, for the box bound
   TimeNs last_measured_ns_ = 0;
   Eigen::Vector2d last_measured_p_ = Eigen::Vector2d::Zero();  // the filter's position after its last measurement
-  std::optional<TimeNs> diverging_since_;
+  std::optional<TimeNs> diverging_since_;  // first cycle of the current disagreement
+  TimeNs diverged_ns_ = 0;                 // disagreement time since then, held intervals left out
+  TimeNs last_monitored_ns_ = 0;           // the previous monitored cycle while disagreeing
   bool ever_locked_ = false;
   std::optional<Eigen::Vector2d> lost_p_;
   TimeNs lost_since_ns_ = 0;
+  Rng wall_rng_{0, "tracking/paper_candidates/lidar_walls"};  // RANSAC pairs: same draws in every run
   FusionTrackerStats stats_;
   LeaderEstimate estimate_;
 };
