@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "leash/navigation/footprint_contact.h"
 
@@ -27,6 +29,12 @@ struct RmpPlanner::ActiveCell {
   ObstacleTuning tuning;
 };
 
+struct RmpPlanner::PersonTrack {
+  std::vector<std::pair<TimeNs, Eigen::Vector2d>> history;  // capture time order
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+  bool updated = false;  // a box joined it in this cycle
+};
+
 namespace {
 
 Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
@@ -37,10 +45,12 @@ Eigen::Vector2d rotate(double yaw, const Eigen::Vector2d& v) {
 /// Adds the pull-back of one obstacle policy at the footprint's distance from the box, acting on the
 /// base position or on the footprint's nearest point (ObstaclePullback).
 /// `within_m` > 0: the policy acts only at a clearance below within_m, its metric scaled by a ramp from 0
-/// there to 1 at within_m / 2 (the leader's box); 0: always.
+/// there to 1 at within_m / 2 (the leader's box); 0: always. `v_box` is the box's velocity [m/s, O]: the
+/// damping acts on the acting point's velocity relative to it.
 void addObstacle(RmpSum<3>& sum, const ObstacleTuning& tuning, const FootprintInfo& footprint, ObstaclePullback pullback,
                  const Eigen::Vector3d& q, const Eigen::Vector3d& qdot, const Eigen::Vector3d& center,
-                 const Eigen::Vector3d& half_extents, double within_m = 0.0) {
+                 const Eigen::Vector3d& half_extents, double within_m = 0.0,
+                 const Eigen::Vector2d& v_box = Eigen::Vector2d::Zero()) {
   const FootprintContact contact = footprintContact(footprint, Pose2{q.x(), q.y(), q.z()}, center, half_extents);
   if (contact.distance_m > tuning.r) return;  // no metric: no say
   double scale = 1.0;
@@ -60,7 +70,7 @@ void addObstacle(RmpSum<3>& sum, const ObstacleTuning& tuning, const FootprintIn
     if (pullback == ObstaclePullback::kFootprintPoint) b = contact.p_O_robot.head<2>() - q.head<2>();
   }
   const double w = qdot.z();
-  const Eigen::Vector3d xdot(qdot.x() - w * b.y(), qdot.y() + w * b.x(), 0.0);
+  const Eigen::Vector3d xdot(qdot.x() - w * b.y() - v_box.x(), qdot.y() + w * b.x() - v_box.y(), 0.0);
   Rmp<3> rmp = obstaclePolicy(tuning, contact.distance_m, n, xdot);
   rmp.A *= scale;
   Eigen::Matrix3d J;
@@ -107,10 +117,17 @@ Eigen::Vector3d RmpPlanner::acceleration(const Eigen::Vector3d& q, const Eigen::
   yaw_sum.addPulledBack<1>(yawPolicy(p_.yaw, q.z(), qdot.z(), qdot.head<2>().norm(), target), J_yaw);
   for (const ActiveCell& c : active_)
     addObstacle(static_sum, c.tuning, footprint_, p_.obstacle_pullback, q, qdot, c.center, c.half_extents);
-  for (const PersonBox& b : people_buffer_) {
+  for (const MovingBox& b : moving_) {
     if (b.leader && p_.people.leader_within_m <= 0.0) continue;
-    addObstacle(people_sum, people_tuning_, footprint_, p_.obstacle_pullback, q, qdot, b.center, b.half_extents,
-                b.leader ? p_.people.leader_within_m : 0.0);
+    Eigen::Vector3d center = b.center;
+    const Eigen::Vector2d w = b.v_O - qdot.head<2>();  // the person's velocity relative to the base's
+    const double ww = w.squaredNorm();
+    if (ww > 1e-12 && p_.people.predict_horizon_s > 0.0) {
+      const double tau = std::clamp(-(center.head<2>() - q.head<2>()).dot(w) / ww, 0.0, p_.people.predict_horizon_s);
+      center.head<2>() += tau * b.v_O;
+    }
+    addObstacle(people_sum, people_tuning_, footprint_, p_.obstacle_pullback, q, qdot, center, b.half_extents,
+                b.leader ? p_.people.leader_within_m : 0.0, b.v_O);
   }
   RmpSum<3> total = goal_sum;
   total += yaw_sum;
@@ -167,6 +184,77 @@ bool RmpPlanner::hiddenFrom(const Obstacle& c, const Eigen::Vector2d& p_OR) cons
   return false;
 }
 
+void RmpPlanner::trackPeople(TimeNs now) {
+  const PeoplePolicyParams& pp = p_.people;
+  for (PersonTrack& t : tracks_) t.updated = false;
+  std::stable_sort(fresh_.begin(), fresh_.end(), [](const PersonBox& a, const PersonBox& b) { return a.t_ns < b.t_ns; });
+  std::vector<std::size_t> joined(fresh_.size());
+  for (std::size_t i = 0; i < fresh_.size(); ++i) {
+    const PersonBox& box = fresh_[i];
+    const Eigen::Vector2d c = box.center.head<2>();
+    std::size_t best = tracks_.size();
+    double best_m = pp.match_radius_m;
+    for (std::size_t k = 0; k < tracks_.size(); ++k) {
+      const auto& [t_last, c_last] = tracks_[k].history.back();
+      const double d = (c_last + nsToSeconds(box.t_ns - t_last) * tracks_[k].velocity - c).norm();
+      if (d <= best_m) {
+        best = k;
+        best_m = d;
+      }
+    }
+    if (best == tracks_.size()) tracks_.emplace_back();
+    PersonTrack& track = tracks_[best];
+    track.history.emplace_back(box.t_ns, c);
+    std::inplace_merge(track.history.begin(), track.history.end() - 1, track.history.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+    track.updated = true;
+    joined[i] = best;
+  }
+  const auto max_history = static_cast<std::size_t>(pp.max_boxes);
+  for (PersonTrack& t : tracks_) {
+    if (!t.updated) continue;
+    const TimeNs newest = t.history.back().first;
+    const TimeNs from = newest - secondsToNs(pp.velocity_window_s);
+    auto keep = std::find_if(t.history.begin(), t.history.end(), [from](const auto& e) { return e.first >= from; });
+    if (static_cast<std::size_t>(t.history.end() - keep) > max_history) keep = t.history.end() - static_cast<std::ptrdiff_t>(max_history);
+    t.history.erase(t.history.begin(), keep);
+    t.velocity.setZero();
+    const double span_s = nsToSeconds(newest - t.history.front().first);
+    if (pp.velocity_window_s <= 0.0 || span_s < 0.5 * pp.velocity_window_s) continue;
+    double t_mean = 0.0;
+    Eigen::Vector2d c_mean = Eigen::Vector2d::Zero();
+    for (const auto& [t_ns, c] : t.history) {
+      t_mean += nsToSeconds(t_ns - newest);
+      c_mean += c;
+    }
+    const auto n = static_cast<double>(t.history.size());
+    t_mean /= n;
+    c_mean /= n;
+    double stt = 0.0;
+    Eigen::Vector2d stc = Eigen::Vector2d::Zero();
+    for (const auto& [t_ns, c] : t.history) {
+      const double dt = nsToSeconds(t_ns - newest) - t_mean;
+      stt += dt * dt;
+      stc += dt * (c - c_mean);
+    }
+    if (stt <= 0.0) continue;
+    t.velocity = stc / stt;
+    const double speed = t.velocity.norm();
+    if (speed > pp.max_speed_mps) t.velocity *= pp.max_speed_mps / speed;
+  }
+  for (std::size_t i = 0; i < fresh_.size(); ++i) fresh_[i].v_O = tracks_[joined[i]].velocity;
+  const TimeNs oldest = now - secondsToNs(pp.buffer_s);
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [oldest](const PersonTrack& t) { return t.history.back().first < oldest; }),
+                tracks_.end());
+  if (tracks_.size() > max_history) {
+    std::stable_sort(tracks_.begin(), tracks_.end(), [](const PersonTrack& a, const PersonTrack& b) {
+      return a.history.back().first > b.history.back().first;
+    });
+    tracks_.resize(max_history);
+  }
+}
+
 bool RmpPlanner::lastTrace(PlannerTrace& out, bool with_cells) const {
   out.planned = cycle_.planned;
   out.p_OG = cycle_.p_OG;
@@ -185,6 +273,7 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
   cycle_ = RmpCycle{};
   fresh_.clear();
   people_->boxes(in, fresh_);
+  trackPeople(in.t_ns);
   // A new box replaces the older ones it overlaps: the same person seen again.
   people_buffer_.erase(std::remove_if(people_buffer_.begin(), people_buffer_.end(),
                                       [this](const PersonBox& old) {
@@ -215,6 +304,12 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
   }
   cycle_.planned = true;
   cycle_.p_OG = in.goal.p_OG;
+  moving_.clear();
+  for (const PersonBox& b : people_buffer_) {
+    Eigen::Vector3d center = b.center;
+    center.head<2>() += nsToSeconds(in.t_ns - b.t_ns) * b.v_O;
+    moving_.push_back({center, b.half_extents, b.v_O, b.leader});
+  }
 
   // Cells no footprint point can bring within their activation radius during this cycle stay out, and
   // so do cells above the base and (surface_only) cells behind another cell as seen from the base.

@@ -3,6 +3,7 @@
 // people as the boxes of the world's bodies, clearances from FCL (sim::CollisionWorld).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <set>
@@ -83,12 +84,16 @@ class MultiResolutionCells final : public ObstacleSource {
   std::vector<std::set<Key>> levels_;
 };
 
-/// A person walking at constant velocity from `start` after `t_start_s` (standing before).
+/// A person walking at constant velocity from `start` after `t_start_s` (standing before) until
+/// `t_stop_s` (standing after).
 struct Walker {
   Eigen::Vector2d start;
   Eigen::Vector2d velocity;
   double t_start_s = 0.0;
-  Eigen::Vector2d at(double t_s) const { return start + std::max(0.0, t_s - t_start_s) * velocity; }
+  double t_stop_s = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d at(double t_s) const {
+    return start + std::max(0.0, std::min(t_s, t_stop_s) - t_start_s) * velocity;
+  }
 };
 
 /// A perfect detector: the box of every body of the world at each call (each marked as the leader's
@@ -336,6 +341,57 @@ TEST(RmpPlanner, TheLeadersBoxActsOnlyNearTheBase) {
   EXPECT_TRUE(through.collided);
 }
 
+RmpPlannerParams withoutVelocities() {
+  RmpPlannerParams p;
+  p.people.velocity_window_s = 0.0;
+  return p;
+}
+
+// Regression (nav_blocker: a bystander walked into the base): a person walking at 1 m/s into a base that
+// stands at its goal. Without velocities the people policy balances the goal only near contact and the
+// person walks into the base; with them the base backs away before contact, also from one who walks on
+// through where it stood.
+TEST(RmpPlanner, BacksAwayFromAPersonWalkingIntoIt) {
+  for (const double stop_x : {0.0, -5.0}) {
+    SCOPED_TRACE(stop_x);
+    const std::vector<Walker> walker{{{4.0, 0.0}, {-1.0, 0.0}, 0.0, 4.0 - stop_x}};
+    const Outcome blind = drive(Scene{}, walker, {0.0, 0.0}, 8.0, Cells::kFlat, withoutVelocities());
+    const Outcome o = drive(Scene{}, walker, {0.0, 0.0}, 8.0);
+    EXPECT_TRUE(blind.collided);
+    EXPECT_FALSE(o.collided);
+    EXPECT_GT(o.min_people_m, 0.3);
+    EXPECT_LT(o.final.x, -1.0);
+  }
+}
+
+// A person walking away from the base, or past it (parallel, 1 m to the side, either way), moves it no
+// more than a person of unknown velocity does: no closing speed, and the closest approach is now.
+TEST(RmpPlanner, APersonWalkingAwayOrPastDoesNotPushTheBaseBack) {
+  const std::vector<std::vector<Walker>> cases{{{{1.0, 0.0}, {1.0, 0.0}, 0.5}},
+                                               {{{4.0, 1.0}, {-1.0, 0.0}, 0.0}},
+                                               {{{-4.0, 1.0}, {1.0, 0.0}, 0.0}}};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE(i);
+    const Outcome blind = drive(Scene{}, cases[i], {0.0, 0.0}, 8.0, Cells::kFlat, withoutVelocities());
+    const Outcome o = drive(Scene{}, cases[i], {0.0, 0.0}, 8.0);
+    EXPECT_FALSE(o.collided);
+    EXPECT_LT(std::hypot(o.final.x - blind.final.x, o.final.y - blind.final.y), 0.02);
+    EXPECT_GE(o.min_people_m, blind.min_people_m - 0.01);
+  }
+}
+
+// Regression (nav_obstacle_course between_chairs: the leader walked back into the base): the leader's box
+// acts only below leader_within_m, which the leader walking back at 1 m/s closes faster than the base can
+// back away; at its predicted clearance the base yields in time.
+TEST(RmpPlanner, YieldsToTheLeaderWalkingBack) {
+  const std::vector<Walker> leader{{{3.0, 0.0}, {-1.0, 0.0}, 0.5, 6.5}};
+  const Outcome blind = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withoutVelocities(), true, true);
+  const Outcome o = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, {}, true, true);
+  EXPECT_TRUE(blind.collided);
+  EXPECT_FALSE(o.collided);
+  EXPECT_GT(o.min_people_m, 0.2);
+}
+
 /// Counts the calls and hands out scripted boxes.
 class ScriptedPeople final : public PeopleSource {
  public:
@@ -456,6 +512,56 @@ TEST(RmpPlanner, PeopleBufferForgetsOldBoxesAndReplacesOverlappedOnes) {
   ASSERT_EQ(planner.peopleBuffer().size(), 3u);
   for (const PersonBox& b : planner.peopleBuffer()) EXPECT_EQ(b.t_ns, secondsToNs(0.06));
   EXPECT_EQ(planner.lastCycle().people_boxes, 3);
+}
+
+TEST(RmpPlanner, EstimatesEachPersonsVelocityFromTheirBoxes) {
+  const Eigen::Vector3d half(0.25, 0.25, 0.9);
+  auto script = [&](double speed_a) {
+    auto people = std::make_unique<ScriptedPeople>();
+    for (int k = 0; k <= 25; ++k) {
+      const double t = 0.02 * k;
+      // A walks along x, B along -y; C's box is a false positive of one frame, far from both.
+      std::vector<PersonBox> boxes{{Eigen::Vector3d(3.0 + speed_a * t, 0.0, 0.9), half, secondsToNs(t)},
+                                   {Eigen::Vector3d(0.0, 2.0 - 0.5 * t, 0.9), half, secondsToNs(t)}};
+      if (k == 20) boxes.push_back({Eigen::Vector3d(-3.0, -3.0, 0.9), half, secondsToNs(t)});
+      people->script.push_back(boxes);
+    }
+    return people;
+  };
+  const auto velocityOf = [](const RmpPlanner& planner, double x_min) {
+    for (const PersonBox& b : planner.peopleBuffer())
+      if (b.center.x() > x_min) return b.v_O;
+    return Eigen::Vector2d(Eigen::Vector2d::Constant(std::nan("")));
+  };
+  RmpPlanner planner(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                     script(1.0));
+  for (int k = 0; k <= 12; ++k) planAt(planner, 0.02 * k, Pose2{}, goalAt(5, 0));
+  EXPECT_EQ(velocityOf(planner, 2.0), Eigen::Vector2d::Zero());  // 0.24 s of boxes: less than half the window
+  for (int k = 13; k <= 25; ++k) planAt(planner, 0.02 * k, Pose2{}, goalAt(5, 0));
+  ASSERT_EQ(planner.peopleBuffer().size(), 3u);
+  EXPECT_NEAR(velocityOf(planner, 2.0).x(), 1.0, 1e-9);
+  EXPECT_NEAR(velocityOf(planner, 2.0).y(), 0.0, 1e-9);
+  const PersonBox* b = nullptr;
+  for (const PersonBox& box : planner.peopleBuffer())
+    if (std::abs(box.center.x()) < 1e-9) b = &box;
+  ASSERT_NE(b, nullptr);
+  EXPECT_NEAR(b->v_O.x(), 0.0, 1e-9);
+  EXPECT_NEAR(b->v_O.y(), -0.5, 1e-9);
+  for (const PersonBox& box : planner.peopleBuffer()) {
+    if (box.center.x() < -2.0) {
+      EXPECT_EQ(box.v_O, Eigen::Vector2d::Zero());  // one box: no velocity
+    }
+  }
+
+  RmpPlanner fast(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                  script(4.0));
+  for (int k = 0; k <= 25; ++k) planAt(fast, 0.02 * k, Pose2{}, goalAt(5, 0));
+  EXPECT_NEAR(velocityOf(fast, 2.0).x(), 2.5, 1e-9);  // capped at max_speed_mps
+
+  RmpPlanner none(withoutVelocities(), anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                  script(1.0));
+  for (int k = 0; k <= 25; ++k) planAt(none, 0.02 * k, Pose2{}, goalAt(5, 0));
+  for (const PersonBox& box : none.peopleBuffer()) EXPECT_EQ(box.v_O, Eigen::Vector2d::Zero());
 }
 
 TEST(RmpPlanner, OnlyTheFootprintPointPullbackTurnsTheBase) {

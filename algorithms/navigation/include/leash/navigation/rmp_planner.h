@@ -32,6 +32,20 @@
 ///   so the base stays turned, wider than the opening, and stops (tests/algorithms/navigation:
 ///   a 0.9 m door with the goal 0.1 m off its axis), which is why it is not the default.
 /// On overlap the policy acts on the centre, pushing the centres apart.
+///
+/// People's velocities (people.velocity_window_s > 0). The boxes carry no identity; each new box joins
+/// the person whose last box, advanced along their velocity to the new box's capture time, is
+/// horizontally nearest (within people.match_radius_m), or starts a new person. A person's planar
+/// velocity is the least-squares slope of their box centres over the last velocity_window_s, once those
+/// span half of it (zero before), capped at people.max_speed_mps; the buffer's boxes carry it
+/// (PersonBox::v_O). The people policy then acts on each box brought from its capture time to the
+/// cycle's, and advanced along the person's velocity u by tau = the time of closest approach of the
+/// person's and the base's centres at their current velocities (p the person's centre relative to the
+/// base's, w = u - base velocity: tau = -p.w / |w|^2), clamped to [0, people.predict_horizon_s]; its
+/// damping acts on the base's velocity relative to u. A person walking into the base thus pushes it away
+/// before contact (the damping grows with the closing speed over the clearance), one walking away or
+/// past does not (tau = 0, no closing speed). The leader's box is gated (leader_within_m) at its
+/// advanced clearance likewise.
 
 #include <cstdint>
 #include <memory>
@@ -138,6 +152,18 @@ class RmpPlanner final : public LocalPlanner {
 
  private:
   struct ActiveCell;
+  /// One person's recent box centres (capture time, planar centre in O) and velocity estimate.
+  struct PersonTrack;
+  /// A buffer box as the people policy uses it in this cycle: centre at the cycle's time [m, O].
+  struct MovingBox {
+    Eigen::Vector3d center;
+    Eigen::Vector3d half_extents;
+    Eigen::Vector2d v_O;
+    bool leader;
+  };
+  /// Matches the new boxes (fresh_) to the people's tracks, updates their velocities, sets each new box's
+  /// v_O and drops tracks without a box since people.buffer_s before `now`.
+  void trackPeople(TimeNs now);
   /// The combined SE(2) acceleration at state (q, qdot); fills the group accelerations of cycle_ if
   /// `record`.
   Eigen::Vector3d acceleration(const Eigen::Vector3d& q, const Eigen::Vector3d& qdot, const FollowGoal& goal,
@@ -158,6 +184,8 @@ class RmpPlanner final : public LocalPlanner {
   std::vector<PersonBox> people_buffer_, fresh_;
   std::vector<Obstacle> cells_;
   std::vector<ActiveCell> active_;
+  std::vector<PersonTrack> tracks_;
+  std::vector<MovingBox> moving_;  // people_buffer_ at the cycle's time
   std::unordered_set<std::uint64_t> occupied_;  // keys of cells_ (surface_only)
   unsigned levels_present_ = 0;                 // bit h: cells_ holds cells of tree height h
   ObstacleTuning people_tuning_;

@@ -176,6 +176,10 @@ struct PeoplePolicyParams {
   double leader_within_m = 0.7;  ///< the leader's box acts only at a smaller clearance [m]
   double buffer_s = 1.0;    ///< boxes are kept this long after their capture [s]
   int max_boxes = 256;      ///< at most this many boxes are kept (the newest)
+  double velocity_window_s = 0.5;  ///< a person's velocity is fitted to their boxes of this long [s]
+  double match_radius_m = 0.5;     ///< a new box is the person predicted nearest it, within this [m]
+  double max_speed_mps = 2.5;      ///< velocity estimates are capped at this speed [m/s]
+  double predict_horizon_s = 1.0;  ///< a box is advanced to the closest approach, at most this far ahead [s]
 
   template <class V>
   void visit(V& v) {
@@ -197,8 +201,29 @@ struct PeoplePolicyParams {
             "a person box stays in the rolling buffer this long after its capture time [s], unless a newer box "
             "overlapping it replaces it (the same person seen again): how long a person out of view is remembered",
             params::inHalfOpenRange(0, 10));
-    v.field("max_boxes", max_boxes, "most boxes kept in the buffer; beyond, the oldest are dropped",
+    v.field("max_boxes", max_boxes,
+            "most boxes kept in the buffer, and most people whose velocity is tracked; beyond, the oldest are dropped",
             params::inRange(1, 100000));
+    v.field("velocity_window_s", velocity_window_s,
+            "each person's planar velocity is the least-squares slope of their boxes' centres over the last this "
+            "long [s], once those boxes span half of it (before: 0); 0 = no velocities, every person is treated as "
+            "standing (the reference's policy)",
+            params::inRange(0, 10));
+    v.field("match_radius_m", match_radius_m,
+            "a new box belongs to the person whose last box, advanced along their velocity to the new box's "
+            "capture time, is horizontally nearest, if within this [m]; else it starts a new person (boxes carry "
+            "no identity: the detector's boxes are matched by their centres)",
+            params::inHalfOpenRange(0, 100));
+    v.field("max_speed_mps", max_speed_mps,
+            "a velocity estimate faster than this is scaled down to it [m/s] (a walker is at most ~2 m/s; a box "
+            "matched to the wrong person gives a jump)",
+            params::inHalfOpenRange(0, 100));
+    v.field("predict_horizon_s", predict_horizon_s,
+            "the people policy acts on each box advanced along the person's velocity to the time of closest "
+            "approach of the person's and the base's centres at their current velocities, at most this far ahead "
+            "[s] (0 = the box where the person is now); the box is first brought from its capture time to the "
+            "planner's, and the damping acts on the base's velocity relative to the person's",
+            params::inRange(0, 10));
   }
   void validate() const { params::checkFields(*this); }
 
