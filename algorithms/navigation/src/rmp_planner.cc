@@ -255,6 +255,30 @@ void RmpPlanner::trackPeople(TimeNs now) {
   }
 }
 
+bool RmpPlanner::lineBlocked(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  const Eigen::Vector2d d = b - a;
+  for (const ActiveCell& c : active_) {
+    // Slab test of the segment a + s d, s in [0, 1], against the cell's planar box grown by the clearance.
+    const Eigen::Vector2d half = c.half_extents.head<2>().array() + p_.path_fallback.clearance_m;
+    double s0 = 0.0, s1 = 1.0;
+    bool miss = false;
+    for (int k = 0; k < 2 && !miss; ++k) {
+      const double lo = c.center[k] - half[k] - a[k], hi = c.center[k] + half[k] - a[k];
+      if (std::abs(d[k]) < 1e-12) {
+        miss = lo > 0.0 || hi < 0.0;
+        continue;
+      }
+      double t0 = lo / d[k], t1 = hi / d[k];
+      if (t0 > t1) std::swap(t0, t1);
+      s0 = std::max(s0, t0);
+      s1 = std::min(s1, t1);
+      miss = s0 > s1;
+    }
+    if (!miss) return true;
+  }
+  return false;
+}
+
 bool RmpPlanner::lastTrace(PlannerTrace& out, bool with_cells) const {
   out.planned = cycle_.planned;
   out.p_OG = cycle_.p_OG;
@@ -303,7 +327,11 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
     return {};
   }
   cycle_.planned = true;
-  cycle_.p_OG = in.goal.p_OG;
+  const PathFallbackParams& fb = p_.path_fallback;
+  if (fb.enabled && (leader_path_.empty() || (in.goal.p_OL - leader_path_.back()).norm() >= fb.spacing_m)) {
+    leader_path_.push_back(in.goal.p_OL);
+    if (leader_path_.size() > static_cast<std::size_t>(fb.max_points)) leader_path_.erase(leader_path_.begin());
+  }
   moving_.clear();
   for (const PersonBox& b : people_buffer_) {
     Eigen::Vector3d center = b.center;
@@ -329,6 +357,18 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
   }
   cycle_.static_cells_active = static_cast<int>(active_.size());
 
+  FollowGoal goal = in.goal;
+  if (fb.enabled && lineBlocked(p_OR, goal.p_OG)) {
+    for (auto it = leader_path_.rbegin(); it != leader_path_.rend(); ++it) {
+      if (!lineBlocked(p_OR, *it)) {
+        goal.p_OG = *it;
+        cycle_.path_fallback = true;
+        break;
+      }
+    }
+  }
+  cycle_.p_OG = goal.p_OG;
+
   Eigen::Vector3d q(in.X_OR.x, in.X_OR.y, in.X_OR.yaw);
   Eigen::Vector3d qdot = reference_;
   if (p_.initial_velocity == InitialVelocity::kMeasured) {
@@ -338,7 +378,7 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
   qdot = clampVelocity(qdot, q.z());
   const double dt = p_.control_period_s / p_.substeps;
   for (int k = 0; k < p_.substeps; ++k) {
-    Eigen::Vector3d a = acceleration(q, qdot, in.goal, k == 0);
+    Eigen::Vector3d a = acceleration(q, qdot, goal, k == 0);
     const double planar = a.head<2>().norm();
     if (limits_.max_accel_mps2 > 0.0 && planar > limits_.max_accel_mps2)
       a.head<2>() *= limits_.max_accel_mps2 / planar;

@@ -148,7 +148,7 @@ enum class Cells { kFlat, kMultiResolution };
 /// Drives the base from the origin towards `goal` for duration_s among `scene` and `walkers`.
 Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
               Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true,
-              bool people_are_leader = false) {
+              bool people_are_leader = false, const Walker* leader_path = nullptr) {
   sim::World world(scene.geometry);
   for (std::size_t i = 0; i < walkers.size(); ++i) {
     const Eigen::Vector2d p = walkers[i].at(0);
@@ -169,6 +169,7 @@ Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eige
   FollowGoal g;
   g.valid = true;
   g.p_OG = goal;
+  g.p_OL = goal;  // the leader stands at the goal unless `leader_path` walks it
   const tracking::LeaderEstimate leader;
   const SensorFrame frame;
   Outcome out;
@@ -177,6 +178,7 @@ Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eige
   for (long k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * kStepS;
     if (k % kStepsPerPlan == 0) {
+      if (leader_path) g.p_OL = leader_path->at(t);
       const Odometry odo = robot.odometry(secondsToNs(t));
       cmd = planner.plan({secondsToNs(t), odo.X_OR, {odo.vx_mps, odo.vy_mps, odo.yaw_rate_radps}, g, leader, frame});
       out.cells_sum += planner.lastCycle().static_cells;
@@ -303,6 +305,24 @@ TEST_P(ClosedLoop, PassesADoorInATallWallUnderALintel) {
     EXPECT_GT(o.min_static_m, 0.05);
     EXPECT_LT(distanceTo(o.final, {6.0, goal_y}), 0.3);
   }
+}
+
+// nav_door turn_behind_door: the set point swung behind the wall as the leader turned, and the base waited
+// before the wall. The goal 2.5 m to the side behind the tall door's wall is a local minimum before the
+// wall; with path_fallback and the leader's path through the door, the base follows it through and
+// reaches the goal.
+TEST_P(ClosedLoop, FollowsTheLeadersPathWhenTheGoalIsBehindAWall) {
+  const Walker leader{{0.5, 0.0}, {1.0, 0.0}, 0.0, 4.0};  // through the door on its axis, to (4.5, 0)
+  const Eigen::Vector2d goal(4.0, 2.5);
+  const Outcome waits = drive(tallDoor(), {}, goal, 25.0, GetParam(), {}, true, false, &leader);
+  EXPECT_FALSE(waits.collided);
+  EXPECT_LT(waits.max_x_m, 2.45);  // never through the door
+  RmpPlannerParams fallback;
+  fallback.path_fallback.enabled = true;
+  const Outcome o = drive(tallDoor(), {}, goal, 25.0, GetParam(), fallback, true, false, &leader);
+  EXPECT_FALSE(o.collided);
+  EXPECT_GT(o.min_static_m, 0.05);
+  EXPECT_LT(distanceTo(o.final, goal), 0.3);
 }
 
 // With every cell acting (surface_only false), the footprint-point pull-back turns the base across a door:
@@ -433,6 +453,7 @@ FollowGoal goalAt(double x, double y) {
   FollowGoal g;
   g.valid = true;
   g.p_OG = {x, y};
+  g.p_OL = {x, y};
   return g;
 }
 

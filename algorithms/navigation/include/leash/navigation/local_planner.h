@@ -33,7 +33,8 @@ struct PlannerInput {
 /// figure. Frame O; accelerations are planar [m/s^2], zero for a part without a say.
 struct PlannerTrace {
   bool planned = false;                                 ///< a valid goal existed and the planner acted on it
-  Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();       ///< the goal position it was given [m]
+  Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();       ///< the goal position it steered to [m] (the given one, or
+                                                        ///< a planner's own, e.g. the RMP planner's path fallback)
   std::vector<Obstacle> cells;                          ///< the static obstacle cells it received
   int cells_active = 0;                                 ///< of those, the ones that could act in the call
   int people_boxes = 0;                                 ///< person boxes it avoided

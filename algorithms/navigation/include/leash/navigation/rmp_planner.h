@@ -33,6 +33,16 @@
 ///   a 0.9 m door with the goal 0.1 m off its axis), which is why it is not the default.
 /// On overlap the policy acts on the centre, pushing the centres apart.
 ///
+/// Path fallback (path_fallback.enabled, off by default). The planner keeps the leader's recent path
+/// (the goal's p_OL, a point every path_fallback.spacing_m). A line is clear when it keeps
+/// path_fallback.clearance_m from every acting cell's box (planar). While the line from the base to the
+/// set point is not clear (a wall between: the set point swung behind it as the leader turned), the goal
+/// attractor pulls to the newest path point whose line from the base is clear, if any: the base follows
+/// the leader's way round the obstacle instead of waiting in the local minimum before it (the yaw
+/// attractor faces that point likewise). Not the default: turned towards the set point as soon as its
+/// centre sees it, with its rear still in a door, the base's rear corner can swing into the frame (the
+/// base pull-back does not let cells turn the base; measured in nav_door, see the README).
+///
 /// People's velocities (people.velocity_window_s > 0). The boxes carry no identity; each new box joins
 /// the person whose last box, advanced along their velocity to the new box's capture time, is
 /// horizontally nearest (within people.match_radius_m), or starts a new person. A person's planar
@@ -80,6 +90,35 @@ enum class InitialVelocity {
 /// The spellings of InitialVelocity in a spec.
 const params::Choices<InitialVelocity>& initialVelocityChoices();
 
+/// The goal along the leader's recent path when the set point is out of sight (rmp_planner.h, "Path
+/// fallback").
+struct PathFallbackParams {
+  bool enabled = false;       ///< use the fallback
+  double spacing_m = 0.2;     ///< a leader position is kept when this far from the last kept one [m]
+  int max_points = 150;       ///< most leader positions kept (the newest)
+  double clearance_m = 0.25;  ///< a line is blocked within this of a cell [m]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("enabled", enabled,
+            "true = while the straight line from the base to the set point passes within clearance_m of an acting "
+            "cell, the goal is the newest point of the leader's recent path whose line from the base does not (the "
+            "set point if none): the base follows the leader round a wall instead of waiting before it, but can "
+            "swing its rear into a door frame as it turns to the set point; false = always the set point (the "
+            "reference)");
+    v.field("spacing_m", spacing_m,
+            "the leader's position (the goal's p_OL) joins the path when at least this far from the last point kept [m]",
+            params::inHalfOpenRange(0, 100));
+    v.field("max_points", max_points, "most path points kept; beyond, the oldest are dropped",
+            params::inRange(1, 100000));
+    v.field("clearance_m", clearance_m,
+            "a line from the base is blocked when it passes within this of an acting cell's box (planar, the box grown "
+            "by it on every side) [m]: about half the footprint's width, so that a free line leaves the base room",
+            params::inRange(0, 10));
+  }
+  void validate() const { params::checkFields(*this); }
+};
+
 /// `planner: {type: rmp, rmp: {...}}`.
 struct RmpPlannerParams {
   GoalPolicyParams goal;                         ///< goal attractor
@@ -90,6 +129,7 @@ struct RmpPlannerParams {
   int substeps = 4;                              ///< trapezoidal sub-steps per cycle
   InitialVelocity initial_velocity = InitialVelocity::kCommand;  ///< start of each integration
   ObstaclePullback obstacle_pullback = ObstaclePullback::kBase;  ///< how obstacles act on the base
+  PathFallbackParams path_fallback;              ///< the goal along the leader's path behind obstacles
 
   template <class V>
   void visit(V& v) {
@@ -110,6 +150,8 @@ struct RmpPlannerParams {
              "how the obstacle policies, at the footprint's clearance, act on the base: base = they push its position "
              "(the reference's constant Jacobian), footprint_point = they act on the footprint's nearest point, so "
              "they also turn the base (a base turned at a door frame can stall there)");
+    v.field("path_fallback", path_fallback,
+            "the goal along the leader's recent path while the set point is behind an obstacle as seen from the base");
   }
   void validate() const { params::checkFields(*this); }
 };
@@ -127,7 +169,8 @@ struct RmpCycle {
   Eigen::Vector3d a_static = Eigen::Vector3d::Zero();  ///< static obstacles combined
   Eigen::Vector3d a_people = Eigen::Vector3d::Zero();  ///< people combined
   Eigen::Vector3d a_total = Eigen::Vector3d::Zero();   ///< all four, before the acceleration limits
-  Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();      ///< the goal the cycle was given (O) [m]
+  Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();      ///< the goal the cycle steered to (O) [m]
+  bool path_fallback = false;  ///< p_OG is a point of the leader's path, not the set point
 };
 
 /// The RMP planner. One per run; stateful (the command reference and the people buffer).
@@ -164,6 +207,9 @@ class RmpPlanner final : public LocalPlanner {
   /// Matches the new boxes (fresh_) to the people's tracks, updates their velocities, sets each new box's
   /// v_O and drops tracks without a box since people.buffer_s before `now`.
   void trackPeople(TimeNs now);
+  /// True if the segment from a to b (O, planar) passes within path_fallback.clearance_m of an active cell's
+  /// box (planar).
+  bool lineBlocked(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   /// The combined SE(2) acceleration at state (q, qdot); fills the group accelerations of cycle_ if
   /// `record`.
   Eigen::Vector3d acceleration(const Eigen::Vector3d& q, const Eigen::Vector3d& qdot, const FollowGoal& goal,
@@ -186,6 +232,7 @@ class RmpPlanner final : public LocalPlanner {
   std::vector<ActiveCell> active_;
   std::vector<PersonTrack> tracks_;
   std::vector<MovingBox> moving_;  // people_buffer_ at the cycle's time
+  std::vector<Eigen::Vector2d> leader_path_;  // oldest first (path_fallback)
   std::unordered_set<std::uint64_t> occupied_;  // keys of cells_ (surface_only)
   unsigned levels_present_ = 0;                 // bit h: cells_ holds cells of tree height h
   ObstacleTuning people_tuning_;
