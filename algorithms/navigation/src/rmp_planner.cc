@@ -33,6 +33,7 @@ struct RmpPlanner::PersonTrack {
   std::vector<std::pair<TimeNs, Eigen::Vector2d>> history;  // capture time order
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
   bool updated = false;  // a box joined it in this cycle
+  PersonBox last;        // the newest box that joined it, with its velocity (for the hold)
 };
 
 namespace {
@@ -184,9 +185,13 @@ bool RmpPlanner::hiddenFrom(const Obstacle& c, const Eigen::Vector2d& p_OR) cons
   return false;
 }
 
-void RmpPlanner::trackPeople(TimeNs now) {
+void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
   const PeoplePolicyParams& pp = p_.people;
+  const TimeNs buffer_ns = secondsToNs(pp.buffer_s);
   for (PersonTrack& t : tracks_) t.updated = false;
+  // Tracks on hold (their newest box older than buffer_s) when this cycle's boxes came.
+  std::vector<bool> was_held(tracks_.size());
+  for (std::size_t k = 0; k < tracks_.size(); ++k) was_held[k] = tracks_[k].history.back().first < now - buffer_ns;
   std::stable_sort(fresh_.begin(), fresh_.end(), [](const PersonBox& a, const PersonBox& b) { return a.t_ns < b.t_ns; });
   std::vector<std::size_t> joined(fresh_.size());
   for (std::size_t i = 0; i < fresh_.size(); ++i) {
@@ -202,7 +207,10 @@ void RmpPlanner::trackPeople(TimeNs now) {
         best_m = d;
       }
     }
-    if (best == tracks_.size()) tracks_.emplace_back();
+    if (best == tracks_.size()) {
+      tracks_.emplace_back();
+      was_held.push_back(false);
+    }
     PersonTrack& track = tracks_[best];
     track.history.emplace_back(box.t_ns, c);
     std::inplace_merge(track.history.begin(), track.history.end() - 1, track.history.end(),
@@ -211,8 +219,10 @@ void RmpPlanner::trackPeople(TimeNs now) {
     joined[i] = best;
   }
   const auto max_history = static_cast<std::size_t>(pp.max_boxes);
-  for (PersonTrack& t : tracks_) {
+  for (std::size_t k = 0; k < tracks_.size(); ++k) {
+    PersonTrack& t = tracks_[k];
     if (!t.updated) continue;
+    const Eigen::Vector2d previous = t.velocity;
     const TimeNs newest = t.history.back().first;
     const TimeNs from = newest - secondsToNs(pp.velocity_window_s);
     auto keep = std::find_if(t.history.begin(), t.history.end(), [from](const auto& e) { return e.first >= from; });
@@ -220,7 +230,11 @@ void RmpPlanner::trackPeople(TimeNs now) {
     t.history.erase(t.history.begin(), keep);
     t.velocity.setZero();
     const double span_s = nsToSeconds(newest - t.history.front().first);
-    if (pp.velocity_window_s <= 0.0 || span_s < 0.5 * pp.velocity_window_s) continue;
+    if (pp.velocity_window_s <= 0.0) continue;
+    if (span_s < 0.5 * pp.velocity_window_s) {
+      if (was_held[k]) t.velocity = previous;  // seen again after a hold: the estimate from before it
+      continue;
+    }
     double t_mean = 0.0;
     Eigen::Vector2d c_mean = Eigen::Vector2d::Zero();
     for (const auto& [t_ns, c] : t.history) {
@@ -242,11 +256,24 @@ void RmpPlanner::trackPeople(TimeNs now) {
     const double speed = t.velocity.norm();
     if (speed > pp.max_speed_mps) t.velocity *= pp.max_speed_mps / speed;
   }
-  for (std::size_t i = 0; i < fresh_.size(); ++i) fresh_[i].v_O = tracks_[joined[i]].velocity;
-  const TimeNs oldest = now - secondsToNs(pp.buffer_s);
-  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
-                               [oldest](const PersonTrack& t) { return t.history.back().first < oldest; }),
-                tracks_.end());
+  for (std::size_t i = 0; i < fresh_.size(); ++i) {
+    PersonTrack& t = tracks_[joined[i]];
+    fresh_[i].v_O = t.velocity;
+    if (fresh_[i].t_ns >= t.last.t_ns) t.last = fresh_[i];
+  }
+  // A track whose newest box is older than buffer_s is on hold while the person is near the base, for at
+  // most hold_s; else it is dropped.
+  const TimeNs oldest = now - buffer_ns;
+  const TimeNs hold_end = oldest - secondsToNs(pp.hold_s);
+  const auto expired = [&](const PersonTrack& t) {
+    const TimeNs newest = t.history.back().first;
+    if (newest >= oldest) return false;
+    if (pp.hold_s <= 0.0 || newest < hold_end) return true;
+    Eigen::Vector3d center = t.last.center;
+    center.head<2>() += nsToSeconds(now - t.last.t_ns) * t.last.v_O;
+    return footprintContact(footprint_, X_OR, center, t.last.half_extents).distance_m > pp.hold_within_m;
+  };
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(), expired), tracks_.end());
   if (tracks_.size() > max_history) {
     std::stable_sort(tracks_.begin(), tracks_.end(), [](const PersonTrack& a, const PersonTrack& b) {
       return a.history.back().first > b.history.back().first;
@@ -297,7 +324,7 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
   cycle_ = RmpCycle{};
   fresh_.clear();
   people_->boxes(in, fresh_);
-  trackPeople(in.t_ns);
+  trackPeople(in.t_ns, in.X_OR);
   // A new box replaces the older ones it overlaps: the same person seen again.
   people_buffer_.erase(std::remove_if(people_buffer_.begin(), people_buffer_.end(),
                                       [this](const PersonBox& old) {
@@ -311,6 +338,9 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
   people_buffer_.erase(std::remove_if(people_buffer_.begin(), people_buffer_.end(),
                                       [oldest](const PersonBox& b) { return b.t_ns < oldest; }),
                        people_buffer_.end());
+  // People on hold (trackPeople): their newest box rejoins the buffer for this cycle.
+  for (const PersonTrack& t : tracks_)
+    if (t.history.back().first < oldest) people_buffer_.push_back(t.last);
   const auto max_boxes = static_cast<std::size_t>(p_.people.max_boxes);
   if (people_buffer_.size() > max_boxes) {
     std::stable_sort(people_buffer_.begin(), people_buffer_.end(),

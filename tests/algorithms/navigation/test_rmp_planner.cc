@@ -14,6 +14,7 @@
 
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
+#include "leash/navigation/footprint_contact.h"
 #include "leash/navigation/rmp_planner.h"
 #include "leash/sim/collision.h"
 #include "leash/sim/robot.h"
@@ -97,19 +98,28 @@ struct Walker {
 };
 
 /// A perfect detector: the box of every body of the world at each call (each marked as the leader's
-/// if `leader`).
+/// if `leader`), except, with `blind_within_m` > 0, the bodies within that clearance of the footprint at
+/// the base's odometry pose (the cameras' blind zone near the base).
 class WorldPeople final : public PeopleSource {
  public:
-  explicit WorldPeople(const sim::World* world, bool leader = false) : world_(world), leader_(leader) {}
+  explicit WorldPeople(const sim::World* world, bool leader = false, double blind_within_m = 0.0,
+                       const FootprintInfo& footprint = {})
+      : world_(world), leader_(leader), blind_within_m_(blind_within_m), footprint_(footprint) {}
   void boxes(const PlannerInput& input, std::vector<PersonBox>& out) override {
-    for (const sim::Body& b : world_->bodies())
-      out.push_back({Eigen::Vector3d(b.p_W.x(), b.p_W.y(), 0.5 * b.height_m),
-                     Eigen::Vector3d(b.radius_m, b.radius_m, 0.5 * b.height_m), input.t_ns, leader_});
+    for (const sim::Body& b : world_->bodies()) {
+      const Eigen::Vector3d center(b.p_W.x(), b.p_W.y(), 0.5 * b.height_m);
+      const Eigen::Vector3d half(b.radius_m, b.radius_m, 0.5 * b.height_m);
+      if (blind_within_m_ > 0.0 && footprintContact(footprint_, input.X_OR, center, half).distance_m < blind_within_m_)
+        continue;
+      out.push_back({center, half, input.t_ns, leader_});
+    }
   }
 
  private:
   const sim::World* world_;
   bool leader_;
+  double blind_within_m_;
+  FootprintInfo footprint_;
 };
 
 sim::RobotParams robotParams() {
@@ -148,7 +158,7 @@ enum class Cells { kFlat, kMultiResolution };
 /// Drives the base from the origin towards `goal` for duration_s among `scene` and `walkers`.
 Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
               Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true,
-              bool people_are_leader = false, const Walker* leader_path = nullptr) {
+              bool people_are_leader = false, const Walker* leader_path = nullptr, double blind_within_m = 0.0) {
   sim::World world(scene.geometry);
   for (std::size_t i = 0; i < walkers.size(); ++i) {
     const Eigen::Vector2d p = walkers[i].at(0);
@@ -159,7 +169,7 @@ Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eige
   sim::CollisionWorld collision(world, robot.footprint());
   const SensorSuite suite = suiteOf(rp);
   std::unique_ptr<PeopleSource> people;
-  if (see_people) people = std::make_unique<WorldPeople>(&world, people_are_leader);
+  if (see_people) people = std::make_unique<WorldPeople>(&world, people_are_leader, blind_within_m, suite.footprint);
   else people = std::make_unique<NoPeopleSource>();
   std::unique_ptr<ObstacleSource> cells;
   if (which == Cells::kMultiResolution) cells = std::make_unique<MultiResolutionCells>(scene.cells);
@@ -410,6 +420,35 @@ TEST(RmpPlanner, YieldsToTheLeaderWalkingBack) {
   EXPECT_TRUE(blind.collided);
   EXPECT_FALSE(o.collided);
   EXPECT_GT(o.min_people_m, 0.2);
+}
+
+RmpPlannerParams withoutHold() {
+  RmpPlannerParams p;
+  p.people.hold_s = 0.0;
+  return p;
+}
+
+// Regression (nav_obstacle_course between_chairs, nav_blocker: the person's boxes stopped as they came
+// within the cameras' blind zone near the base, and they walked into it). The detector reports no person
+// within `blind` of the footprint. A person walking at 0.3 m/s into the base at its goal and on through
+// where it stood, unseen within 0.8 m: without the hold the base returns towards its goal once the last
+// box is people.buffer_s old and is walked into; with it the base keeps backing away and sees them again.
+// The leader walking back at 1 m/s and stopping 0.65 m ahead of the base's centre, unseen within 0.5 m:
+// the base backs farther (closest 0.085 m without the hold, 0.18 m with it).
+TEST(RmpPlanner, KeepsBackingAwayFromAPersonWhoseBoxesStopNearIt) {
+  const std::vector<Walker> walker{{{3.0, 0.0}, {-0.3, 0.0}, 0.5, 30.0}};
+  const Outcome blind = drive(Scene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, false, nullptr, 0.8);
+  const Outcome o = drive(Scene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, {}, true, false, nullptr, 0.8);
+  EXPECT_TRUE(blind.collided);
+  EXPECT_FALSE(o.collided);
+  EXPECT_GT(o.min_people_m, 0.3);
+
+  const std::vector<Walker> leader{{{3.0, 0.0}, {-1.0, 0.0}, 0.5, 0.5 + (3.0 - 0.65)}};
+  const Outcome leader_blind = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, true, nullptr, 0.5);
+  const Outcome leader_held = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, {}, true, true, nullptr, 0.5);
+  EXPECT_FALSE(leader_held.collided);
+  EXPECT_LT(leader_blind.min_people_m, 0.1);
+  EXPECT_GT(leader_held.min_people_m, 0.15);
 }
 
 /// Counts the calls and hands out scripted boxes.
@@ -675,6 +714,58 @@ TEST(RmpPlanner, NeedsBothSources) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "FixedObstacleSource: cell 0 needs a finite centre and a size > 0, got size 0");
   }
+}
+
+// The hold's ends (people.hold_s 1 s, hold_within_m 1 m, buffer_s 1 s): boxes of a person 0.5 s long, then
+// none. Standing 0.3 m off the base's front: kept until 2 s after the last box (with hold_s 0: 1 s), then
+// dropped. Walking away at 1 m/s: not held, its box advanced to the planner's time is then 1.8 m off the
+// base. Seen again during the hold: the new box replaces the held one.
+TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
+  const Eigen::Vector3d half(0.25, 0.25, 0.9);
+  const double x0 = 0.465 + 0.3 + 0.25;  // 0.3 m off the front of the 0.93 m footprint
+  auto planner = [&](double speed, const RmpPlannerParams& params, double again_s = -1.0) {
+    auto people = std::make_unique<ScriptedPeople>();
+    for (int k = 0; k <= 150; ++k) {
+      const double t = 0.02 * k;
+      std::vector<PersonBox> boxes;
+      if (k <= 25 || (again_s >= 0.0 && std::abs(t - again_s) < 1e-9))
+        boxes.push_back({Eigen::Vector3d(x0 + speed * std::min(t, 0.5), 0.0, 0.9), half, secondsToNs(t)});
+      people->script.push_back(boxes);
+    }
+    return std::make_unique<RmpPlanner>(params, anymalSuite(),
+                                        std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                                        std::move(people));
+  };
+  // Buffer sizes after each cycle at 50 Hz from t = 0; the base stands at the origin (goal there).
+  const auto sizes = [](RmpPlanner& p) {
+    std::vector<std::size_t> n;
+    for (int k = 0; k <= 150; ++k) {
+      planAt(p, 0.02 * k, Pose2{}, goalAt(0, 0));
+      n.push_back(p.peopleBuffer().size());
+    }
+    return n;
+  };
+  // The last box at t = 0.5 s: in the buffer up to 1.5 s (cycle 75), on hold up to 2.5 s (cycle 125).
+  const std::vector<std::size_t> standing = sizes(*planner(0.0, {}));
+  EXPECT_EQ(standing[75], 1u);
+  EXPECT_EQ(standing[100], 1u);
+  EXPECT_EQ(standing[125], 1u);
+  EXPECT_EQ(standing[126], 0u);
+  EXPECT_EQ(standing[150], 0u);
+  const std::vector<std::size_t> no_hold = sizes(*planner(0.0, withoutHold()));
+  EXPECT_EQ(no_hold[75], 1u);
+  EXPECT_EQ(no_hold[76], 0u);
+  // Walking away: 0.8 m off at t = 0.5 s, at 1 m/s (fitted over the last 0.5 s of boxes): 1.82 m at 1.52 s.
+  const std::vector<std::size_t> away = sizes(*planner(1.0, {}));
+  EXPECT_EQ(away[75], 1u);
+  EXPECT_EQ(away[76], 0u);
+  // Seen again at 2.0 s during the hold: one box, the new one, which then lives buffer_s (to 3.0 s).
+  auto again = planner(0.0, {}, 2.0);
+  for (int k = 0; k <= 100; ++k) planAt(*again, 0.02 * k, Pose2{}, goalAt(0, 0));
+  ASSERT_EQ(again->peopleBuffer().size(), 1u);
+  EXPECT_EQ(again->peopleBuffer()[0].t_ns, secondsToNs(2.0));
+  for (int k = 101; k <= 150; ++k) planAt(*again, 0.02 * k, Pose2{}, goalAt(0, 0));
+  EXPECT_EQ(again->peopleBuffer().size(), 1u);  // 3.0 s: buffer_s after the new box
 }
 
 }  // namespace

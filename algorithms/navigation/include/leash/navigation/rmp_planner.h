@@ -56,6 +56,14 @@
 /// before contact (the damping grows with the closing speed over the clearance), one walking away or
 /// past does not (tau = 0, no closing speed). The leader's box is gated (leader_within_m) at its
 /// advanced clearance likewise.
+///
+/// Hold (people.hold_s > 0). A person whose newest box is people.buffer_s old while that box, advanced
+/// along their velocity to the cycle's time, is within people.hold_within_m of the footprint stays on hold:
+/// the box rejoins the buffer each cycle and acts as above, for at most hold_s more, until a new box joins
+/// the person (which then replaces it; a person seen again keeps their velocity estimate until the new
+/// boxes span half the window) or the advanced box is no longer near. Why: the four cameras do not see
+/// the base's diagonals near it, nor a person too close to a camera, so the boxes stop when the person is
+/// closest (nav_blocker, nav_obstacle_course).
 
 #include <cstdint>
 #include <memory>
@@ -205,8 +213,10 @@ class RmpPlanner final : public LocalPlanner {
     bool leader;
   };
   /// Matches the new boxes (fresh_) to the people's tracks, updates their velocities, sets each new box's
-  /// v_O and drops tracks without a box since people.buffer_s before `now`.
-  void trackPeople(TimeNs now);
+  /// v_O and drops tracks without a box since people.buffer_s before `now`, except those on hold: at most
+  /// people.hold_s longer, while their newest box advanced along its velocity to `now` is within
+  /// people.hold_within_m of the footprint at X_OR.
+  void trackPeople(TimeNs now, const Pose2& X_OR);
   /// True if the segment from a to b (O, planar) passes within path_fallback.clearance_m of an active cell's
   /// box (planar).
   bool lineBlocked(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;

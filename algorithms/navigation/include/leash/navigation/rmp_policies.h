@@ -180,6 +180,8 @@ struct PeoplePolicyParams {
   double match_radius_m = 0.5;     ///< a new box is the person predicted nearest it, within this [m]
   double max_speed_mps = 2.5;      ///< velocity estimates are capped at this speed [m/s]
   double predict_horizon_s = 1.0;  ///< a box is advanced to the closest approach, at most this far ahead [s]
+  double hold_s = 1.0;             ///< a person whose boxes stop near the base is kept this much longer [s]
+  double hold_within_m = 1.0;      ///< near: the footprint's clearance to the person's held box at most this [m]
 
   template <class V>
   void visit(V& v) {
@@ -224,6 +226,17 @@ struct PeoplePolicyParams {
             "[s] (0 = the box where the person is now); the box is first brought from its capture time to the "
             "planner's, and the damping acts on the base's velocity relative to the person's",
             params::inRange(0, 10));
+    v.field("hold_s", hold_s,
+            "a person whose newest box leaves the buffer (people.buffer_s after its capture) while they are near the "
+            "base (hold_within_m) is kept up to this much longer [s]: their newest box stays in the buffer, "
+            "advanced along their velocity, and acts as before; the hold ends earlier when a new box joins the "
+            "person or they are no longer near the base. Why: the cameras do not see a person at the base's "
+            "diagonals or too close to a camera, so the boxes stop when the person is closest; 0 = no hold",
+            params::inRange(0, 10));
+    v.field("hold_within_m", hold_within_m,
+            "a person is near the base while the footprint's clearance to their newest box, advanced along their "
+            "velocity to the planner's time, is at most this [m]",
+            params::inRange(0, 100));
   }
   void validate() const { params::checkFields(*this); }
 
