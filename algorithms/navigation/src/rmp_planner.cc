@@ -265,10 +265,12 @@ void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
   // most hold_s; else it is dropped.
   const TimeNs oldest = now - buffer_ns;
   const TimeNs hold_end = oldest - secondsToNs(pp.hold_s);
+  // There is one leader: a new box of theirs ends the hold of their old one wherever it was advanced to.
+  const bool leader_seen = std::any_of(fresh_.begin(), fresh_.end(), [](const PersonBox& b) { return b.leader; });
   const auto expired = [&](const PersonTrack& t) {
     const TimeNs newest = t.history.back().first;
     if (newest >= oldest) return false;
-    if (pp.hold_s <= 0.0 || newest < hold_end) return true;
+    if (pp.hold_s <= 0.0 || newest < hold_end || (t.last.leader && leader_seen)) return true;
     Eigen::Vector3d center = t.last.center;
     center.head<2>() += nsToSeconds(now - t.last.t_ns) * t.last.v_O;
     return footprintContact(footprint_, X_OR, center, t.last.half_extents).distance_m > pp.hold_within_m;

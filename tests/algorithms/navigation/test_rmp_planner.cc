@@ -723,13 +723,16 @@ TEST(RmpPlanner, NeedsBothSources) {
 TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
   const Eigen::Vector3d half(0.25, 0.25, 0.9);
   const double x0 = 0.465 + 0.3 + 0.25;  // 0.3 m off the front of the 0.93 m footprint
-  auto planner = [&](double speed, const RmpPlannerParams& params, double again_s = -1.0) {
+  auto planner = [&](double speed, const RmpPlannerParams& params, double again_s = -1.0, bool leader = false,
+                     double again_y = 0.0) {
     auto people = std::make_unique<ScriptedPeople>();
     for (int k = 0; k <= 150; ++k) {
       const double t = 0.02 * k;
       std::vector<PersonBox> boxes;
-      if (k <= 25 || (again_s >= 0.0 && std::abs(t - again_s) < 1e-9))
-        boxes.push_back({Eigen::Vector3d(x0 + speed * std::min(t, 0.5), 0.0, 0.9), half, secondsToNs(t)});
+      if (k <= 25)
+        boxes.push_back({Eigen::Vector3d(x0 + speed * t, 0.0, 0.9), half, secondsToNs(t), leader});
+      if (again_s >= 0.0 && std::abs(t - again_s) < 1e-9)
+        boxes.push_back({Eigen::Vector3d(x0 + speed * 0.5, again_y, 0.9), half, secondsToNs(t), leader});
       people->script.push_back(boxes);
     }
     return std::make_unique<RmpPlanner>(params, anymalSuite(),
@@ -766,6 +769,13 @@ TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
   EXPECT_EQ(again->peopleBuffer()[0].t_ns, secondsToNs(2.0));
   for (int k = 101; k <= 150; ++k) planAt(*again, 0.02 * k, Pose2{}, goalAt(0, 0));
   EXPECT_EQ(again->peopleBuffer().size(), 1u);  // 3.0 s: buffer_s after the new box
+  // The leader, held, seen again 2 m to the side (they turned out of view): the held box goes; a bystander
+  // seen so is a second person, and both are kept.
+  for (const bool leader : {true, false}) {
+    auto turned = planner(0.0, {}, 2.0, leader, 2.0);
+    for (int k = 0; k <= 100; ++k) planAt(*turned, 0.02 * k, Pose2{}, goalAt(0, 0));
+    EXPECT_EQ(turned->peopleBuffer().size(), leader ? 1u : 2u) << leader;
+  }
 }
 
 }  // namespace

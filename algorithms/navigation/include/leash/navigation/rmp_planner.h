@@ -61,7 +61,9 @@
 /// along their velocity to the cycle's time, is within people.hold_within_m of the footprint stays on hold:
 /// the box rejoins the buffer each cycle and acts as above, for at most hold_s more, until a new box joins
 /// the person (which then replaces it; a person seen again keeps their velocity estimate until the new
-/// boxes span half the window) or the advanced box is no longer near. Why: the four cameras do not see
+/// boxes span half the window), a new box of the leader's comes (for the leader's held box: there is one
+/// leader, and one who turned out of view is not where their box was advanced to) or the advanced box is
+/// no longer near. Why: the four cameras do not see
 /// the base's diagonals near it, nor a person too close to a camera, so the boxes stop when the person is
 /// closest (nav_blocker, nav_obstacle_course).
 

@@ -230,8 +230,9 @@ struct PeoplePolicyParams {
             "a person whose newest box leaves the buffer (people.buffer_s after its capture) while they are near the "
             "base (hold_within_m) is kept up to this much longer [s]: their newest box stays in the buffer, "
             "advanced along their velocity, and acts as before; the hold ends earlier when a new box joins the "
-            "person or they are no longer near the base. Why: the cameras do not see a person at the base's "
-            "diagonals or too close to a camera, so the boxes stop when the person is closest; 0 = no hold",
+            "person (for the leader: any new box of the leader's) or they are no longer near the base. Why: the "
+            "cameras do not see a person at the base's diagonals or too close to a camera, so the boxes stop when "
+            "the person is closest; 0 = no hold",
             params::inRange(0, 10));
     v.field("hold_within_m", hold_within_m,
             "a person is near the base while the footprint's clearance to their newest box, advanced along their "
