@@ -16,6 +16,7 @@
 #include "leash/core/error.h"
 #include "leash/core/pose.h"
 #include "leash/experiments/params_io.h"
+#include "leash/sim/depth_camera.h"
 #include "leash/sim/person_detector.h"
 #include "leash/sim/ray_caster.h"
 #include "leash/sim/world.h"
@@ -694,6 +695,42 @@ detector:
     EXPECT_NE(std::string(e.what()).find("did you mean detector.detection_probability?"), std::string::npos)
         << e.what();
   }
+}
+
+// ---------------------------------------------------------------- the robot's four cameras
+
+/// The largest detection probability over the default rig's four cameras of a person standing at
+/// `bearing_deg` from the base's heading, `distance_m` from its centre (robot at the origin).
+double rigProbability(double bearing_deg, double distance_m) {
+  SceneGeometryParams g;
+  World world(g);
+  const double b = bearing_deg * kPi / 180.0;
+  world.addBody(person(kPersonId, distance_m * std::cos(b), distance_m * std::sin(b)));
+  RayCaster caster(world);
+  const DepthCameraRigParams rig;
+  double best = 0.0;
+  std::vector<PersonView> views;
+  for (const DepthCamera& cam : makeDepthCameraRig(rig, kSeed)) {
+    PersonDetector det(plainParams(), cam.params().intrinsics, kSeed, "sensors/detector/rig");
+    det.observe(caster, world, cam.X_RC(), cam.params().max_range_m, views);
+    for (const PersonView& v : views) best = std::max(best, v.probability);
+  }
+  return best;
+}
+
+// The default rig (four 85 deg cameras at the body's edges, 90 deg apart) leaves a blind wedge on each
+// diagonal that the mounts' offsets widen near the base: a person at 45 deg is never detected from 1 m to
+// 3 m (in neither image is a fifth of the silhouette visible), one ahead or beside it at 2 m is.
+TEST(PersonDetectorRig, TheDefaultRigMissesTheBaseDiagonals) {
+  for (const double r : {1.0, 1.5, 2.0, 3.0}) {
+    SCOPED_TRACE(r);
+    EXPECT_EQ(rigProbability(45.0, r), 0.0);
+    EXPECT_EQ(rigProbability(-45.0, r), 0.0);
+    EXPECT_EQ(rigProbability(135.0, r), 0.0);
+  }
+  EXPECT_GT(rigProbability(0.0, 2.0), 0.9);
+  EXPECT_GT(rigProbability(90.0, 2.0), 0.9);
+  EXPECT_GT(rigProbability(65.0, 2.0), 0.9);
 }
 
 }  // namespace
