@@ -34,6 +34,7 @@ struct RmpPlanner::PersonTrack {
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
   bool updated = false;  // a box joined it in this cycle
   PersonBox last;        // the newest box that joined it, with its velocity (for the hold)
+  bool confirmed = false;  // at the last update its boxes spanned half of people.velocity_window_s
 };
 
 namespace {
@@ -230,6 +231,7 @@ void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
     t.history.erase(t.history.begin(), keep);
     t.velocity.setZero();
     const double span_s = nsToSeconds(newest - t.history.front().first);
+    t.confirmed = was_held[k] || span_s >= 0.5 * pp.velocity_window_s;
     if (pp.velocity_window_s <= 0.0) continue;
     if (span_s < 0.5 * pp.velocity_window_s) {
       if (was_held[k]) t.velocity = previous;  // seen again after a hold: the estimate from before it
@@ -270,7 +272,7 @@ void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
   const auto expired = [&](const PersonTrack& t) {
     const TimeNs newest = t.history.back().first;
     if (newest >= oldest) return false;
-    if (pp.hold_s <= 0.0 || newest < hold_end || (t.last.leader && leader_seen)) return true;
+    if (pp.hold_s <= 0.0 || !t.confirmed || newest < hold_end || (t.last.leader && leader_seen)) return true;
     Eigen::Vector3d center = t.last.center;
     center.head<2>() += nsToSeconds(now - t.last.t_ns) * t.last.v_O;
     return footprintContact(footprint_, X_OR, center, t.last.half_extents).distance_m > pp.hold_within_m;

@@ -718,7 +718,7 @@ TEST(RmpPlanner, NeedsBothSources) {
 
 // The hold's ends (people.hold_s 1 s, hold_within_m 1 m, buffer_s 1 s): boxes of a person 0.5 s long, then
 // none. Standing 0.3 m off the base's front: kept until 2 s after the last box (with hold_s 0: 1 s), then
-// dropped. Walking away at 1 m/s: not held, its box advanced to the planner's time is then 1.8 m off the
+// dropped; seen in one frame only: not held. Walking away at 1 m/s: not held, its box advanced to the planner's time is then 1.8 m off the
 // base. Seen again during the hold: the new box replaces the held one.
 TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
   const Eigen::Vector3d half(0.25, 0.25, 0.9);
@@ -769,6 +769,16 @@ TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
   EXPECT_EQ(again->peopleBuffer()[0].t_ns, secondsToNs(2.0));
   for (int k = 101; k <= 150; ++k) planAt(*again, 0.02 * k, Pose2{}, goalAt(0, 0));
   EXPECT_EQ(again->peopleBuffer().size(), 1u);  // 3.0 s: buffer_s after the new box
+  // One box only (a false positive, or a person glimpsed): never held.
+  {
+    auto people = std::make_unique<ScriptedPeople>();
+    people->script.push_back({{Eigen::Vector3d(x0, 0.0, 0.9), half, 0}});
+    RmpPlanner once(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                    std::move(people));
+    const std::vector<std::size_t> n = sizes(once);
+    EXPECT_EQ(n[50], 1u);
+    EXPECT_EQ(n[51], 0u);
+  }
   // The leader, held, seen again 2 m to the side (they turned out of view): the held box goes; a bystander
   // seen so is a second person, and both are kept.
   for (const bool leader : {true, false}) {

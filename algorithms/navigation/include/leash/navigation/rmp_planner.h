@@ -57,7 +57,8 @@
 /// past does not (tau = 0, no closing speed). The leader's box is gated (leader_within_m) at its
 /// advanced clearance likewise.
 ///
-/// Hold (people.hold_s > 0). A person whose newest box is people.buffer_s old while that box, advanced
+/// Hold (people.hold_s > 0). A person whose boxes spanned at least half of people.velocity_window_s (not
+/// a one-frame false positive) and whose newest box is people.buffer_s old while that box, advanced
 /// along their velocity to the cycle's time, is within people.hold_within_m of the footprint stays on hold:
 /// the box rejoins the buffer each cycle and acts as above, for at most hold_s more, until a new box joins
 /// the person (which then replaces it; a person seen again keeps their velocity estimate until the new

@@ -227,8 +227,9 @@ struct PeoplePolicyParams {
             "planner's, and the damping acts on the base's velocity relative to the person's",
             params::inRange(0, 10));
     v.field("hold_s", hold_s,
-            "a person whose newest box leaves the buffer (people.buffer_s after its capture) while they are near the "
-            "base (hold_within_m) is kept up to this much longer [s]: their newest box stays in the buffer, "
+            "a person (boxes spanning at least half of velocity_window_s, so not a one-frame false positive) whose "
+            "newest box leaves the buffer (people.buffer_s after its capture) while they are near the base "
+            "(hold_within_m) is kept up to this much longer [s]: their newest box stays in the buffer, "
             "advanced along their velocity, and acts as before; the hold ends earlier when a new box joins the "
             "person (for the leader: any new box of the leader's) or they are no longer near the base. Why: the "
             "cameras do not see a person at the base's diagonals or too close to a camera, so the boxes stop when "
