@@ -428,6 +428,13 @@ RmpPlannerParams withoutHold() {
   return p;
 }
 
+RmpPlannerParams withHold() {
+  RmpPlannerParams p;
+  p.people.hold_s = 1.0;
+  p.people.hold_within_m = 1.0;
+  return p;
+}
+
 // Regression (nav_obstacle_course between_chairs, nav_blocker: the person's boxes stopped as they came
 // within the cameras' blind zone near the base, and they walked into it). The detector reports no person
 // within `blind` of the footprint. A person walking at 0.3 m/s into the base at its goal and on through
@@ -438,14 +445,15 @@ RmpPlannerParams withoutHold() {
 TEST(RmpPlanner, KeepsBackingAwayFromAPersonWhoseBoxesStopNearIt) {
   const std::vector<Walker> walker{{{3.0, 0.0}, {-0.3, 0.0}, 0.5, 30.0}};
   const Outcome blind = drive(Scene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, false, nullptr, 0.8);
-  const Outcome o = drive(Scene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, {}, true, false, nullptr, 0.8);
+  const Outcome o = drive(Scene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, withHold(), true, false, nullptr, 0.8);
   EXPECT_TRUE(blind.collided);
   EXPECT_FALSE(o.collided);
   EXPECT_GT(o.min_people_m, 0.3);
 
   const std::vector<Walker> leader{{{3.0, 0.0}, {-1.0, 0.0}, 0.5, 0.5 + (3.0 - 0.65)}};
   const Outcome leader_blind = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, true, nullptr, 0.5);
-  const Outcome leader_held = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, {}, true, true, nullptr, 0.5);
+  const Outcome leader_held =
+      drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withHold(), true, true, nullptr, 0.5);
   EXPECT_FALSE(leader_held.collided);
   EXPECT_LT(leader_blind.min_people_m, 0.1);
   EXPECT_GT(leader_held.min_people_m, 0.15);
@@ -749,7 +757,7 @@ TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
     return n;
   };
   // The last box at t = 0.5 s: in the buffer up to 1.5 s (cycle 75), on hold up to 2.5 s (cycle 125).
-  const std::vector<std::size_t> standing = sizes(*planner(0.0, {}));
+  const std::vector<std::size_t> standing = sizes(*planner(0.0, withHold()));
   EXPECT_EQ(standing[75], 1u);
   EXPECT_EQ(standing[100], 1u);
   EXPECT_EQ(standing[125], 1u);
@@ -759,11 +767,11 @@ TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
   EXPECT_EQ(no_hold[75], 1u);
   EXPECT_EQ(no_hold[76], 0u);
   // Walking away: 0.8 m off at t = 0.5 s, at 1 m/s (fitted over the last 0.5 s of boxes): 1.82 m at 1.52 s.
-  const std::vector<std::size_t> away = sizes(*planner(1.0, {}));
+  const std::vector<std::size_t> away = sizes(*planner(1.0, withHold()));
   EXPECT_EQ(away[75], 1u);
   EXPECT_EQ(away[76], 0u);
   // Seen again at 2.0 s during the hold: one box, the new one, which then lives buffer_s (to 3.0 s).
-  auto again = planner(0.0, {}, 2.0);
+  auto again = planner(0.0, withHold(), 2.0);
   for (int k = 0; k <= 100; ++k) planAt(*again, 0.02 * k, Pose2{}, goalAt(0, 0));
   ASSERT_EQ(again->peopleBuffer().size(), 1u);
   EXPECT_EQ(again->peopleBuffer()[0].t_ns, secondsToNs(2.0));
@@ -773,7 +781,7 @@ TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
   {
     auto people = std::make_unique<ScriptedPeople>();
     people->script.push_back({{Eigen::Vector3d(x0, 0.0, 0.9), half, 0}});
-    RmpPlanner once(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+    RmpPlanner once(withHold(), anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
                     std::move(people));
     const std::vector<std::size_t> n = sizes(once);
     EXPECT_EQ(n[50], 1u);
@@ -782,7 +790,7 @@ TEST(RmpPlanner, HoldsAPersonOutOfViewNearTheBaseForHoldSAtMost) {
   // The leader, held, seen again 2 m to the side (they turned out of view): the held box goes; a bystander
   // seen so is a second person, and both are kept.
   for (const bool leader : {true, false}) {
-    auto turned = planner(0.0, {}, 2.0, leader, 2.0);
+    auto turned = planner(0.0, withHold(), 2.0, leader, 2.0);
     for (int k = 0; k <= 100; ++k) planAt(*turned, 0.02 * k, Pose2{}, goalAt(0, 0));
     EXPECT_EQ(turned->peopleBuffer().size(), leader ? 1u : 2u) << leader;
   }

@@ -180,7 +180,7 @@ struct PeoplePolicyParams {
   double match_radius_m = 0.5;     ///< a new box is the person predicted nearest it, within this [m]
   double max_speed_mps = 2.5;      ///< velocity estimates are capped at this speed [m/s]
   double predict_horizon_s = 1.0;  ///< a box is advanced to the closest approach, at most this far ahead [s]
-  double hold_s = 1.0;             ///< a person whose boxes stop near the base is kept this much longer [s]
+  double hold_s = 0.0;             ///< a person whose boxes stop near the base is kept this much longer [s]
   double hold_within_m = 1.0;      ///< near: the footprint's clearance to the person's held box at most this [m]
 
   template <class V>
@@ -233,7 +233,8 @@ struct PeoplePolicyParams {
             "advanced along their velocity, and acts as before; the hold ends earlier when a new box joins the "
             "person (for the leader: any new box of the leader's) or they are no longer near the base. Why: the "
             "cameras do not see a person at the base's diagonals or too close to a camera, so the boxes stop when "
-            "the person is closest; 0 = no hold",
+            "the person is closest; 0 = no hold (the default: in 5 seeds of nav_blocker, nav_obstacle_course and "
+            "nav_door, 1 s gave as many contacts as none, see the navigation README)",
             params::inRange(0, 10));
     v.field("hold_within_m", hold_within_m,
             "a person is near the base while the footprint's clearance to their newest box, advanced along their "
