@@ -35,6 +35,7 @@ struct RmpPlanner::PersonTrack {
   bool updated = false;  // a box joined it in this cycle
   PersonBox last;        // the newest box that joined it, with its velocity (for the hold)
   bool confirmed = false;  // at the last update its boxes spanned half of people.velocity_window_s
+  bool was_held = false;   // on hold when this cycle's boxes came
 };
 
 namespace {
@@ -189,10 +190,10 @@ bool RmpPlanner::hiddenFrom(const Obstacle& c, const Eigen::Vector2d& p_OR) cons
 void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
   const PeoplePolicyParams& pp = p_.people;
   const TimeNs buffer_ns = secondsToNs(pp.buffer_s);
-  for (PersonTrack& t : tracks_) t.updated = false;
-  // Tracks on hold (their newest box older than buffer_s) when this cycle's boxes came.
-  std::vector<bool> was_held(tracks_.size());
-  for (std::size_t k = 0; k < tracks_.size(); ++k) was_held[k] = tracks_[k].history.back().first < now - buffer_ns;
+  for (PersonTrack& t : tracks_) {
+    t.updated = false;
+    t.was_held = t.history.back().first < now - buffer_ns;
+  }
   std::stable_sort(fresh_.begin(), fresh_.end(), [](const PersonBox& a, const PersonBox& b) { return a.t_ns < b.t_ns; });
   std::vector<std::size_t> joined(fresh_.size());
   for (std::size_t i = 0; i < fresh_.size(); ++i) {
@@ -208,10 +209,7 @@ void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
         best_m = d;
       }
     }
-    if (best == tracks_.size()) {
-      tracks_.emplace_back();
-      was_held.push_back(false);
-    }
+    if (best == tracks_.size()) tracks_.emplace_back();
     PersonTrack& track = tracks_[best];
     track.history.emplace_back(box.t_ns, c);
     std::inplace_merge(track.history.begin(), track.history.end() - 1, track.history.end(),
@@ -220,8 +218,7 @@ void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
     joined[i] = best;
   }
   const auto max_history = static_cast<std::size_t>(pp.max_boxes);
-  for (std::size_t k = 0; k < tracks_.size(); ++k) {
-    PersonTrack& t = tracks_[k];
+  for (PersonTrack& t : tracks_) {
     if (!t.updated) continue;
     const Eigen::Vector2d previous = t.velocity;
     const TimeNs newest = t.history.back().first;
@@ -231,10 +228,10 @@ void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
     t.history.erase(t.history.begin(), keep);
     t.velocity.setZero();
     const double span_s = nsToSeconds(newest - t.history.front().first);
-    t.confirmed = was_held[k] || span_s >= 0.5 * pp.velocity_window_s;
+    t.confirmed = t.was_held || span_s >= 0.5 * pp.velocity_window_s;
     if (pp.velocity_window_s <= 0.0) continue;
     if (span_s < 0.5 * pp.velocity_window_s) {
-      if (was_held[k]) t.velocity = previous;  // seen again after a hold: the estimate from before it
+      if (t.was_held) t.velocity = previous;  // seen again after a hold: the estimate from before it
       continue;
     }
     double t_mean = 0.0;
