@@ -122,11 +122,7 @@ std::optional<perception::LeaderHypothesis> FusionTracker::hypothesisOf(const De
     nearest = ever_locked_ || p_.select_without_aoa || reacquire;
     if (!nearest) return std::nullopt;
   }
-  const ScanEntry* best = nullptr;
-  for (const ScanEntry& e : scans_) {
-    const double dt = std::abs(nsToSeconds(e.t_ns - frame.t_ns));
-    if (dt <= p_.max_box_scan_dt_s && (!best || dt < std::abs(nsToSeconds(best->t_ns - frame.t_ns)))) best = &e;
-  }
+  const ScanEntry* best = scanNear(frame.t_ns);
   if (!best) return std::nullopt;
   const auto X_OR = poses_.at(frame.t_ns);
   const Pose3 X_OC = (X_OR ? X_OR->toPose3() : Pose3::identity()) * cam.X_RC;
@@ -226,9 +222,18 @@ double occupiedShare(const Cloud& mass, const Cloud& other, const Cloud& scan, d
 
 }  // namespace
 
-bool FusionTracker::twoPeople(const perception::LeaderHypothesis& second) const {
-  const perception::LeaderHypothesis& first = *tentative_;
-  if ((second.p_O - first.p_O).norm() <= p_.init_position_tol_m || !tentative_scan_) return false;
+const FusionTracker::ScanEntry* FusionTracker::scanNear(TimeNs t_ns) const {
+  const ScanEntry* best = nullptr;
+  for (const ScanEntry& e : scans_) {
+    const double dt = std::abs(nsToSeconds(e.t_ns - t_ns));
+    if (dt <= p_.max_box_scan_dt_s && (!best || dt < std::abs(nsToSeconds(best->t_ns - t_ns)))) best = &e;
+  }
+  return best;
+}
+
+bool FusionTracker::twoPeople(const perception::LeaderHypothesis& first, const Cloud* first_scan,
+                              const perception::LeaderHypothesis& second) const {
+  if ((second.p_O - first.p_O).norm() <= p_.init_position_tol_m || !first_scan) return false;
   const ScanEntry* entry = nullptr;
   for (const ScanEntry& e : scans_)
     if (e.t_ns == second.t_ns) entry = &e;
@@ -236,7 +241,7 @@ bool FusionTracker::twoPeople(const perception::LeaderHypothesis& second) const 
   const double r = p_.init_occupied_radius_m, ground = p_.selection.ground_band_m;
   // The first body still standing in the second's scan, or the second body already there in the first's.
   return occupiedShare(first.points_O, second.points_O, cloudOf(*entry), r, ground) > p_.init_max_occupied_share ||
-         occupiedShare(second.points_O, first.points_O, *tentative_scan_, r, ground) > p_.init_max_occupied_share;
+         occupiedShare(second.points_O, first.points_O, *first_scan, r, ground) > p_.init_max_occupied_share;
 }
 
 std::vector<perception::LeaderHypothesis> FusionTracker::scanHypotheses(const ScanEntry& entry, bool reacquire) {
@@ -295,6 +300,7 @@ void FusionTracker::startTrack(const perception::LeaderHypothesis& first, percep
   last_measured_ns_ = second.t_ns;
   last_measured_p_ = second.p_O;
   diverging_since_.reset();
+  clearSwitch();
   tentative_.reset();
   tentative_scan_.reset();
   scan_candidates_.clear();
@@ -308,7 +314,7 @@ void FusionTracker::trySelect(const DetectionFrame& frame) {
   if (!h) return;
   if (tentative_ && h->t_ns > tentative_->t_ns) {
     if (nsToSeconds(h->t_ns - tentative_->t_ns) < p_.init_min_gap_s) return;  // too close for a velocity: keep it
-    if (consistentPair(*tentative_, *h) && !twoPeople(*h)) {
+    if (consistentPair(*tentative_, *h) && !twoPeople(*tentative_, tentative_scan_.get(), *h)) {
       const perception::LeaderHypothesis first = *tentative_;
       startTrack(first, std::move(*h));
       return;
@@ -529,6 +535,77 @@ void FusionTracker::associate(const ScanEntry& entry) {
   ++stats_.coasted;
 }
 
+void FusionTracker::clearSwitch() {
+  switch_since_.reset();
+  switch_due_ = false;
+  switch_hyps_.clear();
+}
+
+void FusionTracker::trySwitchFrame(const DetectionFrame& frame) {
+  if (!switch_since_ || !filter_.initialised()) return;
+  if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= suite_.cameras.size()) return;
+  const std::vector<GateBearing>& bearings = bearingsAt(frame.t_ns);
+  if (bearings.empty()) return;
+  const double bearing = bearings.front().bearing_R_rad;
+  const CameraInfo& cam = suite_.cameras[static_cast<std::size_t>(frame.camera)];
+  Eigen::Vector4d x;
+  Eigen::Matrix4d P;
+  filter_.predicted(frame.t_ns, p_.accel_psd, x, P);
+  float z = 1.0f;
+  if (!points_.empty()) {
+    z = 0.0f;
+    for (const Eigen::Vector3f& q : points_) z += q.z();
+    z /= static_cast<float>(points_.size());
+  }
+  Pose3 X_OC;
+  const Detection2D* own = boxAround(frame, Eigen::Vector3d(x.x(), x.y(), z), X_OC);
+  const double own_off =
+      own ? perception::angleToBox(perception::boxBearing(*own, cam), bearing) : std::numeric_limits<double>::infinity();
+  // The other person's box the bearing points at (nearer than the track's), nearest centre first.
+  const Detection2D* target = nullptr;
+  double best = 0.0;
+  for (const Detection2D& d : frame.detections) {
+    if (&d == own || !perception::validBox(d) || d.score < p_.min_box_score) continue;
+    const perception::BoxBearing b = perception::boxBearing(d, cam);
+    const double off = perception::angleToBox(b, bearing);
+    if (off > deg2rad(p_.switch_margin_deg) || !(off < own_off)) continue;
+    const double centre = std::abs(angleDiff(bearing, b.centre_rad));
+    if (!target || centre < best) {
+      target = &d;
+      best = centre;
+    }
+  }
+  if (!target) return;
+  const ScanEntry* scan = scanNear(frame.t_ns);
+  if (!scan) return;
+  auto h = perception::hypothesisFromBox(cloudOf(*scan), scan->t_ns, scan->X_OL.p, X_OC, cam.intrinsics, *target,
+                                         p_.selection);
+  if (!h) return;
+  ++stats_.hypotheses;
+  filter_.predicted(h->t_ns, p_.accel_psd, x, P);
+  if ((h->p_O - x.head<2>()).norm() <= p_.init_position_tol_m) return;  // the track's own body (the occluder's mass)
+  if (!switch_hyps_.empty() && h->t_ns <= switch_hyps_.back().h.t_ns) return;
+  switch_hyps_.push_back({std::move(*h), scan->cloud});
+  const TimeNs newest = switch_hyps_.back().h.t_ns;
+  switch_hyps_.erase(std::remove_if(switch_hyps_.begin(), switch_hyps_.end(),
+                                    [&](const SwitchHypothesis& s) { return nsToSeconds(newest - s.h.t_ns) > p_.init_max_gap_s; }),
+                     switch_hyps_.end());
+}
+
+bool FusionTracker::trySwitch() {
+  if (!switch_due_ || switch_hyps_.size() < 2) return false;
+  const SwitchHypothesis second = switch_hyps_.back();
+  for (std::size_t i = switch_hyps_.size() - 1; i-- > 0;) {
+    const SwitchHypothesis& first = switch_hyps_[i];
+    if (!consistentPair(first.h, second.h) || twoPeople(first.h, first.scan.get(), second.h)) continue;
+    const perception::LeaderHypothesis a = first.h;
+    startTrack(a, second.h);
+    ++stats_.switches;
+    return true;
+  }
+  return false;
+}
+
 void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
   lost_p_ = last_measured_p_;
   lost_since_ns_ = t_ns;
@@ -538,6 +615,7 @@ void FusionTracker::giveUp(TimeNs t_ns, bool divergence) {
   tentative_scan_.reset();
   scan_candidates_.clear();
   diverging_since_.reset();
+  clearSwitch();
   last_planes_.clear();
   ++stats_.restarts;
   if (divergence) ++stats_.divergence_restarts;
@@ -557,11 +635,13 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
   // another person's box than to the track's. The first candidate agreeing resets the count; only a
   // later one agreeing holds it (or resets it, later_agreement_resets); none agreeing counts, but does
   // not start the count (divergence_needs_person) unless a candidate lies near another person's box.
-  bool first_agrees = false, later_agrees = false, near_other = false;
+  bool first_agrees = false, later_agrees = false, near_other = false, first_at_other = false;
   for (std::size_t k = 0; k < bearings_R.size(); ++k) {
     const BearingEvidence ev = evidenceOf(t_ns, bearings_R[k].bearing_R_rad, x.head<2>());
     const bool own_known = std::isfinite(ev.own_off_rad);
     const bool nearer_other = own_known ? ev.other_off_rad < ev.own_off_rad : ev.other_off_rad <= 0.0;
+    if (k == 0)
+      first_at_other = ev.other_off_rad <= deg2rad(p_.switch_margin_deg) && (!own_known || ev.other_off_rad < ev.own_off_rad);
     const bool agrees = std::abs(angleDiff(bearings_R[k].bearing_R_rad, track)) <= deg2rad(p_.divergence_deg) &&
                         !(p_.divergence_nearest_box && nearer_other);
     if (agrees && k == 0) first_agrees = true;
@@ -571,13 +651,22 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
   if (first_agrees || (later_agrees && use_.later_agreement_resets)) {
     if (!first_agrees) ++stats_.later_candidate_agreements;
     diverging_since_.reset();
+    clearSwitch();
     return;
   }
   if (later_agrees) {
     // Only a later candidate agrees: the disagreement time holds (this interval does not count).
     ++stats_.later_candidate_agreements;
     last_monitored_ns_ = t_ns;
+    clearSwitch();
     return;
+  }
+  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends.
+  if (p_.switch_time_s > 0.0 && first_at_other) {
+    if (!switch_since_) switch_since_ = t_ns;
+    switch_due_ = nsToSeconds(t_ns - *switch_since_) >= p_.switch_time_s;
+  } else {
+    clearSwitch();
   }
   // A disagreeing bearing that points at nobody (a blocked direct path, multipath) does not start the
   // count; once started, the count runs until an agreeing bearing.
@@ -666,6 +755,10 @@ LeaderEstimate FusionTracker::update(const SensorFrame& m) {
     }
   }
   if (filter_.initialised()) {
+    if (switch_since_ && !p_.select_from_scan) {
+      for (const DetectionFrame& f : m.detections) trySwitchFrame(f);
+      trySwitch();
+    }
     for (const ScanEntry& e : scans_) {
       if (e.t_ns <= filter_.time()) continue;
       associate(e);

@@ -238,11 +238,12 @@ TEST(FusionTracker, NanPointsAndBoxesAreSkipped) {
 }
 
 // The leader walks off to the left while the bearing points at the person on the right: the track and
-// the bearing disagree, the paper's tracker gives the track up after divergence_time_s and locks the
-// person the bearing points at; the no_aoa ablation keeps its first lock.
+// the bearing disagree, the paper's tracker (with the switch off: switch_time_s 0) gives the track up after
+// divergence_time_s and locks the person the bearing points at; the no_aoa ablation keeps its first lock.
 TEST(FusionTracker, APersistentDivergenceRestartsSelectionButNotInTheAblation) {
   for (bool ablation : {false, true}) {
     FusionTrackerParams p = ablation ? NoAoaTrackerParams{} : FusionTrackerParams{};
+    p.switch_time_s = 0.0;
     Rig rig(p, threeInARow());
     rig.pointAt(1);
     for (int i = 0; i < 10; ++i) rig.step();
@@ -368,12 +369,14 @@ TEST(FusionTracker, TheDivergenceCountRunsThroughBearingsAtNobody) {
 // Two people 0.8 m apart at 3.5 m (13 deg: closer than divergence_deg): a lock on the wrong one is given
 // up once the bearing is nearer to the other's box than to the track's, inside that box or between the
 // two boxes (7.5 deg: 1.3 deg from the other's box, 3.4 deg from the track's), and the person the
-// bearing points at is locked; with divergence_nearest_box off the wrong lock stays.
+// bearing points at is locked; with divergence_nearest_box off the wrong lock stays. The switch is off
+// here (switch_time_s 0): this is the give-up path.
 TEST(FusionTracker, ABearingNearerToAnotherPersonsBoxGivesUpAWrongLockCloserThanTheGate) {
   for (bool nearest_box : {true, false}) {
     for (bool inside : {true, false}) {
       FusionTrackerParams p;
       p.divergence_nearest_box = nearest_box;
+      p.switch_time_s = 0.0;
       Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.5, 0.8}}, Cylinder{{3.0, -1.5}}});
       rig.pointAt(0);
       for (int i = 0; i < 10; ++i) rig.step();
@@ -394,6 +397,114 @@ TEST(FusionTracker, ABearingNearerToAnotherPersonsBoxGivesUpAWrongLockCloserThan
       }
     }
   }
+}
+
+// The steps after which the tracker's filtered bearing first points at person `i` (the median needs 2
+// of 3 cycles to turn), stepping the rig with the bearing at i; -1 if not within `max_steps`.
+int stepsUntilTheBearingTurns(Rig& rig, std::size_t i, int max_steps, std::vector<LeaderEstimate>& seen) {
+  rig.pointAt(i);
+  for (int k = 1; k <= max_steps; ++k) {
+    seen.push_back(rig.step());
+    const auto& b = rig.tracker->lastBearings();
+    if (!b.empty() && b.back().valid && std::abs(angleDiff(b.back().used_A_rad, **rig.bearing)) < 1e-9) return k;
+  }
+  return -1;
+}
+
+// Locked on a bystander 13 deg (0.8 m at 3.5 m) from the leader, the bearing then points inside the
+// leader's box: with the switch (switch_time_s 1 s) the track moves to the leader within switch_time_s +
+// 0.2 s of the first such bearing and never leaves the locked state; with the switch off (0) the old path:
+// given up after divergence_time_s (state lost), then the leader is selected. Also with
+// paper_candidates (the first candidate decides).
+TEST(FusionTracker, ABearingInsideAnotherPersonsBoxSwitchesTheTrackWithoutGivingItUp) {
+  for (const bool candidates : {false, true}) {
+    for (const double switch_s : {1.0, 0.0}) {
+      const std::string what = std::string(candidates ? "paper_candidates" : "paper") + " switch " + std::to_string(switch_s);
+      PaperCandidatesTrackerParams pc;
+      pc.estimator = ComponentChoice<aoa::Estimator>("plain_music");
+      FusionTrackerParams p;
+      p.switch_time_s = pc.switch_time_s = switch_s;
+      Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.5, 0.8}}, Cylinder{{3.0, -1.5}}});
+      if (candidates)
+        rig.tracker = std::make_unique<FusionTracker>(pc, rig.suite, std::make_unique<test::FixedBearingEstimator>(rig.bearing));
+      rig.pointAt(0);  // the bystander
+      for (int i = 0; i < 10; ++i) rig.step();
+      ASSERT_EQ(rig.tracker->stats().locks, 1) << what;
+      std::vector<LeaderEstimate> seen;
+      const int turned = stepsUntilTheBearingTurns(rig, 1, 5, seen);
+      ASSERT_GT(turned, 0) << what;
+      int on_leader = -1;  // steps after the first bearing at the leader until the estimate is on it
+      bool saw_lost = false;
+      for (int k = 0; k < static_cast<int>((p.divergence_time_s + 2.0) * 10); ++k) {
+        const LeaderEstimate e = rig.step();
+        saw_lost |= e.state != TrackState::kLocked;
+        if (on_leader < 0 && e.state == TrackState::kLocked && (e.p_OL - rig.world.people[1].p).norm() < 0.2)
+          on_leader = k + 1;
+      }
+      const FusionTrackerStats& st = rig.tracker->stats();
+      ASSERT_GT(on_leader, 0) << what;
+      if (switch_s > 0) {
+        EXPECT_LE(on_leader * 0.1, switch_s + 0.2 + 1e-9) << what;
+        EXPECT_FALSE(saw_lost) << what;
+        EXPECT_EQ(st.switches, 1) << what;
+        EXPECT_EQ(st.restarts, 0) << what;
+        EXPECT_EQ(st.locks, 2) << what;
+      } else {
+        EXPECT_GT(on_leader * 0.1, p.divergence_time_s) << what;
+        EXPECT_TRUE(saw_lost) << what;
+        EXPECT_EQ(st.switches, 0) << what;
+        EXPECT_EQ(st.divergence_restarts, 1) << what;
+      }
+    }
+  }
+}
+
+// Locked on the leader, the bearing flickers onto a passer-by 13 deg beside it for 0.7 s (less than
+// switch_time_s) and back, five times: no switch and no give-up, the track stays on the leader. The same
+// flicker lasting 1.5 s switches to the passer-by in the first round.
+TEST(FusionTracker, ABearingThatFlickersOntoAPasserByForLessThanTheSwitchTimeDoesNotSwitch) {
+  for (const double flicker_s : {0.7, 1.5}) {
+    FusionTrackerParams p;
+    Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.5, 0.8}}, Cylinder{{3.0, -1.5}}});
+    rig.pointAt(0);
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1);
+    LeaderEstimate e;
+    for (int round = 0; round < 5; ++round) {
+      rig.pointAt(1);
+      for (int k = 0; k < static_cast<int>(flicker_s * 10); ++k) e = rig.step();
+      rig.pointAt(0);
+      for (int k = 0; k < 10; ++k) e = rig.step();
+    }
+    ASSERT_EQ(e.state, TrackState::kLocked) << flicker_s;
+    EXPECT_EQ(rig.tracker->stats().restarts, 0) << flicker_s;
+    if (flicker_s < p.switch_time_s) {
+      EXPECT_EQ(rig.tracker->stats().switches, 0);
+      EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2);
+    } else {
+      // Switched onto the passer-by in the first round; the 1 s back on the leader is too short to switch back,
+      // and the later rounds' bearings agree with the track.
+      EXPECT_EQ(rig.tracker->stats().switches, 1);
+      EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
+    }
+  }
+}
+
+// A bearing that disagrees without pointing at a person (70 deg, nobody there) after one at the bystander
+// started the count keeps the old path: no switch, given up after divergence_time_s.
+TEST(FusionTracker, ADisagreeingBearingAtNobodyDoesNotSwitch) {
+  Rig rig(FusionTrackerParams{}, {Cylinder{{3.5, 0.0}}, Cylinder{{3.5, 0.8}}, Cylinder{{3.0, -1.5}}});
+  rig.pointAt(0);
+  for (int i = 0; i < 10; ++i) rig.step();
+  ASSERT_EQ(rig.tracker->stats().locks, 1);
+  rig.pointAt(1);
+  for (int i = 0; i < 5; ++i) rig.step();  // starts the divergence count, shorter than switch_time_s
+  *rig.bearing = deg2rad(70.0);
+  bool saw_lost = false;
+  for (int i = 0; i < 40; ++i) saw_lost |= rig.step().state == TrackState::kLost;
+  EXPECT_TRUE(saw_lost);
+  EXPECT_EQ(rig.tracker->stats().switches, 0);
+  EXPECT_EQ(rig.tracker->stats().divergence_restarts, 1);
 }
 
 // The leader steps out 0.7 m beside the person who hid it and the bearing moves from that person to the
@@ -530,13 +641,15 @@ TEST(PaperCandidates, CandidatesBelowTheMinimumPowerAreIgnored) {
 // Locked on the leader, the first candidate then points at the bystander (43.6 deg from the track) for 6 s
 // (twice divergence_time_s). A second candidate on the leader keeps the track (the paper's tracker,
 // seeing only the first, restarts); when no candidate agrees, the track is given up after
-// divergence_time_s, not before, and selection locks the person the first candidate points at.
+// divergence_time_s, not before, and selection locks the person the first candidate points at (the
+// switch off, switch_time_s 0: the give-up path).
 TEST(PaperCandidates, TheMonitorTakesTheNearestCandidate) {
   for (const bool second_agrees : {true, false}) {
     for (const bool candidates_on : {false, true}) {
       const std::string what = std::string(second_agrees ? "second agrees" : "none agrees") +
                                (candidates_on ? " paper_candidates" : " paper");
       PaperCandidatesTrackerParams p;
+      p.switch_time_s = 0.0;
       CandidateRig rig(p, candidates_on, bystanderAndLeader());
       *rig.candidates = {{rig.bearingOf(1), 1.0}};
       for (int i = 0; i < 10; ++i) rig.step();
@@ -669,6 +782,14 @@ TEST(FusionTracker, ParamErrorsNameTheField) {
     FAIL() << "no error";
   } catch (const ParamError& e) {
     EXPECT_STREQ(e.what(), "max_association_radius_m: expected a number >= association_radius_m = 0.2, got 0.1");
+  }
+  p = FusionTrackerParams{};
+  p.switch_time_s = -1.0;
+  try {
+    p.validate();
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.field(), "switch_time_s");
   }
   SensorSuite suite;
   suite.has_aoa = true;

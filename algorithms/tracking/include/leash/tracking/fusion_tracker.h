@@ -34,6 +34,14 @@
 /// filter's position after its last fused measurement) while
 /// selection runs again, kSearching after lost_hold_s without a new lock.
 ///
+/// Switch (beyond the paper): when every bearing of a cycle disagrees and the first (the median) lies
+/// within switch_margin_deg of a person box other than the track's and nearer to it than to the track's,
+/// in every monitored cycle for switch_time_s, the track is moved to that person without being given up:
+/// during that time each detection frame's box the first bearing points at gives a hypothesis (its first
+/// mass, not the track's own body), and the newest one with a consistent earlier one (the selection's pair
+/// test) re-seeds the filter and the points; the state stays kLocked (stats: switches). Without a
+/// consistent pair the old path runs on (given up after divergence_time_s). switch_time_s 0 = off.
+///
 /// Frames: O (state, points), R (bearings), A (the array), L, C (core/messages.h).
 
 #include <deque>
@@ -105,6 +113,8 @@ struct FusionTrackerParams {
   bool select_from_scan = false;       ///< hypotheses from the people of a planar scan instead of camera boxes
   perception::PlanarPeopleParams scan_people;  ///< how select_from_scan finds people in a scan
   double init_min_speed_mps = 0.0;     ///< two hypotheses start the filter only if they show this speed [m/s]
+  double switch_time_s = 1.0;          ///< the first bearing at another person this long moves the track there (0 = off) [s]
+  double switch_margin_deg = 0.0;      ///< ... "at another person": within this of that person's box [deg]
 
   template <class V>
   void visit(V& v) {
@@ -237,6 +247,19 @@ struct FusionTrackerParams {
             "two hypotheses start the filter only if they are at least this speed times their time apart apart [m/s]: "
             "a moving person, not a leg-sized static object (0 = any, the paper)",
             params::inRange(0, 100));
+    v.field("switch_time_s", switch_time_s,
+            "beyond the paper: when in every monitored AoA cycle for this long no bearing agrees with the track and the "
+            "first (median) bearing lies within switch_margin_deg of another person's box and nearer to it than to the "
+            "track's box, the track moves to that person directly (re-seeded from a consistent pair of that box's "
+            "hypotheses, staying locked) instead of being given up after divergence_time_s and re-selected; one cycle "
+            "that breaks the condition starts the time again. 0 = off (the paper: give up, wait, re-select); a value "
+            ">= divergence_time_s never acts. Part of the monitor: needs cameras and aoa_monitor, and no_aoa never "
+            "switches after its first lock [s]",
+            params::inRange(0, 1e4));
+    v.field("switch_margin_deg", switch_margin_deg,
+            "switch_time_s: the first bearing points at another person when its angle to that person's box (bearing "
+            "interval; 0 inside) is at most this [deg]",
+            params::inRange(0, 180));
   }
   /// Field bounds, then init_min_gap_s < init_max_gap_s and association_radius_m <= max_association_radius_m.
   void validate() const;
@@ -342,6 +365,7 @@ struct FusionTrackerStats {
   int divergence_restarts = 0;  ///< of which by AoA divergence
   int later_candidate_selections = 0;  ///< hypotheses whose box won with a candidate after the first
   int later_candidate_agreements = 0;  ///< monitored cycles where only a candidate after the first agreed
+  int switches = 0;        ///< tracks moved to another person without being given up (switch_time_s; also in locks)
 };
 
 /// The tracker. `estimator` may be null only if the suite has no AoA sensor.
@@ -395,7 +419,17 @@ class FusionTracker final : public LeaderTracker {
   // True if `second` lies farther than init_position_tol_m from the tentative hypothesis and either the
   // tentative body still stands where it was in `second`'s scan or `second`'s body already stood there
   // in the tentative's scan (init_max_occupied_share): two people, not one who walked.
-  bool twoPeople(const perception::LeaderHypothesis& second) const;
+  bool twoPeople(const perception::LeaderHypothesis& first, const perception::Cloud* first_scan,
+                 const perception::LeaderHypothesis& second) const;
+  // The buffered scan nearest in time to t_ns within max_box_scan_dt_s, or null.
+  const ScanEntry* scanNear(TimeNs t_ns) const;
+  // switch_time_s: while the first bearing points at another person, the hypothesis of the box it points
+  // at in `frame` (unless it is the track's own body) joins the switch hypotheses.
+  void trySwitchFrame(const DetectionFrame& frame);
+  // Once the switch is due: re-seeds the track from the newest switch hypothesis and a consistent earlier
+  // one; true if it did.
+  bool trySwitch();
+  void clearSwitch();
   void tryReacquire(const DetectionFrame& frame);
   // Re-seeds a coasting track from `h` if it lies within reacquire_max_distance_m and the NIS gate.
   void reacquireWith(perception::LeaderHypothesis h);
@@ -443,6 +477,13 @@ class FusionTracker final : public LeaderTracker {
   std::optional<TimeNs> diverging_since_;  // first cycle of the current disagreement
   TimeNs diverged_ns_ = 0;                 // disagreement time since then, held intervals left out
   TimeNs last_monitored_ns_ = 0;           // the previous monitored cycle while disagreeing
+  std::optional<TimeNs> switch_since_;     // first cycle of the current run of bearings at another person
+  bool switch_due_ = false;                // that run has lasted switch_time_s
+  struct SwitchHypothesis {
+    perception::LeaderHypothesis h;
+    std::shared_ptr<const perception::Cloud> scan;  // its scan in O
+  };
+  std::vector<SwitchHypothesis> switch_hyps_;  // oldest first, at most init_max_gap_s older than the newest
   bool ever_locked_ = false;
   std::optional<Eigen::Vector2d> lost_p_;
   TimeNs lost_since_ns_ = 0;
