@@ -459,12 +459,13 @@ TEST(FusionTracker, ABearingInsideAnotherPersonsBoxSwitchesTheTrackWithoutGiving
   }
 }
 
-// Locked on the leader, the bearing flickers onto a passer-by 13 deg beside it for 0.7 s (less than
-// switch_time_s) and back, five times: no switch and no give-up, the track stays on the leader. The same
-// flicker lasting 1.5 s switches to the passer-by in the first round.
+// Locked on the leader (switch_time_s 1 s), the bearing flickers onto a passer-by 13 deg beside it for
+// 0.7 s (less than switch_time_s) and back for 2 s, five times: no switch and no give-up, the track stays on
+// the leader. The same flicker lasting 1.5 s switches to the passer-by and back in every round.
 TEST(FusionTracker, ABearingThatFlickersOntoAPasserByForLessThanTheSwitchTimeDoesNotSwitch) {
   for (const double flicker_s : {0.7, 1.5}) {
     FusionTrackerParams p;
+    p.switch_time_s = 1.0;
     Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.5, 0.8}}, Cylinder{{3.0, -1.5}}});
     rig.pointAt(0);
     for (int i = 0; i < 10; ++i) rig.step();
@@ -474,19 +475,12 @@ TEST(FusionTracker, ABearingThatFlickersOntoAPasserByForLessThanTheSwitchTimeDoe
       rig.pointAt(1);
       for (int k = 0; k < static_cast<int>(flicker_s * 10); ++k) e = rig.step();
       rig.pointAt(0);
-      for (int k = 0; k < 10; ++k) e = rig.step();
+      for (int k = 0; k < 20; ++k) e = rig.step();
     }
     ASSERT_EQ(e.state, TrackState::kLocked) << flicker_s;
     EXPECT_EQ(rig.tracker->stats().restarts, 0) << flicker_s;
-    if (flicker_s < p.switch_time_s) {
-      EXPECT_EQ(rig.tracker->stats().switches, 0);
-      EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2);
-    } else {
-      // Switched onto the passer-by in the first round; the 1 s back on the leader is too short to switch back,
-      // and the later rounds' bearings agree with the track.
-      EXPECT_EQ(rig.tracker->stats().switches, 1);
-      EXPECT_LT((e.p_OL - rig.world.people[1].p).norm(), 0.2);
-    }
+    EXPECT_EQ(rig.tracker->stats().switches, flicker_s < p.switch_time_s ? 0 : 10) << flicker_s;
+    EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2) << flicker_s;
   }
 }
 

@@ -113,7 +113,7 @@ struct FusionTrackerParams {
   bool select_from_scan = false;       ///< hypotheses from the people of a planar scan instead of camera boxes
   perception::PlanarPeopleParams scan_people;  ///< how select_from_scan finds people in a scan
   double init_min_speed_mps = 0.0;     ///< two hypotheses start the filter only if they show this speed [m/s]
-  double switch_time_s = 1.0;          ///< the first bearing at another person this long moves the track there (0 = off) [s]
+  double switch_time_s = 0.8;          ///< the first bearing at another person this long moves the track there (0 = off) [s]
   double switch_margin_deg = 0.0;      ///< ... "at another person": within this of that person's box [deg]
 
   template <class V>
@@ -254,7 +254,8 @@ struct FusionTrackerParams {
             "hypotheses, staying locked) instead of being given up after divergence_time_s and re-selected; one cycle "
             "that breaks the condition starts the time again. 0 = off (the paper: give up, wait, re-select); a value "
             ">= divergence_time_s never acts. Part of the monitor: needs cameras and aoa_monitor, and no_aoa never "
-            "switches after its first lock [s]",
+            "switches after its first lock; 0.8 from tracking_occlusion and tracking_indoor seeds 1-10 (0.8 / 1 / 1.5 s: "
+            "walk_around 0.83 / 0.79 / 0.77, indoor 0.69 / 0.65 / 0.63; algorithms/tracking/README.md) [s]",
             params::inRange(0, 1e4));
     v.field("switch_margin_deg", switch_margin_deg,
             "switch_time_s: the first bearing points at another person when its angle to that person's box (bearing "
