@@ -185,14 +185,17 @@ class Merge(unittest.TestCase):
         other = self.copy_shard(4, "other_build")
         self.edit_summary(other, lambda s: s["context"].update(git_sha="0123abc"))
         with open(os.path.join(self.shards[0], "summary.json")) as f:
-            sha = json.load(f)["context"]["git_sha"]
+            context = json.load(f)["context"]
         self.refuse(self.shards[:3] + [other], "%s: git_sha 0123abc, but %s has %s: shards of different builds" % (
-            other, self.shards[0], sha))
+            other, self.shards[0], context["git_sha"]))
+        # The build under test may itself be sanitized (CI's second step): the edited shard claims
+        # another build than the one that wrote the others, whichever that is.
+        claimed = "none" if context["sanitizers"] != "none" else "address,undefined"
         sanitized = self.copy_shard(4, "sanitized_build")
-        self.edit_summary(sanitized, lambda s: s["context"].update(sanitizers="address,undefined"))
+        self.edit_summary(sanitized, lambda s: s["context"].update(sanitizers=claimed))
         self.refuse(self.shards[:3] + [sanitized],
-                    "%s: sanitizers address,undefined, but %s has none: shards of different builds" % (
-                        sanitized, self.shards[0]))
+                    "%s: sanitizers %s, but %s has %s: shards of different builds" % (
+                        sanitized, claimed, self.shards[0], context["sanitizers"]))
 
     def test_different_split(self):
         half = self.copy_shard(1, "half")
@@ -261,7 +264,8 @@ class Merge(unittest.TestCase):
         self.refuse([no_seeds], "%s/summary.json: cases[1].seed_values: required field missing" % no_seeds)
         disagree = self.copy_shard(1, "disagree")
         self.edit_summary(disagree, lambda s: s["cases"][0].update(seed_values=[7]))
-        first = json.load(open(os.path.join(self.shards[0], "summary.json")))["cases"][0]
+        with open(os.path.join(self.shards[0], "summary.json")) as f:
+            first = json.load(f)["cases"][0]
         self.refuse([disagree], "%s: results.sqlite and summary.json disagree: run %s/%s/7 is not in results.sqlite" % (
             disagree, first["case"], first["variant"]))
 
