@@ -27,18 +27,30 @@ if [ "${1:-}" = "--sanitize" ]; then
   sanitize=1
   shift
 fi
+# lap NAME: prints how long the step since the previous lap took (CI logs show where the time goes).
+lap_start=$SECONDS
+lap() {
+  echo "scripts/test.sh: $1 took $((SECONDS - lap_start)) s"
+  lap_start=$SECONDS
+}
 bash scripts/install_deps.sh
+lap "dependency check"
 if [ "$sanitize" -eq 0 ]; then
   build=${1:-build}
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLEASH_WERROR=ON
   cmake --build "$build" -j "$(nproc)"
+  lap "Release build"
   ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
+  lap "Release tests"
 else
   build=${1:-build-sanitize}
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLEASH_WERROR=ON \
     -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF
   cmake --build "$build" -j "$(nproc)"
+  lap "sanitizer build"
   UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir "$build" --output-on-failure -j "$(nproc)" -LE "long|reports|specs|install|baseline" -E "^[A-Za-z0-9_]*Long[.]"
+  lap "sanitizer tests"
   bash scripts/fuzz.sh "${LEASH_CI_FUZZ_SECONDS:-10}" "$build"
+  lap "fuzzing"
 fi
