@@ -24,16 +24,16 @@ using leash::SensorFrame;
 using leash::TimeNs;
 using leash::secondsToNs;
 
-struct Stream {
+struct TrackingStream {
   leash::test::SyntheticWorld world;
   leash::SensorSuite suite;
   std::vector<SensorFrame> frames;
   std::vector<double> bearings;
 };
 
-const Stream& stream() {
-  static const Stream s = [] {
-    Stream st;
+const TrackingStream& stream() {
+  static const TrackingStream s = [] {
+    TrackingStream st;
     st.world.people = {leash::test::Cylinder{{3.0, -1.2}}, leash::test::Cylinder{{3.0, 0.0}},
                        leash::test::Cylinder{{3.0, 1.2}}};
     st.world.wall_x_m = 6.0;
@@ -50,7 +50,7 @@ const Stream& stream() {
 }
 
 void BM_TrackerUpdate(benchmark::State& state) {
-  const Stream& s = stream();
+  const TrackingStream& s = stream();
   auto bearing = std::make_shared<std::optional<double>>();
   std::unique_ptr<leash::tracking::FusionTracker> tracker;
   std::size_t next = s.frames.size();
@@ -77,7 +77,7 @@ void BM_TrackerUpdate(benchmark::State& state) {
 BENCHMARK(BM_TrackerUpdate)->Unit(benchmark::kMillisecond);
 
 void BM_TrackerReinit(benchmark::State& state) {
-  const Stream& s = stream();
+  const TrackingStream& s = stream();
   auto bearing = std::make_shared<std::optional<double>>(s.bearings[0]);
   int locks = 0;
   for (auto _ : state) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "leash/core/error.h"
+#include "leash/experiments/json_text.h"
 #include "leash/experiments/merge.h"
 #include "leash/experiments/runner.h"
 
@@ -43,8 +44,6 @@ const std::vector<std::string>& progressColumns() {
   static const std::vector<std::string> columns{"leader_distance_m", "clearance_static_m", "clearance_people_m"};
   return columns;
 }
-
-std::string dumpJson(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 bool isColumnName(const std::string& s) {
   if (s.empty() || s.size() > 128 || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;

@@ -14,6 +14,7 @@
 
 #include "leash/core/error.h"
 #include "leash/experiments/bounded_read.h"
+#include "leash/experiments/json_text.h"
 #include "leash/experiments/runner.h"
 #include "leash/experiments/spec.h"
 
@@ -21,10 +22,6 @@ namespace fs = std::filesystem;
 
 namespace leash::experiments {
 namespace {
-
-std::string dumpJson(const nlohmann::json& j, int indent = -1) {
-  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
-}
 
 std::string runId(const StoredRun& r) { return r.case_name + "/" + r.variant + "/" + std::to_string(r.seed); }
 

@@ -20,7 +20,7 @@ std::ofstream openCsv(const std::string& path, const char* header) {
 }
 
 // "%.4f", or empty for a missing value.
-std::string num(double x, bool present = true) {
+std::string csvNumber(double x, bool present = true) {
   if (!present || !std::isfinite(x)) return "";
   char b[32];
   std::snprintf(b, sizeof b, "%.4f", x);
@@ -138,10 +138,10 @@ void EstimateLog::onStep(const StepRecord& step) {
     if (const GroundTruth* at = history_.at(b.t_ns))
       if (const auto bearing = metrics::beaconBearingA(*at, X_RA_)) true_rad = *bearing;
     const bool scored = std::isfinite(true_rad) && b.valid;
-    bearings_ << num(nsToSeconds(b.t_ns)) << "," << (b.valid ? 1 : 0) << "," << num(rad2deg(b.raw_A_rad), b.valid) << ","
-              << num(rad2deg(b.used_A_rad), b.valid) << "," << num(rad2deg(true_rad)) << ","
-              << num(scored ? rad2deg(angleDiff(b.used_A_rad, true_rad)) : NAN) << ",";
-    for (std::size_t k = 0; k < b.more_A_rad.size(); ++k) bearings_ << (k ? ";" : "") << num(rad2deg(b.more_A_rad[k]));
+    bearings_ << csvNumber(nsToSeconds(b.t_ns)) << "," << (b.valid ? 1 : 0) << "," << csvNumber(rad2deg(b.raw_A_rad), b.valid) << ","
+              << csvNumber(rad2deg(b.used_A_rad), b.valid) << "," << csvNumber(rad2deg(true_rad)) << ","
+              << csvNumber(scored ? rad2deg(angleDiff(b.used_A_rad, true_rad)) : NAN) << ",";
+    for (std::size_t k = 0; k < b.more_A_rad.size(); ++k) bearings_ << (k ? ";" : "") << csvNumber(rad2deg(b.more_A_rad[k]));
     bearings_ << "\n";
   }
   if (!p.trackerRan() && !p.plannerRan()) return;
@@ -158,14 +158,14 @@ void EstimateLog::onStep(const StepRecord& step) {
     }
     if (goal.valid) goal_W = step.truth->X_WO * goal.p_OG;
   }
-  estimates_ << num(nsToSeconds(step.frame.t_ns)) << "," << tracking::toString(e.state) << ","
-             << (e.has_position ? 1 : 0) << "," << num(est_W.x()) << "," << num(est_W.y()) << ","
-             << num(e.v_OL.x(), e.has_position) << "," << num(e.v_OL.y(), e.has_position) << ","
-             << num(leader ? leader->p_W.x() : NAN) << "," << num(leader ? leader->p_W.y() : NAN) << ","
-             << (goal.valid ? 1 : 0) << "," << num(goal_W.x()) << "," << num(goal_W.y()) << "," << num(cmd.vx_mps)
-             << "," << num(cmd.vy_mps) << "," << num(cmd.yaw_rate_radps) << "," << (p.trackerRan() ? 1 : 0) << ","
+  estimates_ << csvNumber(nsToSeconds(step.frame.t_ns)) << "," << tracking::toString(e.state) << ","
+             << (e.has_position ? 1 : 0) << "," << csvNumber(est_W.x()) << "," << csvNumber(est_W.y()) << ","
+             << csvNumber(e.v_OL.x(), e.has_position) << "," << csvNumber(e.v_OL.y(), e.has_position) << ","
+             << csvNumber(leader ? leader->p_W.x() : NAN) << "," << csvNumber(leader ? leader->p_W.y() : NAN) << ","
+             << (goal.valid ? 1 : 0) << "," << csvNumber(goal_W.x()) << "," << csvNumber(goal_W.y()) << "," << csvNumber(cmd.vx_mps)
+             << "," << csvNumber(cmd.vy_mps) << "," << csvNumber(cmd.yaw_rate_radps) << "," << (p.trackerRan() ? 1 : 0) << ","
              << (leader ? std::to_string(leader->id) : "") << "," << (on_id ? std::to_string(*on_id) : "") << ","
-             << num(leader && e.has_position ? (est_W - leader->p_W).norm() : NAN) << "\n";
+             << csvNumber(leader && e.has_position ? (est_W - leader->p_W).norm() : NAN) << "\n";
 }
 
 PlannerLog::PlannerLog(const std::string& dir, double cells_period_s)
@@ -189,17 +189,17 @@ void PlannerLog::onStep(const StepRecord& step) {
   const Eigen::Vector2d ag = dir(trace_.a_goal), as = dir(trace_.a_static), ap = dir(trace_.a_people),
                         at = dir(trace_.a_total);
   const Pose2& X = step.truth->X_WR;
-  log_ << num(nsToSeconds(t)) << "," << num(X.x) << "," << num(X.y) << "," << num(X.yaw) << ","
-       << (trace_.planned ? 1 : 0) << "," << num(goal.x(), trace_.planned) << "," << num(goal.y(), trace_.planned)
-       << "," << num(ag.x()) << "," << num(ag.y()) << "," << num(as.x()) << "," << num(as.y()) << "," << num(ap.x())
-       << "," << num(ap.y()) << "," << num(at.x()) << "," << num(at.y()) << "," << p.planner()->obstacleCellsUsed() << ","
+  log_ << csvNumber(nsToSeconds(t)) << "," << csvNumber(X.x) << "," << csvNumber(X.y) << "," << csvNumber(X.yaw) << ","
+       << (trace_.planned ? 1 : 0) << "," << csvNumber(goal.x(), trace_.planned) << "," << csvNumber(goal.y(), trace_.planned)
+       << "," << csvNumber(ag.x()) << "," << csvNumber(ag.y()) << "," << csvNumber(as.x()) << "," << csvNumber(as.y()) << "," << csvNumber(ap.x())
+       << "," << csvNumber(ap.y()) << "," << csvNumber(at.x()) << "," << csvNumber(at.y()) << "," << p.planner()->obstacleCellsUsed() << ","
        << trace_.cells_active << "," << trace_.people_boxes << "\n";
   if (!with_cells) return;
   next_cells_ns_ = t + cells_period_ns_;
   for (const navigation::Obstacle& c : trace_.cells) {
     const Eigen::Vector2d c_W = X_WO * Eigen::Vector2d(c.center.x(), c.center.y());
-    cells_ << num(nsToSeconds(t)) << "," << num(c_W.x()) << "," << num(c_W.y()) << "," << num(c.center.z()) << ","
-           << num(c.size_m) << "\n";
+    cells_ << csvNumber(nsToSeconds(t)) << "," << csvNumber(c_W.x()) << "," << csvNumber(c_W.y()) << "," << csvNumber(c.center.z()) << ","
+           << csvNumber(c.size_m) << "\n";
   }
 }
 

@@ -23,6 +23,7 @@
 #include "leash/core/error.h"
 #include "leash/core/stopwatch.h"
 #include "leash/experiments/context.h"
+#include "leash/experiments/json_text.h"
 #include "leash/experiments/results_store.h"
 #include "leash/metrics/registry.h"
 #include "leash/metrics/seed_stats.h"
@@ -51,12 +52,6 @@ struct Finished {
   Job job;
   StoredRun run;
 };
-
-/// `j` as text. Paths and messages are bytes, not always UTF-8 (a folder named "x\xff"): invalid
-/// UTF-8 becomes U+FFFD instead of an exception.
-std::string dumpJson(const nlohmann::json& j, int indent = -1) {
-  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
-}
 
 std::string fmtDuration(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";

@@ -44,7 +44,7 @@ std::string source(const std::string& rel) { return std::string(LEASH_SOURCE_DIR
 std::string fixture(const std::string& name) { return source("tests/experiments/fixtures/" + name); }
 const std::string kTiny = fixture("tiny_aoa.yaml");
 
-fs::path tempDir(const std::string& name) {
+fs::path cliTempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("leash_cli_" + std::to_string(getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
@@ -59,13 +59,13 @@ nlohmann::json readJson(const fs::path& p) {
 }
 
 std::string writeSpec(const std::string& name, const std::string& text) {
-  const fs::path p = tempDir("specs") / name;
+  const fs::path p = cliTempDir("specs") / name;
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
   return p.string();
 }
 
-std::string readText(const fs::path& p) {
+std::string readTextFile(const fs::path& p) {
   std::ifstream in(p);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
@@ -185,7 +185,7 @@ TEST(Cli, UsageErrorsSayWhatIsExpected) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: " + per_case +
                        ":4: seeds: a case or variant sets only the kind's sections (source, scenario, estimator, protocol)\n");
-  const fs::path nocase = tempDir("nocase");
+  const fs::path nocase = cliTempDir("nocase");
   r = leash({"record", kTiny, "--out", nocase.string(), "--case", "fre"});
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: --case fre: no such case in " + kTiny + "; did you mean free? (cases: free, wall)\n");
@@ -260,7 +260,7 @@ TEST(Cli, SpecLimitsHoldForHostileAndLargeSpecs) {
                        "(line 17); case names must be distinct\n");
   // The same spec with 10,000 distinct values: valid, in memory linear in the cases (20,000 took
   // 7.9 GB before; ~60 MB now, ~300 MB under ASan). Its speed is measured in bench/bench_spec.cc.
-  std::string text = readText(fixture("spec_sweep_20000.yaml"));
+  std::string text = readTextFile(fixture("spec_sweep_20000.yaml"));
   text = text.substr(0, text.find("      values:")) + "      values: [";
   for (int i = 0; i < 10000; ++i) text += (i ? ", " : "") + std::to_string(i / 100) + "." + std::to_string(i % 100);
   text += "]\n";
@@ -270,7 +270,7 @@ TEST(Cli, SpecLimitsHoldForHostileAndLargeSpecs) {
   EXPECT_EQ(r.out, distinct + ": valid (10000 cases x variants, 1 seeds from 1)\n");
   EXPECT_LT(r.max_rss_kb, kAsanMemoryFactor * 1024 * 1024);
 
-  const fs::path big = tempDir("big.yaml");
+  const fs::path big = cliTempDir("big.yaml");
   {
     std::ofstream out(big);
     out << "experiment: x\nkind: aoa\njunk: [" << std::string(600'000, '1') << ", " << std::string(600'000, '2') << "]\n";
@@ -284,7 +284,7 @@ TEST(Cli, SpecLimitsHoldForHostileAndLargeSpecs) {
 }
 
 TEST(Cli, BadInputLeavesNoResultsFolder) {
-  const fs::path out = tempDir("never");
+  const fs::path out = cliTempDir("never");
   const Result r = leash({"run", kTiny, "--out", out.string(), "--set", "protocol.rate_hz=-1"});
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_FALSE(fs::exists(out));
@@ -292,7 +292,7 @@ TEST(Cli, BadInputLeavesNoResultsFolder) {
 
 // An output path that is a file, lies under a file, or cannot be written: exit 2 with the reason.
 TEST(Cli, OutputFoldersThatCannotBeWritten) {
-  const fs::path file = tempDir("a_file");
+  const fs::path file = cliTempDir("a_file");
   std::ofstream(file) << "x";
   for (const std::string cmd : {"run", "record"}) {
     Result r = leash({cmd, kTiny, "--out", file.string()});
@@ -308,12 +308,12 @@ TEST(Cli, OutputFoldersThatCannotBeWritten) {
 // Without write permission (as user nobody, via setpriv) and on a read-only file system (a read-only
 // bind mount in a private mount namespace, via unshare): exit 2, not "internal error".
 TEST(Cli, OutputFolderWithoutPermissionOrOnAReadOnlyFileSystem) {
-  const fs::path dir = tempDir("readonly");
+  const fs::path dir = cliTempDir("readonly");
   fs::create_directories(dir);
   const auto rx = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
                   fs::perms::others_exec;
   const std::string out = (dir / "out").string();
-  const std::string spec = writeSpec("ro.yaml", readText(kTiny));
+  const std::string spec = writeSpec("ro.yaml", readTextFile(kTiny));
   for (const fs::path& p : {dir, dir.parent_path(), fs::path(spec).parent_path()}) fs::permissions(p, rx);
   fs::permissions(spec, fs::perms::owner_read | fs::perms::owner_write | fs::perms::others_read);
   bool tested = false;
@@ -354,14 +354,14 @@ TEST(Cli, OutputFolderWithoutPermissionOrOnAReadOnlyFileSystem) {
 // Folder names are bytes: one that is not UTF-8 still gets its results (the JSON files carry U+FFFD
 // for the byte; it was "internal error: [json.exception.type_error.316]" after every run had finished).
 TEST(Cli, AResultsFolderNameThatIsNotUtf8) {
-  const fs::path out = tempDir("latin1_\xff");
+  const fs::path out = cliTempDir("latin1_\xff");
   const Result r = leash(concat({"run", miniSpec(), "--out", out.string()}, kQuick));
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(readJson(out / "summary.json")["cases"].size(), 1u);
 }
 
 TEST(Cli, SameMetricsWhateverJobs) {
-  const fs::path a = tempDir("jobs1"), b = tempDir("jobs2");
+  const fs::path a = cliTempDir("jobs1"), b = cliTempDir("jobs2");
   Result r = leash({"run", kTiny, "--out", a.string(), "--jobs", "1"});
   ASSERT_EQ(r.code, 0) << r.out;
   r = leash({"run", kTiny, "--out", b.string(), "--jobs", "2"});
@@ -382,7 +382,7 @@ TEST(Cli, FailedAndCrashedRunsAreRecordedAndTheSweepGoesOn) {
                                      "cases:\n  ok: {}\n  bad: {}\n"
                                      "protocol: {bearing_step_deg: 180, duration_s: 1, bias_floor_step_deg: 0}\n");
   for (const std::string mode : {"", ":crash"}) {
-    const fs::path out = tempDir("fail" + mode.substr(mode.empty() ? 0 : 1));
+    const fs::path out = cliTempDir("fail" + mode.substr(mode.empty() ? 0 : 1));
     const Result r = leash({"run", spec, "--out", out.string()}, {"LEASH_FAULT_INJECT=bad/default/2" + mode});
     EXPECT_EQ(r.code, 1) << r.out;
     const auto s = readJson(out / "summary.json");
@@ -407,13 +407,13 @@ TEST(Cli, FailedAndCrashedRunsAreRecordedAndTheSweepGoesOn) {
 }
 
 TEST(Cli, CorruptRecordingIsBadInputNotAFailedRun) {
-  const fs::path dir = tempDir("corrupt");
+  const fs::path dir = cliTempDir("corrupt");
   fs::create_directories(dir);
   const std::string shipped = source("datasets/recorded/data/aoa_demo_open_space");
   fs::copy_file(shipped + ".sigmf-meta", dir / "r.sigmf-meta");
   fs::copy_file(shipped + ".sigmf-data", dir / "r.sigmf-data");
   fs::resize_file(dir / "r.sigmf-data", fs::file_size(dir / "r.sigmf-data") - 3);
-  const fs::path out = tempDir("corrupt_out");
+  const fs::path out = cliTempDir("corrupt_out");
   const Result r = leash({"run", source("experiments/specs/aoa_recorded.yaml"), "--out", out.string(), "--set",
                           "source.path=" + (dir / "r.sigmf-meta").string()});
   EXPECT_EQ(r.code, 2);
@@ -424,7 +424,7 @@ TEST(Cli, CorruptRecordingIsBadInputNotAFailedRun) {
 }
 
 TEST(Cli, ShardsPartitionTheRuns) {
-  const fs::path s1 = tempDir("shard1"), s2 = tempDir("shard2");
+  const fs::path s1 = cliTempDir("shard1"), s2 = cliTempDir("shard2");
   ASSERT_EQ(leash({"run", kTiny, "--out", s1.string(), "--shard", "1/2", "--set", "protocol.bias_floor_step_deg=0"}).code, 0);
   ASSERT_EQ(leash({"run", kTiny, "--out", s2.string(), "--shard", "2/2", "--set", "protocol.bias_floor_step_deg=0"}).code, 0);
   const auto a = readJson(s1 / "summary.json"), b = readJson(s2 / "summary.json");
@@ -470,7 +470,7 @@ TEST(Cli, FieldDocsInTheRepositoryAreCurrent) {
     kinds.insert(k->name());
     const Result r = leash({"list", "--fields", k->name()});
     ASSERT_EQ(r.code, 0);
-    const std::string doc = readText(source("docs/spec_fields_" + k->name() + ".md"));
+    const std::string doc = readTextFile(source("docs/spec_fields_" + k->name() + ".md"));
     EXPECT_EQ(r.out, doc) << "docs/spec_fields_" << k->name() << ".md is stale or missing: regenerate it with leash list --fields "
                           << k->name();
   }
@@ -483,7 +483,7 @@ TEST(Cli, FieldDocsInTheRepositoryAreCurrent) {
 }
 
 TEST(Cli, RecordThenReplayScoresTheRecording) {
-  const fs::path rec = tempDir("rec"), out = tempDir("replay");
+  const fs::path rec = cliTempDir("rec"), out = cliTempDir("replay");
   Result r = leash({"record", kTiny, "--out", rec.string(), "--case", "free"});
   ASSERT_EQ(r.code, 0) << r.out;
   ASSERT_TRUE(fs::exists(rec / "free.sigmf-meta"));
@@ -508,7 +508,7 @@ std::set<std::string> listing(const fs::path& dir) {
 // `leash record` (its scene picture) and `leash report` write inside them, and nothing else appears
 // (an injected `touch INJECTED` would create the file in the working folder of leash, `parent`).
 TEST(Cli, HostileFolderNamesReachTheScriptsAsTheyAre) {
-  const fs::path parent = tempDir("hostile");
+  const fs::path parent = cliTempDir("hostile");
   fs::create_directories(parent);
   const std::vector<std::string> names{"bob's results; naïve café 結果", "x';touch INJECTED;' $(touch INJECTED) `touch INJECTED`"};
   for (const auto& name : names) {
@@ -536,7 +536,7 @@ TEST(Cli, HostileFolderNamesReachTheScriptsAsTheyAre) {
 // LEASH_PYTHON runs both scripts; an interpreter that cannot start is bad input for `report`, and
 // leaves `record` with its episode but without the picture (exit 1).
 TEST(Cli, LeashPythonRunsTheReportAndThePicture) {
-  const fs::path dir = tempDir("python");
+  const fs::path dir = cliTempDir("python");
   fs::create_directories(dir);
   const fs::path log = dir / "calls.txt", wrapper = dir / "python wrapper";
   std::ofstream(wrapper) << "#!/bin/sh\nprintf '%s\\n' \"$1\" >> \"$(dirname \"$0\")/calls.txt\"\nexec /usr/bin/python3 \"$@\"\n";
@@ -550,7 +550,7 @@ TEST(Cli, LeashPythonRunsTheReportAndThePicture) {
                                        "clear", "--set", "scene.duration_s=0.5", "--set", "output.record_depth=false"};
   r = leash(concat(scene, {"--out", (dir / "ep").string()}), {env});
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(readText(log), source("reports/report.py") + "\n" + source("reports/scene_figure.py") + "\n");
+  EXPECT_EQ(readTextFile(log), source("reports/report.py") + "\n" + source("reports/scene_figure.py") + "\n");
 
   r = leash({"report", results.string()}, {"LEASH_PYTHON=/no/python"});
   EXPECT_EQ(r.code, 2);
@@ -569,7 +569,7 @@ TEST(Cli, LeashPythonRunsTheReportAndThePicture) {
 // 2 bad input (every test above), 3 internal error; `report` passes on report.py's 2 and calls any
 // other failure of the script internal.
 TEST(Cli, ReportExitCodes) {
-  const fs::path results = tempDir("report_codes");
+  const fs::path results = cliTempDir("report_codes");
   ASSERT_EQ(leash(concat({"run", miniSpec(), "--out", results.string()}, kQuick)).code, 0);
   Result r = leash({"report", results.string()}, {"LEASH_PYTHON=/bin/false"});
   EXPECT_EQ(r.code, 3);
@@ -591,7 +591,7 @@ TEST(Cli, ReportExitCodes) {
 // The README's exit-code table lists exactly the codes main returns and the tests above check:
 // 0 (ValidateAcceptsTheFixture), 1 (FailedAndCrashedRuns..., LeashPython...), 2, 3 (ReportExitCodes).
 TEST(Cli, ReadmeHasOneTableOfTheExitCodes) {
-  std::istringstream readme(readText(source("README.md")));
+  std::istringstream readme(readTextFile(source("README.md")));
   std::vector<std::string> codes;
   int tables = 0;
   bool in_table = false;

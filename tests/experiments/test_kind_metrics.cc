@@ -21,14 +21,14 @@ struct RunOutput {
   std::vector<std::string> warnings;
 };
 
-fs::path tempDir(const std::string& name) {
+fs::path kindTempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("leash_kind_metrics_" + std::to_string(getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
 }
 
-RunRequest requestFor(const std::string& spec_file, const std::vector<std::string>& sets, const fs::path& dir) {
+RunRequest kindRequestFor(const std::string& spec_file, const std::vector<std::string>& sets, const fs::path& dir) {
   const Spec spec = loadSpec(spec_file, sets);
   const ResolvedCase c = resolveCases(spec).front();
   RunRequest req;
@@ -45,7 +45,7 @@ RunRequest requestFor(const std::string& spec_file, const std::vector<std::strin
 /// Runs the first case of `spec_file` (relative to the source tree) with `sets`, in this process.
 RunOutput runFirstCase(const std::string& spec_file, const std::vector<std::string>& sets, const std::string& name) {
   const std::string path = std::string(LEASH_SOURCE_DIR) + "/" + spec_file;
-  RunRequest req = requestFor(path, sets, tempDir(name));
+  RunRequest req = kindRequestFor(path, sets, kindTempDir(name));
   RunOutput out;
   req.warnings = &out.warnings;
   const KindRegistry kinds = KindRegistry::builtin();
@@ -95,8 +95,8 @@ TEST(AoaKindMetrics, TheBoundOnlyWhereItsModelHolds) {
 // An episode's SigMF holds back-to-back cycles without spatial:emitter_bearing: the run says that it
 // skipped cycles and scored nothing, instead of reporting a partial result without a word.
 TEST(AoaKindMetrics, ARecordingWithoutTruthAndSkippedCyclesSaysSo) {
-  const fs::path episodes = tempDir("episode");
-  RunRequest rec = requestFor(std::string(LEASH_SOURCE_DIR) + "/experiments/specs/scenes/obstacle_course.yaml",
+  const fs::path episodes = kindTempDir("episode");
+  RunRequest rec = kindRequestFor(std::string(LEASH_SOURCE_DIR) + "/experiments/specs/scenes/obstacle_course.yaml",
                               {"scene.duration_s=1.5", "output.picture=false", "output.record_depth=false"}, episodes);
   KindRegistry::builtin().get("scene", "test").record(rec, episodes.string());
   const fs::path meta = episodes / rec.case_name / "aoa.sigmf-meta";

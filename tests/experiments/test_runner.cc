@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 namespace leash::experiments {
 namespace {
 
-fs::path tempDir(const std::string& name) {
+fs::path runnerTempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("leash_runner_" + std::to_string(getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
@@ -27,7 +27,7 @@ fs::path tempDir(const std::string& name) {
 // stderr of `f()` (file descriptor 2, so that what forked children inherit is captured too).
 template <class F>
 std::string captureStderr(F f) {
-  const fs::path file = tempDir("stderr.txt");
+  const fs::path file = runnerTempDir("stderr.txt");
   std::fflush(stderr);
   const int saved = ::dup(STDERR_FILENO);
   FILE* sink = std::fopen(file.c_str(), "w");
@@ -46,13 +46,13 @@ std::string captureStderr(F f) {
 // With --jobs 2, every update of the bar after the first runs are reaped counts the two workers that
 // run from then on (it said "1 running" when it counted between reaping one and starting the next).
 TEST(Runner, ProgressBarCountsEveryRunningWorker) {
-  const fs::path spec_file = tempDir("progress.yaml");
+  const fs::path spec_file = runnerTempDir("progress.yaml");
   std::ofstream(spec_file) << "experiment: progress\nkind: aoa\nseeds: {start: 1, count: 6}\n"
                               "protocol: {bearing_step_deg: 180, duration_s: 0.4, bias_floor_step_deg: 0, "
                               "write_estimates: false}\n";
   const Spec spec = loadSpec(spec_file.string(), {});
   RunOptions options;
-  options.out_dir = tempDir("progress_out").string();
+  options.out_dir = runnerTempDir("progress_out").string();
   options.jobs = 2;
   options.progress = 1;
   std::ostringstream out;
@@ -80,11 +80,11 @@ TEST(Runner, SafeNamesStayInsideTheirFolder) {
 
 // Cases named ".." would put their runs outside runs/: their folder is "_..".
 TEST(Runner, ADotDotCaseRunsInsideRuns) {
-  const fs::path spec_file = tempDir("dots.yaml");
+  const fs::path spec_file = runnerTempDir("dots.yaml");
   std::ofstream(spec_file) << "experiment: dots\nkind: aoa\ncases:\n  '..': {}\n"
                               "protocol: {bearing_step_deg: 180, duration_s: 0.4, bias_floor_step_deg: 0}\n";
   RunOptions options;
-  options.out_dir = tempDir("dots_out").string();
+  options.out_dir = runnerTempDir("dots_out").string();
   options.progress = 0;
   std::ostringstream out;
   std::string err;
@@ -97,7 +97,7 @@ TEST(Runner, ADotDotCaseRunsInsideRuns) {
 
 // Validation keeps no resolved body per case, and each case costs the same whatever their number.
 TEST(Runner, ValidatedCasesCarryTheirOverrides) {
-  const fs::path spec_file = tempDir("sweep.yaml");
+  const fs::path spec_file = runnerTempDir("sweep.yaml");
   std::ofstream(spec_file) << "experiment: s\nkind: aoa\nvariants: {a: {}, b: {set: {estimator.type: plain_music}}}\n"
                               "cases:\n  s: {sweep: {path: scenario.noise.snr_db, values: [0, 5, 10]}}\n";
   const Spec spec = loadSpec(spec_file.string(), {"protocol.duration_s=1"});

@@ -22,13 +22,13 @@ namespace fs = std::filesystem;
 namespace leash::experiments {
 namespace {
 
-struct Result {
+struct SceneCliResult {
   int code;
   std::string out;
 };
 
 // Runs the leash executable with `args` split at spaces (the arguments here hold none).
-Result leashCli(const std::string& args) {
+SceneCliResult leashCli(const std::string& args) {
   std::vector<std::string> argv{LEASH_EXE};
   std::istringstream in(args);
   for (std::string a; in >> a;) argv.push_back(a);
@@ -39,7 +39,7 @@ Result leashCli(const std::string& args) {
   return {r.started && r.signal == 0 ? r.exit_code : -1, r.output};
 }
 
-fs::path tempDir(const std::string& name) {
+fs::path sceneTempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("leash_scene_" + std::to_string(getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
@@ -60,9 +60,9 @@ std::string readFile(const fs::path& p) {
 const char* kShort = "--set scene.duration_s=1.2 --set output.picture=false";
 
 TEST(SceneRecord, ReplayIsFrameForFrameTheSimulationAndTheSameSeedGivesTheSameEpisode) {
-  const fs::path out1 = tempDir("rec1"), out2 = tempDir("rec2");
+  const fs::path out1 = sceneTempDir("rec1"), out2 = sceneTempDir("rec2");
   const std::string spec = specPath("door");
-  Result r = leashCli("record " + spec + " --case doorway " + kShort + " --out " + out1.string());
+  SceneCliResult r = leashCli("record " + spec + " --case doorway " + kShort + " --out " + out1.string());
   ASSERT_EQ(r.code, 0) << r.out;
   r = leashCli("record " + spec + " --case doorway " + kShort + " --out " + out2.string());
   ASSERT_EQ(r.code, 0) << r.out;
@@ -110,10 +110,10 @@ TEST(SceneRecord, ReplayIsFrameForFrameTheSimulationAndTheSameSeedGivesTheSameEp
 }
 
 TEST(SceneRecord, WithoutDepthTheEpisodeHasNoImagesButTheSameScans) {
-  const fs::path with = tempDir("with_depth"), without = tempDir("without_depth");
+  const fs::path with = sceneTempDir("with_depth"), without = sceneTempDir("without_depth");
   const std::string spec = specPath("door");
   ASSERT_EQ(leashCli("record " + spec + " --case doorway " + kShort + " --out " + with.string()).code, 0);
-  const Result r = leashCli("record " + spec + " --case doorway " + kShort + " --set output.record_depth=false --out " +
+  const SceneCliResult r = leashCli("record " + spec + " --case doorway " + kShort + " --set output.record_depth=false --out " +
                             without.string());
   ASSERT_EQ(r.code, 0) << r.out;
   recorded::RecordedEpisode a((with / "doorway").string()), b((without / "doorway").string());
@@ -136,8 +136,8 @@ TEST(SceneRecord, WithoutDepthTheEpisodeHasNoImagesButTheSameScans) {
 }
 
 TEST(SceneRecord, PictureIsDrawn) {
-  const fs::path out = tempDir("pic");
-  const Result r = leashCli("record " + specPath("obstacle_course") + " --case clear --set scene.duration_s=2 --out " +
+  const fs::path out = sceneTempDir("pic");
+  const SceneCliResult r = leashCli("record " + specPath("obstacle_course") + " --case clear --set scene.duration_s=2 --out " +
                             out.string());
   ASSERT_EQ(r.code, 0) << r.out;
   const fs::path png = out / "clear" / "scene.png";
@@ -147,7 +147,7 @@ TEST(SceneRecord, PictureIsDrawn) {
 }
 
 TEST(SceneSpec, SceneFileIsTheBaseAndTheSpecOverridesIt) {
-  const fs::path dir = tempDir("specs");
+  const fs::path dir = sceneTempDir("specs");
   fs::create_directories(dir);
   const fs::path spec = dir / "over.yaml";
   std::ofstream(spec) << "experiment: over\nkind: scene\nseeds: {start: 1, count: 1}\n"
@@ -163,7 +163,7 @@ TEST(SceneSpec, SceneFileIsTheBaseAndTheSpecOverridesIt) {
 }
 
 TEST(SceneSpec, ErrorsNameTheFileLineAndField) {
-  const fs::path dir = tempDir("bad");
+  const fs::path dir = sceneTempDir("bad");
   fs::create_directories(dir);
   auto write = [&](const std::string& name, const std::string& body) {
     const fs::path f = dir / name;
@@ -173,7 +173,7 @@ TEST(SceneSpec, ErrorsNameTheFileLineAndField) {
   auto validate = [](const std::string& f) { return leashCli("validate " + f); };
 
   const std::string missing = write("missing.yaml", "scene_file: no_such_scene.yaml\n");
-  Result r = validate(missing);
+  SceneCliResult r = validate(missing);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: " + missing + ":4: scene_file: " + dir.string() +
                        "/no_such_scene.yaml: cannot read the spec file\n");
@@ -193,8 +193,8 @@ TEST(SceneSpec, ErrorsNameTheFileLineAndField) {
 }
 
 TEST(ImportRos1Cli, ImportsTheRealBagAndRejectsBadOptions) {
-  const fs::path out = tempDir("bag");
-  Result r = leashCli("import-ros1 /no/such.bag --out " + out.string() + " --set step_n=5");
+  const fs::path out = sceneTempDir("bag");
+  SceneCliResult r = leashCli("import-ros1 /no/such.bag --out " + out.string() + " --set step_n=5");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.out, "leash: --set step_n: unknown field; did you mean step_ns?\n");
   const std::string bag =

@@ -13,7 +13,7 @@
 namespace leash::metrics {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
 using test_util::expectInvalidArgument;
 
@@ -35,7 +35,7 @@ TEST(Percentile, MatchesNumpyLinearOnHandArrays) {
 
 TEST(Percentile, RejectsBadInput) {
   expectInvalidArgument([] { percentile({}, 50); }, "percentile: empty input");
-  expectInvalidArgument([] { percentile({1, kNaN}, 50); }, "percentile: input contains NaN");
+  expectInvalidArgument([] { percentile({1, kNoValue}, 50); }, "percentile: input contains NaN");
   expectInvalidArgument([] { percentile({1, 2}, 101); }, "percentile: q must be in [0, 100], got 101");
   expectInvalidArgument([] { percentile({1, 2}, -0.5); }, "percentile: q must be in [0, 100], got -0.5");
 }
@@ -72,7 +72,7 @@ TEST(SummarizeSeeds, EvenCountMedianAndUnsortedInput) {
 
 TEST(SummarizeSeeds, FailedAndUndefinedSeedsAreSkippedButKeptInPlace) {
   const double inf = std::numeric_limits<double>::infinity();
-  const SeedStats s = summarizeSeeds({2.0, std::nullopt, kNaN, 4.0, inf});
+  const SeedStats s = summarizeSeeds({2.0, std::nullopt, kNoValue, 4.0, inf});
   ASSERT_EQ(s.n, 2);
   ASSERT_EQ(s.values.size(), 5u);
   EXPECT_EQ(s.values[0], std::optional<double>(2.0));
@@ -91,7 +91,7 @@ TEST(SummarizeSeeds, NoDefinedValue) {
   const SeedStats empty = summarizeSeeds({});
   EXPECT_EQ(empty.n, 0);
   EXPECT_TRUE(empty.values.empty());
-  const SeedStats s = summarizeSeeds({std::nullopt, kNaN});
+  const SeedStats s = summarizeSeeds({std::nullopt, kNoValue});
   EXPECT_EQ(s.n, 0);
   ASSERT_EQ(s.values.size(), 2u);
   EXPECT_FALSE(s.values[0] || s.values[1]);

@@ -12,7 +12,7 @@ namespace leash::aoa {
 namespace {
 
 // Golden-section tolerance of the joint refinement [rad] (~6e-6 deg).
-constexpr double kRefineTolRad = 1e-7;
+constexpr double kAzelRefineTolRad = 1e-7;
 // Alternating azimuth / elevation searches; each round halves the interval around the current point.
 constexpr int kRefineRounds = 3;
 
@@ -144,7 +144,7 @@ double AzelMusicEstimator::bestFractionAt(double az_rad, double& elevation_rad) 
   const double lo = std::max(elevations_.front(), elevation_rad - step);
   const double hi = std::min(elevations_.back(), elevation_rad + step);
   if (hi > lo) {
-    elevation_rad = goldenSectionMaximize([&](double x) { return signalFraction(az_rad, x); }, lo, hi, kRefineTolRad);
+    elevation_rad = goldenSectionMaximize([&](double x) { return signalFraction(az_rad, x); }, lo, hi, kAzelRefineTolRad);
     best = signalFraction(az_rad, elevation_rad);
   }
   return best;
@@ -185,9 +185,9 @@ Estimate AzelMusicEstimator::fromCorrelation() {
     for (int round = 0; round < kRefineRounds; ++round) {
       const double az0 = az;
       az = goldenSectionMaximize([&](double x) { return signalFraction(x, el); }, az0 - daz, az0 + daz,
-                                 kRefineTolRad);
+                                 kAzelRefineTolRad);
       const double lo = std::max(el_lo, el - del), hi = std::min(el_hi, el + del);
-      if (hi > lo) el = goldenSectionMaximize([&](double x) { return signalFraction(az, x); }, lo, hi, kRefineTolRad);
+      if (hi > lo) el = goldenSectionMaximize([&](double x) { return signalFraction(az, x); }, lo, hi, kAzelRefineTolRad);
       daz *= 0.5;
       del *= 0.5;
     }

@@ -117,7 +117,7 @@ class MetaParser {
   std::string path_;
 };
 
-std::string readWholeFile(const std::string& path) {
+std::string readMetadataFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open metadata file: " + std::strerror(errno));
   std::ostringstream ss;
@@ -181,7 +181,7 @@ SigmfAoaReader::SigmfAoaReader(const std::string& meta_path) {
   const MetaParser p(meta_path_);
   AoaRecordingInfo& info = info_;
 
-  const std::string text = readWholeFile(meta_path_);
+  const std::string text = readMetadataFile(meta_path_);
   Json meta;
   try {
     meta = Json::parse(text);

@@ -15,7 +15,7 @@ namespace {
 
 constexpr int kScattererAttempts = 100;  // redraws of a scatterer that falls inside a static object
 
-double dbToAmplitude(double db) { return std::pow(10.0, db / 20.0); }
+double amplitudeFromDb(double db) { return std::pow(10.0, db / 20.0); }
 
 // The simulator of the scenario, with ParamErrors relative to the `aoa` section; a scene has no
 // scenario walls.
@@ -113,8 +113,8 @@ RfWorldChannel::RfWorldChannel(const RfWorldParams& params, const RfScenarioPara
       std::polar(params_.wall_reflection_magnitude, deg2rad(params_.wall_reflection_phase_deg));
   const std::complex<double> obstacle_gamma =
       std::polar(params_.obstacle_reflection_magnitude, deg2rad(params_.obstacle_reflection_phase_deg));
-  const double wall_t = dbToAmplitude(-params_.wall_transmission_loss_db);
-  const double obstacle_t = dbToAmplitude(-params_.obstacle_transmission_loss_db);
+  const double wall_t = amplitudeFromDb(-params_.wall_transmission_loss_db);
+  const double obstacle_t = amplitudeFromDb(-params_.obstacle_transmission_loss_db);
   auto interacts = [this](SemanticClass c) {
     return c == SemanticClass::kWall ? params_.walls_from_world : params_.obstacles_reflect;
   };
@@ -144,7 +144,7 @@ RfWorldChannel::RfWorldChannel(const RfWorldParams& params, const RfScenarioPara
     col.id = c.id;
     columns_W_.push_back(col);
   }
-  body_transmission_ = dbToAmplitude(-params_.person_attenuation_db);
+  body_transmission_ = amplitudeFromDb(-params_.person_attenuation_db);
 
   // World-fixed scatterers: uniform by area in the region, uniform in height, never inside a static
   // object (redrawn up to kScattererAttempts times); Rayleigh weights, uniform phases (as the scenario's).

@@ -5,6 +5,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "leash/core/angles.h"
 #include "leash/core/rng.h"
 #include "leash/mapping/occupancy_map.h"
 #include "synthetic_scene.h"
@@ -19,7 +20,6 @@ using testing::Scene;
 using testing::SceneBox;
 using testing::SceneCylinder;
 
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d leafCentre(const OccupancyMap& map, const Eigen::Vector3i& i) {
   return (i.cast<double>().array() + 0.5) * map.params().resolution_m;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "leash/core/angles.h"
 #include "leash/mapping/occupancy_map.h"
 #include "leash/mapping/person_boxes.h"
 #include "synthetic_scene.h"
@@ -17,7 +18,6 @@ using testing::render;
 using testing::Scene;
 using testing::SceneCylinder;
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// The tight 2D box of a vertical cylinder in the image (projected surface samples).
 Detection2D detectionOf(const SceneCylinder& c, const CameraInfo& cam, const Pose3& X_MC) {
