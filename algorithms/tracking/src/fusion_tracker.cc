@@ -88,6 +88,7 @@ FusionTracker::FusionTracker(const FusionTrackerParams& params, const CandidateU
     : p_(params), suite_(suite), estimator_(std::move(estimator)), median_(params.median_window), use_(use) {
   p_.validate();
   if (suite_.has_aoa && !estimator_) throw std::invalid_argument("FusionTracker: no AoA estimator");
+  filter_.setCoast(p_.coast_stop_after_s, p_.coast_velocity_tau_s);
 }
 
 bool FusionTracker::useAoa() const { return suite_.has_aoa && estimator_ && (p_.aoa_after_first_lock || !ever_locked_); }
@@ -133,6 +134,15 @@ std::optional<perception::LeaderHypothesis> FusionTracker::hypothesisOf(const De
     const auto choice = selectBoxByCandidates(frame, suite_, *bearings, deg2rad(p_.gate_deg), p_.min_box_score,
                                               use_.penalty_rad);
     if (!choice) return std::nullopt;
+    const Detection2D& chosen = frame.detections[choice->detection];
+    const perception::BoxBearing cb = perception::boxBearing(chosen, cam);
+    if (perception::angleToBox(cb, (*bearings)[choice->candidate].bearing_R_rad) > deg2rad(p_.select_margin_deg))
+      return std::nullopt;
+    if (p_.select_wait_overlap)
+      for (const Detection2D& d : frame.detections)
+        if (&d != &chosen && perception::validBox(d) && d.score >= p_.min_box_score && d.u_min <= chosen.u_max &&
+            chosen.u_min <= d.u_max)
+          return std::nullopt;
     h = perception::hypothesisFromBox(cloud, best->t_ns, lidar_O, X_OC, cam.intrinsics,
                                       frame.detections[choice->detection], p_.selection);
     if (h && choice->candidate > 0) ++stats_.later_candidate_selections;

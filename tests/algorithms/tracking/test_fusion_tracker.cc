@@ -2,11 +2,13 @@
 // the divergence restart and the no_aoa ablation, the defined state after bad inputs, selection from
 // the people of a planar scan (no camera, no AoA: the imported ROS1 laser bag's setting), and
 // paper_candidates' gate and monitor on several bearing candidates.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -74,6 +76,99 @@ TEST(ConstantVelocityFilter, TheNeesTestDetectsAnOverconfidentFilter) {
 TEST(ConstantVelocityFilter, TheDefaultNoiseIsNotOverconfidentForAConstantVelocity) {
   const double nees = meanNees(0.0, FusionTrackerParams{}.accel_psd, 100, 50);
   EXPECT_LT(nees, 4.573);
+}
+
+// The coasting model on its own: truth moving with the filter's model (constant velocity with white
+// acceleration, then after coast_after_s without measurements the decaying velocity with the same noise),
+// measured at 10 Hz for 10 steps, then `gap` steps without a measurement, then `after` measured steps:
+// the average NEES over N independent runs at the last step.
+double meanCoastNees(double q, double coast_after_s, double tau_s, int gap, int after, int runs) {
+  const double sigma = 0.08, dt = 0.1;
+  const TimeNs step = secondsToNs(dt);
+  double sum = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    Rng rng(static_cast<std::uint64_t>(5000 + run), "test/coast_nees");
+    Eigen::Vector4d x(0.0, 0.0, 0.8, 0.5);
+    const auto noise = [&] { return Eigen::Vector4d(rng.normal(), rng.normal(), rng.normal(), rng.normal()); };
+    const auto measure = [&] { return Eigen::Vector2d(x.head<2>() + sigma * Eigen::Vector2d(rng.normal(), rng.normal())); };
+    ConstantVelocityFilter f;
+    f.setCoast(coast_after_s, tau_s);
+    // The truth's own model over [t0, t1] given the last measurement at tm (the filter's split).
+    const auto advance = [&](double t0, double t1, double tm) {
+      const double split = std::clamp(tm + coast_after_s, t0, t1);
+      if (split > t0) {
+        const double h = split - t0;
+        x = ConstantVelocityFilter::transition(h) * x +
+            Eigen::Matrix4d(ConstantVelocityFilter::processNoise(h, q).llt().matrixL()) * noise();
+      }
+      if (t1 > split) {
+        const double h = t1 - split;
+        x = ConstantVelocityFilter::decayTransition(h, tau_s) * x +
+            Eigen::Matrix4d(ConstantVelocityFilter::decayProcessNoise(h, q, tau_s).llt().matrixL()) * noise();
+      }
+    };
+    const Eigen::Vector2d z1 = measure();
+    advance(0.0, dt, 0.0);
+    f.initFromPair(z1, 0, measure(), step, sigma, q);
+    int i = 1;
+    double tm = dt;
+    for (; i < 10; ++i) {
+      advance(i * dt, (i + 1) * dt, tm);
+      f.predict(step * (i + 1), q);
+      f.update(measure(), sigma);
+      tm = (i + 1) * dt;
+    }
+    for (int k = 0; k < gap; ++k, ++i) {
+      advance(i * dt, (i + 1) * dt, tm);
+      f.predict(step * (i + 1), q);
+    }
+    for (int k = 0; k < after; ++k, ++i) {
+      advance(i * dt, (i + 1) * dt, tm);
+      f.predict(step * (i + 1), q);
+      f.update(measure(), sigma);
+      tm = (i + 1) * dt;
+    }
+    const Eigen::Vector4d e = x - f.x();
+    sum += e.dot(f.P().ldlt().solve(e));
+  }
+  return sum / runs;
+}
+
+// Consistent on its own model: after 3 s of coasting (0.5 s constant velocity, then the decay) and 1 and
+// 5 measured steps after it, the average NEES lies within the 95 % bounds (4 dof, 100 runs).
+TEST(ConstantVelocityFilter, TheCoastingModelIsConsistentOnItsOwnModel) {
+  for (const auto& [gap, after] : {std::pair{30, 0}, std::pair{30, 1}, std::pair{30, 5}}) {
+    const double nees = meanCoastNees(0.5, 0.5, 0.5, gap, after, 100);
+    EXPECT_GT(nees, 3.465) << gap << " " << after;
+    EXPECT_LT(nees, 4.573) << gap << " " << after;
+  }
+}
+
+// The decay's discretisation: two half steps compose to one step, and a very long time constant gives
+// the constant-velocity model; the predicted position stops about v tau beyond the constant-velocity part.
+TEST(ConstantVelocityFilter, TheCoastingModelStopsThePrediction) {
+  const double q = 0.5, tau = 0.5;
+  for (double dt : {1e-4, 0.1, 2.0}) {
+    const Eigen::Matrix4d F1 = ConstantVelocityFilter::decayTransition(dt / 2, tau);
+    const Eigen::Matrix4d Q1 = ConstantVelocityFilter::decayProcessNoise(dt / 2, q, tau);
+    const Eigen::Matrix4d Q2 = F1 * Q1 * F1.transpose() + Q1;
+    EXPECT_LT((ConstantVelocityFilter::decayTransition(dt, tau) - F1 * F1).norm(), 1e-12) << dt;
+    EXPECT_LT((ConstantVelocityFilter::decayProcessNoise(dt, q, tau) - Q2).norm(), 1e-9 * Q2.norm()) << dt;
+    const Eigen::Matrix4d Qcv = ConstantVelocityFilter::processNoise(dt, q);
+    EXPECT_LT((ConstantVelocityFilter::decayProcessNoise(dt, q, 1e5) - Qcv).norm(), 1e-4 * Qcv.norm()) << dt;
+  }
+  ConstantVelocityFilter f;
+  f.setCoast(0.5, tau);
+  f.initFromPair({0.0, 0.0}, 0, {0.07, 0.0}, secondsToNs(0.1), 0.08, q);  // 0.7 m/s along x
+  f.predict(secondsToNs(10.1), q);
+  EXPECT_NEAR(f.x()(0), 0.07 + 0.7 * (0.5 + tau), 1e-6);
+  EXPECT_LT(f.x().tail<2>().norm(), 1e-6);
+  ConstantVelocityFilter cv;  // the default: constant velocity throughout
+  cv.initFromPair({0.0, 0.0}, 0, {0.07, 0.0}, secondsToNs(0.1), 0.08, q);
+  cv.predict(secondsToNs(10.1), q);
+  EXPECT_NEAR(cv.x()(0), 0.07 + 0.7 * 10.0, 1e-6);
+  EXPECT_THROW(f.setCoast(-1.0, 0.5), std::invalid_argument);
+  EXPECT_THROW(f.setCoast(0.5, std::nan("")), std::invalid_argument);
 }
 
 TEST(ConstantVelocityFilter, InitialisationNeedsTwoTimes) {
@@ -758,6 +853,77 @@ TEST(PaperCandidates, DefaultsAndParamErrors) {
   EXPECT_THROW(FusionTracker(PaperCandidatesTrackerParams{}, suite, nullptr), std::invalid_argument);
 }
 
+
+// The leader walks at 0.7 m/s behind a nearer bystander and stands there hidden (no return of it reaches
+// the LiDAR) for 3 s, the bearing on it: with the coasting model (the default) the estimate stays by the
+// hidden leader (within 0.7 m, nearer to it than to the bystander), still locked; with constant velocity
+// throughout (coast_velocity_tau_s 0, the paper) the prediction walks on, more than 1.5 m past it.
+TEST(FusionTracker, TheCoastingPredictionStopsWithAHiddenLeader) {
+  for (const double tau : {FusionTrackerParams{}.coast_velocity_tau_s, 0.0}) {
+    FusionTrackerParams p;
+    p.coast_velocity_tau_s = tau;
+    Rig rig(p, {Cylinder{{3.66, 0.0}}, Cylinder{{3.0, 1.0}}, Cylinder{{3.0, -1.2}}});
+    rig.pointAt(0);
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1);
+    LeaderEstimate e;
+    for (int i = 0; i < 50; ++i) {  // 1.74 m in 2.5 s, then standing at (3.66, 1.22), behind the bystander
+      Eigen::Vector2d& leader = rig.world.people[0].p;
+      leader.y() = std::min(1.22, leader.y() + 0.07);
+      rig.pointAt(0);
+      e = rig.step(/*detections=*/false);
+    }
+    ASSERT_GT(rig.tracker->stats().coasted, 20) << tau;  // hidden from about y = 0.8
+    ASSERT_EQ(e.state, TrackState::kLocked) << tau;
+    const double to_leader = (e.p_OL - rig.world.people[0].p).norm();
+    if (tau > 0.0) {
+      EXPECT_LT(to_leader, 0.7);
+      EXPECT_LT(to_leader, (e.p_OL - rig.world.people[1].p).norm());
+    } else {
+      EXPECT_GT(to_leader, 1.5);
+    }
+  }
+}
+
+// Selection: the bearing points at a person half hidden behind a nearer one (their boxes overlap; the
+// first mass in its box is the occluder's). With select_wait_overlap (the default) the selection waits
+// until the person has stepped out and locks it; without, it locks while the boxes overlap.
+TEST(FusionTracker, TheSelectionWaitsWhileTheBoxOverlapsAnotherPersonsBox) {
+  for (const bool wait : {true, false}) {
+    FusionTrackerParams p;
+    p.select_wait_overlap = wait;
+    Rig rig(p, {Cylinder{{4.0, 0.35}}, Cylinder{{3.0, 0.0}}, Cylinder{{3.0, -1.5}}});
+    rig.pointAt(0);
+    for (int i = 0; i < 10; ++i) rig.step();
+    EXPECT_EQ(rig.tracker->stats().locks, wait ? 0 : 1) << wait;
+    LeaderEstimate e;
+    for (int i = 0; i < 10; ++i) {  // steps out to the left: (4.0, 1.05)
+      rig.world.people[0].p.y() += 0.07;
+      rig.pointAt(0);
+      e = rig.step();
+    }
+    for (int i = 0; i < 10; ++i) e = rig.step();
+    if (wait) {
+      ASSERT_EQ(e.state, TrackState::kLocked);
+      EXPECT_EQ(rig.tracker->stats().locks, 1);
+      EXPECT_LT((e.p_OL - rig.world.people[0].p).norm(), 0.2);
+    }
+  }
+}
+
+// Selection: the bearing 12 deg beside the only box in the gate (a bystander; the leader's box not
+// detected): the paper's gate (select_margin_deg = gate_deg) locks the bystander, a margin of 2 deg waits.
+TEST(FusionTracker, TheSelectionMarginKeepsABearingBesideTheOnlyBoxFromSelectingIt) {
+  for (const double margin : {20.0, 2.0}) {
+    FusionTrackerParams p;
+    p.select_margin_deg = margin;
+    Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.0, -1.5}}});
+    *rig.bearing = deg2rad(12.0);
+    LeaderEstimate e;
+    for (int i = 0; i < 20; ++i) e = rig.step();
+    EXPECT_EQ(rig.tracker->stats().locks, margin > 10.0 ? 1 : 0) << margin;
+  }
+}
 
 TEST(FusionTracker, ParamErrorsNameTheField) {
   FusionTrackerParams p;

@@ -24,7 +24,12 @@
 /// crop; when a camera sees the prediction and a person box contains it, only points inside that box's
 /// frustum count; the trim_fraction (40 %) of matched points farthest from the predicted centre are
 /// rejected; the rest are the new leader points, their body centre the measurement. Fewer than
-/// min_points (occluded), or a measurement outside the NIS gate: prediction only.
+/// min_points (occluded), or a measurement outside the NIS gate: prediction only; after coast_stop_after_s
+/// on prediction only its velocity decays with time constant coast_velocity_tau_s (cv_filter.h), so the
+/// prediction of a leader standing hidden stops instead of walking on.
+///
+/// Selection waits (beyond the paper's gate) while the chosen box overlaps another person's box
+/// (select_wait_overlap) or the bearing is farther than select_margin_deg from it.
 ///
 /// Monitoring: the bearing of the track seen from the array is compared with every AoA bearing; when
 /// they differ by more than divergence_deg, or the bearing is nearer to another person's box than to the
@@ -115,6 +120,10 @@ struct FusionTrackerParams {
   double init_min_speed_mps = 0.0;     ///< two hypotheses start the filter only if they show this speed [m/s]
   double switch_time_s = 0.8;          ///< the first bearing at another person this long moves the track there (0 = off) [s]
   double switch_margin_deg = 0.0;      ///< ... "at another person": within this of that person's box [deg]
+  double coast_stop_after_s = 0.5;     ///< coasting this long, the predicted velocity starts to decay [s]
+  double coast_velocity_tau_s = 0.5;   ///< ... with this time constant (0 = constant velocity throughout) [s]
+  double select_margin_deg = 20.0;     ///< selection takes the gated box only with the bearing this near it [deg]
+  bool select_wait_overlap = true;     ///< selection waits while the gated box overlaps another person's box
 
   template <class V>
   void visit(V& v) {
@@ -261,6 +270,27 @@ struct FusionTrackerParams {
             "switch_time_s: the first bearing points at another person when its angle to that person's box (bearing "
             "interval; 0 inside) is at most this [deg]",
             params::inRange(0, 180));
+    v.field("coast_stop_after_s", coast_stop_after_s,
+            "coasting model (beyond the paper, which predicts with constant velocity while occluded): after this "
+            "long without a fused measurement the prediction's velocity starts to decay (coast_velocity_tau_s), so "
+            "the prediction of a leader hidden standing behind someone stops instead of walking on; shorter "
+            "occlusions (a passer-by crossing, 0.3-0.8 s) keep constant velocity [s]",
+            params::inRange(0, 1e4));
+    v.field("coast_velocity_tau_s", coast_velocity_tau_s,
+            "coasting model: time constant of the velocity's decay after coast_stop_after_s (integrated "
+            "Ornstein-Uhlenbeck velocity with accel_psd as its noise density, exact covariance: cv_filter.h); the "
+            "prediction stops about speed x this beyond the constant-velocity part; 0 = constant velocity "
+            "throughout (the paper) [s]",
+            params::inRange(0, 1e4));
+    v.field("select_margin_deg", select_margin_deg,
+            "selection (beyond the paper's gate): the box the gate chose becomes a hypothesis only when the bearing "
+            "that chose it comes within this of its bearing interval (0: inside the box); otherwise the selection "
+            "waits for a later frame; gate_deg or more = the paper's gate alone [deg]",
+            params::inRange(0, 180));
+    v.field("select_wait_overlap", select_wait_overlap,
+            "selection (beyond the paper): the box the gate chose becomes a hypothesis only when its columns do not "
+            "overlap another person's box in the same frame (one body partly hides the other: the bearing cannot "
+            "tell them apart and the first mass may be the occluder); otherwise it waits for a later frame");
   }
   /// Field bounds, then init_min_gap_s < init_max_gap_s and association_radius_m <= max_association_radius_m.
   void validate() const;
