@@ -688,11 +688,14 @@ std::vector<Cylinder> bystanderAndLeader() { return {Cylinder{{3.0, -1.2}}, Cyli
 // leader's box is near it. First candidate where nobody stands: the paper's tracker waits, and with
 // candidates the leader is locked. First candidate 13.8 deg beside the bystander (within the gate of its
 // box, 25 deg from the leader's): the paper's tracker locks the bystander; with candidates the leader's
-// score (0 + 20 * 0.5 = 10 deg) beats the bystander's (13.8 deg).
+// score (0 + 20 * 0.5 = 10 deg) beats the bystander's (13.8 deg). The paper's gate alone here
+// (select_margin_deg = gate_deg; the default 3 deg margin would keep the paper's tracker off the bystander).
 TEST(PaperCandidates, AWeakerSecondCandidateFindsTheLeaderTheFirstMisses) {
   for (const double first_deg : {-60.0, -8.0}) {
     for (const bool candidates_on : {false, true}) {
-      CandidateRig rig(PaperCandidatesTrackerParams{}, candidates_on, bystanderAndLeader());
+      PaperCandidatesTrackerParams p;
+      p.select_margin_deg = p.gate_deg;
+      CandidateRig rig(p, candidates_on, bystanderAndLeader());
       *rig.candidates = {{deg2rad(first_deg), 1.0}, {rig.bearingOf(1), 0.5}};
       LeaderEstimate e;
       for (int i = 0; i < 15; ++i) e = rig.step();
@@ -854,10 +857,11 @@ TEST(PaperCandidates, DefaultsAndParamErrors) {
 }
 
 
-// The leader walks at 0.7 m/s behind a nearer bystander and stands there hidden (no return of it reaches
-// the LiDAR) for 3 s, the bearing on it: with the coasting model (the default) the estimate stays by the
-// hidden leader (within 0.7 m, nearer to it than to the bystander), still locked; with constant velocity
-// throughout (coast_velocity_tau_s 0, the paper) the prediction walks on, more than 1.5 m past it.
+// The leader walks at 0.7 m/s behind a nearer bystander and stands there hidden, the bearing on it, until
+// it has gone more than 4 s (the old max_coast_s) without a return: with the coasting model (the default)
+// the estimate stays by the hidden leader (within 0.7 m, nearer to it than to the bystander), still locked
+// (max_coast_s 6); with constant velocity throughout (coast_velocity_tau_s 0, the paper) the prediction
+// walks on, more than 1.5 m past it.
 TEST(FusionTracker, TheCoastingPredictionStopsWithAHiddenLeader) {
   for (const double tau : {FusionTrackerParams{}.coast_velocity_tau_s, 0.0}) {
     FusionTrackerParams p;
@@ -867,13 +871,14 @@ TEST(FusionTracker, TheCoastingPredictionStopsWithAHiddenLeader) {
     for (int i = 0; i < 10; ++i) rig.step();
     ASSERT_EQ(rig.tracker->stats().locks, 1);
     LeaderEstimate e;
-    for (int i = 0; i < 50; ++i) {  // 1.74 m in 2.5 s, then standing at (3.66, 1.22), behind the bystander
+    for (int i = 0; i < 60; ++i) {  // 1.22 m in 1.8 s, then standing at (3.66, 1.22), behind the bystander
       Eigen::Vector2d& leader = rig.world.people[0].p;
       leader.y() = std::min(1.22, leader.y() + 0.07);
       rig.pointAt(0);
       e = rig.step(/*detections=*/false);
     }
-    ASSERT_GT(rig.tracker->stats().coasted, 20) << tau;  // hidden from about y = 0.8
+    ASSERT_GT(rig.tracker->stats().coasted, 40) << tau;  // hidden from about y = 0.8
+    ASSERT_EQ(rig.tracker->stats().restarts, 0) << tau;
     ASSERT_EQ(e.state, TrackState::kLocked) << tau;
     const double to_leader = (e.p_OL - rig.world.people[0].p).norm();
     if (tau > 0.0) {
@@ -912,9 +917,10 @@ TEST(FusionTracker, TheSelectionWaitsWhileTheBoxOverlapsAnotherPersonsBox) {
 }
 
 // Selection: the bearing 12 deg beside the only box in the gate (a bystander; the leader's box not
-// detected): the paper's gate (select_margin_deg = gate_deg) locks the bystander, a margin of 2 deg waits.
+// detected, 7.9 deg from its box): the paper's gate (select_margin_deg = gate_deg) locks the bystander, the
+// default margin (3 deg) waits.
 TEST(FusionTracker, TheSelectionMarginKeepsABearingBesideTheOnlyBoxFromSelectingIt) {
-  for (const double margin : {20.0, 2.0}) {
+  for (const double margin : {20.0, FusionTrackerParams{}.select_margin_deg}) {
     FusionTrackerParams p;
     p.select_margin_deg = margin;
     Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.0, -1.5}}});

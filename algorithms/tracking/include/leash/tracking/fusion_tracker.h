@@ -112,7 +112,7 @@ struct FusionTrackerParams {
   double reacquire_max_distance_m = 1.0;  ///< ... with a hypothesis at most this far from the prediction [m]
   double coast_radius_growth_mps = 0.5;   ///< while coasting the association radius grows by this per second [m/s]
   double max_association_radius_m = 0.6;  ///< ... up to this [m]
-  double max_coast_s = 4.0;            ///< prediction only for longer than this: the track is lost [s]
+  double max_coast_s = 6.0;            ///< prediction only for longer than this: the track is lost [s]
   double lost_hold_s = 5.0;            ///< lost without a new lock for this long: searching (no position) [s]
   bool select_without_aoa = false;     ///< with no AoA bearing, select the nearest person instead of waiting
   bool select_from_scan = false;       ///< hypotheses from the people of a planar scan instead of camera boxes
@@ -122,7 +122,7 @@ struct FusionTrackerParams {
   double switch_margin_deg = 0.0;      ///< ... "at another person": within this of that person's box [deg]
   double coast_stop_after_s = 0.5;     ///< coasting this long, the predicted velocity starts to decay [s]
   double coast_velocity_tau_s = 0.5;   ///< ... with this time constant (0 = constant velocity throughout) [s]
-  double select_margin_deg = 20.0;     ///< selection takes the gated box only with the bearing this near it [deg]
+  double select_margin_deg = 3.0;      ///< selection takes the gated box only with the bearing this near it [deg]
   bool select_wait_overlap = true;     ///< selection waits while the gated box overlaps another person's box
 
   template <class V>
@@ -236,7 +236,11 @@ struct FusionTrackerParams {
             params::inRange(0, 100));
     v.field("max_association_radius_m", max_association_radius_m,
             "the grown association radius is capped here [m]; must be >= association_radius_m", params::inHalfOpenRange(0, 10));
-    v.field("max_coast_s", max_coast_s, "after this long on prediction only (occluded) the track is given up [s]",
+    v.field("max_coast_s", max_coast_s,
+            "after this long on prediction only (occluded) the track is given up; 6 (4 before the coasting model: "
+            "with constant velocity a longer coast ran away from the hidden leader) because walk_around's leader "
+            "stands 5 s hidden (tracking_occlusion walk_around, paper, seeds 1-10: 4 / 6 s give 0.961 / 0.985; "
+            "algorithms/tracking/README.md) [s]",
             params::inHalfOpenRange(0, 1e4));
     v.field("lost_hold_s", lost_hold_s,
             "after a track is given up its last position is reported (state lost) for this long while selection runs "
@@ -285,7 +289,9 @@ struct FusionTrackerParams {
     v.field("select_margin_deg", select_margin_deg,
             "selection (beyond the paper's gate): the box the gate chose becomes a hypothesis only when the bearing "
             "that chose it comes within this of its bearing interval (0: inside the box); otherwise the selection "
-            "waits for a later frame; gate_deg or more = the paper's gate alone [deg]",
+            "waits for a later frame; gate_deg or more = the paper's gate alone; 3 from tracking_occlusion, paper, seeds "
+            "1-10 (20 / 3 / 0: walk_around 0.960 / 0.985 / 0.985, crossing 0.993 / 0.993 / 0.983, 0 delaying first "
+            "locks; algorithms/tracking/README.md) [deg]",
             params::inRange(0, 180));
     v.field("select_wait_overlap", select_wait_overlap,
             "selection (beyond the paper): the box the gate chose becomes a hypothesis only when its columns do not "
