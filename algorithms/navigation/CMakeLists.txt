@@ -3,6 +3,7 @@
 leash_add_library(navigation
   SOURCES
     src/footprint_contact.cc
+    src/lidar_people.cc
     src/local_planner.cc
     src/map_sources.cc
     src/obstacle_source.cc

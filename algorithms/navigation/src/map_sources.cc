@@ -188,17 +188,37 @@ DepthPeopleSource::DepthPeopleSource(std::shared_ptr<DepthPerception> perception
   if (!perception_) throw std::invalid_argument("DepthPeopleSource: no perception");
 }
 
+DepthPeopleSource::DepthPeopleSource(std::shared_ptr<DepthPerception> perception, const LidarPeopleParams& lidar,
+                                     const mapping::OccupancyMap* map, double leader_radius_m)
+    : DepthPeopleSource(std::move(perception)) {
+  lidar.validate();
+  if (lidar.enabled && perception_->suite().has_lidar) lidar_ = std::make_unique<LidarPeople>(lidar);
+  map_ = map;
+  leader_radius_m_ = leader_radius_m;
+}
+
 void DepthPeopleSource::boxes(const PlannerInput& input, std::vector<PersonBox>& boxes) {
   perception_->update(input);
   const std::vector<PersonBox>& fresh = perception_->newPeople();
   boxes.insert(boxes.end(), fresh.begin(), fresh.end());
+  if (!lidar_ || input.messages.lidar.empty()) return;
+  camera_boxes_.clear();
+  for (const auto& tb : perception_->recentTimedBoxes()) camera_boxes_.push_back({tb.first, tb.second});
+  const LidarInfo& info = perception_->suite().lidar;
+  const TimeNs period_ns = seconds(1.0 / info.model.rate_hz);
+  for (const LidarScan& scan : input.messages.lidar)
+    lidar_->update(scan, info, perception_->poseAt(scan.t_ns), perception_->poseAt(scan.t_ns + period_ns), camera_boxes_,
+                   map_, input.leader.has_position, input.leader.p_OL, leader_radius_m_, boxes);
 }
 
 std::unique_ptr<RmpPlanner> makeRmpMapPlanner(const RmpMapPlannerParams& params, const SensorSuite& suite, MapQuery query) {
   params.validate();
   auto perception = std::make_shared<DepthPerception>(suite, params.perception);
-  return std::make_unique<RmpPlanner>(params, suite, std::make_unique<MapObstacleSource>(perception, params.map, query),
-                                      std::make_unique<DepthPeopleSource>(perception));
+  auto map = std::make_unique<MapObstacleSource>(perception, params.map, query);
+  const mapping::OccupancyMap* map_view = &map->map();
+  return std::make_unique<RmpPlanner>(
+      params, suite, std::move(map),
+      std::make_unique<DepthPeopleSource>(perception, params.lidar_people, map_view, params.perception.leader_radius_m));
 }
 
 }  // namespace leash::navigation

@@ -37,6 +37,7 @@
 #include "leash/mapping/map_params.h"
 #include "leash/mapping/occupancy_map.h"
 #include "leash/mapping/person_boxes.h"
+#include "leash/navigation/lidar_people.h"
 #include "leash/navigation/obstacle_source.h"
 #include "leash/navigation/rmp_planner.h"
 
@@ -101,6 +102,8 @@ class DepthPerception {
   const std::vector<PersonBox>& newPeople() const { return new_people_; }
   /// Every box lifted in the last exclusion_buffer_s (leader included), in O.
   std::vector<mapping::Box3> recentBoxes() const;
+  /// The same with their capture times.
+  const std::deque<std::pair<TimeNs, mapping::Box3>>& recentTimedBoxes() const { return recent_; }
   /// The robot's sensors.
   const SensorSuite& suite() const { return suite_; }
   /// The base's pose in O at capture time t (see the file comment).
@@ -144,27 +147,45 @@ class MapObstacleSource final : public ObstacleSource {
   std::vector<mapping::Box3> exclusions_;
 };
 
-/// People's 3D boxes from the shared perception, the leader's own left out.
+/// People's 3D boxes from the shared perception (the leader's own marked), and with a LiDAR people
+/// source (lidar_people.h) the people near the base that only the LiDAR sees.
 class DepthPeopleSource final : public PeopleSource {
  public:
-  /// Throws std::invalid_argument for a null perception.
+  /// Camera boxes only. Throws std::invalid_argument for a null perception.
   explicit DepthPeopleSource(std::shared_ptr<DepthPerception> perception);
+  /// Camera boxes, and if `lidar.enabled` and the suite has a LiDAR, the LiDAR people of every scan
+  /// delivered, each placed with the perception's odometry at the scan's start and end, explained by the
+  /// boxes lifted in the perception's exclusion buffer, checked against `map` (may be null; it must
+  /// outlive this source) and marked the leader's within the perception's leader_radius_m of the
+  /// tracker's estimate. Throws ParamError for invalid `lidar` params.
+  DepthPeopleSource(std::shared_ptr<DepthPerception> perception, const LidarPeopleParams& lidar,
+                    const mapping::OccupancyMap* map, double leader_radius_m);
   void boxes(const PlannerInput& input, std::vector<PersonBox>& boxes) override;
+  /// The LiDAR people source (null when off or without a LiDAR), for tests and logs.
+  const LidarPeople* lidarPeople() const { return lidar_.get(); }
 
  private:
   std::shared_ptr<DepthPerception> perception_;
+  std::unique_ptr<LidarPeople> lidar_;
+  const mapping::OccupancyMap* map_ = nullptr;
+  double leader_radius_m_ = 0.0;
+  std::vector<TimedBox> camera_boxes_;
 };
 
 /// `planner: {type: rmp|rmp_flat, rmp: {...}}`: the RMP planner's params, the map's and the perception's.
 struct RmpMapPlannerParams : RmpPlannerParams {
   mapping::MapParams map;             ///< the occupancy map
   DepthPerceptionParams perception;   ///< people's boxes, the leader's box, timing
+  LidarPeopleParams lidar_people;     ///< people near the base from the LiDAR (an addition to the paper's planner)
 
   template <class V>
   void visit(V& v) {
     RmpPlannerParams::visit(v);
     v.field("map", map, "the multi-resolution occupancy map fused from the four depth images");
     v.field("perception", perception, "people's 3D boxes from the detections and the depth images, the leader's own box");
+    v.field("lidar_people", lidar_people,
+            "people near the base from the LiDAR's scan that no camera box explains (the cameras miss the base's "
+            "diagonals); an addition to the paper's planner, which takes people from the detector's boxes only");
   }
   /// Also throws ParamError when static_obstacles.finest_cell_m differs from map.resolution_m.
   void validate() const;
