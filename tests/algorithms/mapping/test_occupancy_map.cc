@@ -454,6 +454,36 @@ TEST(OccupancyMap, ThinChairLegStaysInTheMap) {
   EXPECT_TRUE(hasLeafOnLeg(map.flatObstacleCells(robot)));
 }
 
+// nav_blocker course_blocked seed 2 (README of navigation, "The chair leg"): the map held a 2.5 cm leg
+// centred on a leaf corner in one leaf column of four. Integration alone does not lose it: from exact
+// poses 2-5 m away, with the camera's noise, both leaf columns facing the camera (each holding a 1.25 cm
+// sliver) stay occupied and the space around stays free; the two behind the leg's visible half are never
+// hit (no return falls in them), so a leg seen from one side fills at most two of its four leaves.
+TEST(OccupancyMap, AThinLegAcrossALeafCornerIsMappedInBothLeavesFacingTheCamera) {
+  Scene scene;
+  scene.ground = true;
+  scene.boxes.push_back({{1.3, -6, 0}, {1.5, 6, 2.5}});
+  scene.cylinders.push_back({{0.0, 0.0}, 0.0125, 0.0, 0.45});
+  OccupancyMap map;
+  const CameraInfo cam = defaultCamera();
+  Rng rng(12, "test/leg/poses");
+  int k = 0;
+  for (const double distance : {2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0})
+    for (int i = 0; i < 6; ++i, ++k) {
+      const Eigen::Vector3d p(-distance, rng.uniform(-0.3, 0.3), 0.45);
+      const Pose3 X_MC = cameraPose(p, rng.uniform(-0.2, 0.2), 0.17);
+      map.integrate(render(scene, cam, X_MC, 0.0014, 200 + static_cast<std::uint64_t>(k)), cam, X_MC);
+    }
+  for (const double y : {-0.05, 0.05}) {
+    int occupied = 0;
+    for (const double z : {0.15, 0.25, 0.35}) occupied += map.isOccupied({-0.05, y, z}) ? 1 : 0;
+    EXPECT_GE(occupied, 2) << "the leaf column at x = -0.05, y = " << y;
+  }
+  EXPECT_LT(map.logOdds({0.05, 0.25, 0.25}), 0.0);
+  EXPECT_LT(map.logOdds({-0.05, -0.25, 0.25}), 0.0);
+  EXPECT_LT(map.logOdds({-0.45, 0.05, 0.25}), 0.0);
+}
+
 TEST(OccupancyMap, CopiesAreIndependent) {
   OccupancyMap a;
   const CameraInfo cam = defaultCamera();
