@@ -58,7 +58,8 @@ void LidarPeople::update(const LidarScan& scan, const LidarInfo& lidar, const Po
     throw std::invalid_argument("LidarPeople: a scan of " + std::to_string(scan.points.size()) + " points for " +
                                 std::to_string(scan.num_rings) + " rings x " + std::to_string(scan.azimuth_steps) +
                                 " columns");
-  const double period_s = 1.0 / lidar.model.rate_hz;
+  // A revolution's duration; a description without a rate (recorded data) places every column at scan.t_ns.
+  const double period_s = lidar.model.rate_hz > 0 ? 1.0 / lidar.model.rate_hz : 0.0;
   const double reach_m = p_.radius_m + 1.0;
 
   // The body band projected onto the ground: per column, the nearest return in the height band, in a

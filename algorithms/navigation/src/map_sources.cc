@@ -205,7 +205,7 @@ void DepthPeopleSource::boxes(const PlannerInput& input, std::vector<PersonBox>&
   camera_boxes_.clear();
   for (const auto& tb : perception_->recentTimedBoxes()) camera_boxes_.push_back({tb.first, tb.second});
   const LidarInfo& info = perception_->suite().lidar;
-  const TimeNs period_ns = seconds(1.0 / info.model.rate_hz);
+  const TimeNs period_ns = info.model.rate_hz > 0 ? seconds(1.0 / info.model.rate_hz) : 0;
   for (const LidarScan& scan : input.messages.lidar)
     lidar_->update(scan, info, perception_->poseAt(scan.t_ns), perception_->poseAt(scan.t_ns + period_ns), camera_boxes_,
                    map_, input.leader.has_position, input.leader.p_OL, leader_radius_m_, boxes);

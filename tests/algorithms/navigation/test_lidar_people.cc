@@ -95,6 +95,16 @@ TEST(LidarPeople, APersonInTheSeamBecomesABoxOfAPersonsSize) {
   EXPECT_GE(boxes[0].t_ns, 0);
   EXPECT_LE(boxes[0].t_ns, 100 * kMs);
 
+  // A description without a rate (recorded data): every column at the scan's time.
+  LidarInfo no_rate = lidarInfo();
+  no_rate.model.rate_hz = 0.0;
+  LidarPeople recorded(LidarPeopleParams{});
+  std::vector<PersonBox> at_scan;
+  recorded.update(scanOf(withPerson(at), no_rate, Pose2{}, 5 * kMs), no_rate, Pose2{}, Pose2{}, {}, nullptr, false,
+                  Eigen::Vector2d::Zero(), 1.0, at_scan);
+  ASSERT_EQ(at_scan.size(), 1u);
+  EXPECT_EQ(at_scan[0].t_ns, 5 * kMs);
+
   // Beyond radius_m (2 m): none.
   LidarPeople far(LidarPeopleParams{});
   EXPECT_TRUE(peopleIn(far, withPerson({1.6, 1.6}), 0).empty());
