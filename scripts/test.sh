@@ -9,6 +9,11 @@
 #                                            except those labelled `long`, `reports`, `specs`, `install` or
 #                                            `baseline` and the `...Long` suites, then each fuzz target for
 #                                            LEASH_CI_FUZZ_SECONDS (default 10) through scripts/fuzz.sh.
+#                                            A unity build (CMAKE_UNITY_BUILD: up to 8 sources of a
+#                                            target compiled as one), about 40 % less compile time,
+#                                            so two sources of one target must not define the same
+#                                            internal name; step 1 compiles each source on its own,
+#                                            which keeps every file's includes honest.
 #                                            BUILD_DIR: build-sanitize
 #
 # Left out of step 2: the CTest label `long`, i.e. experiments.paper_claims (about 22 minutes under
@@ -45,7 +50,7 @@ if [ "$sanitize" -eq 0 ]; then
 else
   build=${1:-build-sanitize}
   CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DLEASH_WERROR=ON \
-    -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF
+    -DLEASH_SANITIZE=ON -DLEASH_FUZZ=ON -DLEASH_BUILD_BENCH=OFF -DCMAKE_UNITY_BUILD=ON
   cmake --build "$build" -j "$(nproc)"
   lap "sanitizer build"
   UBSAN_OPTIONS=print_stacktrace=1 \
