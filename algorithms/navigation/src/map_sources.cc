@@ -68,7 +68,8 @@ void DepthPerception::lift(const DetectionFrame& detections, ReadyImage& image, 
   const CameraInfo& camera = suite_.cameras[static_cast<std::size_t>(image.frame.camera)];
   image.boxes = mapping::personBoxes(detections, image.frame.image, camera, image.X_MC, p_.person_boxes);
   int leader = -1;
-  if (input.leader.has_position && p_.leader_radius_m > 0) {
+  // Only a locked track: a lost one's last known position or a tentative hypothesis may be anyone's now.
+  if (input.leader.has_position && input.leader.state == tracking::TrackState::kLocked && p_.leader_radius_m > 0) {
     double best = p_.leader_radius_m;
     for (std::size_t i = 0; i < image.boxes.size(); ++i) {
       const Eigen::Vector3d c = 0.5 * (image.boxes[i].min_M + image.boxes[i].max_M);

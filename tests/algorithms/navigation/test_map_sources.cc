@@ -158,6 +158,7 @@ TEST(MapSources, TheLeadersOwnBoxIsMarkedAndStaysOutOfTheMap) {
   DepthPeopleSource people(perception);
   MapObstacleSource map(perception, mapping::MapParams{}, MapQuery::kMultiResolution);
   Cycle cycle;
+  cycle.leader.state = tracking::TrackState::kLocked;
   cycle.leader.has_position = true;
   cycle.leader.p_OL = {2.9, 0.6};  // 0.6 m from the person: within the default 1 m
   cycle.messages.depth.push_back({0, w.image});
@@ -185,6 +186,29 @@ TEST(MapSources, TheLeadersOwnBoxIsMarkedAndStaysOutOfTheMap) {
     ASSERT_EQ(cycle.boxes.size(), 1u);
     EXPECT_FALSE(cycle.boxes[0].leader);
     EXPECT_EQ(occupiedOnThePerson(map2.map(), w.person), 0);
+  }
+}
+
+// A lost track's last known position (the follower waits near it) and a tentative hypothesis mark no box as
+// the leader's: a passer-by walking over that spot is avoided like anyone, not let within leader_within_m.
+TEST(MapSources, OnlyALockedTrackMarksTheLeadersBox) {
+  const World w;
+  for (const tracking::TrackState state :
+       {tracking::TrackState::kLost, tracking::TrackState::kTentative, tracking::TrackState::kSearching}) {
+    SCOPED_TRACE(tracking::toString(state));
+    auto perception = std::make_shared<DepthPerception>(w.suite, DepthPerceptionParams{});
+    DepthPeopleSource people(perception);
+    MapObstacleSource map(perception, mapping::MapParams{}, MapQuery::kMultiResolution);
+    Cycle cycle;
+    cycle.leader.state = state;
+    cycle.leader.has_position = true;
+    cycle.leader.p_OL = {2.9, 0.6};  // 0.6 m from the person, as for the locked leader above
+    cycle.messages.depth.push_back({0, w.image});
+    cycle.messages.detections.push_back({0, 0, {w.detection}});
+    cycle.run(50 * kMs, people, map);
+    ASSERT_EQ(cycle.boxes.size(), 1u);
+    EXPECT_FALSE(cycle.boxes[0].leader);
+    EXPECT_EQ(occupiedOnThePerson(map.map(), w.person), 0);  // still a person: kept out of the map
   }
 }
 

@@ -22,10 +22,11 @@
 /// inside the planner's people buffer.
 ///
 /// The leader: of the boxes lifted from one detection frame, the one whose centre is nearest
-/// (horizontally) the tracker's leader estimate, if within `leader_radius_m`, is the leader's own: it
-/// reaches PeopleSource::boxes marked `leader`, and the people policy avoids it only near the base
-/// (PeoplePolicyParams::leader_within_m), so that it does not fight the goal beside the leader. Every
-/// lifted box, the leader's included, is removed from the map.
+/// (horizontally) the tracker's leader estimate, if within `leader_radius_m` and the tracker is locked,
+/// is the leader's own: it reaches PeopleSource::boxes marked `leader`, and the people policy avoids it
+/// only near the base (PeoplePolicyParams::leader_within_m), so that it does not fight the goal beside the
+/// leader. A lost track's last known position or a tentative hypothesis marks no box (whoever walks
+/// there now is avoided like anyone). Every lifted box, the leader's included, is removed from the map.
 
 #include <cstdint>
 #include <deque>
@@ -54,8 +55,8 @@ struct DepthPerceptionParams {
   void visit(V& v) {
     v.field("person_boxes", person_boxes, "how people's 3D boxes are lifted from the detector's boxes and the depth image");
     v.field("leader_radius_m", leader_radius_m,
-            "the box whose centre is horizontally nearest the tracker's leader estimate, if within this, is the "
-            "leader's own: the people policy avoids it only within rmp.people.leader_within_m of the base (it stays "
+            "the box whose centre is horizontally nearest the tracker's leader estimate, if within this and the tracker "
+            "is locked (not lost or tentative), is the leader's own: the people policy avoids it only within rmp.people.leader_within_m of the base (it stays "
             "out of the map) [m]; 0 = no box is the leader's (avoided like anyone)",
             params::inRange(0, 10));
     v.field("detection_wait_s", detection_wait_s,
