@@ -227,12 +227,15 @@ MetricValues FollowKind::run(const RunRequest& req) const {
     observers.push_back(scan_points.get());
   }
   std::unique_ptr<TrajectoryLog> trajectories;
+  std::unique_ptr<PeopleLog> people;
   std::unique_ptr<EstimateLog> estimates;
   std::unique_ptr<PlannerLog> planner_log;
   if (p.output.write_logs) {
     const double step_s = nsToSeconds(source->stepNs());
-    trajectories = std::make_unique<TrajectoryLog>(req.run_dir + "/trajectories.csv",
-                                                   std::llround(1.0 / (p.output.trajectory_rate_hz * step_s)));
+    const std::int64_t every_steps = std::llround(1.0 / (p.output.trajectory_rate_hz * step_s));
+    trajectories = std::make_unique<TrajectoryLog>(req.run_dir + "/trajectories.csv", every_steps);
+    people = std::make_unique<PeopleLog>(req.run_dir + "/people.csv", every_steps);
+    observers.push_back(people.get());
     estimates = std::make_unique<EstimateLog>(req.run_dir, suite, history, p.scoring.identity_radius_m);
     observers.push_back(trajectories.get());
     planner_log = std::make_unique<PlannerLog>(req.run_dir, p.output.planner_cells_period_s);

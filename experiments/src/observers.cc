@@ -81,6 +81,20 @@ void TrajectoryLog::onStep(const StepRecord& step) {
   out_ << line;
 }
 
+PeopleLog::PeopleLog(const std::string& path, std::int64_t every_steps)
+    : out_(openCsv(path, "t_s,id,x_m,y_m,radius_m,leader")), every_(std::max<std::int64_t>(1, every_steps)) {}
+
+void PeopleLog::onStep(const StepRecord& step) {
+  if (!step.truth || step.index % every_ != 0) return;
+  const GroundTruth& g = *step.truth;
+  for (const PersonTruth& person : g.people) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%.3f,%d,%.4f,%.4f,%.3f,%d\n", nsToSeconds(g.t_ns), person.id, person.p_W.x(),
+                  person.p_W.y(), person.radius_m, person.is_leader ? 1 : 0);
+    out_ << line;
+  }
+}
+
 TrackLog::TrackLog(double update_period_s, const std::string& path)
     : segments_(update_period_s), write_(!path.empty()) {
   if (write_) out_ = openCsv(path, "t_s,track_id,x_m,y_m,vx_mps,vy_mps");

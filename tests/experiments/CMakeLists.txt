@@ -1,6 +1,6 @@
 leash_add_test(test_experiments
   SOURCES test_params_io.cc test_spec.cc test_cli.cc test_scene.cc test_process.cc test_runner.cc test_kind_metrics.cc
-          test_components.cc test_follow.cc test_tracking_follow.cc
+          test_components.cc test_follow.cc test_tracking_follow.cc test_closed_loop.cc
   DEPS leash::experiments leash::sim leash::recorded)
 add_dependencies(test_experiments leash)
 target_compile_definitions(test_experiments PRIVATE LEASH_EXE="$<TARGET_FILE:leash>")

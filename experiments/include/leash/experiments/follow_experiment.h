@@ -115,7 +115,7 @@ struct FollowScoringParams {
 /// What a follow run writes besides its metrics (YAML `output:`).
 struct FollowOutputParams {
   bool write_logs = true;          ///< trajectories.csv, estimates.csv, aoa_bearings.csv per run
-  double trajectory_rate_hz = 10;  ///< rows per second of trajectories.csv [Hz]
+  double trajectory_rate_hz = 10;  ///< rows per second of trajectories.csv and people.csv [Hz]
   double planner_cells_period_s = 1.0;  ///< time between the planner's cell snapshots in planner_cells.csv [s]
   bool picture = true;             ///< `leash record` draws EPISODE/scene.png
   bool record_depth = true;        ///< `leash record` keeps the depth images
@@ -124,9 +124,9 @@ struct FollowOutputParams {
   template <class V>
   void visit(V& v) {
     v.field("write_logs", write_logs,
-            "write runs/<case>/<variant>/<seed>/trajectories.csv, estimates.csv, aoa_bearings.csv, planner_log.csv, "
-            "planner_cells.csv and tracks.csv (observers.h)");
-    v.field("trajectory_rate_hz", trajectory_rate_hz, "rows per second of trajectories.csv [Hz]",
+            "write runs/<case>/<variant>/<seed>/trajectories.csv, people.csv, estimates.csv, aoa_bearings.csv, "
+            "planner_log.csv, planner_cells.csv and tracks.csv (observers.h)");
+    v.field("trajectory_rate_hz", trajectory_rate_hz, "rows per second of trajectories.csv and people.csv [Hz]",
             params::inHalfOpenRange(0, 1000));
     v.field("planner_cells_period_s", planner_cells_period_s,
             "with write_logs, the obstacle cells the planner used are written to planner_cells.csv once per this "

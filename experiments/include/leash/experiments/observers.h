@@ -108,6 +108,20 @@ class TrajectoryLog final : public StepObserver {
   std::int64_t every_;
 };
 
+/// Writes people.csv into a run folder: every person's true ground position in W, one row per person
+/// (t_s, id, x_m, y_m, radius_m, leader = 1 for the beacon carrier) every `every_steps` steps, so the
+/// report can draw who walked where and whom a tracker's estimate was on.
+class PeopleLog final : public StepObserver {
+ public:
+  /// One row per person every `every_steps` steps. Throws InputError if the file cannot be created.
+  PeopleLog(const std::string& path, std::int64_t every_steps);
+  void onStep(const StepRecord& step) override;
+
+ private:
+  std::ofstream out_;
+  std::int64_t every_;
+};
+
 /// Writes planner_log.csv and planner_cells.csv into a run folder (nothing for a planner without a
 /// trace; both files hold only their header then).
 class PlannerLog final : public StepObserver {
