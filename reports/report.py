@@ -35,6 +35,7 @@ _writable_config_dir()
 
 from leash_report import page as html_page  # noqa: E402
 from leash_report.figures import FigureMaker  # noqa: E402
+from leash_report.loop_figures import closed_loop_views  # noqa: E402
 from leash_report.nav_figures import navigation_figures  # noqa: E402
 from leash_report.track_figures import track_views  # noqa: E402
 from leash_report.results import (AOA_BIAS_CSV, AOA_ESTIMATES_CSV, ESTIMATES_CSV, TRAJECTORIES_CSV,  # noqa: E402
@@ -70,6 +71,7 @@ def build_report(results_dir, out_dir=None, paper_values_path=None):
     if results.has_csv(TRAJECTORIES_CSV):
         figures += maker.follow_paths()
     if results.has_csv(ESTIMATES_CSV):
+        figures += closed_loop_views(maker)
         figures += maker.identity_timelines()
         figures += maker.position_errors()
     figures += navigation_figures(maker)

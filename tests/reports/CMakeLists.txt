@@ -19,3 +19,8 @@ add_test(NAME reports.track_figures
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_track_figures.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(reports.track_figures PROPERTIES TIMEOUT 120 LABELS "reports")
+# The closed-loop figure of follow runs (reports/leash_report/loop_figures.py) on a hand-made folder.
+add_test(NAME reports.loop_figures
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/reports/test_loop_figures.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(reports.loop_figures PROPERTIES TIMEOUT 120 LABELS "reports")
