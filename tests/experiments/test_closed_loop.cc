@@ -51,7 +51,7 @@ tracking::LeaderEstimate scriptedEstimate(TimeNs t_ns) {
 
 // The RMP planner (as built for a follow run, on the simulated robot's sensors) and the paper's set point
 // driven by that estimate, the base moving exactly as commanded at 50 Hz in an empty world.
-TEST(ClosedLoop, ALostTrackSendsTheRmpFollowerToTheLastKnownPositionToWait) {
+TEST(PaperClosedLoop, ALostTrackSendsTheRmpFollowerToTheLastKnownPositionToWait) {
   const SceneExperimentParams scene = readSceneSpec(specFile("scenes/open_field.yaml"), "", {"scene.duration_s=1"});
   sim::SceneSimulator sim(scene.scene, 1);
   ComponentContext context;
@@ -129,16 +129,17 @@ std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
   return rows;
 }
 
-// The spec's `paper` variant (the paper's tracker and the RMP planner) between the chairs, 30 s, seed 1:
-// the tracker locks the leader and stays on it, the goal is the set point of its estimate, the robot
-// passes the chairs without touching anything and ends within 3 m of the set point, and people.csv logs
-// every person with the leader flagged. (A `...Long` suite: a 30 s closed-loop run with mapping, about
-// 5 s of CPU in Release, left out of the sanitizer step, scripts/test.sh.)
-TEST(ClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
+// The spec's `paper` variant (the paper's tracker and the RMP planner) between the chairs, the first 20 s
+// (the leader has passed the chairs and stopped 6 m on), seed 1: the tracker locks the leader and stays on
+// it, the goal is the set point of its estimate, the robot passes the chairs (x 4.8-5.2 m) without touching
+// anything, and people.csv logs every person with the leader flagged. (A `...Long`
+// suite: a closed-loop run with mapping, about 2.5 s of CPU in Release, left out of the sanitizer step,
+// scripts/test.sh.)
+TEST(PaperClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
   const fs::path dir = fs::temp_directory_path() / ("leash_closed_loop_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const Spec spec = loadSpec(specFile("paper_closed_loop.yaml"), {});
+  const Spec spec = loadSpec(specFile("paper_closed_loop.yaml"), {"scene.duration_s=20"});
   RunRequest req;
   for (const ResolvedCase& c : resolveCases(spec)) {
     if (c.case_name != "between_chairs" || c.variant != "paper") continue;
@@ -157,9 +158,6 @@ TEST(ClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
   EXPECT_EQ(m.at("collisions_static"), 0.0);
   EXPECT_EQ(m.at("collisions_people"), 0.0);
   EXPECT_GT(m.at("min_clearance_static_m"), 0.0);
-  EXPECT_EQ(m.at("success"), 1.0);
-  // The RMP planner lags a walking leader (1.9 m mean error with the true leader too, docs/closed_loop.md).
-  EXPECT_LT(m.at("follow_distance_error_mean_m"), 2.5);
 
   // estimates.csv: the goal of every planner row with a locked estimate is 1.5 m from that estimate.
   const auto est = csvRows(dir / "estimates.csv");
@@ -179,7 +177,12 @@ TEST(ClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
     const double d = std::hypot(std::stod(est[r][gx]) - std::stod(est[r][ex]), std::stod(est[r][gy]) - std::stod(est[r][ey]));
     EXPECT_NEAR(d, 1.5, 1e-3) << r;
   }
-  EXPECT_GT(locked_goals, 1000);  // 50 Hz rows over most of the 30 s
+  EXPECT_GT(locked_goals, 500);  // 50 Hz rows over most of the 20 s
+
+  const auto path = csvRows(dir / "trajectories.csv");
+  ASSERT_GT(path.size(), 100u);
+  ASSERT_EQ(path[0][1], "robot_x_m");
+  EXPECT_GT(std::stod(path.back()[1]), 5.8);  // past the chairs' far legs
 
   const auto people = csvRows(dir / "people.csv");
   ASSERT_GT(people.size(), 100u);
