@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 namespace leash::experiments {
 namespace {
 
-std::string specFile(const std::string& name) { return std::string(LEASH_SOURCE_DIR) + "/experiments/specs/" + name; }
+std::string loopSpecFile(const std::string& name) { return std::string(LEASH_SOURCE_DIR) + "/experiments/specs/" + name; }
 
 // The estimate the paper's tracker gives (fusion_tracker.cc): locked on a leader walking along +x at
 // 0.7 m/s from 3 m ahead until 6 s, then lost at the last measured position (velocity zero) for its
@@ -52,7 +52,7 @@ tracking::LeaderEstimate scriptedEstimate(TimeNs t_ns) {
 // The RMP planner (as built for a follow run, on the simulated robot's sensors) and the paper's set point
 // driven by that estimate, the base moving exactly as commanded at 50 Hz in an empty world.
 TEST(PaperClosedLoop, ALostTrackSendsTheRmpFollowerToTheLastKnownPositionToWait) {
-  const SceneExperimentParams scene = readSceneSpec(specFile("scenes/open_field.yaml"), "", {"scene.duration_s=1"});
+  const SceneExperimentParams scene = readSceneSpec(loopSpecFile("scenes/open_field.yaml"), "", {"scene.duration_s=1"});
   sim::SceneSimulator sim(scene.scene, 1);
   ComponentContext context;
   context.suite = sim.sensors();
@@ -114,7 +114,7 @@ TEST(PaperClosedLoop, ALostTrackSendsTheRmpFollowerToTheLastKnownPositionToWait)
 }
 
 // The CSV `file` as rows of cells, header first.
-std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
+std::vector<std::vector<std::string>> loopCsvRows(const fs::path& file) {
   std::ifstream in(file);
   std::vector<std::vector<std::string>> rows;
   std::string line;
@@ -139,7 +139,7 @@ TEST(PaperClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
   const fs::path dir = fs::temp_directory_path() / ("leash_closed_loop_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const Spec spec = loadSpec(specFile("paper_closed_loop.yaml"), {"scene.duration_s=20"});
+  const Spec spec = loadSpec(loopSpecFile("paper_closed_loop.yaml"), {"scene.duration_s=20"});
   RunRequest req;
   for (const ResolvedCase& c : resolveCases(spec)) {
     if (c.case_name != "between_chairs" || c.variant != "paper") continue;
@@ -160,7 +160,7 @@ TEST(PaperClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
   EXPECT_GT(m.at("min_clearance_static_m"), 0.0);
 
   // estimates.csv: the goal of every planner row with a locked estimate is 1.5 m from that estimate.
-  const auto est = csvRows(dir / "estimates.csv");
+  const auto est = loopCsvRows(dir / "estimates.csv");
   ASSERT_GT(est.size(), 100u);
   const auto column = [&](const std::string& name) {
     for (std::size_t i = 0; i < est[0].size(); ++i)
@@ -179,12 +179,12 @@ TEST(PaperClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
   }
   EXPECT_GT(locked_goals, 500);  // 50 Hz rows over most of the 20 s
 
-  const auto path = csvRows(dir / "trajectories.csv");
+  const auto path = loopCsvRows(dir / "trajectories.csv");
   ASSERT_GT(path.size(), 100u);
   ASSERT_EQ(path[0][1], "robot_x_m");
   EXPECT_GT(std::stod(path.back()[1]), 5.8);  // past the chairs' far legs
 
-  const auto people = csvRows(dir / "people.csv");
+  const auto people = loopCsvRows(dir / "people.csv");
   ASSERT_GT(people.size(), 100u);
   EXPECT_EQ(people[0], (std::vector<std::string>{"t_s", "id", "x_m", "y_m", "radius_m", "leader"}));
   std::set<std::string> leaders;

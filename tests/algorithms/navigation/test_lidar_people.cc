@@ -27,14 +27,14 @@ using mapping::testing::render;
 using mapping::testing::Scene;
 using mapping::testing::SceneCylinder;
 
-constexpr TimeNs kMs = 1'000'000;
+constexpr TimeNs kOneMs = 1'000'000;
 
 /// A VLP-16 at 1 deg steps (360 columns), 10 Hz, 0.6 m above the base's origin.
 LidarInfo lidarInfo() {
   LidarInfo l;
   l.model.azimuth_step_deg = 1.0;
   l.X_RL.p = Eigen::Vector3d(0, 0, 0.6);
-  l.latency_ns = 50 * kMs;
+  l.latency_ns = 50 * kOneMs;
   return l;
 }
 
@@ -93,17 +93,17 @@ TEST(LidarPeople, APersonInTheSeamBecomesABoxOfAPersonsSize) {
   EXPECT_NEAR(boxes[0].half_extents.z(), 0.9, 1e-9);
   EXPECT_FALSE(boxes[0].leader);
   EXPECT_GE(boxes[0].t_ns, 0);
-  EXPECT_LE(boxes[0].t_ns, 100 * kMs);
+  EXPECT_LE(boxes[0].t_ns, 100 * kOneMs);
 
   // A description without a rate (recorded data): every column at the scan's time.
   LidarInfo no_rate = lidarInfo();
   no_rate.model.rate_hz = 0.0;
   LidarPeople recorded(LidarPeopleParams{});
   std::vector<PersonBox> at_scan;
-  recorded.update(scanOf(withPerson(at), no_rate, Pose2{}, 5 * kMs), no_rate, Pose2{}, Pose2{}, {}, nullptr, false,
+  recorded.update(scanOf(withPerson(at), no_rate, Pose2{}, 5 * kOneMs), no_rate, Pose2{}, Pose2{}, {}, nullptr, false,
                   Eigen::Vector2d::Zero(), 1.0, at_scan);
   ASSERT_EQ(at_scan.size(), 1u);
-  EXPECT_EQ(at_scan[0].t_ns, 5 * kMs);
+  EXPECT_EQ(at_scan[0].t_ns, 5 * kOneMs);
 
   // Beyond radius_m (2 m): none.
   LidarPeople far(LidarPeopleParams{});
@@ -129,14 +129,14 @@ TEST(LidarPeople, ACameraBoxExplainsItsOwnPersonWhileItIsRecent) {
   const Eigen::Vector2d at(1.5, 0.2);
   const TimedBox box{0, {{1.3, 0.0, 0.0}, {1.8, 0.5, 1.75}}};
   LidarPeople recent(LidarPeopleParams{});
-  EXPECT_TRUE(peopleIn(recent, withPerson(at), 200 * kMs, {box}).empty());
+  EXPECT_TRUE(peopleIn(recent, withPerson(at), 200 * kOneMs, {box}).empty());
   ASSERT_EQ(recent.lastClusters().size(), 1u);
   EXPECT_TRUE(recent.lastClusters()[0].explained);
   LidarPeople old(LidarPeopleParams{});
-  EXPECT_EQ(peopleIn(old, withPerson(at), 400 * kMs, {box}).size(), 1u);  // 0.4 s > camera_box_window_s 0.3
+  EXPECT_EQ(peopleIn(old, withPerson(at), 400 * kOneMs, {box}).size(), 1u);  // 0.4 s > camera_box_window_s 0.3
   LidarPeople elsewhere(LidarPeopleParams{});
   const TimedBox other{0, {{3.0, 2.0, 0.0}, {3.5, 2.5, 1.75}}};
-  EXPECT_EQ(peopleIn(elsewhere, withPerson(at), 200 * kMs, {other}).size(), 1u);
+  EXPECT_EQ(peopleIn(elsewhere, withPerson(at), 200 * kOneMs, {other}).size(), 1u);
 }
 
 /// The map of `scene` seen by a camera at the origin looking along `yaw` (three images).
@@ -171,14 +171,14 @@ TEST(LidarPeople, AStaticPersonSizedClusterIsNoPersonOnTheMapOrAfterStandingStil
   for (int k = 0; k < 4; ++k) {
     Scene s = post;
     s.cylinders[0].axis = Eigen::Vector2d(1.5 - 0.05 * k, 0.0);
-    boxed += static_cast<int>(peopleIn(walking, s, k * 100 * kMs, {}, &map).size());
+    boxed += static_cast<int>(peopleIn(walking, s, k * 100 * kOneMs, {}, &map).size());
   }
   EXPECT_GE(boxed, 3);
 
   // Unmapped but standing still: a box until static_after_s (1.5 s), none after.
   LidarPeople still(LidarPeopleParams{});
-  for (int k = 0; k <= 14; ++k) EXPECT_EQ(peopleIn(still, post, k * 100 * kMs).size(), 1u) << "scan " << k;
-  EXPECT_TRUE(peopleIn(still, post, 1500 * kMs).empty());
+  for (int k = 0; k <= 14; ++k) EXPECT_EQ(peopleIn(still, post, k * 100 * kOneMs).size(), 1u) << "scan " << k;
+  EXPECT_TRUE(peopleIn(still, post, 1500 * kOneMs).empty());
 }
 
 TEST(LidarPeople, AChairLegIsNoPersonAndAMappedChairIsNone) {
@@ -270,7 +270,7 @@ SeamOutcome walkInAlongTheSeam(bool lidar_on) {
   SeamOutcome out;
   VelocityCommand cmd;
   const double step_s = 0.005;
-  const TimeNs delay_ns = 100 * kMs + suite.lidar.latency_ns;
+  const TimeNs delay_ns = 100 * kOneMs + suite.lidar.latency_ns;
   for (long k = 0; k < 2400; ++k) {  // 12 s
     const double t = static_cast<double>(k) * step_s;
     const TimeNs t_ns = secondsToNs(t);
