@@ -66,18 +66,29 @@ Estimate CandidatesEstimator::estimate(const AoaCycle& cycle) {
     int order = 0;           // position in the merged list
     bool paper_first = false;  // the paper's first candidate
     bool from_azel = false;
+    int near_of = -1;          // a paper candidate listed beside the direction it is within merge_deg of
   };
   std::array<Direction, 2 * kMaxBearingCandidates> dirs{};
   int n = 0;
-  const double merge = deg2rad(params_.merge_deg);
+  const double merge = deg2rad(params_.merge_deg), near_keep = deg2rad(params_.near_keep_deg);
   // Adds c unless an earlier direction is within merge_deg; returns the index of the direction it is.
+  // A paper candidate within merge_deg of a direction but at least near_keep_deg from every direction
+  // is listed too (near_of: that direction), and the direction it is stays the returned one.
   auto add = [&](const BearingCandidate& c, bool from_azel) {
-    for (int i = 0; i < n; ++i)
-      if (angularDistance(dirs[i].c.bearing_rad, c.bearing_rad) < merge) return i;
+    int same = -1;
+    double nearest = kPi;
+    for (int i = 0; i < n; ++i) {
+      const double d = angularDistance(dirs[i].c.bearing_rad, c.bearing_rad);
+      if (d < merge && same < 0) same = i;
+      nearest = std::min(nearest, d);
+    }
+    if (same >= 0 && (from_azel || nearest < near_keep)) return same;
     dirs[n].c = c;
     dirs[n].order = n;
     dirs[n].from_azel = from_azel;
-    return n++;
+    dirs[n].near_of = same;
+    ++n;
+    return same >= 0 ? same : n - 1;
   };
   if (ea.valid)
     for (int i = 0; i < ea.num_candidates; ++i) add(ea.candidates[i], true);
@@ -107,6 +118,8 @@ Estimate CandidatesEstimator::estimate(const AoaCycle& cycle) {
     } else {
       dirs[i].score = w * std::pow(0.5, dirs[i].order);
     }
+    // A near direction ranks below the one it is near (its parent has a lower index, scored already).
+    if (dirs[i].near_of >= 0) dirs[i].score = std::min(dirs[i].score, dirs[dirs[i].near_of].score * (1.0 - 1e-9));
   }
   // Stable insertion sort by decreasing score (std::stable_sort may allocate; n <= 16).
   for (int i = 1; i < n; ++i)

@@ -239,9 +239,46 @@ TEST(CandidatesEstimator, ElevatedBeaconKeepsAzelMusicsBearingAndListsThePapersF
     EXPECT_GE(e.candidates[i].quality, 0.0);
     EXPECT_LE(e.candidates[i].quality, 1.0);
     EXPECT_LE(e.candidates[i].relative_power, 1.0);
-    for (int j = 0; j < i; ++j) EXPECT_GE(errDeg(e.candidates[i].bearing_rad, e.candidates[j].bearing_rad), 10.0);
+    for (int j = 0; j < i; ++j)
+      EXPECT_GE(errDeg(e.candidates[i].bearing_rad, e.candidates[j].bearing_rad), CandidatesParams{}.near_keep_deg);
   }
   EXPECT_EQ(e.candidates[0].relative_power, 1.0);
+}
+
+TEST(CandidatesEstimator, ListsThePapersBearingAFewDegreesFromAzelMusicsWithoutChangingTheFirst) {
+  // Direct path at 0 deg, its ground image (29 deg below the plane, -0.26) and a coherent scatterer at
+  // 35 deg (0.5, +90 deg): the two estimators are pulled 3-10 deg apart, less than merge_deg. The
+  // open-space sites of aoa_paper.yaml where azel_music is 11-12 deg off and the paper's method within
+  // 10 deg are of this kind: its bearing has to stay a candidate.
+  test::SynthConfig c = test::paperConfig();
+  c.snr_db = 40;
+  const double el_g = deg2rad(-29.0);
+  c.paths = {test::Path{test::sourceAt(0.0), {1.0, 0.0}},
+             test::Path{Eigen::Vector3d(1e3 * std::cos(el_g), 0.0, 1e3 * std::sin(el_g)), {-0.26, 0.0}},
+             test::Path{test::sourceAt(deg2rad(35.0)), std::polar(0.5, deg2rad(90.0))}};
+  Rng rng(3, "near");
+  const AoaCycle cyc = test::synthesize(c, rng);
+  const CandidatesParams p;
+  AzelMusicEstimator azel(p.azel_music, test::setupOf(c));
+  MusicEstimator paper(p.music, test::setupOf(c));
+  const double azel_bearing = azel.estimate(cyc).bearing_rad, paper_bearing = paper.estimate(cyc).bearing_rad;
+  ASSERT_GT(errDeg(azel_bearing, paper_bearing), p.near_keep_deg);
+  ASSERT_LT(errDeg(azel_bearing, paper_bearing), p.merge_deg);
+
+  CandidatesEstimator est(p, test::setupOf(c));
+  const Estimate e = est.estimate(cyc);
+  ASSERT_TRUE(e.valid);
+  int listed = -1;
+  for (int i = 0; i < e.num_candidates; ++i)
+    if (errDeg(e.candidates[i].bearing_rad, paper_bearing) < 1e-6) listed = i;
+  EXPECT_GE(listed, 1);
+  // The first is what merging the two gives (near_keep_deg >= merge_deg: never listed apart).
+  CandidatesParams merged = p;
+  merged.near_keep_deg = p.merge_deg;
+  CandidatesEstimator est_merged(merged, test::setupOf(c));
+  const Estimate em = est_merged.estimate(cyc);
+  EXPECT_EQ(e.bearing_rad, em.bearing_rad);
+  for (int i = 0; i < em.num_candidates; ++i) EXPECT_GT(errDeg(em.candidates[i].bearing_rad, paper_bearing), 1e-6);
 }
 
 TEST(CandidatesEstimator, WallWeightIsTheShareOfThePlausibleRangeInFrontOfTheWall) {

@@ -11,7 +11,12 @@
 /// forward-backward smoothing decorrelates.
 ///
 /// Merge: every azel_music candidate, then every candidate of the paper's method farther than
-/// `merge_deg` from all of them (one within merge_deg is the same direction and is not repeated).
+/// `merge_deg` from all of them (one within merge_deg is the same direction: it is not scored on its
+/// own and lends that direction its paper-first boost). A paper candidate within merge_deg of a
+/// direction but at least `near_keep_deg` from every listed one is still listed, ranked right below
+/// that direction's score (it is never first and changes no other score): where a coherent path pulls
+/// the two estimators a few degrees apart (ground image plus a scatterer in the beam), the truth is
+/// often within 10 deg of the paper's bearing only.
 ///
 /// Score of a merged direction: F(d), the largest signal fraction of azel_music's subspace at its
 /// azimuth over the elevation band (AzelMusicEstimator::bestFractionAt; for azel_music's own candidates
@@ -65,6 +70,7 @@ struct CandidatesParams {
   MusicParams music = paperMusicDefaults();
   CandidateSelector selector = CandidateSelector::kSpectrumSupport;
   double merge_deg = 10.0;
+  double near_keep_deg = 3.0;
   double paper_support_ratio = 0.75;
   double antipodal_deg = 20.0;
   std::vector<KnownWall> walls;
@@ -88,6 +94,10 @@ struct CandidatesParams {
     v.field("merge_deg", merge_deg,
             "a paper candidate within this of an azel_music candidate is the same direction [deg]",
             params::inRange(0.1, 90));
+    v.field("near_keep_deg", near_keep_deg,
+            "a paper candidate within merge_deg of a direction but at least this far from every listed one is "
+            "listed too, right below that direction (never first); >= merge_deg: never [deg]",
+            params::inRange(0, 90));
     v.field("paper_support_ratio", paper_support_ratio,
             "spectrum_support: the paper's first candidate comes first when azel_music's spectrum there reaches this "
             "share of its own peak",
