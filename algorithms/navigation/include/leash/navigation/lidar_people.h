@@ -49,7 +49,7 @@ namespace leash::navigation {
 
 /// The LiDAR people source (see the file comment). `rmp.lidar_people` of the registered planners.
 struct LidarPeopleParams {
-  bool enabled = true;                  ///< off: people come from the camera boxes only (the paper's planner)
+  bool enabled = false;                 ///< off: people come from the camera boxes only (the paper's planner)
   double radius_m = 2.0;                ///< clusters whose centre is within this of the base's centre [m]
   double min_height_m = 0.2;            ///< returns from this height above the ground ... [m]
   double max_height_m = 2.0;            ///< ... up to this are used [m]
