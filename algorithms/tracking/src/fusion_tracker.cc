@@ -671,20 +671,19 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
     clearSwitch();
     return;
   }
-  // Every bearing disagrees. While the track coasts (its latest scan gave no measurement) the bearing is
-  // no evidence against it: the disagreement time holds and a switch's run ends.
-  if (!p_.monitor_while_coasting && last_measured_ns_ < filter_.time()) {
-    ++stats_.coasting_disagreements;
-    last_monitored_ns_ = t_ns;
-    clearSwitch();
-    return;
-  }
-  // The switch's run of first bearings at another person goes on or ends.
+  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends.
   if (p_.switch_time_s > 0.0 && first_at_other) {
     if (!switch_since_) switch_since_ = t_ns;
     switch_due_ = nsToSeconds(t_ns - *switch_since_) >= p_.switch_time_s;
   } else {
     clearSwitch();
+  }
+  // While the track coasts (its latest scan gave no measurement) the bearing is no evidence against it:
+  // the disagreement time holds.
+  if (!p_.monitor_while_coasting && last_measured_ns_ < filter_.time()) {
+    ++stats_.coasting_disagreements;
+    last_monitored_ns_ = t_ns;
+    return;
   }
   // A disagreeing bearing that points at nobody (a blocked direct path, multipath) does not start the
   // count; once started, the count runs until an agreeing bearing.

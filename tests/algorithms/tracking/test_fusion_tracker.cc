@@ -892,44 +892,40 @@ TEST(FusionTracker, TheCoastingPredictionStopsWithAHiddenLeader) {
 
 // The locked leader is hidden (no LiDAR return, no box) for longer than divergence_time_s but less than
 // max_coast_s while the bearing, passing its occluder, lies inside another person's box (28 deg off the
-// track, 1.6 m away: beyond the re-acquisition's reach). By default (monitor_while_coasting off) the coasting track is neither switched nor given up and
-// measures the leader again when it reappears; with the paper's monitor the switch (switch_time_s 0.8)
-// or, with the switch off, the divergence count takes the track away from the hidden leader.
-TEST(FusionTracker, BearingsWhileTheTrackCoastsNeitherSwitchNorGiveItUp) {
-  for (const bool while_coasting : {false, true})
-    for (const double switch_time : {FusionTrackerParams{}.switch_time_s, 0.0}) {
-      const std::string what = std::string(while_coasting ? "monitor_while_coasting " : "default ") +
-                               std::to_string(switch_time);
-      FusionTrackerParams p;
-      p.monitor_while_coasting = while_coasting;
-      p.switch_time_s = switch_time;
-      Rig rig(p, {Cylinder{{3.0, -1.6}}, Cylinder{{3.0, 0.0}}, Cylinder{{3.0, 1.6}}});
-      rig.pointAt(1);
-      for (int i = 0; i < 10; ++i) rig.step();
-      ASSERT_EQ(rig.tracker->stats().locks, 1) << what;
-      const std::vector<Cylinder> all = rig.world.people;
-      rig.world.people = {all[0], all[2]};
-      *rig.bearing = std::atan2(all[2].p.y(), all[2].p.x());
-      LeaderEstimate e;
-      for (int i = 0; i < static_cast<int>((p.divergence_time_s + 1.0) * 10); ++i) e = rig.step();
-      const FusionTrackerStats hidden = rig.tracker->stats();
-      rig.world.people = all;
-      rig.pointAt(1);
-      for (int i = 0; i < 10; ++i) e = rig.step();
-      if (!while_coasting) {
-        ASSERT_GT(hidden.coasted, 30) << what;
-        EXPECT_EQ(hidden.switches, 0) << what;
-        EXPECT_EQ(hidden.restarts, 0) << what;
-        EXPECT_GT(hidden.coasting_disagreements, 30) << what;
-        ASSERT_EQ(e.state, TrackState::kLocked) << what;
-        EXPECT_EQ(rig.tracker->stats().locks, 1) << what;
-        EXPECT_LT((e.p_OL - all[1].p).norm(), 0.2) << what;
-      } else {
-        EXPECT_EQ(hidden.coasting_disagreements, 0) << what;
-        EXPECT_EQ(hidden.switches + hidden.divergence_restarts, 1) << what;
-        EXPECT_EQ(hidden.switches, switch_time > 0.0 ? 1 : 0) << what;
-      }
+// track, 1.6 m away: beyond the re-acquisition's reach). By default (monitor_while_coasting off) the
+// coasting track is not given up and measures the leader again when it reappears; with the paper's
+// monitor the divergence count gives it up. The switch is off here (switch_time_s 0): it still runs
+// while coasting (a bearing inside another person's box may be the leader that walked away).
+TEST(FusionTracker, BearingsWhileTheTrackCoastsDoNotGiveItUp) {
+  for (const bool while_coasting : {false, true}) {
+    FusionTrackerParams p;
+    p.monitor_while_coasting = while_coasting;
+    p.switch_time_s = 0.0;
+    Rig rig(p, {Cylinder{{3.0, -1.6}}, Cylinder{{3.0, 0.0}}, Cylinder{{3.0, 1.6}}});
+    rig.pointAt(1);
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1) << while_coasting;
+    const std::vector<Cylinder> all = rig.world.people;
+    rig.world.people = {all[0], all[2]};
+    *rig.bearing = std::atan2(all[2].p.y(), all[2].p.x());
+    LeaderEstimate e;
+    for (int i = 0; i < static_cast<int>((p.divergence_time_s + 1.0) * 10); ++i) e = rig.step();
+    const FusionTrackerStats hidden = rig.tracker->stats();
+    rig.world.people = all;
+    rig.pointAt(1);
+    for (int i = 0; i < 10; ++i) e = rig.step();
+    if (!while_coasting) {
+      ASSERT_GT(hidden.coasted, 30);
+      EXPECT_EQ(hidden.restarts, 0);
+      EXPECT_GT(hidden.coasting_disagreements, 30);
+      ASSERT_EQ(e.state, TrackState::kLocked);
+      EXPECT_EQ(rig.tracker->stats().locks, 1);
+      EXPECT_LT((e.p_OL - all[1].p).norm(), 0.2);
+    } else {
+      EXPECT_EQ(hidden.coasting_disagreements, 0);
+      EXPECT_EQ(hidden.divergence_restarts, 1);
     }
+  }
 }
 
 // Selection: the bearing points at a person half hidden behind a nearer one (their boxes overlap; the

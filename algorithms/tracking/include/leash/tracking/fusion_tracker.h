@@ -35,8 +35,8 @@
 /// they differ by more than divergence_deg, or the bearing is nearer to another person's box than to the
 /// track's (divergence_nearest_box), for longer than divergence_time_s without a break (counted from a
 /// disagreeing bearing that points at another person's box, divergence_needs_person), or the
-/// track coasted for max_coast_s, the track is given up (while the track coasts, bearings neither count
-/// nor switch unless monitor_while_coasting): state kLost at the last known position (the
+/// track coasted for max_coast_s, the track is given up (disagreement while the track coasts does not
+/// count unless monitor_while_coasting): state kLost at the last known position (the
 /// filter's position after its last fused measurement) while
 /// selection runs again, kSearching after lost_hold_s without a new lock.
 ///
@@ -125,7 +125,7 @@ struct FusionTrackerParams {
   double coast_velocity_tau_s = 0.5;   ///< ... with this time constant (0 = constant velocity throughout) [s]
   double select_margin_deg = 3.0;      ///< selection takes the gated box only with the bearing this near it [deg]
   bool select_wait_overlap = true;     ///< selection waits while the gated box overlaps another person's box
-  bool monitor_while_coasting = false;  ///< false: a bearing while the track coasts neither counts nor switches
+  bool monitor_while_coasting = false;  ///< false: disagreement while the track coasts does not count
 
   template <class V>
   void visit(V& v) {
@@ -301,10 +301,11 @@ struct FusionTrackerParams {
             "tell them apart and the first mass may be the occluder); otherwise it waits for a later frame");
     v.field("monitor_while_coasting", monitor_while_coasting,
             "false (beyond the paper): while the track coasts (the latest LiDAR scan it was predicted to gave no fused "
-            "measurement) a disagreeing bearing adds nothing to the divergence time (it holds) and ends a switch's run: "
-            "the hidden leader's bearing passes through its occluder and may land near another person's box, and no "
-            "measurement contradicts the track then; max_coast_s still gives a coasting track up. true: the paper's "
-            "monitor, every bearing counts (tracking_occlusion walk_around, paper, seeds 1-20: 0.977 with true; "
+            "measurement) a cycle whose bearings all disagree adds nothing to the divergence time (it holds): the "
+            "hidden leader's bearing passes through its occluder and may land near another person's box, and no "
+            "measurement contradicts the track then; the switch still runs and max_coast_s still gives a coasting "
+            "track up. true: the paper's monitor, every bearing counts (paper, seeds 1-20 / 1-10: tracking_occlusion "
+            "walk_around 0.977 with true, 1.000 with false; tracking_indoor 0.728 / 0.748; "
             "algorithms/tracking/README.md)");
   }
   /// Field bounds, then init_min_gap_s < init_max_gap_s and association_radius_m <= max_association_radius_m.
