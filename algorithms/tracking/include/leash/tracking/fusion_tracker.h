@@ -305,7 +305,7 @@ struct FusionTrackerParams {
             "hidden leader's bearing passes through its occluder and may land near another person's box, and no "
             "measurement contradicts the track then; the switch still runs and max_coast_s still gives a coasting "
             "track up. true: the paper's monitor, every bearing counts (paper, seeds 1-20 / 1-10: tracking_occlusion "
-            "walk_around 0.977 with true, 1.000 with false; tracking_indoor 0.728 / 0.748; "
+            "walk_around 0.977 with true (measured on 5bf148f), 1.000 with false; tracking_indoor 0.728 / 0.748; "
             "algorithms/tracking/README.md)");
   }
   /// Field bounds, then init_min_gap_s < init_max_gap_s and association_radius_m <= max_association_radius_m.
