@@ -678,6 +678,13 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
   } else {
     clearSwitch();
   }
+  // While the track coasts (its latest scan gave no measurement) the bearing is no evidence against it:
+  // the disagreement time holds.
+  if (!p_.monitor_while_coasting && last_measured_ns_ < filter_.time()) {
+    ++stats_.coasting_disagreements;
+    last_monitored_ns_ = t_ns;
+    return;
+  }
   // A disagreeing bearing that points at nobody (a blocked direct path, multipath) does not start the
   // count; once started, the count runs until an agreeing bearing.
   if (!diverging_since_ && p_.divergence_needs_person && !near_other) return;
