@@ -200,7 +200,7 @@ GateRule parseRule(const YAML::Node& node, const std::string& path, double alpha
   return r;
 }
 
-void writeFileAtomic(const std::string& path, const std::string& content) {
+void writeUserFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -847,7 +847,7 @@ int runGateCommand(const GateCommand& command, std::ostream& out) {
     }
     const fs::path parent = fs::path(command.baseline).parent_path();
     if (!parent.empty()) fs::create_directories(parent, ec);
-    writeFileAtomic(command.baseline, readFileLimited(summary_file, kMaxSummaryBytes, "a summary.json"));
+    writeUserFileAtomic(command.baseline, readFileLimited(summary_file, kMaxSummaryBytes, "a summary.json"));
     out << "leash: " << (have_baseline ? "updated" : "created") << " the baseline " << command.baseline << " from "
         << summary_file << " (" << current.cases.size() << " cases x variants)\n";
     return 0;
@@ -860,8 +860,8 @@ int runGateCommand(const GateCommand& command, std::ostream& out) {
   const std::string json_out =
       command.json_out.empty() ? (fs::path(command.dir) / "gate.json").string() : command.json_out;
   const std::string md_out = command.markdown_out.empty() ? (fs::path(command.dir) / "gate.md").string() : command.markdown_out;
-  writeFileAtomic(json_out, report.toJson().dump(2) + "\n");
-  writeFileAtomic(md_out, report.toMarkdown());
+  writeUserFileAtomic(json_out, report.toJson().dump(2) + "\n");
+  writeUserFileAtomic(md_out, report.toMarkdown());
   out << "leash: wrote " << json_out << " and " << md_out << "\n";
   return report.failed() ? 1 : 0;
 }

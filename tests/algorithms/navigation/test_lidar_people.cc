@@ -24,7 +24,7 @@ namespace {
 using mapping::testing::cameraPose;
 using mapping::testing::defaultCamera;
 using mapping::testing::render;
-using mapping::testing::Scene;
+using MapScene = mapping::testing::Scene;
 using mapping::testing::SceneCylinder;
 
 constexpr TimeNs kOneMs = 1'000'000;
@@ -39,7 +39,7 @@ LidarInfo lidarInfo() {
 }
 
 /// The exact scan of `scene` from the base at X_OR (O = the scene's frame), stamped t_ns.
-LidarScan scanOf(const Scene& scene, const LidarInfo& info, const Pose2& X_OR, TimeNs t_ns) {
+LidarScan scanOf(const MapScene& scene, const LidarInfo& info, const Pose2& X_OR, TimeNs t_ns) {
   LidarScan s;
   s.t_ns = t_ns;
   s.num_rings = info.model.num_rings;
@@ -66,7 +66,7 @@ LidarScan scanOf(const Scene& scene, const LidarInfo& info, const Pose2& X_OR, T
 }
 
 /// Runs one scan of `scene` from the base at rest at the origin through `lidar`.
-std::vector<PersonBox> peopleIn(LidarPeople& lidar, const Scene& scene, TimeNs t_ns,
+std::vector<PersonBox> peopleIn(LidarPeople& lidar, const MapScene& scene, TimeNs t_ns,
                                 const std::vector<TimedBox>& camera = {}, const mapping::OccupancyMap* map = nullptr,
                                 bool has_leader = false, const Eigen::Vector2d& leader = Eigen::Vector2d::Zero()) {
   std::vector<PersonBox> out;
@@ -75,8 +75,8 @@ std::vector<PersonBox> peopleIn(LidarPeople& lidar, const Scene& scene, TimeNs t
   return out;
 }
 
-Scene withPerson(const Eigen::Vector2d& at) {
-  Scene s;
+MapScene withPerson(const Eigen::Vector2d& at) {
+  MapScene s;
   s.ground = true;
   s.cylinders.push_back({at, 0.25, 0.0, 1.75});
   return s;
@@ -140,7 +140,7 @@ TEST(LidarPeople, ACameraBoxExplainsItsOwnPersonWhileItIsRecent) {
 }
 
 /// The map of `scene` seen by a camera at the origin looking along `yaw` (three images).
-mapping::OccupancyMap mapOf(const Scene& scene, double yaw) {
+mapping::OccupancyMap mapOf(const MapScene& scene, double yaw) {
   mapping::OccupancyMap map;
   CameraInfo cam = defaultCamera();
   const Pose3 X_MC = cameraPose({0, 0, 0.45}, yaw, 0.17);
@@ -151,7 +151,7 @@ mapping::OccupancyMap mapOf(const Scene& scene, double yaw) {
 // Regression: a post as wide as a person is a planar person; on the map (or standing still for
 // static_after_s) it is none, unless it moves.
 TEST(LidarPeople, AStaticPersonSizedClusterIsNoPersonOnTheMapOrAfterStandingStill) {
-  Scene post;
+  MapScene post;
   post.ground = true;
   post.cylinders.push_back({{1.4, 0.0}, 0.2, 0.0, 1.2});
   LidarPeopleParams no_time;
@@ -169,7 +169,7 @@ TEST(LidarPeople, AStaticPersonSizedClusterIsNoPersonOnTheMapOrAfterStandingStil
   LidarPeople walking(no_time);
   int boxed = 0;
   for (int k = 0; k < 4; ++k) {
-    Scene s = post;
+    MapScene s = post;
     s.cylinders[0].axis = Eigen::Vector2d(1.5 - 0.05 * k, 0.0);
     boxed += static_cast<int>(peopleIn(walking, s, k * 100 * kOneMs, {}, &map).size());
   }
@@ -182,13 +182,13 @@ TEST(LidarPeople, AStaticPersonSizedClusterIsNoPersonOnTheMapOrAfterStandingStil
 }
 
 TEST(LidarPeople, AChairLegIsNoPersonAndAMappedChairIsNone) {
-  Scene leg;
+  MapScene leg;
   leg.ground = true;
   leg.boxes.push_back({{1.2, 0.5, 0.0}, {1.225, 0.525, 0.45}});
   LidarPeople lone(LidarPeopleParams{});
   EXPECT_TRUE(peopleIn(lone, leg, 0).empty());  // 2.5 cm: narrower than min_leg_width_m
 
-  Scene chair;  // four 2.5 cm legs under a 0.45 m seat, a back
+  MapScene chair;  // four 2.5 cm legs under a 0.45 m seat, a back
   chair.ground = true;
   for (const double x : {1.0, 1.425})
     for (const double y : {0.6, 1.025}) chair.boxes.push_back({{x, y, 0.0}, {x + 0.025, y + 0.025, 0.45}});
@@ -275,7 +275,7 @@ SeamOutcome walkInAlongTheSeam(bool lidar_on) {
     const double t = static_cast<double>(k) * step_s;
     const TimeNs t_ns = secondsToNs(t);
     if (k % 20 == 0) {  // a revolution starts every 0.1 s
-      Scene s = withPerson(person_at(t));
+      MapScene s = withPerson(person_at(t));
       in_flight.push_back(scanOf(s, suite.lidar, robot.X_WR(), t_ns));
     }
     if (k % 4 == 0) {  // the planner at 50 Hz
