@@ -28,7 +28,7 @@ constexpr int kStepsPerPlan = 4;  // planner at 50 Hz
 
 /// Static boxes (axis-aligned, standing on the ground) and the map cells a 0.1 m map would return
 /// for them: every cell the box touches, from 0.1 m above the ground up.
-struct Scene {
+struct PlannerScene {
   sim::SceneGeometryParams geometry;
   std::vector<Obstacle> cells;
 
@@ -156,7 +156,7 @@ struct Outcome {
 enum class Cells { kFlat, kMultiResolution };
 
 /// Drives the base from the origin towards `goal` for duration_s among `scene` and `walkers`.
-Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
+Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
               Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true,
               bool people_are_leader = false, const Walker* leader_path = nullptr, double blind_within_m = 0.0) {
   sim::World world(scene.geometry);
@@ -215,8 +215,8 @@ Outcome drive(const Scene& scene, const std::vector<Walker>& walkers, const Eige
 
 double distanceTo(const Pose2& X, const Eigen::Vector2d& p) { return std::hypot(X.x - p.x(), X.y - p.y()); }
 
-Scene door() {
-  Scene s;  // a 0.9 m opening (the door scene's) in a 2 m high wall at x = 2.5 m
+PlannerScene door() {
+  PlannerScene s;  // a 0.9 m opening (the door scene's) in a 2 m high wall at x = 2.5 m
   s.addBox(2.5, 2.6, -3.0, -0.45, 2.0);
   s.addBox(2.5, 2.6, 0.45, 3.0, 2.0);
   return s;
@@ -225,7 +225,7 @@ Scene door() {
 class ClosedLoop : public ::testing::TestWithParam<Cells> {};
 
 TEST_P(ClosedLoop, ReachesAGoalInFreeSpaceWithinTheLimits) {
-  const Outcome o = drive(Scene{}, {}, {5.0, 1.0}, 15.0, GetParam());
+  const Outcome o = drive(PlannerScene{}, {}, {5.0, 1.0}, 15.0, GetParam());
   EXPECT_LT(distanceTo(o.final, {5.0, 1.0}), 0.1);
   EXPECT_LT(o.final_speed_mps, 0.05);
   EXPECT_TRUE(o.within_limits);
@@ -234,7 +234,7 @@ TEST_P(ClosedLoop, ReachesAGoalInFreeSpaceWithinTheLimits) {
 }
 
 TEST_P(ClosedLoop, StopsShortOfAWall) {
-  Scene s;  // 4 m wide, 1 m high, across the way to the goal
+  PlannerScene s;  // 4 m wide, 1 m high, across the way to the goal
   s.addBox(2.5, 2.6, -2.0, 2.0, 1.0);
   const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
   EXPECT_FALSE(o.collided);
@@ -255,7 +255,7 @@ TEST_P(ClosedLoop, PassesThroughADoorway) {
 }
 
 TEST_P(ClosedLoop, AvoidsAThinLegJustOffTheWay) {
-  Scene s;  // a 2.5 cm chair leg, 0.45 m high, 0.1 m beside the straight line (it straddles 2 x 2 cells)
+  PlannerScene s;  // a 2.5 cm chair leg, 0.45 m high, 0.1 m beside the straight line (it straddles 2 x 2 cells)
   s.addBox(2.4875, 2.5125, 0.0875, 0.1125, 0.45);
   const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
   EXPECT_FALSE(o.collided);
@@ -278,8 +278,8 @@ TEST(RmpPlanner, YieldsToAPersonCrossingAhead) {
   for (const double t_start : {0.5, 0.8, 1.1}) {
     SCOPED_TRACE(t_start);
     const std::vector<Walker> crosser{{{3.0, -3.0}, {0.0, 1.0}, t_start}};
-    const Outcome blind = drive(Scene{}, crosser, {6.0, 0.0}, 15.0, Cells::kFlat, {}, false);
-    const Outcome o = drive(Scene{}, crosser, {6.0, 0.0}, 15.0);
+    const Outcome blind = drive(PlannerScene{}, crosser, {6.0, 0.0}, 15.0, Cells::kFlat, {}, false);
+    const Outcome o = drive(PlannerScene{}, crosser, {6.0, 0.0}, 15.0);
     EXPECT_TRUE(blind.collided);
     EXPECT_FALSE(o.collided);
     EXPECT_GT(o.min_people_m, 0.15);
@@ -290,8 +290,8 @@ TEST(RmpPlanner, YieldsToAPersonCrossingAhead) {
 
 /// The door scene's frame as the map holds it: a 0.15 m wall 2.5 m high (two 0.1 m cells thick), a 0.9 m
 /// opening under a lintel from 2 m up, at x = 2.5 m.
-Scene tallDoor() {
-  Scene s;
+PlannerScene tallDoor() {
+  PlannerScene s;
   s.addBox(2.45, 2.6, -3.0, -0.45, 2.5);
   s.addBox(2.45, 2.6, 0.45, 3.0, 2.5);
   const int id = static_cast<int>(s.geometry.boxes.size()) + 1;
@@ -358,16 +358,16 @@ TEST(RmpPlanner, FootprintPointPullbackStallsAtADoorFrameOnlyWhenEveryCellActs) 
 // the leader to a goal on the leader's far side, which ignoring the leader does.
 TEST(RmpPlanner, TheLeadersBoxActsOnlyNearTheBase) {
   const std::vector<Walker> leader{{{2.5, 0.0}, {0.0, 0.0}, 0.0}};
-  const Outcome behind = drive(Scene{}, leader, {1.0, 0.0}, 10.0, Cells::kFlat, {}, true, true);
+  const Outcome behind = drive(PlannerScene{}, leader, {1.0, 0.0}, 10.0, Cells::kFlat, {}, true, true);
   EXPECT_LT(distanceTo(behind.final, {1.0, 0.0}), 0.1);
-  const Outcome fought = drive(Scene{}, leader, {1.0, 0.0}, 10.0, Cells::kFlat, {}, true, false);
+  const Outcome fought = drive(PlannerScene{}, leader, {1.0, 0.0}, 10.0, Cells::kFlat, {}, true, false);
   EXPECT_GT(distanceTo(fought.final, {1.0, 0.0}), 0.3);
-  const Outcome beyond = drive(Scene{}, leader, {5.0, 0.0}, 15.0, Cells::kFlat, {}, true, true);
+  const Outcome beyond = drive(PlannerScene{}, leader, {5.0, 0.0}, 15.0, Cells::kFlat, {}, true, true);
   EXPECT_FALSE(beyond.collided);
   EXPECT_GT(beyond.min_people_m, 0.01);  // the people policy holds a base pulled straight at a person near contact
   RmpPlannerParams ignore;
   ignore.people.leader_within_m = 0.0;
-  const Outcome through = drive(Scene{}, leader, {5.0, 0.0}, 15.0, Cells::kFlat, ignore, true, true);
+  const Outcome through = drive(PlannerScene{}, leader, {5.0, 0.0}, 15.0, Cells::kFlat, ignore, true, true);
   EXPECT_TRUE(through.collided);
 }
 
@@ -385,8 +385,8 @@ TEST(RmpPlanner, BacksAwayFromAPersonWalkingIntoIt) {
   for (const double stop_x : {0.0, -5.0}) {
     SCOPED_TRACE(stop_x);
     const std::vector<Walker> walker{{{4.0, 0.0}, {-1.0, 0.0}, 0.0, 4.0 - stop_x}};
-    const Outcome blind = drive(Scene{}, walker, {0.0, 0.0}, 8.0, Cells::kFlat, withoutVelocities());
-    const Outcome o = drive(Scene{}, walker, {0.0, 0.0}, 8.0);
+    const Outcome blind = drive(PlannerScene{}, walker, {0.0, 0.0}, 8.0, Cells::kFlat, withoutVelocities());
+    const Outcome o = drive(PlannerScene{}, walker, {0.0, 0.0}, 8.0);
     EXPECT_TRUE(blind.collided);
     EXPECT_FALSE(o.collided);
     EXPECT_GT(o.min_people_m, 0.3);
@@ -402,8 +402,8 @@ TEST(RmpPlanner, APersonWalkingAwayOrPastDoesNotPushTheBaseBack) {
                                                {{{-4.0, 1.0}, {1.0, 0.0}, 0.0}}};
   for (std::size_t i = 0; i < cases.size(); ++i) {
     SCOPED_TRACE(i);
-    const Outcome blind = drive(Scene{}, cases[i], {0.0, 0.0}, 8.0, Cells::kFlat, withoutVelocities());
-    const Outcome o = drive(Scene{}, cases[i], {0.0, 0.0}, 8.0);
+    const Outcome blind = drive(PlannerScene{}, cases[i], {0.0, 0.0}, 8.0, Cells::kFlat, withoutVelocities());
+    const Outcome o = drive(PlannerScene{}, cases[i], {0.0, 0.0}, 8.0);
     EXPECT_FALSE(o.collided);
     EXPECT_LT(std::hypot(o.final.x - blind.final.x, o.final.y - blind.final.y), 0.02);
     EXPECT_GE(o.min_people_m, blind.min_people_m - 0.01);
@@ -415,8 +415,8 @@ TEST(RmpPlanner, APersonWalkingAwayOrPastDoesNotPushTheBaseBack) {
 // back away; at its predicted clearance the base yields in time.
 TEST(RmpPlanner, YieldsToTheLeaderWalkingBack) {
   const std::vector<Walker> leader{{{3.0, 0.0}, {-1.0, 0.0}, 0.5, 6.5}};
-  const Outcome blind = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withoutVelocities(), true, true);
-  const Outcome o = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, {}, true, true);
+  const Outcome blind = drive(PlannerScene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withoutVelocities(), true, true);
+  const Outcome o = drive(PlannerScene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, {}, true, true);
   EXPECT_TRUE(blind.collided);
   EXPECT_FALSE(o.collided);
   EXPECT_GT(o.min_people_m, 0.2);
@@ -444,16 +444,16 @@ RmpPlannerParams withHold() {
 // the base backs farther (closest 0.085 m without the hold, 0.18 m with it).
 TEST(RmpPlanner, KeepsBackingAwayFromAPersonWhoseBoxesStopNearIt) {
   const std::vector<Walker> walker{{{3.0, 0.0}, {-0.3, 0.0}, 0.5, 30.0}};
-  const Outcome blind = drive(Scene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, false, nullptr, 0.8);
-  const Outcome o = drive(Scene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, withHold(), true, false, nullptr, 0.8);
+  const Outcome blind = drive(PlannerScene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, false, nullptr, 0.8);
+  const Outcome o = drive(PlannerScene{}, walker, {0.0, 0.0}, 10.0, Cells::kFlat, withHold(), true, false, nullptr, 0.8);
   EXPECT_TRUE(blind.collided);
   EXPECT_FALSE(o.collided);
   EXPECT_GT(o.min_people_m, 0.3);
 
   const std::vector<Walker> leader{{{3.0, 0.0}, {-1.0, 0.0}, 0.5, 0.5 + (3.0 - 0.65)}};
-  const Outcome leader_blind = drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, true, nullptr, 0.5);
+  const Outcome leader_blind = drive(PlannerScene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withoutHold(), true, true, nullptr, 0.5);
   const Outcome leader_held =
-      drive(Scene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withHold(), true, true, nullptr, 0.5);
+      drive(PlannerScene{}, leader, {0.0, 0.0}, 10.0, Cells::kFlat, withHold(), true, true, nullptr, 0.5);
   EXPECT_FALSE(leader_held.collided);
   EXPECT_LT(leader_blind.min_people_m, 0.1);
   EXPECT_GT(leader_held.min_people_m, 0.15);
@@ -650,7 +650,7 @@ TEST(RmpPlanner, OnlyTheFootprintPointPullbackTurnsTheBase) {
 }
 
 TEST(RmpPlanner, CellsOutOfReachAreLeftOutWithoutChangingTheCommand) {
-  Scene s;
+  PlannerScene s;
   s.addBox(1.5, 1.6, -1.0, 1.0, 1.0);
   std::vector<Obstacle> with_far = s.cells;
   for (int i = 0; i < 50; ++i) with_far.push_back({Eigen::Vector3d(-4.0 - 0.1 * i, 3.0, 0.5), 0.1});
