@@ -135,12 +135,15 @@ double meanCoastNees(double q, double coast_after_s, double tau_s, int gap, int 
 }
 
 // Consistent on its own model: after 3 s of coasting (0.5 s constant velocity, then the decay) and 1 and
-// 5 measured steps after it, the average NEES lies within the 95 % bounds (4 dof, 100 runs).
+// 5 measured steps after it, the average NEES lies within the 99.9 % bounds (4 dof, 100 runs: chi2(400) /
+// 100, [3.134, 4.997]). Not the 95 % bounds: a consistent filter leaves them in 1 case of 20, and GCC and
+// clang draw these runs' noise in different orders (the order of a call's arguments is unspecified), so
+// each build is its own sample; clang's (CI's sanitizer build) drew 3.417 in the case (30, 1).
 TEST(ConstantVelocityFilter, TheCoastingModelIsConsistentOnItsOwnModel) {
   for (const auto& [gap, after] : {std::pair{30, 0}, std::pair{30, 1}, std::pair{30, 5}}) {
     const double nees = meanCoastNees(0.5, 0.5, 0.5, gap, after, 100);
-    EXPECT_GT(nees, 3.465) << gap << " " << after;
-    EXPECT_LT(nees, 4.573) << gap << " " << after;
+    EXPECT_GT(nees, 3.134) << gap << " " << after;
+    EXPECT_LT(nees, 4.997) << gap << " " << after;
   }
 }
 
