@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "csv_rows.h"
 #include "leash/experiments/components.h"
 #include "leash/experiments/kind.h"
 #include "leash/experiments/scene_experiment.h"
@@ -113,21 +114,7 @@ TEST(PaperClosedLoop, ALostTrackSendsTheRmpFollowerToTheLastKnownPositionToWait)
   EXPECT_NEAR(X_OR.y, at_hold_end.y, 0.01);
 }
 
-// The CSV `file` as rows of cells, header first.
-std::vector<std::vector<std::string>> loopCsvRows(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells(1);
-    for (char c : line) {
-      if (c == ',') cells.emplace_back();
-      else cells.back() += c;
-    }
-    rows.push_back(cells);
-  }
-  return rows;
-}
+using test_support::csvRows;
 
 // The spec's `paper` variant (the paper's tracker and the RMP planner) between the chairs, the first 20 s
 // (the leader has passed the chairs and stopped 6 m on), seed 1: the tracker locks the leader and stays on
@@ -160,7 +147,7 @@ TEST(PaperClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
   EXPECT_GT(m.at("min_clearance_static_m"), 0.0);
 
   // estimates.csv: the goal of every planner row with a locked estimate is 1.5 m from that estimate.
-  const auto est = loopCsvRows(dir / "estimates.csv");
+  const auto est = csvRows(dir / "estimates.csv");
   ASSERT_GT(est.size(), 100u);
   const auto column = [&](const std::string& name) {
     for (std::size_t i = 0; i < est[0].size(); ++i)
@@ -179,12 +166,12 @@ TEST(PaperClosedLoopLong, ThePaperTrackerAndRmpFollowBetweenTheChairs) {
   }
   EXPECT_GT(locked_goals, 500);  // 50 Hz rows over most of the 20 s
 
-  const auto path = loopCsvRows(dir / "trajectories.csv");
+  const auto path = csvRows(dir / "trajectories.csv");
   ASSERT_GT(path.size(), 100u);
   ASSERT_EQ(path[0][1], "robot_x_m");
   EXPECT_GT(std::stod(path.back()[1]), 5.8);  // past the chairs' far legs
 
-  const auto people = loopCsvRows(dir / "people.csv");
+  const auto people = csvRows(dir / "people.csv");
   ASSERT_GT(people.size(), 100u);
   EXPECT_EQ(people[0], (std::vector<std::string>{"t_s", "id", "x_m", "y_m", "radius_m", "leader"}));
   std::set<std::string> leaders;

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "csv_rows.h"
 #include "leash/core/error.h"
 #include "leash/core/rng.h"
 #include "leash/experiments/components.h"
@@ -132,21 +133,7 @@ TEST(TrackingObserver, TheEstimateInTheWorldFrame) {
   EXPECT_TRUE(trackerUpdateInW(e, X_WO).P_W.isZero());
 }
 
-// The columns of a CSV log as text, header first (to compare two runs' logs exactly).
-std::vector<std::vector<std::string>> csvRows(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells(1);
-    for (char c : line) {
-      if (c == ',') cells.emplace_back();
-      else cells.back() += c;
-    }
-    rows.push_back(cells);
-  }
-  return rows;
-}
+using test_support::csvRows;
 
 // A tracking spec: the oracle follower moves the robot on the truth alone, so the robot's path is the same
 // whichever tracker runs; the tracking metrics are reported, perfect for the true leader, and
