@@ -12,6 +12,17 @@ option(LEASH_BUILD_BENCH "Build the Google Benchmark programs under bench/" ON)
 option(LEASH_WERROR "Treat compiler warnings as errors" OFF)
 # The real recordings and reproducers some tests read (../shared, beside the clone); a clone elsewhere
 # points this at the folder holding datasets/ and reproducers/.
+option(LEASH_USE_LLD "Link with lld (Debian's lld, scripts/install_deps.sh) when it is installed" ON)
+# The same links several times faster than GNU ld: a link of test_experiments under the sanitizers takes
+# about a sixth of the CPU time, and CI links some forty executables in each of its two builds.
+if(LEASH_USE_LLD)
+  find_program(LEASH_LLD_PROGRAM ld.lld)
+  if(LEASH_LLD_PROGRAM)
+    add_link_options(-fuse-ld=lld)
+  else()
+    message(STATUS "ld.lld not found: linking with the compiler's default linker")
+  endif()
+endif()
 set(LEASH_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH
     "Folder of the shared real datasets (datasets/), read by tests; absent: those tests skip")
 

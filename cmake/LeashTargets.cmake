@@ -87,5 +87,11 @@ function(leash_add_test name)
   # quarters of the time with GCC at -O1 than at -O3). Not -O0 under ASan: the map's and the planner's
   # inline code in the tests then runs tens of times slower.
   target_compile_options(${name} PRIVATE -O1)
+  # gtest's header, parsed once for every test source (tests/CMakeLists.txt: leash_test_pch) where the
+  # build is not a unity build (a unity build parses it once per batch already).
+  if(TARGET leash_test_pch)
+    target_precompile_headers(${name} REUSE_FROM leash_test_pch)
+    target_compile_options(${name} PRIVATE -fPIC)
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()

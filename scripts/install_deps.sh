@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package leash needs to build, test, benchmark and report, and for the
 # sanitizer + fuzzing step of CI (scripts/test.sh --sanitize): clang, its sanitizer and libFuzzer
-# runtimes (libclang-rt-dev) and llvm-symbolizer (llvm) for readable reports.
+# runtimes (libclang-rt-dev) and llvm-symbolizer (llvm) for readable reports; lld, the linker both builds
+# use when it is installed (LEASH_USE_LLD).
 # slurm-wlm and munge: the single-node Slurm of the sharded-sweep test (tests/scripts/test_slurm.py);
 # ompl-demos: OMPL's ompl_benchmark_statistics, which the Planner Arena export test runs on its database.
 # Idempotent: packages already present are skipped by apt; safe to run repeatedly. Needs root.
@@ -15,7 +16,7 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy python3-jsonschema python3-yaml
   librosbag-dev libsensor-msgs-dev libnav-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev libbz2-dev libroslz4-dev
   librcutils-dev libament-index-cpp-dev
-  clang libclang-rt-dev llvm
+  clang libclang-rt-dev llvm lld
   slurm-wlm munge ompl-demos
 )
 
