@@ -34,6 +34,30 @@ bool cylinderReaches(const Cylinder& c, double height_m) { return reachesBody(c.
 /// Speed below which a person counts as standing (its heading is kept) [m/s].
 constexpr double kStandingSpeedMps = 0.05;
 
+/// `p` with its per-seed variation applied (PersonVariationParams: the draw order is its contract);
+/// `speed_factor` receives the factor for the desired speed (1 without variation).
+PersonParams variedPerson(const PersonParams& p, std::uint64_t seed, double& speed_factor) {
+  speed_factor = 1.0;
+  if (p.vary.none()) return p;
+  const PersonVariationParams& v = p.vary;
+  Rng rng(seed, "people/" + std::to_string(p.id) + "/vary");
+  PersonParams out = p;
+  out.start_s = std::max(0.0, p.start_s + rng.uniform(-v.start_s, v.start_s));
+  speed_factor = rng.uniform(1.0 - v.speed_fraction, 1.0 + v.speed_fraction);
+  out.x_m += rng.uniform(-v.position_m, v.position_m);
+  out.y_m += rng.uniform(-v.position_m, v.position_m);
+  for (WaypointParams& w : out.waypoints) {
+    w.x_m += rng.uniform(-v.position_m, v.position_m);
+    w.y_m += rng.uniform(-v.position_m, v.position_m);
+  }
+  for (WaypointParams& w : out.waypoints) {
+    const double stop = std::max(0.0, w.stop_s + rng.uniform(-v.stop_s, v.stop_s));
+    if (w.stop_s > 0.0) w.stop_s = stop;
+    w.speed_mps *= speed_factor;
+  }
+  return out;
+}
+
 }  // namespace
 
 People::People(const PeopleParams& params, World& world, std::uint64_t seed)
@@ -61,17 +85,18 @@ People::People(const PeopleParams& params, World& world, std::uint64_t seed)
   agents_.reserve(params.people.size() + replay_.tracks().size());
   for (const PersonParams& p : params.people) {
     Agent a;
-    a.spec = p;
+    double speed_factor = 1.0;
+    a.spec = variedPerson(p, seed, speed_factor);
     Rng rng(seed, "people/" + std::to_string(p.id));
     const double drawn = std::clamp(rng.normal(sf_.desired_speed_mean_mps, sf_.desired_speed_std_mps),
                                     sf_.desired_speed_min_mps, sf_.desired_speed_max_mps);
-    a.v0 = p.desired_speed_mps > 0.0 ? p.desired_speed_mps : drawn;
+    a.v0 = (a.spec.desired_speed_mps > 0.0 ? a.spec.desired_speed_mps : drawn) * speed_factor;
     a.speed_cap = sf_.max_speed_factor * a.v0;
     a.dynamic = p.behaviour == PersonBehaviour::kSocialForce || p.behaviour == PersonBehaviour::kCrossBetween ||
                 p.behaviour == PersonBehaviour::kAccompanyLeader;
     a.p = Eigen::Vector2d(p.x_m, p.y_m);
     a.heading = wrapToPi(deg2rad(p.heading_deg));
-    a.active = p.present_before_start || p.start_s <= 0.0;
+    a.active = a.spec.present_before_start || a.spec.start_s <= 0.0;
     if (p.behaviour == PersonBehaviour::kPath) buildPath(a);
     agents_.push_back(std::move(a));
   }

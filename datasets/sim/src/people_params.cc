@@ -40,6 +40,9 @@ void PersonParams::validate() const {
     throw ParamError("trigger_s", "expected a number >= start_s (" + params::formatNumber(start_s) + "), got " +
                                       params::formatNumber(trigger_s));
   if (vanish_at_end && loop) throw ParamError("vanish_at_end", "a looping person never reaches its end; set loop false");
+  if (!vary.none() && behaviour != PersonBehaviour::kPath && behaviour != PersonBehaviour::kStand)
+    throw ParamError("vary", std::string("per-seed variation is for path and stand people only, got behaviour ") +
+                                 params::choiceName(personBehaviourChoices(), behaviour));
 }
 
 void SocialForceParams::validate() const {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -608,6 +609,61 @@ TEST(People, SameSeedSameTrajectoriesOtherSeedOtherSpeeds) {
   EXPECT_EQ(People(fixed, world, 7).states()[0].desired_speed_mps, 0.9);
 }
 
+TEST(ScriptedPeople, VariationGivesEachSeedItsOwnPathWithinTheBounds) {
+  PeopleParams p;
+  PersonParams a = person(1, PersonBehaviour::kPath, 0.0, 0.0);
+  a.start_s = 2.0;
+  a.waypoints = std::vector<WaypointParams>{waypoint(4.0, 0.0, 1.0, 3.0), waypoint(4.0, 3.0, 0.5, 0.0)};
+  p.people = {a, person(2, PersonBehaviour::kStand, 1.0, 2.0)};
+  // The unvaried path: (0,0) until 2 s, (4,0) from 6 s to 9 s, (4,3) at 15 s; the bystander at (1,2).
+  auto run = [&](const PeopleParams& params, std::uint64_t seed) {
+    World world(SceneGeometryParams{});
+    People people(params, world, seed);
+    std::vector<Eigen::Vector2d> walker, stander;
+    TimeNs t = 0;
+    for (int k = 0; k < 2000; ++k) {
+      people.step(t, 0.01, kRobotFarAway, kRobotRadius);
+      t += 10'000'000;
+      walker.push_back(people.states()[0].p_W);
+      stander.push_back(people.states()[1].p_W);
+    }
+    return std::make_pair(walker, stander);
+  };
+  const auto plain = run(p, 1), plain_other_seed = run(p, 2);
+  EXPECT_EQ(plain.first, plain_other_seed.first);  // all zero: nothing varies, nothing is drawn
+  EXPECT_EQ(plain.first[699], Eigen::Vector2d(4.0, 0.0));
+
+  PeopleParams v = p;
+  v.people[0].vary.start_s = 0.5;
+  v.people[0].vary.speed_fraction = 0.2;
+  v.people[0].vary.position_m = 0.1;
+  v.people[0].vary.stop_s = 1.0;
+  v.people[1].vary.position_m = 0.3;
+  std::set<double> first_x, stander_x;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const auto [walker, stander] = run(v, seed);
+    EXPECT_EQ(walker, run(v, seed).first);  // deterministic per seed
+    // The start moved by at most 0.1 per axis, and stays put until at least 1.5 s.
+    EXPECT_LE((walker[0] - Eigen::Vector2d(0, 0)).lpNorm<Eigen::Infinity>(), 0.1 + 1e-12);
+    EXPECT_EQ(walker[140], walker[0]);
+    // It stands still at its first waypoint (4, 0) +- 0.1 for 3 +- 1 s: measure the pause.
+    int still = 0;
+    for (std::size_t k = 1; k < walker.size(); ++k)
+      if (walker[k] == walker[k - 1] && (walker[k] - Eigen::Vector2d(4, 0)).lpNorm<Eigen::Infinity>() < 0.1 + 1e-12)
+        ++still;
+    EXPECT_GE(still, 199);
+    EXPECT_LE(still, 401);
+    // It ends at (4, 3) +- 0.1, no earlier than the slowest schedule allows.
+    EXPECT_LE((walker.back() - Eigen::Vector2d(4, 3)).lpNorm<Eigen::Infinity>(), 0.1 + 1e-12);
+    EXPECT_LE((stander[0] - Eigen::Vector2d(1, 2)).lpNorm<Eigen::Infinity>(), 0.3 + 1e-12);
+    EXPECT_EQ(stander.back(), stander[0]);
+    first_x.insert(walker[0].x());
+    stander_x.insert(stander[0].x());
+  }
+  EXPECT_EQ(first_x.size(), 8u);  // every seed its own start
+  EXPECT_EQ(stander_x.size(), 8u);
+}
+
 // ---------------------------------------------------------------- errors and YAML
 
 template <class Fn>
@@ -655,6 +711,13 @@ TEST(PeopleParams, ExactErrorMessages) {
   p.people[0].waypoints = std::vector<WaypointParams>{waypoint(1, 1, -1)};
   EXPECT_EQ(make(p), "people[0].waypoints[0].speed_mps: expected a number in [0, 5], got -1");
   p.people[0].waypoints.clear();
+  p.people[0].vary.position_m = 0.2;
+  EXPECT_EQ(make(p), "people[0].vary: per-seed variation is for path and stand people only, got behaviour block_robot");
+  p.people[0].behaviour = PersonBehaviour::kStand;
+  p.people[0].vary.speed_fraction = 0.95;
+  EXPECT_EQ(make(p), "people[0].vary.speed_fraction: expected a number in [0, 0.9], got 0.95");
+  p.people[0].vary = PersonVariationParams{};
+  p.people[0].behaviour = PersonBehaviour::kBlockRobot;
   p.social_force.relaxation_time_s = 0;
   EXPECT_EQ(make(p), "social_force.relaxation_time_s: expected a number > 0, got 0");
   p.social_force = SocialForceParams{};

@@ -66,6 +66,39 @@ struct WaypointParams {
   void validate() const { params::checkFields(*this); }
 };
 
+/// Per-seed variation of a scripted person (`vary:`), so that one scene gives each seed its own geometry and
+/// timing instead of one fixed contact. All zero (the default) changes nothing and draws nothing; otherwise
+/// it is drawn once, at construction, from Rng(seed, "people/<id>/vary") in this order: the start time, the
+/// speed factor, then (x, y) of the start and of each waypoint in order, then each waypoint's stop. Only
+/// for `path` and `stand` people.
+struct PersonVariationParams {
+  double start_s = 0.0;          ///< start_s + U(-start_s, start_s), clamped at 0 [s]
+  double speed_fraction = 0.0;   ///< every leg speed (and the desired speed) times one U(1 - f, 1 + f)
+  double position_m = 0.0;       ///< start and every waypoint + independent U(-p, p) per axis [m]
+  double stop_s = 0.0;           ///< every nonzero stop_s + independent U(-s, s), clamped at 0 [s]
+
+  template <class V>
+  void visit(V& v) {
+    v.field("start_s", start_s,
+            "start_s moves by a per-seed U(-start_s, start_s) [s] (clamped at 0); 0 = as written",
+            params::inRange(0.0, 1e4));
+    v.field("speed_fraction", speed_fraction,
+            "every leg speed is multiplied by one per-seed factor U(1 - f, 1 + f); 0 = as written",
+            params::inRange(0.0, 0.9));
+    v.field("position_m", position_m,
+            "the start and every waypoint move by independent per-seed U(-p, p) in x and y [m]; 0 = as written",
+            params::inRange(0.0, 100.0));
+    v.field("stop_s", stop_s,
+            "every nonzero stop_s of a waypoint moves by an independent per-seed U(-s, s) [s] (clamped at 0; "
+            "one draw per waypoint, stop or not); 0 = as written",
+            params::inRange(0.0, 1e4));
+  }
+  /// Field bounds. @throws ParamError naming the field.
+  void validate() const { params::checkFields(*this); }
+  /// True when every field is 0 (nothing varies, nothing is drawn).
+  bool none() const { return start_s == 0.0 && speed_fraction == 0.0 && position_m == 0.0 && stop_s == 0.0; }
+};
+
 /// One scripted person (an entry of `people.people:` in a scene spec).
 ///
 /// Time line: before `start_s` the person stands at (x_m, y_m) facing heading_deg if
@@ -96,6 +129,7 @@ struct PersonParams {
   // accompany_leader
   double offset_forward_m = 0.0;   ///< goal ahead of the leader along its heading [m]
   double offset_left_m = 1.0;      ///< goal left of the leader [m] (negative: right)
+  PersonVariationParams vary;      ///< per-seed variation of start, speeds, positions and stops (path, stand)
 
   template <class V>
   void visit(V& v) {
@@ -139,9 +173,12 @@ struct PersonParams {
             params::inRange(-20, 20));
     v.field("offset_left_m", offset_left_m, "accompany_leader: goal left of the leader [m] (negative: right)",
             params::inRange(-20, 20));
+    v.field("vary", vary,
+            "per-seed variation (path, stand): start time, leg speeds, start / waypoint positions, stops; "
+            "all 0 = the person exactly as written");
   }
   /// Field bounds, then: a path needs at least one waypoint; a capsule is at least as tall as its
-  /// diameter; trigger_s >= start_s; vanish_at_end excludes loop. @throws ParamError naming the field.
+  /// diameter; trigger_s >= start_s; vanish_at_end excludes loop; `vary` only for path and stand. @throws ParamError naming the field.
   void validate() const;
 };
 
