@@ -557,6 +557,44 @@ TEST(FusionTracker, ABearingInsideAnotherPersonsBoxSwitchesTheTrackWithoutGiving
   }
 }
 
+// Locked on a bystander, the bearing points 4 deg beyond the far edge of the leader's box 13 deg away (the
+// beacon in the hand beside the body, plus the estimator's error): with the default switch_margin_deg (6)
+// the track moves to the leader within switch_time_s + 0.2 s, staying locked; with 0 (the margin before)
+// no cycle counts for the switch and the track is given up after divergence_time_s instead.
+TEST(FusionTracker, ABearingJustOutsideTheOtherPersonsBoxStillSwitches) {
+  for (const double margin : {FusionTrackerParams{}.switch_margin_deg, 0.0}) {
+    FusionTrackerParams p;
+    p.switch_margin_deg = margin;
+    Rig rig(p, {Cylinder{{3.5, 0.0}}, Cylinder{{3.5, 0.8}}, Cylinder{{3.0, -1.5}}});
+    rig.pointAt(0);  // the bystander
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1) << margin;
+    const Eigen::Vector2d leader = rig.world.people[1].p;
+    const double half_width = std::asin(rig.world.people[1].radius_m / leader.norm());
+    *rig.bearing = std::atan2(leader.y(), leader.x()) + half_width + deg2rad(4.0);
+    int on_leader = -1;
+    bool saw_lost = false;
+    for (int k = 0; k < static_cast<int>((p.divergence_time_s + 2.0) * 10); ++k) {
+      const LeaderEstimate e = rig.step();
+      saw_lost |= e.state != TrackState::kLocked;
+      if (on_leader < 0 && e.state == TrackState::kLocked && (e.p_OL - leader).norm() < 0.2) on_leader = k + 1;
+    }
+    const FusionTrackerStats& st = rig.tracker->stats();
+    if (margin > 0.0) {
+      ASSERT_GT(on_leader, 0);
+      // the median needs 2 of 3 cycles (5 Hz) to turn, then switch_time_s
+      EXPECT_LE(on_leader * 0.1, 0.4 + p.switch_time_s + 0.2 + 1e-9);
+      EXPECT_FALSE(saw_lost);
+      EXPECT_EQ(st.switches, 1);
+      EXPECT_EQ(st.restarts, 0);
+    } else {
+      EXPECT_EQ(st.switches, 0);
+      EXPECT_TRUE(saw_lost);
+      EXPECT_EQ(st.divergence_restarts, 1);
+    }
+  }
+}
+
 // Locked on the leader (switch_time_s 1 s), the bearing flickers onto a passer-by 13 deg beside it for
 // 0.7 s (less than switch_time_s) and back for 2 s, five times: no switch and no give-up, the track stays on
 // the leader. The same flicker lasting 1.5 s switches to the passer-by and back in every round.

@@ -120,7 +120,7 @@ struct FusionTrackerParams {
   perception::PlanarPeopleParams scan_people;  ///< how select_from_scan finds people in a scan
   double init_min_speed_mps = 0.0;     ///< two hypotheses start the filter only if they show this speed [m/s]
   double switch_time_s = 0.8;          ///< the first bearing at another person this long moves the track there (0 = off) [s]
-  double switch_margin_deg = 0.0;      ///< ... "at another person": within this of that person's box [deg]
+  double switch_margin_deg = 6.0;      ///< ... "at another person": within this of that person's box [deg]
   double coast_stop_after_s = 0.5;     ///< coasting this long, the predicted velocity starts to decay [s]
   double coast_velocity_tau_s = 0.5;   ///< ... with this time constant (0 = constant velocity throughout) [s]
   double select_margin_deg = 3.0;      ///< selection takes the gated box only with the bearing this near it [deg]
@@ -274,7 +274,10 @@ struct FusionTrackerParams {
             params::inRange(0, 1e4));
     v.field("switch_margin_deg", switch_margin_deg,
             "switch_time_s: the first bearing points at another person when its angle to that person's box (bearing "
-            "interval; 0 inside) is at most this [deg]",
+            "interval; 0 inside) is at most this (and it is nearer to that box than to the track's). 6, not 0: the "
+            "beacon is carried in the hand beside the body and the bearing of a leader standing 0.8 m beside the "
+            "occluder lay 0.2-5.1 deg outside its box in tracking_occlusion walk_around seeds 12 and 19, so with 0 "
+            "every such cycle ended the switch's run (algorithms/tracking/README.md) [deg]",
             params::inRange(0, 180));
     v.field("coast_stop_after_s", coast_stop_after_s,
             "coasting model (beyond the paper, which predicts with constant velocity while occluded): after this "
