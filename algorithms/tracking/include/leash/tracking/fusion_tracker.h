@@ -277,7 +277,8 @@ struct FusionTrackerParams {
             "interval; 0 inside) is at most this (and it is nearer to that box than to the track's). 6, not 0: the "
             "beacon is carried in the hand beside the body and the bearing of a leader standing 0.8 m beside the "
             "occluder lay 0.2-5.1 deg outside its box in tracking_occlusion walk_around seeds 12 and 19, so with 0 "
-            "every such cycle ended the switch's run (algorithms/tracking/README.md) [deg]",
+            "every such cycle ended the switch's run; tracking_indoor seeds 1-20: 0.776 against 0.713 with 0 "
+            "(algorithms/tracking/README.md) [deg]",
             params::inRange(0, 180));
     v.field("coast_stop_after_s", coast_stop_after_s,
             "coasting model (beyond the paper, which predicts with constant velocity while occluded): after this "
