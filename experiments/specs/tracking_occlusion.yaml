@@ -1,6 +1,6 @@
 # Temporary occlusion of the leader (issue 9), in the cases a demanding user would try; every other person
 # walks a scripted `path`, so the contacts happen as written, and `vary` (sim::PersonVariationParams) gives
-# each seed its own geometry and timing around it (before commit 2699c57 every seed saw one fixed contact):
+# each seed its own geometry and timing around it (up to commit 2699c57 every seed saw one fixed contact):
 # - `crossing`: the leader walks away along x at 0.7 m/s; a passer-by zigzags across its path between the
 #   leader and the robot five times, every 4 s, and leaves to the right, keeping pace with the leader in x so
 #   that it stays in the 0.8 m between the leader's back and the robot's front (the oracle trails 1.5 m).
