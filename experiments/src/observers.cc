@@ -187,6 +187,7 @@ PlannerLog::PlannerLog(const std::string& dir, double cells_period_s)
                    "t_s,robot_x_m,robot_y_m,robot_yaw_rad,planned,goal_x_m,goal_y_m,a_goal_x,a_goal_y,a_static_x,"
                    "a_static_y,a_people_x,a_people_y,a_total_x,a_total_y,cells,cells_active,people_boxes")),
       cells_(openCsv(dir + "/planner_cells.csv", "t_s,x_m,y_m,z_m,size_m")),
+      people_(openCsv(dir + "/planner_people.csv", "t_s,x_m,y_m,half_x_m,half_y_m,capture_t_s,source,leader,vx_mps,vy_mps")),
       cells_period_ns_(std::max<TimeNs>(1, secondsToNs(cells_period_s))) {}
 
 void PlannerLog::onStep(const StepRecord& step) {
@@ -208,6 +209,14 @@ void PlannerLog::onStep(const StepRecord& step) {
        << "," << csvNumber(ag.x()) << "," << csvNumber(ag.y()) << "," << csvNumber(as.x()) << "," << csvNumber(as.y()) << "," << csvNumber(ap.x())
        << "," << csvNumber(ap.y()) << "," << csvNumber(at.x()) << "," << csvNumber(at.y()) << "," << p.planner()->obstacleCellsUsed() << ","
        << trace_.cells_active << "," << trace_.people_boxes << "\n";
+  for (const navigation::TracedPerson& b : trace_.people) {
+    const Eigen::Vector2d c_W = X_WO * b.center;
+    const Eigen::Vector2d v_W = dir(b.v_O);
+    people_ << csvNumber(nsToSeconds(t)) << "," << csvNumber(c_W.x()) << "," << csvNumber(c_W.y()) << ","
+            << csvNumber(b.half_extents.x()) << "," << csvNumber(b.half_extents.y()) << "," << csvNumber(nsToSeconds(b.t_ns))
+            << "," << navigation::toString(b.source) << "," << (b.leader ? 1 : 0) << "," << csvNumber(v_W.x()) << ","
+            << csvNumber(v_W.y()) << "\n";
+  }
   if (!with_cells) return;
   next_cells_ns_ = t + cells_period_ns_;
   for (const navigation::Obstacle& c : trace_.cells) {

@@ -253,8 +253,29 @@ TEST(FollowKindLong, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
   std::set<std::string> snapshots;
   while (std::getline(cells, line)) snapshots.insert(line.substr(0, line.find(',')));
   EXPECT_EQ(snapshots.size(), 29u);  // the first snapshot (t = 0, no image mapped yet) holds no cell
+  // The people boxes: one row per box of each call (the log's people_boxes), each named by its source;
+  // the leader's boxes are marked.
+  std::ifstream log(rmp_dir / "planner_log.csv");
+  std::getline(log, line);
+  long boxes = 0;
+  while (std::getline(log, line)) boxes += std::stol(line.substr(line.rfind(',') + 1));
+  const std::vector<std::vector<std::string>> people = test_support::csvRows(rmp_dir / "planner_people.csv");
+  ASSERT_FALSE(people.empty());
+  EXPECT_EQ(people[0], (std::vector<std::string>{"t_s", "x_m", "y_m", "half_x_m", "half_y_m", "capture_t_s", "source",
+                                                 "leader", "vx_mps", "vy_mps"}));
+  const long rows = static_cast<long>(people.size()) - 1;
+  long leader_rows = 0;
+  for (std::size_t i = 1; i < people.size(); ++i) {
+    ASSERT_EQ(people[i].size(), 10u) << "row " << i;
+    EXPECT_TRUE(people[i][6] == "camera" || people[i][6] == "lidar") << "row " << i;
+    leader_rows += people[i][7] == "1" ? 1 : 0;
+  }
+  EXPECT_GT(boxes, 0);
+  EXPECT_EQ(rows, boxes);
+  EXPECT_GT(leader_rows, 0);
   EXPECT_EQ(lines(beacon_dir / "planner_log.csv"), 1);
   EXPECT_EQ(lines(beacon_dir / "planner_cells.csv"), 1);
+  EXPECT_EQ(lines(beacon_dir / "planner_people.csv"), 1);
 }
 
 std::string readText(const fs::path& path) {

@@ -30,11 +30,12 @@ double horizontalDistance(const mapping::Box3& box, const Eigen::Vector2d& p) {
   return std::hypot(dx, dy);
 }
 
-bool nearOccupied(const mapping::OccupancyMap& map, const Eigen::Vector3d& p, double margin_m) {
+/// The largest log-odds of the map at p and at the eight points margin_m beside it (horizontally).
+double nearLogOdds(const mapping::OccupancyMap& map, const Eigen::Vector3d& p, double margin_m) {
+  double best = -std::numeric_limits<double>::infinity();
   for (int ix = -1; ix <= 1; ++ix)
-    for (int iy = -1; iy <= 1; ++iy)
-      if (map.isOccupied(p + Eigen::Vector3d(ix * margin_m, iy * margin_m, 0.0))) return true;
-  return false;
+    for (int iy = -1; iy <= 1; ++iy) best = std::max(best, map.logOdds(p + Eigen::Vector3d(ix * margin_m, iy * margin_m, 0.0)));
+  return best;
 }
 
 }  // namespace
@@ -152,15 +153,20 @@ void LidarPeople::update(const LidarScan& scan, const LidarInfo& lidar, const Po
     c.speed_mps = span_s > 0 ? (track.centres.back().second - track.centres.front().second).norm() / span_s : 0.0;
 
     if (map) {
-      int on = 0;
-      for (const int i : person.points)
-        if (nearOccupied(*map, band_O_[static_cast<std::size_t>(i)], p_.static_map_margin_m)) ++on;
-      c.on_map = static_cast<double>(on) >= p_.static_map_fraction * static_cast<double>(person.points.size());
+      int on = 0, sure = 0;
+      for (const int i : person.points) {
+        const double l = nearLogOdds(*map, band_O_[static_cast<std::size_t>(i)], p_.static_map_margin_m);
+        on += l > map->params().occupied_threshold_log_odds ? 1 : 0;
+        sure += l >= p_.static_map_sure_log_odds ? 1 : 0;
+      }
+      const double needed = p_.static_map_fraction * static_cast<double>(person.points.size());
+      c.on_map = static_cast<double>(on) >= needed;
+      c.on_map_sure = static_cast<double>(sure) >= needed;
     }
     const bool static_by_time = p_.static_after_s > 0 &&
                                 static_cast<double>(t_ns - track.first_ns) * kSecondsPerNs >= p_.static_after_s &&
                                 track.max_displacement_m <= p_.static_displacement_m;
-    c.is_static = (c.on_map && c.speed_mps < p_.moving_speed_mps) || static_by_time;
+    c.is_static = c.on_map_sure || (c.on_map && c.speed_mps < p_.moving_speed_mps) || static_by_time;
     if (c.is_static) {
       clusters_.push_back(c);
       continue;
@@ -173,6 +179,7 @@ void LidarPeople::update(const LidarScan& scan, const LidarInfo& lidar, const Po
     box.center = Eigen::Vector3d(axis.x(), axis.y(), 0.5 * p_.person_height_m);
     box.half_extents = Eigen::Vector3d(p_.person_radius_m, p_.person_radius_m, 0.5 * p_.person_height_m);
     box.t_ns = t_ns;
+    box.source = PersonSource::kLidar;
     c.boxed = true;
     clusters_.push_back(c);
     out.push_back(box);

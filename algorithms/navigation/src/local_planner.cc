@@ -4,6 +4,8 @@
 
 namespace leash::navigation {
 
+const char* toString(PersonSource source) { return source == PersonSource::kLidar ? "lidar" : "camera"; }
+
 LocalPlanner::~LocalPlanner() = default;
 
 int LocalPlanner::obstacleCellsUsed() const { return -1; }

@@ -314,6 +314,9 @@ bool RmpPlanner::lastTrace(PlannerTrace& out, bool with_cells) const {
   else out.cells.clear();
   out.cells_active = cycle_.static_cells_active;
   out.people_boxes = cycle_.people_boxes;
+  out.people.clear();
+  for (const PersonBox& b : people_buffer_)
+    out.people.push_back({b.center.head<2>(), b.half_extents.head<2>(), b.t_ns, b.source, b.leader, b.v_O});
   out.a_goal = cycle_.a_goal.head<2>();
   out.a_static = cycle_.a_static.head<2>();
   out.a_people = cycle_.a_people.head<2>();

@@ -201,6 +201,52 @@ TEST(LidarPeople, AChairLegIsNoPersonAndAMappedChairIsNone) {
   EXPECT_TRUE(peopleIn(mapped, chair, 0, {}, &map).empty());
 }
 
+// Regression (issue 10, paper_closed_loop between_chairs): as the base drives past a chair, the nearest
+// return of each column falls on the seat's edge, the back or a leg in turn, so the chair's cluster
+// centre jumps between scans and its track seems to move faster than moving_speed_mps; the map, which
+// has seen the chair many times, must still make it static. Before static_map_sure_log_odds every such
+// cluster became a person box beside the base and held it back from the set point.
+TEST(LidarPeople, AWellMappedChairTheBaseDrivesPastIsNoPersonThoughItsClusterJumps) {
+  MapScene chair;  // four 2.5 cm legs under a 0.44 m seat at 0.45 m, a back on its far side
+  chair.ground = true;
+  for (const double x : {1.8, 2.2})
+    for (const double y : {0.8, 1.2}) chair.boxes.push_back({{x - 0.0125, y - 0.0125, 0.0}, {x + 0.0125, y + 0.0125, 0.45}});
+  chair.boxes.push_back({{1.78, 0.78, 0.45}, {2.22, 1.22, 0.49}});
+  chair.boxes.push_back({{1.78, 1.185, 0.49}, {2.22, 1.215, 0.91}});
+  // The map after the cameras have seen the chair many times (from along the drive, looking at it).
+  mapping::OccupancyMap map;
+  const CameraInfo cam = defaultCamera();
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Vector3d at(0.25 * i - 0.5, 0.0, 0.45);
+    const Pose3 X_MC = cameraPose(at, std::atan2(1.0 - at.y(), 2.0 - at.x()), 0.17);
+    map.integrate(render(chair, cam, X_MC), cam, X_MC, {});
+  }
+  const LidarInfo info = lidarInfo();
+  // The base drives along y = 0 from x = 0 to 3.6 m at 0.6 m/s, one scan per 0.1 s.
+  const auto drivePast = [&](const LidarPeopleParams& params, double& fastest_mapped_mps) {
+    LidarPeople lidar(params);
+    int boxes = 0;
+    fastest_mapped_mps = 0.0;
+    for (int k = 0; k <= 60; ++k) {
+      const Pose2 X_OR{0.06 * k, 0.0, 0.0};
+      std::vector<PersonBox> out;
+      lidar.update(scanOf(chair, info, X_OR, k * 100 * kOneMs), info, X_OR, X_OR, {}, &map, false,
+                   Eigen::Vector2d::Zero(), 1.0, out);
+      boxes += static_cast<int>(out.size());
+      for (const LidarPeople::Cluster& c : lidar.lastClusters())
+        if (c.on_map) fastest_mapped_mps = std::max(fastest_mapped_mps, c.speed_mps);
+    }
+    return boxes;
+  };
+  double fastest_mps = 0.0;
+  EXPECT_EQ(drivePast(LidarPeopleParams{}, fastest_mps), 0);
+  EXPECT_GT(fastest_mps, LidarPeopleParams{}.moving_speed_mps);  // the chair's track did seem to move
+  // Without the rule (sure cells above the map's clamp): the same drive makes boxes of the chair.
+  LidarPeopleParams speed_only;
+  speed_only.static_map_sure_log_odds = 100.0;
+  EXPECT_GT(drivePast(speed_only, fastest_mps), 0);
+}
+
 TEST(LidarPeople, BadParamsAreNamed) {
   RmpMapPlannerParams p;
   p.lidar_people.max_height_m = 0.1;
@@ -226,6 +272,14 @@ TEST(LidarPeople, BadParamsAreNamed) {
     FAIL() << "no error";
   } catch (const ParamError& e) {
     EXPECT_EQ(std::string(e.what()), "lidar_people.radius_m: expected a number in (0, 10], got 0");
+  }
+  p = RmpMapPlannerParams{};
+  p.lidar_people.static_map_sure_log_odds = -1.0;
+  try {
+    p.validate();
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()), "lidar_people.static_map_sure_log_odds: expected a number in [0, 100], got -1");
   }
 }
 

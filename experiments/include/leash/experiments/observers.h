@@ -24,6 +24,11 @@
 ///   truth's X_WO (the planner's own view, odometry drift included);
 /// - planner_cells.csv: the cells of the first planner call, then of the first call at least
 ///   `cells_period_s` after the previous snapshot: t_s, x_m, y_m, z_m (centre, W), size_m (edge);
+/// - planner_people.csv: per planner call, one row per person box it avoided: t_s (the call), x_m, y_m
+///   (the box's centre at its capture, W), half_x_m, half_y_m (its horizontal half edges; the box is
+///   axis-aligned in O), capture_t_s, source (camera: a detection lifted with its depth image; lidar:
+///   the LiDAR people source), leader (1: marked as the leader's), vx_mps, vy_mps (the velocity the
+///   planner gave it, W);
 /// - tracks.csv: one row per tracker update that is in a track (metrics::TrackSegments: a run of
 ///   updates in state locked): t_s, track_id (0, 1, ... in the order the tracks start), x_m, y_m,
 ///   vx_mps, vy_mps (the estimate in the tracker's odometry frame O: no truth needed);
@@ -122,8 +127,8 @@ class PeopleLog final : public StepObserver {
   std::int64_t every_;
 };
 
-/// Writes planner_log.csv and planner_cells.csv into a run folder (nothing for a planner without a
-/// trace; both files hold only their header then).
+/// Writes planner_log.csv, planner_cells.csv and planner_people.csv into a run folder (nothing for a
+/// planner without a trace; the files hold only their header then).
 class PlannerLog final : public StepObserver {
  public:
   /// Cells are written every `cells_period_s` [s] (> 0). Throws InputError if a file cannot be created.
@@ -131,7 +136,7 @@ class PlannerLog final : public StepObserver {
   void onStep(const StepRecord& step) override;
 
  private:
-  std::ofstream log_, cells_;
+  std::ofstream log_, cells_, people_;
   TimeNs cells_period_ns_;
   TimeNs next_cells_ns_ = 0;
   bool first_ = true;

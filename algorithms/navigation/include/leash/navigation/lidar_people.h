@@ -16,9 +16,14 @@
 ///   - a camera box explains it: a box lifted from a detection captured at most camera_box_window_s
 ///     before the scan comes within camera_box_margin_m (horizontally) of the cluster's centre, or
 ///   - it is part of the static scene: at least static_map_fraction of its returns lie in or within
-///     static_map_margin_m (horizontally) of an occupied map cell while its track moves slower than
-///     moving_speed_mps, or (static_after_s > 0) its track has been seen for static_after_s and stayed
-///     within static_displacement_m of where it was first seen.
+///     static_map_margin_m (horizontally) of a map cell with log-odds at least static_map_sure_log_odds
+///     (seen occupied many times: furniture, walls), or of an occupied map cell while its track moves
+///     slower than moving_speed_mps (a weakly occupied cell may be a remnant of a person the cameras'
+///     boxes missed, which a walker passes through), or (static_after_s > 0) its track has been seen for
+///     static_after_s and stayed within static_displacement_m of where it was first seen. Why the sure
+///     cells need no speed: the nearest return of each column falls on different parts of a chair (the
+///     seat's edge, the back, a leg) as the base moves past it, so its cluster's centre jumps by 0.2-0.4 m
+///     between scans and its track "moves" at 0.4-1.4 m/s (issue 10, paper_closed_loop between_chairs).
 /// Tracks: each kept cluster (a box or not) joins the track whose last centre is horizontally nearest
 /// within track_match_m, or starts one; a track's speed is its displacement over the last
 /// track_window_s; tracks unseen for track_window_s are dropped.
@@ -59,6 +64,7 @@ struct LidarPeopleParams {
   double static_map_margin_m = 0.1;     ///< a return within this of an occupied map cell lies on the map [m]
   double static_map_fraction = 0.5;     ///< a cluster with this share of its returns on the map ...
   double moving_speed_mps = 0.3;        ///< ... is static unless its track moves at least this fast [m/s]
+  double static_map_sure_log_odds = 3.0;  ///< ... and static at any speed on cells of at least this log-odds
   double static_after_s = 1.5;          ///< a track seen this long ... (0 = never static by time) [s]
   double static_displacement_m = 0.15;  ///< ... within this of where it was first seen is static [m]
   double track_match_m = 0.5;           ///< a cluster joins the nearest track within this [m]
@@ -103,12 +109,20 @@ struct LidarPeopleParams {
             params::inRange(0, 1));
     v.field("static_map_fraction", static_map_fraction,
             "a cluster with at least this share of its returns on the map is part of the static scene (a chair, a "
-            "wall's end) unless its track moves at moving_speed_mps or faster",
+            "wall's end) if its track is slower than moving_speed_mps, or at any speed if those cells are sure "
+            "(static_map_sure_log_odds)",
             params::inRange(0, 1));
     v.field("moving_speed_mps", moving_speed_mps,
-            "a track at least this fast is a person even on the map (the map keeps remnants of people out of the "
-            "cameras' boxes) [m/s]",
+            "a track at least this fast is a person even on occupied map cells that are not sure (the map keeps "
+            "remnants of people out of the cameras' boxes) [m/s]",
             params::inRange(0, 10));
+    v.field("static_map_sure_log_odds", static_map_sure_log_odds,
+            "a cluster with static_map_fraction of its returns within static_map_margin_m of map cells of at least this "
+            "log-odds is static whatever its track's speed (a chair the base drives past: its nearest returns jump "
+            "between seat, back and legs, so its track seems to move); 3: at least four hits net of misses at the "
+            "map's 0.85 per hit, -0.4 per miss (a remnant of a person is hit in one or two images); above the map's "
+            "log_odds_max = never",
+            params::inRange(0, 100));
     v.field("static_after_s", static_after_s,
             "a track seen for this long that stayed within static_displacement_m of where it was first seen is static "
             "(an unmapped chair or post; a person standing that long beside the base is then ignored too) [s]; 0 = "
@@ -160,6 +174,7 @@ class LidarPeople {
     double width_m = 0.0;                                ///< span of its returns [m]
     bool explained = false;                              ///< a camera box explains it
     bool on_map = false;                                 ///< static_map_fraction of its returns on the map
+    bool on_map_sure = false;                            ///< ... on cells of static_map_sure_log_odds or more
     double speed_mps = 0.0;                              ///< its track's speed [m/s]
     bool is_static = false;                              ///< static (on the map and slow, or by time)
     bool boxed = false;                                  ///< it became a box

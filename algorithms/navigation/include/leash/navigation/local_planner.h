@@ -29,6 +29,23 @@ struct PlannerInput {
   const SensorFrame& messages;              ///< everything delivered since the last call (truth scrubbed)
 };
 
+/// Where a person's box came from: a detection lifted to 3D with its depth image (the paper's source) or
+/// a cluster of the robot's LiDAR scan (lidar_people.h).
+enum class PersonSource { kCamera, kLidar };
+
+/// "camera" or "lidar".
+const char* toString(PersonSource source);
+
+/// A person box a planner avoided in its last call, for the planner log. Frame O.
+struct TracedPerson {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();        ///< the box's centre at its capture [m]
+  Eigen::Vector2d half_extents = Eigen::Vector2d::Zero();  ///< half its horizontal edges [m]
+  TimeNs t_ns = 0;                                         ///< its capture time
+  PersonSource source = PersonSource::kCamera;             ///< where it came from
+  bool leader = false;                                     ///< marked as the leader's
+  Eigen::Vector2d v_O = Eigen::Vector2d::Zero();           ///< the velocity the planner gave it [m/s]
+};
+
 /// What a planner's last plan() call used and produced, for the per-run planner log and the navigation
 /// figure. Frame O; accelerations are planar [m/s^2], zero for a part without a say.
 struct PlannerTrace {
@@ -38,6 +55,7 @@ struct PlannerTrace {
   std::vector<Obstacle> cells;                          ///< the static obstacle cells it received
   int cells_active = 0;                                 ///< of those, the ones that could act in the call
   int people_boxes = 0;                                 ///< person boxes it avoided
+  std::vector<TracedPerson> people;                     ///< those boxes
   Eigen::Vector2d a_goal = Eigen::Vector2d::Zero();     ///< the goal's pull
   Eigen::Vector2d a_static = Eigen::Vector2d::Zero();   ///< the static obstacles' push, combined
   Eigen::Vector2d a_people = Eigen::Vector2d::Zero();   ///< the people's push, combined

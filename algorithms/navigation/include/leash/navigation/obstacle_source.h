@@ -24,6 +24,7 @@ struct PersonBox {
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  ///< half the edge lengths [m] (each >= 0)
   TimeNs t_ns = 0;                                         ///< capture time
   bool leader = false;  ///< the person the robot follows (the people policy's `leader_within_m` applies)
+  PersonSource source = PersonSource::kCamera;  ///< where the box came from (for logs; the planner treats both alike)
   /// The person's planar velocity in O [m/s]. Sources leave it zero; the RMP planner's buffer holds its
   /// estimate from the person's earlier boxes (rmp_planner.h, "People's velocities").
   Eigen::Vector2d v_O = Eigen::Vector2d::Zero();
