@@ -105,9 +105,11 @@ TEST(LidarPeople, APersonInTheSeamBecomesABoxOfAPersonsSize) {
   ASSERT_EQ(at_scan.size(), 1u);
   EXPECT_EQ(at_scan[0].t_ns, 5 * kOneMs);
 
-  // Beyond radius_m (2 m): none.
+  // Beyond radius_m (3 m): none.
   LidarPeople far(LidarPeopleParams{});
-  EXPECT_TRUE(peopleIn(far, withPerson({1.6, 1.6}), 0).empty());
+  EXPECT_TRUE(peopleIn(far, withPerson({2.3, 2.3}), 0).empty());
+  LidarPeople within(LidarPeopleParams{});
+  EXPECT_EQ(peopleIn(within, withPerson({1.9, 1.9}), 0).size(), 1u);
 
   // The leader's estimate beside it: marked.
   LidarPeople with_leader(LidarPeopleParams{});

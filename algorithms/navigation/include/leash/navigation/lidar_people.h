@@ -54,8 +54,8 @@ namespace leash::navigation {
 
 /// The LiDAR people source (see the file comment). `rmp.lidar_people` of the registered planners.
 struct LidarPeopleParams {
-  bool enabled = false;                 ///< off: people come from the camera boxes only (the paper's planner)
-  double radius_m = 2.0;                ///< clusters whose centre is within this of the base's centre [m]
+  bool enabled = true;                  ///< off: people come from the camera boxes only (the paper's planner)
+  double radius_m = 3.0;                ///< clusters whose centre is within this of the base's centre [m]
   double min_height_m = 0.2;            ///< returns from this height above the ground ... [m]
   double max_height_m = 2.0;            ///< ... up to this are used [m]
   perception::PlanarPeopleParams clusters = defaultClusters();  ///< clustering of the projected returns
@@ -86,9 +86,11 @@ struct LidarPeopleParams {
   void visit(V& v) {
     v.field("enabled", enabled,
             "people from the LiDAR's scan near the base as well as from the camera boxes (an addition to the paper's "
-            "planner, whose cameras miss the base's diagonals); false = camera boxes only");
+            "planner, whose cameras miss the base's diagonals; on by default, navigation README \"A chair as a person\"); "
+            "false = camera boxes only (the paper's planner)");
     v.field("radius_m", radius_m,
-            "LiDAR people are those whose cluster centre is within this (horizontally) of the base's centre [m]",
+            "LiDAR people are those whose cluster centre is within this (horizontally) of the base's centre [m]; 3 m: "
+            "at 2 m a bystander walking in along the cameras' seam was boxed too late to stop for (nav_blocker)",
             params::inHalfOpenRange(0, 10));
     v.field("min_height_m", min_height_m,
             "returns at least this high above the ground (z in O) are used (below: the ground, feet) [m]",
