@@ -24,7 +24,9 @@
 # installed and an example project compiled against it: a build check, no leash code runs that the other
 # tests do not run), the label `baseline` (the smoke specs against their committed baselines, Release
 # measurements whose runtime ratios do not hold under ASan), and the gtest suites named `...Long`
-# (whole closed-loop experiments, 20-30x slower under ASan). All of them run in step 1.
+# (closed-loop behaviour: whole experiments and multi-second tracker or planner scenarios, 20-30x slower
+# under ASan, 7-26 s each there; the components they drive run under the sanitizers in TruthScrub.* and
+# in their own short tests). All of them run in step 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitize=0

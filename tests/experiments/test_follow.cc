@@ -84,7 +84,7 @@ MetricValues runCase(const std::string& spec_path, const std::string& case_name,
   return KindRegistry::builtin().get(kind, "test").run(req);
 }
 
-TEST(FollowKind, TheBeaconOnlyFollowerIsScored) {
+TEST(FollowKindLong, TheBeaconOnlyFollowerIsScored) {
   const fs::path dir = tempDir("beacon");
   const MetricValues m = runCase(specFile("follow_beacon.yaml"), "open_field", "beacon_only", {"scene.duration_s=20"}, dir);
   for (const char* name : {"follow_distance_error_mean_m", "follow_bearing_error_mean_deg", "leader_out_of_range_time_s",
@@ -138,7 +138,7 @@ using test_support::csvRows;
 // A tracking spec: the oracle follower moves the robot on the truth alone, so the robot's path is the same
 // whichever tracker runs; the tracking metrics are reported, perfect for the true leader, and
 // estimates.csv names the person each update is on.
-TEST(FollowKind, TrackersSeeTheSameRobotMotionAndAreScoredOnIdentity) {
+TEST(FollowKindLong, TrackersSeeTheSameRobotMotionAndAreScoredOnIdentity) {
   const std::vector<std::string> sets{"scene.duration_s=12"};
   const fs::path oracle_dir = tempDir("tracking_oracle"), beacon_dir = tempDir("tracking_beacon");
   const MetricValues oracle = runCase(specFile("tracking_occlusion.yaml"), "walk_beside", "oracle_leader", sets, oracle_dir);

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 namespace leash::experiments {
 namespace {
 
-TEST(PaperTracker, LocksTheLeaderAmongThreePeopleInClosedLoop) {
+TEST(PaperTrackerLong, LocksTheLeaderAmongThreePeopleInClosedLoop) {
   const fs::path dir = fs::temp_directory_path() / ("leash_track_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir / "run");

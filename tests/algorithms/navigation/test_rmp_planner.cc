@@ -338,7 +338,7 @@ TEST_P(ClosedLoop, FollowsTheLeadersPathWhenTheGoalIsBehindAWall) {
 // With every cell acting (surface_only false), the footprint-point pull-back turns the base across a door:
 // the corners' torques turn it, the yaw attractor's pull vanishes at rest, and it stalls before the frame.
 // With the surface cells only, both pull-backs pass.
-TEST(RmpPlanner, FootprintPointPullbackStallsAtADoorFrameOnlyWhenEveryCellActs) {
+TEST(RmpPlannerLong, FootprintPointPullbackStallsAtADoorFrameOnlyWhenEveryCellActs) {
   RmpPlannerParams p;
   p.obstacle_pullback = ObstaclePullback::kFootprintPoint;
   p.static_obstacles.surface_only = false;

@@ -469,7 +469,7 @@ TEST(FusionTracker, TheDivergenceCountRunsThroughBearingsAtNobody) {
 // two boxes (7.5 deg: 1.3 deg from the other's box, 3.4 deg from the track's), and the person the
 // bearing points at is locked; with divergence_nearest_box off the wrong lock stays. The switch is off
 // here (switch_time_s 0): this is the give-up path.
-TEST(FusionTracker, ABearingNearerToAnotherPersonsBoxGivesUpAWrongLockCloserThanTheGate) {
+TEST(FusionTrackerLong, ABearingNearerToAnotherPersonsBoxGivesUpAWrongLockCloserThanTheGate) {
   for (bool nearest_box : {true, false}) {
     for (bool inside : {true, false}) {
       FusionTrackerParams p;
@@ -514,7 +514,7 @@ int stepsUntilTheBearingTurns(Rig& rig, std::size_t i, int max_steps, std::vecto
 // 0.2 s of the first such bearing and never leaves the locked state; with the switch off (0) the old path:
 // given up after divergence_time_s (state lost), then the leader is selected. Also with
 // paper_candidates (the first candidate decides).
-TEST(FusionTracker, ABearingInsideAnotherPersonsBoxSwitchesTheTrackWithoutGivingItUp) {
+TEST(FusionTrackerLong, ABearingInsideAnotherPersonsBoxSwitchesTheTrackWithoutGivingItUp) {
   for (const bool candidates : {false, true}) {
     for (const double switch_s : {1.0, 0.0}) {
       const std::string what = std::string(candidates ? "paper_candidates" : "paper") + " switch " + std::to_string(switch_s);
@@ -598,7 +598,7 @@ TEST(FusionTracker, ABearingJustOutsideTheOtherPersonsBoxStillSwitches) {
 // Locked on the leader (switch_time_s 1 s), the bearing flickers onto a passer-by 13 deg beside it for
 // 0.7 s (less than switch_time_s) and back for 2 s, five times: no switch and no give-up, the track stays on
 // the leader. The same flicker lasting 1.5 s switches to the passer-by and back in every round.
-TEST(FusionTracker, ABearingThatFlickersOntoAPasserByForLessThanTheSwitchTimeDoesNotSwitch) {
+TEST(FusionTrackerLong, ABearingThatFlickersOntoAPasserByForLessThanTheSwitchTimeDoesNotSwitch) {
   for (const double flicker_s : {0.7, 1.5}) {
     FusionTrackerParams p;
     p.switch_time_s = 1.0;
@@ -776,7 +776,7 @@ TEST(PaperCandidates, CandidatesBelowTheMinimumPowerAreIgnored) {
 // seeing only the first, restarts); when no candidate agrees, the track is given up after
 // divergence_time_s, not before, and selection locks the person the first candidate points at (the
 // switch off, switch_time_s 0: the give-up path).
-TEST(PaperCandidates, TheMonitorTakesTheNearestCandidate) {
+TEST(PaperCandidatesLong, TheMonitorTakesTheNearestCandidate) {
   for (const bool second_agrees : {true, false}) {
     for (const bool candidates_on : {false, true}) {
       const std::string what = std::string(second_agrees ? "second agrees" : "none agrees") +
@@ -815,7 +815,7 @@ TEST(PaperCandidates, TheMonitorTakesTheNearestCandidate) {
 // The first candidate on the bystander, the second on the leader only in every other cycle (nobody in
 // between): a later candidate's agreement holds the disagreement time, so it takes twice
 // divergence_time_s to give the track up; with later_agreement_resets it never is.
-TEST(PaperCandidates, ALaterCandidatesAgreementHoldsTheDisagreementTime) {
+TEST(PaperCandidatesLong, ALaterCandidatesAgreementHoldsTheDisagreementTime) {
   for (const bool resets : {false, true}) {
     PaperCandidatesTrackerParams p;
     p.later_agreement_resets = resets;
