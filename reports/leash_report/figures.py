@@ -664,9 +664,10 @@ class FigureMaker:
 
     def elevation_axis(self):
         """{case: (elevation_deg, range_m)} when cases place the beacon at two or more elevations above
-        the array, else None. The heights and the distance (scenario.beacon.height_m,
-        scenario.array.height_m, scenario.beacon.distance_m) come from the case's params, else from the
-        spec's scenario section."""
+        the array and no two cases share an elevation and range (else they differ in something else, as
+        aoa_paper's open space, wall and interferer do, and a line through them would not be a sweep),
+        else None. The heights and the distance (scenario.beacon.height_m, scenario.array.height_m,
+        scenario.beacon.distance_m) come from the case's params, else from the spec's scenario section."""
         scenario = self.results.spec.get("scenario") if isinstance(self.results.spec, dict) else None
         scenario = scenario if isinstance(scenario, dict) else {}
 
@@ -684,6 +685,9 @@ class FigureMaker:
                 continue
             out[c.case] = (math.degrees(math.atan2(hb - ha, d)), float(d))
         if len({round(e, 1) for e, _ in out.values()}) < 2:
+            return None
+        points = [(round(e, 1), d) for e, d in out.values()]
+        if len(set(points)) < len(points):
             return None
         return out
 

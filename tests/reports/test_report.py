@@ -349,6 +349,33 @@ class ElevationSweepReport(unittest.TestCase):
         self.assertIn("against the beacon's elevation above the array plane", doc.norm_text())
 
 
+class ConditionsAtOneElevationReport(unittest.TestCase):
+    """Cases that differ in something besides the beacon's place (aoa_paper: open space, a wall, both at
+    0 deg and 2.5 m, and one raised beacon) are no elevation sweep: no elevation figure."""
+
+    def test_no_elevation_figure(self):
+        tmp = tempfile.mkdtemp(prefix="leash-report-cond-")
+        try:
+            root = os.path.join(tmp, "cond")
+            os.makedirs(root)
+            cases = []
+            for name, height in (("open_space", 0.7), ("wall", 0.7), ("elevated", 1.1)):
+                cases.append({"case": name, "variant": "paper", "seeds": 2, "seed_values": [1, 2],
+                              "params": {"scenario.beacon.distance_m": 2.5, "scenario.beacon.height_m": height},
+                              "metrics": {"aoa_outlier_rate": stats([0.01, 0.02]),
+                                          "aoa_abs_error_p95_deg": stats([20.0, 25.0])}})
+            make_fixture.write_summary(root, {"schema_version": 1, "experiment": "aoa_conditions_fixture",
+                                              "spec": {"scenario": {"array": {"height_m": 0.7}}},
+                                              "context": make_fixture.context("Release"), "cases": cases})
+            proc = run_report(root)
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            self.assertFalse(os.path.exists(os.path.join(root, "report", "aoa_elevation_sweep.png")))
+            images = [img.attrs["src"] for img in parse_html(os.path.join(root, "report", "index.html")).iter("img")]
+            self.assertNotIn("aoa_elevation_sweep.png", images)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
 def stats(values):
     return make_fixture.aggregate(values)
 
