@@ -94,7 +94,7 @@ People::People(const PeopleParams& params, World& world, std::uint64_t seed)
     a.speed_cap = sf_.max_speed_factor * a.v0;
     a.dynamic = p.behaviour == PersonBehaviour::kSocialForce || p.behaviour == PersonBehaviour::kCrossBetween ||
                 p.behaviour == PersonBehaviour::kAccompanyLeader;
-    a.p = Eigen::Vector2d(p.x_m, p.y_m);
+    a.p = Eigen::Vector2d(a.spec.x_m, a.spec.y_m);
     a.heading = wrapToPi(deg2rad(p.heading_deg));
     a.active = a.spec.present_before_start || a.spec.start_s <= 0.0;
     if (p.behaviour == PersonBehaviour::kPath) buildPath(a);

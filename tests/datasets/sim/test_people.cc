@@ -619,7 +619,8 @@ TEST(ScriptedPeople, VariationGivesEachSeedItsOwnPathWithinTheBounds) {
   auto run = [&](const PeopleParams& params, std::uint64_t seed) {
     World world(SceneGeometryParams{});
     People people(params, world, seed);
-    std::vector<Eigen::Vector2d> walker, stander;
+    // Before the first step too, each stands at its (varied) start.
+    std::vector<Eigen::Vector2d> walker{people.states()[0].p_W}, stander{people.states()[1].p_W};
     TimeNs t = 0;
     for (int k = 0; k < 2000; ++k) {
       people.step(t, 0.01, kRobotFarAway, kRobotRadius);
@@ -631,7 +632,7 @@ TEST(ScriptedPeople, VariationGivesEachSeedItsOwnPathWithinTheBounds) {
   };
   const auto plain = run(p, 1), plain_other_seed = run(p, 2);
   EXPECT_EQ(plain.first, plain_other_seed.first);  // all zero: nothing varies, nothing is drawn
-  EXPECT_EQ(plain.first[699], Eigen::Vector2d(4.0, 0.0));
+  EXPECT_EQ(plain.first[700], Eigen::Vector2d(4.0, 0.0));
 
   PeopleParams v = p;
   v.people[0].vary.start_s = 0.5;
@@ -645,7 +646,7 @@ TEST(ScriptedPeople, VariationGivesEachSeedItsOwnPathWithinTheBounds) {
     EXPECT_EQ(walker, run(v, seed).first);  // deterministic per seed
     // The start moved by at most 0.1 per axis, and stays put until at least 1.5 s.
     EXPECT_LE((walker[0] - Eigen::Vector2d(0, 0)).lpNorm<Eigen::Infinity>(), 0.1 + 1e-12);
-    EXPECT_EQ(walker[140], walker[0]);
+    EXPECT_EQ(walker[141], walker[0]);
     // It stands still at its first waypoint (4, 0) +- 0.1 for 3 +- 1 s: measure the pause.
     int still = 0;
     for (std::size_t k = 1; k < walker.size(); ++k)
