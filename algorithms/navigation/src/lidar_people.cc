@@ -156,7 +156,7 @@ void LidarPeople::update(const LidarScan& scan, const LidarInfo& lidar, const Po
       int on = 0, sure = 0;
       for (const int i : person.points) {
         const double l = nearLogOdds(*map, band_O_[static_cast<std::size_t>(i)], p_.static_map_margin_m);
-        on += l > map->params().occupied_threshold_log_odds ? 1 : 0;
+        on += l > map->occupiedThreshold() ? 1 : 0;  // the map's own isOccupied rule
         sure += l >= p_.static_map_sure_log_odds ? 1 : 0;
       }
       const double needed = p_.static_map_fraction * static_cast<double>(person.points.size());

@@ -91,6 +91,9 @@ class OccupancyMap {
   double logOdds(const Eigen::Vector3d& p_M) const;
   /// True if the leaf holding p_M is occupied (log-odds > occupied_threshold_log_odds).
   bool isOccupied(const Eigen::Vector3d& p_M) const { return logOdds(p_M) > occupied_threshold_; }
+  /// The log-odds above which a leaf is occupied (isOccupied): occupied_threshold_log_odds on the map's
+  /// quantised log-odds scale.
+  double occupiedThreshold() const { return occupied_threshold_; }
   /// Log-odds of leaf `index` (0 where never observed).
   double leafLogOdds(const Eigen::Vector3i& index) const;
   /// Index of the leaf holding p_M (floor(p_M / resolution_m), clamped to the int range; a
