@@ -79,6 +79,10 @@ endforeach()
 # `cmake --install`: the CMake package (find_package(leash), cmake/LeashPackage.cmake).
 include(LeashPackage)
 
+# Header-only scenes the tests and the benchmarks share (tests/fixtures).
+if(LEASH_BUILD_TESTS OR LEASH_BUILD_BENCH)
+  add_subdirectory(tests/fixtures)
+endif()
 if(LEASH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

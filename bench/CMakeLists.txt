@@ -32,7 +32,7 @@ if(TARGET leash_recorded)
 endif()
 if(LEASH_BENCH_SOURCES)
   add_executable(leash_bench ${LEASH_BENCH_SOURCES})
-  target_link_libraries(leash_bench PRIVATE ${LEASH_BENCH_DEPS} leash::core benchmark::benchmark benchmark::benchmark_main
+  target_link_libraries(leash_bench PRIVATE ${LEASH_BENCH_DEPS} leash::core leash::fixtures benchmark::benchmark benchmark::benchmark_main
                         octomap)
   target_compile_definitions(leash_bench PRIVATE LEASH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   leash_target_properties(leash_bench)

@@ -16,7 +16,7 @@
 
 #include "leash/tracking/fusion_tracker.h"
 
-#include "../tests/algorithms/tracking/synthetic_people.h"
+#include "fixtures/synthetic_people.h"
 
 namespace {
 

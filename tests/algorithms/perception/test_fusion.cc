@@ -16,7 +16,7 @@
 #include "leash/perception/cloud_ops.h"
 #include "leash/perception/fusion.h"
 #include "leash/perception/pose_history.h"
-#include "../tracking/synthetic_people.h"
+#include "fixtures/synthetic_people.h"
 
 namespace leash::perception {
 namespace {

@@ -20,7 +20,7 @@
 #include "leash/tracking/cv_filter.h"
 #include "leash/tracking/fusion_tracker.h"
 #include "planar_scan.h"
-#include "synthetic_people.h"
+#include "fixtures/synthetic_people.h"
 
 namespace leash::tracking {
 namespace {
