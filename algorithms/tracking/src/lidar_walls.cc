@@ -110,4 +110,11 @@ std::vector<aoa::KnownWall> wallsFromScan(const LidarScan& scan, const Pose3& X_
   return walls;
 }
 
+void dropWallsInFrontOf(std::vector<aoa::KnownWall>& walls, double bearing_A_rad, double range_m) {
+  if (!std::isfinite(bearing_A_rad) || !std::isfinite(range_m) || range_m <= 0) return;
+  walls.erase(std::remove_if(walls.begin(), walls.end(),
+                             [&](const aoa::KnownWall& w) { return w.rayDistance(bearing_A_rad) < range_m; }),
+              walls.end());
+}
+
 }  // namespace leash::tracking

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "leash/core/angles.h"
 #include "leash/core/error.h"
@@ -69,7 +70,11 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
   const double yaw_RA = std::atan2(R_RA(1, 0), R_RA(0, 0));
   if (p_.lidar_walls && suite_.has_lidar && !messages.lidar.empty() && !messages.aoa.empty() &&
       estimator_->usesKnownWalls()) {
-    estimator_->setKnownWalls(leash::tracking::wallsFromScan(messages.lidar.back(), suite_.lidar.X_RL, suite_.aoa.X_RA, p_.walls, wall_rng_));
+    std::vector<aoa::KnownWall> walls =
+        leash::tracking::wallsFromScan(messages.lidar.back(), suite_.lidar.X_RL, suite_.aoa.X_RA, p_.walls, wall_rng_);
+    // A wall between the array and the leader (who stands behind it) reflects nothing of the beacon.
+    if (range_m_ && bearing_R_) leash::tracking::dropWallsInFrontOf(walls, wrapToPi(*bearing_R_ - yaw_RA), *range_m_);
+    estimator_->setKnownWalls(walls);
     // A leader standing in front of a wall is not behind it: the wall test looks near the known range.
     if (range_m_) estimator_->setRangeHint(std::max(0.0, *range_m_ - p_.wall_range_margin_m), *range_m_ + p_.wall_range_margin_m);
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "leash/aoa/estimator.h"
 #include "leash/tracking/lidar_walls.h"
@@ -85,6 +86,38 @@ TEST(KnownWall, InfiniteAndFiniteRayDistances) {
   w.offset_m = -1.0;  // the segment x in [0.5, 1.5] of the line y = 1 (tangent of normal +y is -x)
   EXPECT_EQ(w.rayDistance(deg2rad(90.0)), std::numeric_limits<double>::infinity());  // hits x = 0
   EXPECT_NEAR(w.rayDistance(deg2rad(45.0)), std::sqrt(2.0), 1e-12);                 // hits x = 1
+}
+
+// A wall the segment from the array to the leader crosses (the leader stands behind it) is dropped; a
+// wall beyond the leader, one beside the segment, and a segment whose end stops short of a wall stay.
+TEST(LidarWalls, DropsOnlyTheWallsBetweenTheArrayAndTheLeader) {
+  aoa::KnownWall block;  // x = 2, y in [-1, 1] (normal +x, tangent +y)
+  block.distance_m = 2.0;
+  block.azimuth_deg = 0.0;
+  block.half_length_m = 1.0;
+  aoa::KnownWall beyond = block;  // x = 5
+  beyond.distance_m = 5.0;
+  aoa::KnownWall beside = block;  // x = 2, y in [2, 4]
+  beside.offset_m = 3.0;
+  const std::vector<aoa::KnownWall> all{block, beyond, beside};
+  std::vector<aoa::KnownWall> w = all;
+  dropWallsInFrontOf(w, 0.0, 3.0);  // leader at (3, 0): behind the block
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0].distance_m, 5.0);
+  EXPECT_EQ(w[1].offset_m, 3.0);
+  w = all;
+  dropWallsInFrontOf(w, 0.0, 1.9);  // leader at (1.9, 0): in front of the block, nothing in between
+  EXPECT_EQ(w.size(), 3u);
+  w = all;
+  // (6, 2.4): meets x = 2 at y = 0.8 (the block) and x = 5 at y = 2 (past that wall's end).
+  dropWallsInFrontOf(w, std::atan2(2.4, 6.0), std::hypot(2.4, 6.0));
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0].distance_m, 5.0);
+  w = all;
+  dropWallsInFrontOf(w, 0.0, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(w.size(), 3u);
+  dropWallsInFrontOf(w, 0.0, 0.0);
+  EXPECT_EQ(w.size(), 3u);
 }
 
 TEST(LidarWallParams, Messages) {

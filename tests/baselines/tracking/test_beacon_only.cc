@@ -165,6 +165,28 @@ TEST(BeaconOnly, PassesTheScansWallsOnlyToAnEstimatorThatUsesThem) {
   }
 }
 
+// Once the leader's range is known, a wall the line from the array to the leader crosses (a block the
+// leader stands behind) is not passed: it cannot reflect the beacon. A wall beside the line still is.
+TEST(BeaconOnly, DropsTheWallsThatStandBetweenTheArrayAndTheLeader) {
+  ScriptedEstimator* est = nullptr;
+  auto t = tracker(&est);
+  est->bearings = {deg2rad(-90)};  // straight ahead of the base, where scene()'s body stands
+  est->uses_walls = true;
+  SensorFrame f;
+  f.aoa.resize(1);
+  f.lidar = {scene()};
+  f.t_ns = 100'000'000;
+  t->update(f);  // the leader's range from the body
+  LidarScan scan = scene();
+  for (double x = -1.0; x <= 3.0 + 1e-9; x += 0.02) scan.points.push_back(at(x, 2.0, 1.0));  // beside the line
+  for (double y = -1.0; y <= 1.0 + 1e-9; y += 0.02) scan.points.push_back(at(2.5, y, 1.0));  // across it, 2.3 m
+  f.lidar = {scan};
+  f.t_ns = 200'000'000;
+  t->update(f);
+  ASSERT_EQ(est->walls.size(), 1u);
+  EXPECT_NEAR(est->walls[0].distance_m, 2.0, 0.01);  // the wall at y_R = 2
+}
+
 // Something that steps between the robot and the leader is not taken for the leader: a group far from
 // the last position's range is rejected until the gate, widening with time, reaches it.
 TEST(BeaconOnly, AGroupThatAppearsNearerThanTheLeaderIsAnOccluderUntilTheGateReachesIt) {

@@ -60,4 +60,12 @@ struct LidarWallParams {
 std::vector<aoa::KnownWall> wallsFromScan(const LidarScan& scan, const Pose3& X_RL, const Pose3& X_RA,
                                           const LidarWallParams& params, Rng& rng);
 
+/// Removes from `walls` (frame A) every wall that the horizontal segment from the array centre to the
+/// leader's believed position (bearing_A_rad in frame A, range_m from the array centre) crosses:
+/// a specular reflection needs the source and the array on the same side of the wall, so a wall the
+/// leader stands behind (a block that occludes it) cannot be the reflector of any direction, and the
+/// wall test would otherwise penalise the true direction, whose ray meets it before the leader's
+/// range. A non-finite bearing or range, or range_m <= 0, removes nothing.
+void dropWallsInFrontOf(std::vector<aoa::KnownWall>& walls, double bearing_A_rad, double range_m);
+
 }  // namespace leash::tracking
