@@ -63,6 +63,7 @@ Estimate CandidatesEstimator::estimate(const AoaCycle& cycle) {
     BearingCandidate c;
     double score = 0.0;
     double fraction = 0.0;   // F(d), spectrum_support
+    double wall = 1.0;       // wallWeight of its bearing
     int order = 0;           // position in the merged list
     bool paper_first = false;  // the paper's first candidate
     bool from_azel = false;
@@ -103,6 +104,7 @@ Estimate CandidatesEstimator::estimate(const AoaCycle& cycle) {
                          angularDistance(ep.bearing_rad, ea.bearing_rad + kPi) < deg2rad(params_.antipodal_deg);
   for (int i = 0; i < n; ++i) {
     const double w = wallWeight(dirs[i].c.bearing_rad);
+    dirs[i].wall = w;
     if (params_.selector == CandidateSelector::kSpectrumSupport) {
       double f = 0.0;
       if (dirs[i].from_azel) {
@@ -120,6 +122,16 @@ Estimate CandidatesEstimator::estimate(const AoaCycle& cycle) {
     }
     // A near direction ranks below the one it is near (its parent has a lower index, scored already).
     if (dirs[i].near_of >= 0) dirs[i].score = std::min(dirs[i].score, dirs[dirs[i].near_of].score * (1.0 - 1e-9));
+  }
+  // Past a reflection: azel_music's first (order 0) behind a known wall, the paper's first less so.
+  if (params_.selector == CandidateSelector::kSpectrumSupport && params_.paper_past_reflection && ea.valid &&
+      dirs[0].from_azel && dirs[0].wall < 1.0) {
+    for (int i = 1; i < n; ++i)
+      if (dirs[i].paper_first && dirs[i].wall > dirs[0].wall) {
+        double top = 0.0;
+        for (int j = 0; j < n; ++j) top = std::max(top, dirs[j].score);
+        dirs[i].score = std::max(top * (1.0 + 1e-9), std::numeric_limits<double>::min());
+      }
   }
   // Stable insertion sort by decreasing score (std::stable_sort may allocate; n <= 16).
   for (int i = 1; i < n; ++i)

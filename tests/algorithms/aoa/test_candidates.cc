@@ -324,6 +324,40 @@ TEST(CandidatesEstimator, AKnownWallPutsTheDirectPathBeforeItsStrongerLookingRef
   }
 }
 
+// A metal wall 1 m to the left images the beacon (at -150 deg, 2.5 m) with |reflection| 0.95, and a
+// scatterer 3 m away at -40 deg adds a third coherent path. azel_music's first is the image (behind
+// the known wall), its next peak the scatterer; the paper's smoothing stays near the beacon. Past the
+// reflection the paper's first comes first; without paper_past_reflection the wall weight alone moves
+// the estimate to azel_music's peak in the open, the scatterer, 110 deg off. (Cycles 1-5: in cycle 0
+// of this synthesis the paper's own first is on the image too.)
+TEST(CandidatesEstimator, PastAReflectionThePapersFirstComesFirst) {
+  test::SynthConfig c = test::paperConfig();
+  c.snr_db = 20;
+  const double b = deg2rad(-150.0);
+  const Eigen::Vector3d beacon(2.5 * std::cos(b), 2.5 * std::sin(b), 0.0);
+  const Eigen::Vector3d image(beacon.x(), 2.0 - beacon.y(), 0.0);
+  const Eigen::Vector3d scatterer(3.0 * std::cos(deg2rad(-40.0)), 3.0 * std::sin(deg2rad(-40.0)), 0.0);
+  c.paths = {test::Path{beacon, {1.0, 0.0}}, test::Path{image, {-0.95, 0.0}}, test::Path{scatterer, {0.0, 0.7}}};
+  CandidatesParams on;
+  on.walls = {KnownWall{1.0, 90.0}};
+  CandidatesParams off = on;
+  off.paper_past_reflection = false;
+  CandidatesEstimator est_on(on, test::setupOf(c)), est_off(off, test::setupOf(c));
+  AzelMusicEstimator azel(AzelMusicParams{}, test::setupOf(c));
+  MusicEstimator paper(CandidatesParams::paperMusicDefaults(), test::setupOf(c));
+  for (int i = 1; i <= 5; ++i) {
+    Rng rng(7 + i, "past_reflection");
+    const AoaCycle cyc = test::synthesize(c, rng, i);
+    const Estimate a = azel.estimate(cyc), ep = paper.estimate(cyc), e_on = est_on.estimate(cyc),
+                   e_off = est_off.estimate(cyc);
+    ASSERT_TRUE(a.valid && ep.valid && e_on.valid && e_off.valid);
+    EXPECT_LT(errDeg(ep.bearing_rad, b), 15.0) << "cycle " << i;
+    EXPECT_GT(std::sin(a.bearing_rad), 0.0) << "cycle " << i;  // azel_music's first: the image, behind the wall
+    EXPECT_LT(errDeg(e_on.bearing_rad, b), 15.0) << "cycle " << i;
+    EXPECT_GT(errDeg(e_off.bearing_rad, b), 90.0) << "cycle " << i;
+  }
+}
+
 TEST(CandidatesEstimator, EstimateDoesNotAllocate) {
   test::SynthConfig c = test::paperConfig();
   c.snr_db = 5;

@@ -41,6 +41,14 @@
 /// the params (`walls`) or per cycle by the caller (setKnownWalls: the follow pipeline's LiDAR walls;
 /// the aoa kind's scenario walls).
 ///
+/// Past a reflection (`paper_past_reflection`, spectrum_support): when the map puts azel_music's first
+/// direction behind a known wall (its wall weight < 1) and the paper's first direction has a higher wall
+/// weight, the paper's first comes first whatever the scores. azel_music's first behind a wall means it
+/// follows that wall's coherent image, and with two coherent paths in its single-source subspace its
+/// spectrum is no guide to the other directions either (measured, aoa_paper metal_wall: its next peak
+/// in the open is a spurious one 50-130 deg off while the paper's is within 10 deg); the paper's
+/// forward-backward smoothing is what decorrelates the image.
+///
 /// Candidates come out in decreasing score (the first max_candidates, where each estimator's own
 /// first candidate is kept: it replaces the last otherwise); quality = F(d) (spectrum_support; azel_first: the source
 /// estimator's quality), relative_power = score / the best score.
@@ -73,6 +81,7 @@ struct CandidatesParams {
   double near_keep_deg = 3.0;
   double paper_support_ratio = 0.75;
   double antipodal_deg = 20.0;
+  bool paper_past_reflection = true;
   std::vector<KnownWall> walls;
   double behind_wall_weight = 0.2;
   double range_min_m = 0.5;
@@ -106,6 +115,9 @@ struct CandidatesParams {
             "spectrum_support: no boost for the paper's first candidate within this of the opposite of azel_music's "
             "first (the ring's front-back near-ambiguity at elevation) [deg]",
             params::inRange(0, 90));
+    v.field("paper_past_reflection", paper_past_reflection,
+            "spectrum_support: when azel_music's first direction lies behind a known wall (wall weight < 1) and the "
+            "paper's first less so, the paper's first comes first (azel_music then follows the wall's coherent image)");
     v.field("walls", walls, "known walls in frame A (added to those the caller passes per cycle)");
     v.field("behind_wall_weight", behind_wall_weight,
             "score factor of a direction whose whole plausible range lies behind a known wall",
