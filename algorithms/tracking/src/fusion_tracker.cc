@@ -551,6 +551,30 @@ void FusionTracker::clearSwitch() {
   switch_hyps_.clear();
 }
 
+bool FusionTracker::lineOfSightBlocked(TimeNs t_ns, const Eigen::Vector2d& track_O) const {
+  const ScanEntry* scan = nullptr;
+  for (const ScanEntry& e : scans_)
+    if (!scan || std::abs(e.t_ns - t_ns) < std::abs(scan->t_ns - t_ns)) scan = &e;
+  if (!scan) return false;
+  const auto X_OR = poses_.at(t_ns);
+  const Eigen::Vector2d array_O = (X_OR ? *X_OR : Pose2{}) * Eigen::Vector2d(suite_.aoa.X_RA.p.head<2>());
+  const Eigen::Vector2d d = track_O - array_O;
+  const double range = d.norm();
+  if (!(range > p_.blocked_gap_m)) return false;
+  const Eigen::Vector2d u = d / range;
+  const double nearer_than = range - p_.blocked_gap_m, ground = p_.selection.ground_band_m;
+  int blocking = 0;
+  for (const Eigen::Vector3f& q : cloudOf(*scan)) {
+    if (!(q.z() > ground && q.z() <= p_.blocked_max_height_m)) continue;
+    const Eigen::Vector2d w = q.head<2>().cast<double>() - array_O;
+    const double along = w.dot(u);
+    if (!(along > 0.0 && along < nearer_than)) continue;
+    if (std::abs(u.x() * w.y() - u.y() * w.x()) <= p_.blocked_half_width_m && ++blocking >= p_.blocked_min_points)
+      return true;
+  }
+  return false;
+}
+
 void FusionTracker::trySwitchFrame(const DetectionFrame& frame) {
   if (!switch_since_ || !filter_.initialised()) return;
   if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= suite_.cameras.size()) return;
@@ -671,7 +695,12 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
     clearSwitch();
     return;
   }
-  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends.
+  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends; it
+  // ends too when a body blocks the track's line of sight (the bearing then says nothing of the beacon).
+  if (p_.switch_time_s > 0.0 && first_at_other && p_.switch_clear_path && lineOfSightBlocked(t_ns, x.head<2>())) {
+    ++stats_.blocked_switch_cycles;
+    first_at_other = false;
+  }
   if (p_.switch_time_s > 0.0 && first_at_other) {
     if (!switch_since_) switch_since_ = t_ns;
     switch_due_ = nsToSeconds(t_ns - *switch_since_) >= p_.switch_time_s;

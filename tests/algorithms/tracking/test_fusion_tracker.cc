@@ -969,6 +969,46 @@ TEST(FusionTracker, BearingsWhileTheTrackCoastsDoNotGiveItUp) {
   }
 }
 
+// The locked leader walks behind a nearer bystander and stands there hidden (tracking_occlusion walk_around
+// seeds 9 and 17) while the bearing, its direct path blocked, lies 3 deg beyond the far edge of the OTHER
+// bystander's box (within switch_margin_deg) for 3 s. With switch_clear_path (the default) the LiDAR sees
+// the first bystander between the array and the track, no cycle counts for the switch, and the track stays
+// locked by the hidden leader; with false the switch moves it to the other bystander (2.7 m away).
+TEST(FusionTracker, NoSwitchWhileABodyBlocksTheTracksLineOfSight) {
+  for (const bool clear_path : {true, false}) {
+    FusionTrackerParams p;
+    p.switch_clear_path = clear_path;
+    Rig rig(p, {Cylinder{{3.66, 0.0}}, Cylinder{{3.0, 1.0}}, Cylinder{{3.0, -1.2}}});
+    rig.pointAt(0);
+    for (int i = 0; i < 10; ++i) rig.step();
+    ASSERT_EQ(rig.tracker->stats().locks, 1) << clear_path;
+    Eigen::Vector2d& leader = rig.world.people[0].p;
+    for (int i = 0; i < 18; ++i) {  // 1.22 m at 0.7 m/s, then standing at (3.66, 1.22) behind the bystander
+      leader.y() = std::min(1.22, leader.y() + 0.07);
+      rig.pointAt(0);
+      rig.step();
+    }
+    ASSERT_EQ(rig.tracker->stats().switches, 0) << clear_path;
+    const Cylinder& other = rig.world.people[2];
+    *rig.bearing = std::atan2(other.p.y(), other.p.x()) - std::asin(other.radius_m / other.p.norm()) - deg2rad(3.0);
+    LeaderEstimate e;
+    for (int i = 0; i < 30; ++i) e = rig.step();
+    const FusionTrackerStats& st = rig.tracker->stats();
+    ASSERT_EQ(e.state, TrackState::kLocked) << clear_path;
+    EXPECT_EQ(st.restarts, 0) << clear_path;
+    if (clear_path) {
+      EXPECT_EQ(st.switches, 0);
+      EXPECT_GT(st.blocked_switch_cycles, 5);
+      EXPECT_LT((e.p_OL - leader).norm(), 0.7);
+      EXPECT_LT((e.p_OL - leader).norm(), (e.p_OL - other.p).norm());
+    } else {
+      EXPECT_EQ(st.switches, 1);
+      EXPECT_EQ(st.blocked_switch_cycles, 0);
+      EXPECT_LT((e.p_OL - other.p).norm(), 0.3);
+    }
+  }
+}
+
 // Selection: the bearing points at a person half hidden behind a nearer one (their boxes overlap; the
 // first mass in its box is the occluder's). With select_wait_overlap (the default) the selection waits
 // until the person has stepped out and locks it; without, it locks while the boxes overlap.
