@@ -1076,6 +1076,14 @@ TEST(FusionTracker, ParamErrorsNameTheField) {
   } catch (const ParamError& e) {
     EXPECT_EQ(e.field(), "switch_time_s");
   }
+  p = FusionTrackerParams{};
+  p.blocked_half_width_m = 0.0;
+  try {
+    p.validate();
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.field(), "blocked_half_width_m");
+  }
   SensorSuite suite;
   suite.has_aoa = true;
   EXPECT_THROW(FusionTracker(FusionTrackerParams{}, suite, nullptr), std::invalid_argument);
