@@ -669,13 +669,17 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
   // another person's box than to the track's. The first candidate agreeing resets the count; only a
   // later one agreeing holds it (or resets it, later_agreement_resets); none agreeing counts, but does
   // not start the count (divergence_needs_person) unless a candidate lies near another person's box.
-  bool first_agrees = false, later_agrees = false, near_other = false, first_at_other = false;
+  bool first_agrees = false, later_agrees = false, near_other = false, first_at_other = false, first_beside = false,
+       first_own_box = false;
   for (std::size_t k = 0; k < bearings_R.size(); ++k) {
     const BearingEvidence ev = evidenceOf(t_ns, bearings_R[k].bearing_R_rad, x.head<2>());
     const bool own_known = std::isfinite(ev.own_off_rad);
     const bool nearer_other = own_known ? ev.other_off_rad < ev.own_off_rad : ev.other_off_rad <= 0.0;
-    if (k == 0)
+    if (k == 0) {
       first_at_other = ev.other_off_rad <= deg2rad(p_.switch_margin_deg) && (!own_known || ev.other_off_rad < ev.own_off_rad);
+      first_beside = ev.other_off_rad > 0.0;
+      first_own_box = own_known;
+    }
     const bool agrees = std::abs(angleDiff(bearings_R[k].bearing_R_rad, track)) <= deg2rad(p_.divergence_deg) &&
                         !(p_.divergence_nearest_box && nearer_other);
     if (agrees && k == 0) first_agrees = true;
@@ -695,9 +699,12 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
     clearSwitch();
     return;
   }
-  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends; it
-  // ends too when a body blocks the track's line of sight (the bearing then says nothing of the beacon).
-  if (p_.switch_time_s > 0.0 && first_at_other && p_.switch_clear_path && lineOfSightBlocked(t_ns, x.head<2>())) {
+  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends; a
+  // bearing only beside that person's box (within the margin, not inside) ends it too when a person blocks
+  // the track's line of sight (a box around the track and LiDAR points in front of it): the bearing is then
+  // the multipath's, not the beacon's beside a body.
+  if (p_.switch_time_s > 0.0 && first_at_other && first_beside && first_own_box && p_.switch_clear_path &&
+      lineOfSightBlocked(t_ns, x.head<2>())) {
     ++stats_.blocked_switch_cycles;
     first_at_other = false;
   }

@@ -972,39 +972,47 @@ TEST(FusionTracker, BearingsWhileTheTrackCoastsDoNotGiveItUp) {
 // The locked leader walks behind a nearer bystander and stands there hidden (tracking_occlusion walk_around
 // seeds 9 and 17) while the bearing, its direct path blocked, lies 3 deg beyond the far edge of the OTHER
 // bystander's box (within switch_margin_deg) for 3 s. With switch_clear_path (the default) the LiDAR sees
-// the first bystander between the array and the track, no cycle counts for the switch, and the track stays
-// locked by the hidden leader; with false the switch moves it to the other bystander (2.7 m away).
-TEST(FusionTracker, NoSwitchWhileABodyBlocksTheTracksLineOfSight) {
-  for (const bool clear_path : {true, false}) {
+// the first bystander between the array and the track (inside the box around the track), no cycle counts
+// for the switch, and the track stays locked by the hidden leader; with false the switch moves it to the
+// other bystander (2.7 m away). A bearing inside the other bystander's box still switches.
+TEST(FusionTracker, NoSwitchOnABearingBesideABoxWhileAPersonBlocksTheTrack) {
+  struct Case {
+    bool clear_path;
+    double beyond_edge_deg;  // > 0: beside the box, < 0: inside it
+    bool switches;
+  };
+  for (const Case c : {Case{true, 3.0, false}, Case{false, 3.0, true}, Case{true, -1.0, true}}) {
+    const std::string what = std::to_string(c.clear_path) + " " + std::to_string(c.beyond_edge_deg);
     FusionTrackerParams p;
-    p.switch_clear_path = clear_path;
+    p.switch_clear_path = c.clear_path;
     Rig rig(p, {Cylinder{{3.66, 0.0}}, Cylinder{{3.0, 1.0}}, Cylinder{{3.0, -1.2}}});
     rig.pointAt(0);
     for (int i = 0; i < 10; ++i) rig.step();
-    ASSERT_EQ(rig.tracker->stats().locks, 1) << clear_path;
+    ASSERT_EQ(rig.tracker->stats().locks, 1) << what;
     Eigen::Vector2d& leader = rig.world.people[0].p;
     for (int i = 0; i < 18; ++i) {  // 1.22 m at 0.7 m/s, then standing at (3.66, 1.22) behind the bystander
       leader.y() = std::min(1.22, leader.y() + 0.07);
       rig.pointAt(0);
       rig.step();
     }
-    ASSERT_EQ(rig.tracker->stats().switches, 0) << clear_path;
+    ASSERT_EQ(rig.tracker->stats().switches, 0) << what;
     const Cylinder& other = rig.world.people[2];
-    *rig.bearing = std::atan2(other.p.y(), other.p.x()) - std::asin(other.radius_m / other.p.norm()) - deg2rad(3.0);
+    *rig.bearing = std::atan2(other.p.y(), other.p.x()) - std::asin(other.radius_m / other.p.norm()) -
+                   deg2rad(c.beyond_edge_deg);
     LeaderEstimate e;
     for (int i = 0; i < 30; ++i) e = rig.step();
     const FusionTrackerStats& st = rig.tracker->stats();
-    ASSERT_EQ(e.state, TrackState::kLocked) << clear_path;
-    EXPECT_EQ(st.restarts, 0) << clear_path;
-    if (clear_path) {
+    ASSERT_EQ(e.state, TrackState::kLocked) << what;
+    EXPECT_EQ(st.restarts, 0) << what;
+    if (!c.switches) {
       EXPECT_EQ(st.switches, 0);
       EXPECT_GT(st.blocked_switch_cycles, 5);
       EXPECT_LT((e.p_OL - leader).norm(), 0.7);
       EXPECT_LT((e.p_OL - leader).norm(), (e.p_OL - other.p).norm());
     } else {
-      EXPECT_EQ(st.switches, 1);
-      EXPECT_EQ(st.blocked_switch_cycles, 0);
-      EXPECT_LT((e.p_OL - other.p).norm(), 0.3);
+      EXPECT_EQ(st.switches, 1) << what;
+      EXPECT_EQ(st.blocked_switch_cycles, 0) << what;
+      EXPECT_LT((e.p_OL - other.p).norm(), 0.3) << what;
     }
   }
 }

@@ -47,8 +47,9 @@
 /// mass, not the track's own body), and the newest one with a consistent earlier one (the selection's pair
 /// test) re-seeds the filter and the points; the state stays kLocked (stats: switches). Without a
 /// consistent pair the old path runs on (given up after divergence_time_s). switch_time_s 0 = off. With
-/// switch_clear_path a cycle in which the LiDAR sees a body between the array and the track (its direct
-/// path blocked, so the bearing is no evidence of where the beacon is) ends the run.
+/// switch_clear_path a cycle whose first bearing lies only beside (not inside) the other person's box ends
+/// the run when a person blocks the track's line of sight (a box around the track, and LiDAR points in
+/// front of it: the beacon's direct path is blocked and the bearing is the multipath's).
 ///
 /// Frames: O (state, points), R (bearings), A (the array), L, C (core/messages.h).
 
@@ -128,7 +129,7 @@ struct FusionTrackerParams {
   double select_margin_deg = 3.0;      ///< selection takes the gated box only with the bearing this near it [deg]
   bool select_wait_overlap = true;     ///< selection waits while the gated box overlaps another person's box
   bool monitor_while_coasting = false;  ///< false: disagreement while the track coasts does not count
-  bool switch_clear_path = true;       ///< the switch's run counts a cycle only while the track's line of sight is clear
+  bool switch_clear_path = true;       ///< a bearing only beside a box counts for the switch only while no person blocks the track
   double blocked_gap_m = 0.5;          ///< ... blocked by scan points at least this much nearer than the track [m]
   double blocked_half_width_m = 0.25;  ///< ... within this of the line from the array to the track [m]
   double blocked_max_height_m = 2.0;   ///< ... at most this high (and above selection.ground_band_m) [m]
@@ -319,15 +320,18 @@ struct FusionTrackerParams {
             "walk_around 0.977 with true (measured on 5bf148f), 1.000 with false; tracking_indoor 0.728 / 0.748; "
             "algorithms/tracking/README.md)");
     v.field("switch_clear_path", switch_clear_path,
-            "true (beyond the paper): a cycle counts for the switch (switch_time_s) only while the line of sight from the "
-            "array to the track is clear in the LiDAR scan nearest in time (fewer than blocked_min_points points above "
-            "selection.ground_band_m and below blocked_max_height_m, at least blocked_gap_m nearer to the array than the "
-            "track and within blocked_half_width_m of that line); a blocked cycle ends the switch's run. A body between "
-            "the track and the array blocks the beacon's direct path, and the bearing then goes where the multipath goes, "
-            "near anyone's box: in tracking_occlusion walk_around seeds 9 and 17 the leader, tracked while hidden behind "
-            "a bystander, was switched to the other bystander 2.2 m away on such bearings. A wrong track on a person in "
-            "front (a passer-by who took the track, a bystander the leader stands beside) keeps a clear line and switches "
-            "as before. false: every cycle counts (algorithms/tracking/README.md)");
+            "true (beyond the paper): a cycle whose first bearing lies only beside another person's box (within "
+            "switch_margin_deg, not inside it) counts for the switch (switch_time_s) only while no person blocks the "
+            "track's line of sight: blocked when a person box contains the track's projection and the LiDAR scan "
+            "nearest in time has blocked_min_points points above selection.ground_band_m and below "
+            "blocked_max_height_m, at least blocked_gap_m nearer to the array than the track and within "
+            "blocked_half_width_m of the line from the array to it; a blocked cycle ends the switch's run. A body "
+            "between the track and the array blocks the beacon's direct path and the bearing goes where the multipath "
+            "goes, near anyone's box: in tracking_occlusion walk_around seeds 9 and 17 the leader, tracked while hidden "
+            "behind a bystander, was switched to the other bystander 2.2 m away on such bearings. A bearing inside a box "
+            "still counts (the person is there), and so does any bearing for a track no person box contains (a track "
+            "run away behind a wall: applying the rule there and to bearings inside boxes cost tracking_indoor seeds "
+            "1-5 0.018 and seeds 1-17 0.134). false: every cycle counts (algorithms/tracking/README.md)");
     v.field("blocked_gap_m", blocked_gap_m,
             "switch_clear_path: only scan points at least this much nearer to the array (along the line of sight) than "
             "the track's centre can block it (the track's own body lies within its radius, 0.25 m, of the centre) [m]",
@@ -451,7 +455,7 @@ struct FusionTrackerStats {
   int later_candidate_agreements = 0;  ///< monitored cycles where only a candidate after the first agreed
   int coasting_disagreements = 0;  ///< monitored cycles whose bearings all disagreed while the track coasted (not counted)
   int switches = 0;        ///< tracks moved to another person without being given up (switch_time_s; also in locks)
-  int blocked_switch_cycles = 0;  ///< cycles that would have counted for the switch but the track's line of sight was blocked
+  int blocked_switch_cycles = 0;  ///< cycles that would have counted for the switch but a person blocked the track's line of sight
 };
 
 /// The tracker. `estimator` may be null only if the suite has no AoA sensor.
@@ -518,6 +522,7 @@ class FusionTracker final : public LeaderTracker {
   void clearSwitch();
   // switch_clear_path: true if the LiDAR scan nearest to t_ns has blocked_min_points points between the
   // array (at its pose at t_ns) and track_O (O), as switch_clear_path's doc says; false without a scan.
+  // (The person box around the track is the caller's test.)
   bool lineOfSightBlocked(TimeNs t_ns, const Eigen::Vector2d& track_O) const;
   void tryReacquire(const DetectionFrame& frame);
   // Re-seeds a coasting track from `h` if it lies within reacquire_max_distance_m and the NIS gate.
