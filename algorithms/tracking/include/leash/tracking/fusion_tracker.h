@@ -130,7 +130,7 @@ struct FusionTrackerParams {
   bool select_wait_overlap = true;     ///< selection waits while the gated box overlaps another person's box
   bool monitor_while_coasting = false;  ///< false: disagreement while the track coasts does not count
   bool switch_clear_path = true;       ///< a bearing only beside a box counts for the switch only while no person blocks the track
-  double blocked_gap_m = 0.5;          ///< ... blocked by scan points at least this much nearer than the track [m]
+  double blocked_gap_m = 0.75;         ///< ... blocked by scan points at least this much nearer than the track [m]
   double blocked_half_width_m = 0.25;  ///< ... within this of the line from the array to the track [m]
   double blocked_max_height_m = 2.0;   ///< ... at most this high (and above selection.ground_band_m) [m]
   int blocked_min_points = 8;          ///< ... at least this many points
@@ -334,7 +334,11 @@ struct FusionTrackerParams {
             "1-5 0.018 and seeds 1-17 0.134). false: every cycle counts (algorithms/tracking/README.md)");
     v.field("blocked_gap_m", blocked_gap_m,
             "switch_clear_path: only scan points at least this much nearer to the array (along the line of sight) than "
-            "the track's centre can block it (the track's own body lies within its radius, 0.25 m, of the centre) [m]",
+            "the track's centre can block it. 0.75, not 0.5: the track's own front surface lies a radius (0.25 m) nearer "
+            "than its centre plus the centre's lag behind a walking body, and with 0.5 it blocked switches off wrong "
+            "tracks on passers-by (tracking_indoor, paper_candidates, seeds 14 and 16: 0.93 / 0.95 with 0.75 and before "
+            "the rule, 0.77 / 0.79 with 0.5); the occluder 0.7 m in front of the leader in tracking_occlusion "
+            "walk_around still blocks [m]",
             params::inRange(0, 100));
     v.field("blocked_half_width_m", blocked_half_width_m,
             "switch_clear_path: scan points within this horizontal distance of the line from the array to the track "
