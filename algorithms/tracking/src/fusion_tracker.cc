@@ -551,6 +551,30 @@ void FusionTracker::clearSwitch() {
   switch_hyps_.clear();
 }
 
+bool FusionTracker::lineOfSightBlocked(TimeNs t_ns, const Eigen::Vector2d& track_O) const {
+  const ScanEntry* scan = nullptr;
+  for (const ScanEntry& e : scans_)
+    if (!scan || std::abs(e.t_ns - t_ns) < std::abs(scan->t_ns - t_ns)) scan = &e;
+  if (!scan) return false;
+  const auto X_OR = poses_.at(t_ns);
+  const Eigen::Vector2d array_O = (X_OR ? *X_OR : Pose2{}) * Eigen::Vector2d(suite_.aoa.X_RA.p.head<2>());
+  const Eigen::Vector2d d = track_O - array_O;
+  const double range = d.norm();
+  if (!(range > p_.blocked_gap_m)) return false;
+  const Eigen::Vector2d u = d / range;
+  const double nearer_than = range - p_.blocked_gap_m, ground = p_.selection.ground_band_m;
+  int blocking = 0;
+  for (const Eigen::Vector3f& q : cloudOf(*scan)) {
+    if (!(q.z() > ground && q.z() <= p_.blocked_max_height_m)) continue;
+    const Eigen::Vector2d w = q.head<2>().cast<double>() - array_O;
+    const double along = w.dot(u);
+    if (!(along > 0.0 && along < nearer_than)) continue;
+    if (std::abs(u.x() * w.y() - u.y() * w.x()) <= p_.blocked_half_width_m && ++blocking >= p_.blocked_min_points)
+      return true;
+  }
+  return false;
+}
+
 void FusionTracker::trySwitchFrame(const DetectionFrame& frame) {
   if (!switch_since_ || !filter_.initialised()) return;
   if (frame.camera < 0 || static_cast<std::size_t>(frame.camera) >= suite_.cameras.size()) return;
@@ -645,13 +669,17 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
   // another person's box than to the track's. The first candidate agreeing resets the count; only a
   // later one agreeing holds it (or resets it, later_agreement_resets); none agreeing counts, but does
   // not start the count (divergence_needs_person) unless a candidate lies near another person's box.
-  bool first_agrees = false, later_agrees = false, near_other = false, first_at_other = false;
+  bool first_agrees = false, later_agrees = false, near_other = false, first_at_other = false, first_beside = false,
+       first_own_box = false;
   for (std::size_t k = 0; k < bearings_R.size(); ++k) {
     const BearingEvidence ev = evidenceOf(t_ns, bearings_R[k].bearing_R_rad, x.head<2>());
     const bool own_known = std::isfinite(ev.own_off_rad);
     const bool nearer_other = own_known ? ev.other_off_rad < ev.own_off_rad : ev.other_off_rad <= 0.0;
-    if (k == 0)
+    if (k == 0) {
       first_at_other = ev.other_off_rad <= deg2rad(p_.switch_margin_deg) && (!own_known || ev.other_off_rad < ev.own_off_rad);
+      first_beside = ev.other_off_rad > 0.0;
+      first_own_box = own_known;
+    }
     const bool agrees = std::abs(angleDiff(bearings_R[k].bearing_R_rad, track)) <= deg2rad(p_.divergence_deg) &&
                         !(p_.divergence_nearest_box && nearer_other);
     if (agrees && k == 0) first_agrees = true;
@@ -671,7 +699,15 @@ void FusionTracker::monitor(TimeNs t_ns, const std::vector<GateBearing>& bearing
     clearSwitch();
     return;
   }
-  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends.
+  // Every bearing disagrees: the switch's run of first bearings at another person goes on or ends; a
+  // bearing only beside that person's box (within the margin, not inside) ends it too when a person blocks
+  // the track's line of sight (a box around the track and LiDAR points in front of it): the bearing is then
+  // the multipath's, not the beacon's beside a body.
+  if (p_.switch_time_s > 0.0 && first_at_other && first_beside && first_own_box && p_.switch_clear_path &&
+      lineOfSightBlocked(t_ns, x.head<2>())) {
+    ++stats_.blocked_switch_cycles;
+    first_at_other = false;
+  }
   if (p_.switch_time_s > 0.0 && first_at_other) {
     if (!switch_since_) switch_since_ = t_ns;
     switch_due_ = nsToSeconds(t_ns - *switch_since_) >= p_.switch_time_s;
