@@ -73,6 +73,7 @@ void LidarPeople::update(const LidarScan& scan, const LidarInfo& lidar, const Po
   band_t_.assign(static_cast<std::size_t>(scan.azimuth_steps), scan.t_ns);
   const Pose3 X_OL_start = X_OR_start.toPose3() * lidar.X_RL;
   const Eigen::Vector2d origin_O = X_OL_start.p.head<2>();
+  const bool see_past = p_.see_past_static && map != nullptr;
   for (int a = 0; a < scan.azimuth_steps; ++a) {
     const double s = scan.azimuth_steps > 0 ? static_cast<double>(a) / scan.azimuth_steps : 0.0;
     const Pose3 X_OL = lerp(X_OR_start, X_OR_end, s).toPose3() * lidar.X_RL;
@@ -85,6 +86,7 @@ void LidarPeople::update(const LidarScan& scan, const LidarInfo& lidar, const Po
       if (p_O.z() < p_.min_height_m || p_O.z() > p_.max_height_m) continue;
       const double d = (p_O.head<2>() - X_OL.p.head<2>()).norm();
       if (d > reach_m || d >= best) continue;
+      if (see_past && map->logOdds(p_O) >= p_.static_map_sure_log_odds) continue;  // the static scene
       best = d;
       LidarPoint& b = band_.points[static_cast<std::size_t>(a)];
       b.valid = true;

@@ -240,13 +240,56 @@ TEST(LidarPeople, AWellMappedChairTheBaseDrivesPastIsNoPersonThoughItsClusterJum
     }
     return boxes;
   };
+  // The chair's returns kept in their columns (see_past_static off), so its cluster is there to judge.
+  LidarPeopleParams nearest;
+  nearest.see_past_static = false;
   double fastest_mps = 0.0;
-  EXPECT_EQ(drivePast(LidarPeopleParams{}, fastest_mps), 0);
+  EXPECT_EQ(drivePast(nearest, fastest_mps), 0);
   EXPECT_GT(fastest_mps, LidarPeopleParams{}.moving_speed_mps);  // the chair's track did seem to move
   // Without the rule (sure cells above the map's clamp): the same drive makes boxes of the chair.
-  LidarPeopleParams speed_only;
+  LidarPeopleParams speed_only = nearest;
   speed_only.static_map_sure_log_odds = 100.0;
   EXPECT_GT(drivePast(speed_only, fastest_mps), 0);
+  // The default passes over the chair's returns: no box either.
+  EXPECT_EQ(drivePast(LidarPeopleParams{}, fastest_mps), 0);
+}
+
+// Regression (issue 10, nav_blocker course_blocked seeds 8 and 9): a bystander walking past the far side
+// of a chair, seen from the base across the chair, was no cluster at all for 2 s before contact: in every
+// column towards them the chair's seat, back or a leg was nearer and took the column. Returns inside sure
+// static map leaves are now passed over (see_past_static), and the person above and around the chair is
+// seen.
+TEST(LidarPeople, APersonBehindAMappedChairIsSeenPastIt) {
+  MapScene chair;  // the obstacle course's chair: four 2.5 cm legs, a 0.44 m seat at 0.45 m, a back
+  chair.ground = true;
+  for (const double x : {1.8, 2.2})
+    for (const double y : {0.8, 1.2}) chair.boxes.push_back({{x - 0.0125, y - 0.0125, 0.0}, {x + 0.0125, y + 0.0125, 0.45}});
+  chair.boxes.push_back({{1.78, 0.78, 0.45}, {2.22, 1.22, 0.49}});
+  chair.boxes.push_back({{1.78, 1.185, 0.49}, {2.22, 1.215, 0.91}});
+  mapping::OccupancyMap map;
+  const CameraInfo cam = defaultCamera();
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Vector3d at(0.25 * i - 0.5, 0.0, 0.45);
+    const Pose3 X_MC = cameraPose(at, std::atan2(1.0 - at.y(), 2.0 - at.x()), 0.17);
+    map.integrate(render(chair, cam, X_MC), cam, X_MC, {});
+  }
+  MapScene scene = chair;
+  const Eigen::Vector2d person(2.45, 1.45);  // beyond the back, on the line from the base across the chair
+  scene.cylinders.push_back({person, 0.25, 0.0, 1.75});
+  const auto nearestBox = [&](const LidarPeopleParams& params) {
+    LidarPeople lidar(params);
+    double best = std::numeric_limits<double>::infinity();
+    for (const PersonBox& b : peopleIn(lidar, scene, 0, {}, &map)) best = std::min(best, (b.center.head<2>() - person).norm());
+    return best;
+  };
+  LidarPeopleParams nearest;
+  nearest.see_past_static = false;
+  EXPECT_GT(nearestBox(nearest), 0.5);            // before: no box of the person
+  EXPECT_LT(nearestBox(LidarPeopleParams{}), 0.25);  // now: one within their radius of their axis
+  // Without a map nothing is passed over.
+  LidarPeople no_map(LidarPeopleParams{});
+  LidarPeople no_map_nearest(nearest);
+  EXPECT_EQ(peopleIn(no_map, scene, 0).size(), peopleIn(no_map_nearest, scene, 0).size());
 }
 
 TEST(LidarPeople, BadParamsAreNamed) {

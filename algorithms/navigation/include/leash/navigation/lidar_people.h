@@ -9,7 +9,10 @@
 ///
 /// Per scan: every valid return whose height above the ground (z in O) lies in [min_height_m,
 /// max_height_m] and whose horizontal distance from the LiDAR is at most radius_m + 1 m is projected
-/// onto the ground plane, the nearest of each firing column kept (a single-ring scan of the body band);
+/// onto the ground plane, the nearest of each firing column kept (a single-ring scan of the body band;
+/// with see_past_static and a map, returns in a map leaf of at least static_map_sure_log_odds are passed
+/// over for the nearest one beyond: a person behind a chair's seat and back, whose columns the chair's
+/// nearer returns would otherwise take, stays visible above and around it);
 /// perception::extractPlanarPeople clusters it (params `clusters`). A planar person (a leg, a leg pair
 /// or one person-wide, not straight cluster) whose centre is within radius_m of the base's centre
 /// becomes a box unless
@@ -65,6 +68,7 @@ struct LidarPeopleParams {
   double static_map_fraction = 0.5;     ///< a cluster with this share of its returns on the map ...
   double moving_speed_mps = 0.3;        ///< ... is static unless its track moves at least this fast [m/s]
   double static_map_sure_log_odds = 3.0;  ///< ... and static at any speed on cells of at least this log-odds
+  bool see_past_static = true;          ///< per column, returns in sure static map leaves are passed over
   double static_after_s = 1.5;          ///< a track seen this long ... (0 = never static by time) [s]
   double static_displacement_m = 0.15;  ///< ... within this of where it was first seen is static [m]
   double track_match_m = 0.5;           ///< a cluster joins the nearest track within this [m]
@@ -125,6 +129,11 @@ struct LidarPeopleParams {
             "map's 0.85 per hit, -0.4 per miss (a remnant of a person is hit in one or two images); above the map's "
             "log_odds_max = never",
             params::inRange(0, 100));
+    v.field("see_past_static", see_past_static,
+            "true = per firing column, returns inside a map leaf of at least static_map_sure_log_odds (the static scene: "
+            "a chair, a wall) are passed over and the nearest return beyond is used, so a person behind a chair is "
+            "not hidden by its seat and back (nav_blocker course_blocked: a bystander walking past the left chair "
+            "was no cluster for 2 s before contact); false = the nearest return of each column, static or not");
     v.field("static_after_s", static_after_s,
             "a track seen for this long that stayed within static_displacement_m of where it was first seen is static "
             "(an unmapped chair or post; a person standing that long beside the base is then ignored too) [s]; 0 = "
