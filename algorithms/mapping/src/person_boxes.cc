@@ -1,5 +1,7 @@
 #include "leash/mapping/person_boxes.h"
 
+#include "leash/mapping/occupancy_map.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,7 +23,7 @@ void checkImage(const DepthImage& image, const CameraIntrinsics& in, const char*
 }  // namespace
 
 std::optional<Box3> personBox(const Detection2D& detection, const DepthImage& image, const CameraInfo& camera,
-                              const Pose3& X_MC, const PersonBoxParams& params) {
+                              const Pose3& X_MC, const PersonBoxParams& params, const OccupancyMap* static_map) {
   params.validate();
   const CameraIntrinsics& in = camera.intrinsics;
   checkImage(image, in, "personBox");
@@ -36,15 +38,21 @@ std::optional<Box3> personBox(const Detection2D& detection, const DepthImage& im
   const double v_lo = std::max(0.0, std::ceil(detection.v_min + dv));
   const double v_hi = std::min<double>(in.height - 1, std::floor(detection.v_max - dv));
   if (!(u_lo <= u_hi && v_lo <= v_hi)) return std::nullopt;
-  std::vector<float> depths;
+  std::vector<float> depths, on_map;
   const float z_lo = static_cast<float>(std::max(camera.min_range_m, 1e-3));
   const float z_hi = static_cast<float>(params.max_range_m);
   for (int v = static_cast<int>(v_lo); v <= static_cast<int>(v_hi); ++v)
     for (int u = static_cast<int>(u_lo); u <= static_cast<int>(u_hi); ++u) {
       const float d = image.depth_m[static_cast<std::size_t>(v) * static_cast<std::size_t>(in.width) +
                                     static_cast<std::size_t>(u)];
-      if (d >= z_lo && d <= z_hi) depths.push_back(d);
+      if (!(d >= z_lo && d <= z_hi)) continue;
+      if (static_map &&
+          static_map->logOdds(X_MC * (in.pixelRay(u, v) * static_cast<double>(d))) >= params.occluder_log_odds)
+        on_map.push_back(d);
+      else
+        depths.push_back(d);
     }
+  if (static_cast<int>(depths.size()) < params.min_valid_pixels) depths.insert(depths.end(), on_map.begin(), on_map.end());
   if (static_cast<int>(depths.size()) < params.min_valid_pixels) return std::nullopt;
   const auto mid = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
   std::nth_element(depths.begin(), mid, depths.end());
@@ -68,11 +76,11 @@ std::optional<Box3> personBox(const Detection2D& detection, const DepthImage& im
 }
 
 std::vector<Box3> personBoxes(const DetectionFrame& detections, const DepthImage& image, const CameraInfo& camera,
-                              const Pose3& X_MC, const PersonBoxParams& params) {
+                              const Pose3& X_MC, const PersonBoxParams& params, const OccupancyMap* static_map) {
   std::vector<Box3> boxes;
   for (const Detection2D& d : detections.detections) {
     if (d.class_id != kPersonClassId) continue;
-    if (const std::optional<Box3> box = personBox(d, image, camera, X_MC, params)) boxes.push_back(*box);
+    if (const std::optional<Box3> box = personBox(d, image, camera, X_MC, params, static_map)) boxes.push_back(*box);
   }
   return boxes;
 }

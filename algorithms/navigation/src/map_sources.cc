@@ -66,7 +66,7 @@ std::vector<mapping::Box3> DepthPerception::recentBoxes() const {
 
 void DepthPerception::lift(const DetectionFrame& detections, ReadyImage& image, const PlannerInput& input) {
   const CameraInfo& camera = suite_.cameras[static_cast<std::size_t>(image.frame.camera)];
-  image.boxes = mapping::personBoxes(detections, image.frame.image, camera, image.X_MC, p_.person_boxes);
+  image.boxes = mapping::personBoxes(detections, image.frame.image, camera, image.X_MC, p_.person_boxes, static_map_);
   int leader = -1;
   // Only a locked track: a lost one's last known position or a tentative hypothesis may be anyone's now.
   if (input.leader.has_position && input.leader.state == tracking::TrackState::kLocked && p_.leader_radius_m > 0) {
@@ -217,6 +217,7 @@ std::unique_ptr<RmpPlanner> makeRmpMapPlanner(const RmpMapPlannerParams& params,
   auto perception = std::make_shared<DepthPerception>(suite, params.perception);
   auto map = std::make_unique<MapObstacleSource>(perception, params.map, query);
   const mapping::OccupancyMap* map_view = &map->map();
+  perception->setStaticMap(map_view);
   return std::make_unique<RmpPlanner>(
       params, suite, std::move(map),
       std::make_unique<DepthPeopleSource>(perception, params.lidar_people, map_view, params.perception.leader_radius_m));

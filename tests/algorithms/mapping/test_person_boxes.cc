@@ -109,6 +109,38 @@ TEST(PersonBox, RemovingTheBoxRemovesThePersonFromTheMap) {
     EXPECT_FALSE(boxes[0].contains(c.center));
 }
 
+// Regression (issue 10, nav_blocker course_blocked seed 9): a bystander walking past behind a chair was
+// boxed at the chair's depth (the seat and back filled most of the box's central part), 1-1.5 m short of
+// where they were. With the static map, pixels on its sure leaves do not count for the median.
+TEST(PersonBox, APersonBehindAMappedChairIsBoxedAtTheirOwnDepth) {
+  const PersonScene s;
+  Scene with_chair = s.scene;
+  with_chair.boxes.push_back({{1.3, 0.0, 0.45}, {1.6, 0.6, 0.8}});  // a seat and back 0.8 m before the person
+  Scene chair_only = with_chair;
+  chair_only.cylinders.clear();
+  OccupancyMap map;
+  for (int i = 0; i < 8; ++i) map.integrate(render(chair_only, s.cam, s.X_MC), s.cam, s.X_MC);
+  const DepthImage image = render(with_chair, s.cam, s.X_MC);
+  const Detection2D det = detectionOf(s.person, s.cam, s.X_MC);
+  const Eigen::Vector3d axis(s.person.axis.x(), s.person.axis.y(), 1.0);
+  const std::optional<Box3> alone = personBox(det, image, s.cam, s.X_MC, PersonBoxParams{});
+  ASSERT_TRUE(alone.has_value());
+  EXPECT_FALSE(alone->contains(axis));  // without the map: at the chair's depth
+  const Eigen::Vector3d chair_front(1.3, 0.3, 0.6);
+  EXPECT_TRUE(alone->contains(chair_front));
+  const std::optional<Box3> box = personBox(det, image, s.cam, s.X_MC, PersonBoxParams{}, &map);
+  ASSERT_TRUE(box.has_value());
+  EXPECT_TRUE(box->contains(axis));
+  EXPECT_FALSE(box->contains(chair_front));
+  // Every pixel on the chair: the chair's depth after all (no better one is there).
+  PersonBoxParams all_on_map;
+  all_on_map.occluder_log_odds = 100.0;
+  const std::optional<Box3> off = personBox(det, image, s.cam, s.X_MC, all_on_map, &map);
+  ASSERT_TRUE(off.has_value());
+  EXPECT_EQ(off->min_M, alone->min_M);
+  EXPECT_EQ(off->max_M, alone->max_M);
+}
+
 TEST(PersonBox, TooFewValidDepthsGiveNoBox) {
   const PersonScene s;
   DepthImage image = render(s.scene, s.cam, s.X_MC);

@@ -8,7 +8,11 @@
 /// of the 2D box (the median is robust to the background showing beside and between the legs): the
 /// person's visible surface lies at that depth, the body extends from depth_front_m in front of it
 /// to depth_back_m behind it, and the box's rays bound it sideways. The box returned is the
-/// axis-aligned hull of that frustum slice in the map frame, padded on every side.
+/// axis-aligned hull of that frustum slice in the map frame, padded on every side. Given the static map,
+/// pixels whose 3D point lies in a leaf of at least occluder_log_odds (the static scene seen occupied many
+/// times: a chair in front of the person, the wall behind) do not count for the median, unless fewer than
+/// min_valid_pixels others remain: a person partly behind a chair is placed at their own depth, not the
+/// chair's.
 
 #include <optional>
 #include <vector>
@@ -20,6 +24,8 @@
 #include "leash/core/pose.h"
 
 namespace leash::mapping {
+
+class OccupancyMap;
 
 /// An axis-aligned box in the map frame M [m].
 struct Box3 {
@@ -39,6 +45,7 @@ struct PersonBoxParams {
   double depth_back_m = 0.6;     ///< and ends this far behind it [m]
   double padding_m = 0.1;        ///< added on every side of the box in M [m]
   double max_range_m = 6.0;      ///< depths beyond are not used [m]
+  double occluder_log_odds = 3.0;  ///< with a map, pixels in leaves of at least this log-odds do not count
 
   template <class V>
   void visit(V& v) {
@@ -57,6 +64,13 @@ struct PersonBoxParams {
     v.field("padding_m", padding_m, "margin added on every side of the axis-aligned box [m]", params::inRange(0, 10));
     v.field("max_range_m", max_range_m, "depths beyond this do not count for the median [m]",
             params::inHalfOpenRange(0, 1000));
+    v.field("occluder_log_odds", occluder_log_odds,
+            "pixels whose 3D point lies in a map leaf of at least this log-odds (the static scene, seen occupied many "
+            "times: a chair in front of the person, a wall behind) do not count for the median, unless fewer than "
+            "min_valid_pixels others remain; 3 = four hits net of misses at the map's 0.85 / -0.4, as the LiDAR "
+            "people source's static_map_sure_log_odds; above the map's log_odds_max: every pixel counts (nav_blocker "
+            "course_blocked seed 9: a bystander behind the left chair was boxed at the chair's depth, 1-1.5 m short)",
+            params::inRange(0, 1000));
   }
   void validate() const { params::checkFields(*this); }
 };
@@ -68,12 +82,14 @@ struct PersonBoxParams {
 /// any class are lifted; personBoxes filters. Throws ParamError if `params` is invalid,
 /// std::invalid_argument if the image does not match the camera's intrinsics.
 std::optional<Box3> personBox(const Detection2D& detection, const DepthImage& image, const CameraInfo& camera,
-                              const Pose3& X_MC, const PersonBoxParams& params);
+                              const Pose3& X_MC, const PersonBoxParams& params,
+                              const OccupancyMap* static_map = nullptr);
 
 /// The boxes of every person detection (class_id == kPersonClassId) of `detections`, in their order,
 /// skipping those personBox gives none for. Throws as personBox.
 std::vector<Box3> personBoxes(const DetectionFrame& detections, const DepthImage& image, const CameraInfo& camera,
-                              const Pose3& X_MC, const PersonBoxParams& params);
+                              const Pose3& X_MC, const PersonBoxParams& params,
+                              const OccupancyMap* static_map = nullptr);
 
 /// Sets to 0 (invalid) every pixel of `image` whose 3D point in M lies inside one of `boxes`, and
 /// returns how many it cleared. OccupancyMap::integrate does the same on its own copy; this serves

@@ -109,6 +109,9 @@ class DepthPerception {
   const SensorSuite& suite() const { return suite_; }
   /// The base's pose in O at capture time t (see the file comment).
   Pose2 poseAt(TimeNs t_ns) const;
+  /// The static map whose sure leaves the people's boxes look past (mapping::personBox, occluder_log_odds):
+  /// null = none; it must outlive this perception.
+  void setStaticMap(const mapping::OccupancyMap* map) { static_map_ = map; }
 
  private:
   struct Pending {
@@ -127,6 +130,7 @@ class DepthPerception {
   std::deque<std::pair<TimeNs, mapping::Box3>> recent_;
   std::vector<ReadyImage> ready_;
   std::vector<PersonBox> new_people_;
+  const mapping::OccupancyMap* static_map_ = nullptr;
 };
 
 /// Static obstacles from a mapping::OccupancyMap fed every ready depth image of the shared perception.
