@@ -537,11 +537,11 @@ std::unique_ptr<OmplPlanner> makeOmplMapPlanner(const OmplMapPlannerParams& para
                                                 std::uint64_t seed) {
   params.validate();
   auto perception = std::make_shared<leash::navigation::DepthPerception>(suite, params.perception);
-  return std::make_unique<OmplPlanner>(
-      params, suite,
-      std::make_unique<leash::navigation::MapObstacleSource>(perception, params.map,
-                                                             leash::navigation::MapQuery::kMultiResolution),
-      std::make_unique<leash::navigation::DepthPeopleSource>(perception), seed);
+  auto map = std::make_unique<leash::navigation::MapObstacleSource>(perception, params.map,
+                                                                    leash::navigation::MapQuery::kMultiResolution);
+  perception->setStaticMap(&map->map());  // people's boxes look past the static scene, as the RMP planner's
+  return std::make_unique<OmplPlanner>(params, suite, std::move(map),
+                                       std::make_unique<leash::navigation::DepthPeopleSource>(perception), seed);
 }
 
 }  // namespace leash::baselines::navigation
