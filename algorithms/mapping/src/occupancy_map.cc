@@ -705,9 +705,9 @@ void OccupancyMap::Impl::queryFlat(const Eigen::Vector3d& p, const Block& b, int
                                    const Eigen::Vector3d& c, std::vector<ObstacleCell>& out) const {
   if (!(nodeFlags(b, l, j) & kObstacle)) return;
   const double e = cellSize(l);
-  if (nearestDistance(p, c, 0.5 * e) > flat_radius) return;
+  if (nearestDistance(p, c, 0.5 * e) > flat_radius) return;  // no leaf centre of it can be within
   if (l == 0) {
-    out.push_back({c, e});
+    if ((c - p).norm() < flat_radius) out.push_back({c, e});
     return;
   }
   for (int k = 0; k < 8; ++k)

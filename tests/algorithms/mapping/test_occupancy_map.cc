@@ -354,19 +354,26 @@ TEST(OccupancyMap, CellsGetFewerAndCoarserWithDistance) {
   EXPECT_GT(map.flatObstacleCells(near).size(), 2 * map.obstacleCells(near).size());
 }
 
+// The leaves whose centre is nearer than the radius, as waverider's lowest-level filter (regression, issue
+// 10: the query took every leaf whose nearest point was within it, a shell up to half a leaf's diagonal
+// wider, and so gave the flat ablation more cells than the reference's).
 TEST(OccupancyMap, FlatQueryReturnsEveryObstacleLeafWithinItsRadius) {
   const OccupancyMap map = randomMap(MapParams{}, 9, 12);
   const Eigen::Vector3d p(0.2, 0.1, 0.45);
   const std::vector<ObstacleCell> cells = map.flatObstacleCells(p);
   const MapParams& params = map.params();
-  std::size_t expected = 0;
+  std::size_t expected = 0, in_shell = 0;
   map.forEachLeaf([&](const Eigen::Vector3i& i, double l) {
     const Eigen::Vector3d c = leafCentre(map, i);
-    if (l > params.occupied_threshold_log_odds && c.z() >= params.ground_clearance_m &&
-        nearest(p, c, params.resolution_m) <= params.flat_query_radius_m)
+    if (!(l > params.occupied_threshold_log_odds && c.z() >= params.ground_clearance_m)) return;
+    if ((c - p).norm() < params.flat_query_radius_m)
       ++expected;
+    else if (nearest(p, c, params.resolution_m) <= params.flat_query_radius_m)
+      ++in_shell;
   });
+  EXPECT_GT(in_shell, 0u);  // the map has leaves the old rule took
   EXPECT_EQ(cells.size(), expected);
+  for (const ObstacleCell& c : cells) EXPECT_LT((c.center - p).norm(), params.flat_query_radius_m);
   for (const ObstacleCell& c : cells) {
     EXPECT_DOUBLE_EQ(c.size_m, params.resolution_m);
     EXPECT_TRUE(map.isOccupied(c.center));

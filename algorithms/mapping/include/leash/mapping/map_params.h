@@ -34,7 +34,7 @@ struct MapParams {
   double coarsen_levels = 3.0;         ///< see coarsen_base
   double coarsen_offset_m = 0.25;      ///< see coarsen_base [m]
   double query_radius_m = 13.0;        ///< multi-resolution query: cells whose nearest point is beyond are left out [m]
-  double flat_query_radius_m = 3.0;    ///< flat query: leaves whose nearest point is beyond are left out [m]
+  double flat_query_radius_m = 3.0;    ///< flat query: leaves whose centre is this far or farther are left out [m]
 
   template <class V>
   void visit(V& v) {
@@ -91,7 +91,8 @@ struct MapParams {
             "13 m = 1.5 R(6), the radius of the coarsest level's obstacle policy",
             params::inHalfOpenRange(0, 1000));
     v.field("flat_query_radius_m", flat_query_radius_m,
-            "flat (single-resolution) query: leaves whose nearest point is farther are left out [m]; 3 m",
+            "flat (single-resolution) query: leaves whose centre is this far from the query point or farther are left "
+            "out [m]; 3 m (waverider's lowest-level filter: every leaf whose centre is nearer than 3 m)",
             params::inHalfOpenRange(0, 1000));
   }
   /// Field bounds, then log_odds_min < occupied_threshold_log_odds < log_odds_max.

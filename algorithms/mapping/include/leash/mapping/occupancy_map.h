@@ -81,8 +81,9 @@ class OccupancyMap {
   void obstacleCells(const Eigen::Vector3d& p_M, std::vector<ObstacleCell>& out) const;
   /// The same, returned by value.
   std::vector<ObstacleCell> obstacleCells(const Eigen::Vector3d& p_M) const;
-  /// Flat (single-resolution) obstacle cells, the rmp_flat ablation: every obstacle leaf whose nearest
-  /// point is within flat_query_radius_m of p_M. Writes into `out` (cleared first).
+  /// Flat (single-resolution) obstacle cells, the rmp_flat ablation: every obstacle leaf whose centre
+  /// is nearer than flat_query_radius_m to p_M (waverider's lowest-level filter). Writes into `out`
+  /// (cleared first).
   void flatObstacleCells(const Eigen::Vector3d& p_M, std::vector<ObstacleCell>& out) const;
   /// The same, returned by value.
   std::vector<ObstacleCell> flatObstacleCells(const Eigen::Vector3d& p_M) const;
