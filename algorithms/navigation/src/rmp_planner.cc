@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -224,6 +225,12 @@ void RmpPlanner::trackPeople(TimeNs now, const Pose2& X_OR) {
     const TimeNs newest = t.history.back().first;
     const TimeNs from = newest - secondsToNs(pp.velocity_window_s);
     auto keep = std::find_if(t.history.begin(), t.history.end(), [from](const auto& e) { return e.first >= from; });
+    // After a gap in the boxes (the person out of view near the base), the boxes before it, up to
+    // buffer_s old, stay in the fit until the window's boxes span half of it again: the estimate goes on
+    // from the person's motion instead of falling to zero as they come closest.
+    while (keep != t.history.begin() && nsToSeconds(newest - keep->first) < 0.5 * pp.velocity_window_s &&
+           std::prev(keep)->first >= newest - buffer_ns)
+      --keep;
     if (static_cast<std::size_t>(t.history.end() - keep) > max_history) keep = t.history.end() - static_cast<std::ptrdiff_t>(max_history);
     t.history.erase(t.history.begin(), keep);
     t.velocity.setZero();

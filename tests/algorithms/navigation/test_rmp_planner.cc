@@ -632,6 +632,32 @@ TEST(RmpPlanner, EstimatesEachPersonsVelocityFromTheirBoxes) {
   for (const PersonBox& box : none.peopleBuffer()) EXPECT_EQ(box.v_O, Eigen::Vector2d::Zero());
 }
 
+// Regression (issue 10, nav_obstacle_course between_chairs seed 6): the leader walking back at 0.6 m/s
+// went unseen for 0.4 s near the base; their next two boxes alone were less than half the velocity
+// window apart, so the estimate fell to zero as they came closest and the people policy no longer
+// looked ahead. The boxes before such a gap (within buffer_s) stay in the fit.
+TEST(RmpPlanner, KeepsAPersonsVelocityAcrossAGapInTheirBoxes) {
+  const Eigen::Vector3d half(0.25, 0.25, 0.9);
+  auto people = std::make_unique<ScriptedPeople>();
+  for (int k = 0; k <= 65; ++k) {
+    const double t = 0.02 * k;
+    std::vector<PersonBox> boxes;
+    // A box every 0.1 s up to 0.7 s, none until 1.2 s, then at 1.2 and 1.3 s.
+    if (k % 5 == 0 && (t < 0.75 || t > 1.15)) boxes.push_back({Eigen::Vector3d(4.0 - 0.6 * t, 0.0, 0.9), half, secondsToNs(t)});
+    people->script.push_back(boxes);
+  }
+  RmpPlanner planner(RmpPlannerParams{}, anymalSuite(), std::make_unique<FixedObstacleSource>(std::vector<Obstacle>{}),
+                     std::move(people));
+  for (int k = 0; k <= 65; ++k) {
+    planAt(planner, 0.02 * k, Pose2{}, goalAt(-5, 0));
+    if (k == 60 || k == 65) {
+      ASSERT_EQ(planner.peopleBuffer().size(), 1u) << "t " << 0.02 * k;
+      EXPECT_NEAR(planner.peopleBuffer()[0].v_O.x(), -0.6, 1e-9) << "t " << 0.02 * k;
+      EXPECT_NEAR(planner.peopleBuffer()[0].v_O.y(), 0.0, 1e-9) << "t " << 0.02 * k;
+    }
+  }
+}
+
 TEST(RmpPlanner, OnlyTheFootprintPointPullbackTurnsTheBase) {
   const std::vector<Obstacle> beside_nose{{Eigen::Vector3d(0.45, 0.45, 0.35), 0.1}};
   for (const ObstaclePullback mode : {ObstaclePullback::kBase, ObstaclePullback::kFootprintPoint}) {
