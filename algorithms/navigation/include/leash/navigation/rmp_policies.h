@@ -208,8 +208,9 @@ struct PeoplePolicyParams {
             params::inRange(1, 100000));
     v.field("velocity_window_s", velocity_window_s,
             "each person's planar velocity is the least-squares slope of their boxes' centres over the last this "
-            "long [s], once those boxes span half of it (before: 0); 0 = no velocities, every person is treated as "
-            "standing (the reference's policy)",
+            "long [s], once those boxes span half of it (before: 0; after a gap in a person's boxes, their boxes "
+            "before it, up to buffer_s old, stay in the fit until then); 0 = no velocities, every person is treated "
+            "as standing (the reference's policy)",
             params::inRange(0, 10));
     v.field("match_radius_m", match_radius_m,
             "a new box belongs to the person whose last box, advanced along their velocity to the new box's "
