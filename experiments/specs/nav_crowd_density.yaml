@@ -114,7 +114,7 @@ cases:
            waypoints: [{x_m: 15.5, y_m: 3.9}, {x_m: -1.5, y_m: -0.1}]}
         - {id: 4, behaviour: social_force, x_m: 6.9, y_m: 4.4, loop: true,
            waypoints: [{x_m: 6.8, y_m: 5.5}, {x_m: 7.5, y_m: -5.5}]}
-        - {id: 5, behaviour: social_force, x_m: 0.0, y_m: -0.4, loop: true,
+        - {id: 5, behaviour: social_force, x_m: -1.2, y_m: -0.56, loop: true,
            waypoints: [{x_m: -1.5, y_m: -0.6}, {x_m: 15.5, y_m: 1.6}]}
         - {id: 6, behaviour: social_force, x_m: 3.7, y_m: 2.1, loop: true,
            waypoints: [{x_m: 4.1, y_m: 5.5}, {x_m: 3.0, y_m: -5.5}]}

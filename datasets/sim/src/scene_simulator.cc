@@ -1,6 +1,7 @@
 #include "leash/sim/scene_simulator.h"
 
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <stdexcept>
@@ -94,6 +95,16 @@ SceneSimulator::SceneSimulator(const SceneParams& params, std::uint64_t seed)
   }
   caster_ = std::make_unique<RayCaster>(*world_);
   collision_ = std::make_unique<CollisionWorld>(*world_, robot_->footprint());
+  // A person on the footprint at the start is a contact before anything moves, counted against every
+  // planner alike (collisions_people): the scene's error, not the planner's.
+  const Clearance at_start = collision_->query(robot_->X_WR());
+  if (at_start.collision_people) {
+    char where[96];
+    std::snprintf(where, sizeof where, "(%.2f, %.2f) m", robot_->X_WR().x, robot_->X_WR().y);
+    throw ParamError("people.people", "person id " + std::to_string(at_start.nearest_person_id) +
+                                          " starts on the robot's footprint (the robot starts at " + where +
+                                          "); start them clear of it");
+  }
 
   suite_.footprint = robot_->footprint();
   suite_.limits = {params_.robot.max_vx_mps, params_.robot.max_vy_mps, params_.robot.max_yaw_rate_radps,

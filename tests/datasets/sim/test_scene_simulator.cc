@@ -219,6 +219,21 @@ TEST(SceneSimulator, ParameterErrorsNameTheField) {
     EXPECT_EQ(e.message(), "person id 102 is also the id of a cylinder in geometry.cylinders; ids are unique in the "
                            "world");
   }
+  // The base's footprint reaches 0.265 m sideways from its centre (the default 0.53 m width) and a person's
+  // radius is 0.25 m: a bystander 0.4 m to the side overlaps it, one 0.6 m away does not.
+  SceneParams on_robot = smallScene();
+  on_robot.people.people[1].x_m = 0.0;
+  on_robot.people.people[1].y_m = -0.4;
+  try {
+    SceneSimulator sim(on_robot, 1);
+    FAIL() << "no throw";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.field(), "people.people");
+    EXPECT_EQ(e.message(), "person id 2 starts on the robot's footprint (the robot starts at (0.00, 0.00) m); start "
+                           "them clear of it");
+  }
+  on_robot.people.people[1].y_m = -0.6;
+  EXPECT_NO_THROW(SceneSimulator(on_robot, 1));
 }
 
 }  // namespace
