@@ -82,6 +82,31 @@ MapScene withPerson(const Eigen::Vector2d& at) {
   return s;
 }
 
+/// The obstacle course's chair on the ground: four 2.5 cm legs under a 0.44 m seat at 0.45 m, a back on its
+/// far side (+y), centred at (2, 1).
+MapScene obstacleCourseChair() {
+  MapScene chair;
+  chair.ground = true;
+  for (const double x : {1.8, 2.2})
+    for (const double y : {0.8, 1.2}) chair.boxes.push_back({{x - 0.0125, y - 0.0125, 0.0}, {x + 0.0125, y + 0.0125, 0.45}});
+  chair.boxes.push_back({{1.78, 0.78, 0.45}, {2.22, 1.22, 0.49}});
+  chair.boxes.push_back({{1.78, 1.185, 0.49}, {2.22, 1.215, 0.91}});
+  return chair;
+}
+
+/// The map after the front camera has seen `scene` many times: 12 images from along y = 0 (x = -0.5 to 2.25
+/// m), each looking at (2, 1).
+mapping::OccupancyMap mappedFromAlongTheDrive(const MapScene& scene) {
+  mapping::OccupancyMap map;
+  const CameraInfo cam = defaultCamera();
+  for (int i = 0; i < 12; ++i) {
+    const Eigen::Vector3d at(0.25 * i - 0.5, 0.0, 0.45);
+    const Pose3 X_MC = cameraPose(at, std::atan2(1.0 - at.y(), 2.0 - at.x()), 0.17);
+    map.integrate(render(scene, cam, X_MC), cam, X_MC, {});
+  }
+  return map;
+}
+
 TEST(LidarPeople, APersonInTheSeamBecomesABoxOfAPersonsSize) {
   LidarPeople lidar(LidarPeopleParams{});
   const Eigen::Vector2d at(1.1, 1.1);  // 45 deg, 1.56 m from the base's centre
@@ -209,20 +234,8 @@ TEST(LidarPeople, AChairLegIsNoPersonAndAMappedChairIsNone) {
 // has seen the chair many times, must still make it static. Before static_map_sure_log_odds every such
 // cluster became a person box beside the base and held it back from the set point.
 TEST(LidarPeople, AWellMappedChairTheBaseDrivesPastIsNoPersonThoughItsClusterJumps) {
-  MapScene chair;  // four 2.5 cm legs under a 0.44 m seat at 0.45 m, a back on its far side
-  chair.ground = true;
-  for (const double x : {1.8, 2.2})
-    for (const double y : {0.8, 1.2}) chair.boxes.push_back({{x - 0.0125, y - 0.0125, 0.0}, {x + 0.0125, y + 0.0125, 0.45}});
-  chair.boxes.push_back({{1.78, 0.78, 0.45}, {2.22, 1.22, 0.49}});
-  chair.boxes.push_back({{1.78, 1.185, 0.49}, {2.22, 1.215, 0.91}});
-  // The map after the cameras have seen the chair many times (from along the drive, looking at it).
-  mapping::OccupancyMap map;
-  const CameraInfo cam = defaultCamera();
-  for (int i = 0; i < 12; ++i) {
-    const Eigen::Vector3d at(0.25 * i - 0.5, 0.0, 0.45);
-    const Pose3 X_MC = cameraPose(at, std::atan2(1.0 - at.y(), 2.0 - at.x()), 0.17);
-    map.integrate(render(chair, cam, X_MC), cam, X_MC, {});
-  }
+  const MapScene chair = obstacleCourseChair();
+  const mapping::OccupancyMap map = mappedFromAlongTheDrive(chair);
   const LidarInfo info = lidarInfo();
   // The base drives along y = 0 from x = 0 to 3.6 m at 0.6 m/s, one scan per 0.1 s.
   const auto drivePast = [&](const LidarPeopleParams& params, double& fastest_mapped_mps) {
@@ -260,19 +273,8 @@ TEST(LidarPeople, AWellMappedChairTheBaseDrivesPastIsNoPersonThoughItsClusterJum
 // static map leaves are now passed over (see_past_static), and the person above and around the chair is
 // seen.
 TEST(LidarPeople, APersonBehindAMappedChairIsSeenPastIt) {
-  MapScene chair;  // the obstacle course's chair: four 2.5 cm legs, a 0.44 m seat at 0.45 m, a back
-  chair.ground = true;
-  for (const double x : {1.8, 2.2})
-    for (const double y : {0.8, 1.2}) chair.boxes.push_back({{x - 0.0125, y - 0.0125, 0.0}, {x + 0.0125, y + 0.0125, 0.45}});
-  chair.boxes.push_back({{1.78, 0.78, 0.45}, {2.22, 1.22, 0.49}});
-  chair.boxes.push_back({{1.78, 1.185, 0.49}, {2.22, 1.215, 0.91}});
-  mapping::OccupancyMap map;
-  const CameraInfo cam = defaultCamera();
-  for (int i = 0; i < 12; ++i) {
-    const Eigen::Vector3d at(0.25 * i - 0.5, 0.0, 0.45);
-    const Pose3 X_MC = cameraPose(at, std::atan2(1.0 - at.y(), 2.0 - at.x()), 0.17);
-    map.integrate(render(chair, cam, X_MC), cam, X_MC, {});
-  }
+  const MapScene chair = obstacleCourseChair();
+  const mapping::OccupancyMap map = mappedFromAlongTheDrive(chair);
   MapScene scene = chair;
   const Eigen::Vector2d person(2.45, 1.45);  // beyond the back, on the line from the base across the chair
   scene.cylinders.push_back({person, 0.25, 0.0, 1.75});
