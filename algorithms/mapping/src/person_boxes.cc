@@ -1,12 +1,12 @@
 #include "leash/mapping/person_boxes.h"
 
-#include "leash/mapping/occupancy_map.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "leash/mapping/occupancy_map.h"
 
 namespace leash::mapping {
 namespace {
