@@ -255,12 +255,19 @@ TEST_P(ClosedLoop, PassesThroughADoorway) {
 }
 
 TEST_P(ClosedLoop, AvoidsAThinLegJustOffTheWay) {
-  PlannerScene s;  // a 2.5 cm chair leg, 0.45 m high, 0.1 m beside the straight line (it straddles 2 x 2 cells)
-  s.addBox(2.4875, 2.5125, 0.0875, 0.1125, 0.45);
-  const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
-  EXPECT_FALSE(o.collided);
-  EXPECT_GT(o.min_static_m, 0.015);
-  EXPECT_LT(distanceTo(o.final, {5.0, 0.0}), 0.2);
+  // A 2.5 cm chair leg, 0.45 m high, 0.1-0.4 m beside the straight line: within the footprint's half
+  // width (0.265 m) up to 0.25 m, so that the base must leave the line; at 0.1 m it straddles 2 x 2
+  // cells. Pushing along the least-overlap axis of a cell the footprint overlaps, instead of from the
+  // cell's centre, touched the leg at 0.1 m (multi-resolution) and 0.25 m (both).
+  for (const double off : {0.1, 0.2, 0.25, 0.3, 0.35, 0.4}) {
+    SCOPED_TRACE(off);
+    PlannerScene s;
+    s.addBox(2.4875, 2.5125, off - 0.0125, off + 0.0125, 0.45);
+    const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
+    EXPECT_FALSE(o.collided);
+    EXPECT_GT(o.min_static_m, 0.015);
+    EXPECT_LT(distanceTo(o.final, {5.0, 0.0}), 0.2);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(RmpPlanner, ClosedLoop, ::testing::Values(Cells::kFlat, Cells::kMultiResolution),
