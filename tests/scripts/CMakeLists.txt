@@ -12,3 +12,9 @@ set_tests_properties(scripts.fuzz_sh PROPERTIES TIMEOUT 120)
 add_test(NAME scripts.slurm
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/test_slurm.py $<TARGET_FILE:leash> ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts.slurm PROPERTIES TIMEOUT 90 SKIP_RETURN_CODE 77 LABELS slurm)
+
+# scripts/nav_cells_near.py (the navigation README's cells-while-near table) on a hand-made results folder.
+add_test(NAME scripts.nav_cells_near
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/scripts/test_nav_cells_near.py ${PROJECT_SOURCE_DIR}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.nav_cells_near PROPERTIES TIMEOUT 60)
