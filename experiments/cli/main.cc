@@ -206,6 +206,9 @@ int main(int argc, char** argv) {
                                       " (default: one per online core)");
   run->add_option("--shard", shard, "run only shard K of N: K/N");
   run->add_flag("--no-progress", no_progress, "no progress bar even on a terminal");
+  std::vector<std::string> only_variants, only_cases;
+  run->add_option("--variants", only_variants, "run only these variants: a,b (default: every variant)")->delimiter(',');
+  run->add_option("--cases", only_cases, "run only these cases: a,b (default: every case)")->delimiter(',');
 
   CLI::App* validate = app.add_subcommand("validate", "parse and validate a spec (exit 0, or 2 with the error)");
   validate->add_option("spec", spec_file, "experiment spec (YAML)")->required();
@@ -285,7 +288,8 @@ int main(int argc, char** argv) {
       opt.command_line = joinArgs(argc, argv);
       opt.progress = no_progress ? 0 : -1;
       if (!shard.empty()) ex::parseShard(shard, opt.shard_index, opt.shard_count);
-      const ex::Spec spec = ex::loadSpec(spec_file, sets, seeds);
+      ex::Spec spec = ex::loadSpec(spec_file, sets, seeds);
+      if (!only_variants.empty() || !only_cases.empty()) ex::selectRuns(spec, only_variants, only_cases);
       return ex::runSpec(spec, ex::KindRegistry::builtin(), opt, std::cout);
     }
     if (*validate) {

@@ -221,6 +221,62 @@ const std::vector<std::string>& frameworkKeys() {
   return keys;
 }
 
+namespace {
+
+/// Checks that every name of `wanted` is one of `known` (`option` and `what` name them in the message).
+void checkSelected(const std::vector<std::string>& wanted, const std::vector<std::string>& known,
+                   const std::string& option, const std::string& what) {
+  for (const std::string& name : wanted) {
+    if (std::find(known.begin(), known.end(), name) != known.end()) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    std::string msg = option + ": unknown " + what + " '" + name + "' (the spec's " + what + "s: " + list + ")";
+    const std::string near = closestMatch(name, known);
+    if (!near.empty()) msg += "; did you mean " + near + "?";
+    throw InputError(msg);
+  }
+}
+
+bool keeps(const std::vector<std::string>& wanted, const std::string& name) {
+  return wanted.empty() || std::find(wanted.begin(), wanted.end(), name) != wanted.end();
+}
+
+}  // namespace
+
+void selectRuns(Spec& spec, const std::vector<std::string>& variants, const std::vector<std::string>& cases) {
+  std::vector<std::string> variant_names, case_names;
+  for (const auto& v : spec.variants) variant_names.push_back(v.name);
+  for (const auto& c : spec.cases) case_names.push_back(c.name);
+  checkSelected(variants, variant_names, "--variants", "variant");
+  checkSelected(cases, case_names, "--cases", "case");
+  std::vector<VariantDef> kept_variants;
+  for (const auto& v : spec.variants)
+    if (keeps(variants, v.name)) kept_variants.push_back(v);
+  std::vector<CaseDef> kept_cases;
+  for (CaseDef c : spec.cases) {
+    if (!keeps(cases, c.name)) continue;
+    std::vector<std::string> runs;
+    for (const std::string& v : c.variants)
+      if (keeps(variants, v)) runs.push_back(v);
+    c.variants = std::move(runs);
+    if (!c.variants.empty()) kept_cases.push_back(std::move(c));
+  }
+  if (kept_cases.empty()) throw InputError("--variants / --cases: no selected case runs a selected variant");
+  spec.variants = std::move(kept_variants);
+  spec.cases = std::move(kept_cases);
+  // The resolved document says what ran: unselected variants go, and so do unselected cases that
+  // are not sweeps (a sweep's entry stands for all its cases).
+  if (YAML::Node vars = spec.root["variants"]; vars.IsMap() && !variants.empty())
+    for (const std::string& name : variant_names)
+      if (!keeps(variants, name)) vars.remove(name);
+  if (YAML::Node defs = spec.root["cases"]; defs.IsMap() && !cases.empty()) {
+    std::vector<std::string> drop;
+    for (const auto& kv : defs)
+      if (!kv.second["sweep"].IsDefined() && !keeps(cases, kv.first.Scalar())) drop.push_back(kv.first.Scalar());
+    for (const std::string& name : drop) defs.remove(name);
+  }
+}
+
 std::size_t Spec::casePairs() const {
   std::size_t n = 0;
   for (const auto& c : cases) n += c.variants.size();

@@ -441,6 +441,35 @@ TEST(Cli, ShardsPartitionTheRuns) {
   EXPECT_EQ(runs.size(), 8u);
 }
 
+TEST(Cli, VariantsAndCasesSelectTheRuns) {
+  const fs::path d = cliTempDir("select");
+  ASSERT_EQ(leash({"run", kTiny, "--out", d.string(), "--variants", "plain_music", "--cases", "wall,free", "--set",
+                   "protocol.bias_floor_step_deg=0"})
+                .code,
+            0);
+  const auto summary = readJson(d / "summary.json");
+  std::set<std::string> pairs;
+  for (const auto& c : summary["cases"]) pairs.insert(c["case"].get<std::string>() + "/" + c["variant"].get<std::string>());
+  EXPECT_EQ(pairs, (std::set<std::string>{"free/plain_music", "wall/plain_music"}));
+  const auto resolved = readJson(d / "spec.resolved.json");
+  EXPECT_FALSE(resolved["variants"].contains("paper"));
+  EXPECT_TRUE(resolved["variants"].contains("plain_music"));
+  EXPECT_TRUE(resolved["cases"].contains("wall"));
+  // One case: the other's definition leaves the resolved spec too.
+  const fs::path one = cliTempDir("select_one");
+  ASSERT_EQ(leash({"run", kTiny, "--out", one.string(), "--cases", "free", "--set", "protocol.bias_floor_step_deg=0"}).code, 0);
+  EXPECT_EQ(readJson(one / "summary.json")["cases"].size(), 2u);  // free x {paper, plain_music}
+  EXPECT_FALSE(readJson(one / "spec.resolved.json")["cases"].contains("wall"));
+
+  Result r = leash({"run", kTiny, "--out", cliTempDir("select_bad").string(), "--variants", "plain"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "leash: --variants: unknown variant 'plain' (the spec's variants: paper, plain_music); did you mean "
+                   "plain_music?\n");
+  r = leash({"run", kTiny, "--out", cliTempDir("select_bad2").string(), "--cases", "free,door"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out, "leash: --cases: unknown case 'door' (the spec's cases: free, wall)\n");
+}
+
 TEST(Cli, ListPrintsRegistries) {
   const Result r = leash({"list"});
   EXPECT_EQ(r.code, 0);

@@ -116,6 +116,14 @@ const std::vector<std::string>& frameworkKeys();
 /// runs, and malformed overrides.
 Spec loadSpec(const std::string& file, const std::vector<std::string>& sets, const std::string& seeds_override = "");
 
+/// Keeps only the named variants and cases of `spec` (`leash run --variants a,b --cases c,d`; an empty
+/// list keeps all), in the spec's order: a case keeps the selected variants it runs, and a case left
+/// with none is dropped. The resolved document (`spec.root`, written as spec.resolved.json) loses the
+/// unselected variants and the unselected cases that are not sweeps. Throws InputError for a name the
+/// spec does not have (`--variants: unknown variant 'x' (the spec's variants: a, b); did you mean a?`)
+/// and for a selection in which no case runs any selected variant.
+void selectRuns(Spec& spec, const std::vector<std::string>& variants, const std::vector<std::string>& cases);
+
 /// loadSpec on the text of a spec file; `file` names it in messages and resolves relative paths.
 Spec parseSpec(const std::string& text, const std::string& file, const std::vector<std::string>& sets,
                const std::string& seeds_override = "");
