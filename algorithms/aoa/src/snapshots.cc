@@ -1,5 +1,6 @@
 #include "leash/aoa/snapshots.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -83,8 +84,12 @@ void productSnapshots(const AoaCycle& cycle, const SnapshotLayout& layout, Eigen
   }
 }
 
-void toneSnapshots(const AoaCycle& cycle, const SnapshotLayout& layout, double tone_cycles_per_sample,
-                   bool slot_reference, Eigen::MatrixXcd& Y, Eigen::MatrixXcd& z_ref) {
+namespace {
+
+// The mix-down of toneSnapshots: Y(e, j) = z_0(e, j), z_ref(e, j) = z_1(e, j); with `ref_power`, also the
+// mean |ch1|^2 of each sub-block (accumulated beside, so z_0 and z_1 are the same bits either way).
+void mixDown(const AoaCycle& cycle, const SnapshotLayout& layout, double tone_cycles_per_sample, Eigen::MatrixXcd& Y,
+             Eigen::MatrixXcd& z_ref, Eigen::MatrixXd* ref_power) {
   const int b = layout.subBlockSamples();
   const int t = layout.snapshotsPerElement();
   const double w = 2.0 * 3.14159265358979323846 * tone_cycles_per_sample;
@@ -112,8 +117,21 @@ void toneSnapshots(const AoaCycle& cycle, const SnapshotLayout& layout, double t
       }
       Y(e, j) = std::complex<double>(zar * inv_b, zai * inv_b);  // z_0 for now
       z_ref(e, j) = std::complex<double>(zbr * inv_b, zbi * inv_b);
+      if (ref_power) {
+        double p = 0;
+        for (int n = n0; n < n0 + b; ++n) p += std::norm(std::complex<double>(r[n]));
+        (*ref_power)(e, j) = p * inv_b;
+      }
     }
   }
+}
+
+// The product with the reference (see toneSnapshots); with `clean`, the slot reference and the residual
+// tone error use only the sub-blocks with clean(e, j) != 0 (a row without any: the element is left out).
+void referenceProduct(const SnapshotLayout& layout, bool slot_reference, const Eigen::MatrixXd* clean,
+                      Eigen::MatrixXcd& Y, const Eigen::MatrixXcd& z_ref) {
+  const int b = layout.subBlockSamples();
+  const int t = layout.snapshotsPerElement();
   if (!slot_reference) {
     Y.array() *= z_ref.array().conjugate();
     return;
@@ -122,18 +140,82 @@ void toneSnapshots(const AoaCycle& cycle, const SnapshotLayout& layout, double t
   // (differences inside a slot are free of the per-slot common phase jumps that bias the FFT).
   std::complex<double> adv = 0;
   for (int e = 0; e < layout.ringElements(); ++e)
-    for (int j = 0; j + 1 < t; ++j) adv += z_ref(e, j + 1) * std::conj(z_ref(e, j));
+    for (int j = 0; j + 1 < t; ++j)
+      if (!clean || ((*clean)(e, j) != 0 && (*clean)(e, j + 1) != 0)) adv += z_ref(e, j + 1) * std::conj(z_ref(e, j));
   const double dw = t > 1 && std::abs(adv) > 0 ? std::arg(adv) / b : 0.0;  // [rad per sample]
   for (int e = 0; e < layout.ringElements(); ++e) {
     std::complex<double> zb = 0;
+    int used = 0;
     for (int j = 0; j < t; ++j) {
       const std::complex<double> derotate = std::polar(1.0, -dw * (layout.blockStart(e, j) + 0.5 * (b - 1)));
       Y(e, j) *= derotate;
-      zb += z_ref(e, j) * derotate;
+      if (!clean || (*clean)(e, j) != 0) {
+        zb += z_ref(e, j) * derotate;
+        ++used;
+      }
     }
-    zb /= static_cast<double>(t);
+    if (clean && used == 0) {  // the element is left out: its (unused) product as without rejection
+      for (int j = 0; j < t; ++j) zb += z_ref(e, j) * std::polar(1.0, -dw * (layout.blockStart(e, j) + 0.5 * (b - 1)));
+      used = t;
+    }
+    zb /= static_cast<double>(clean ? used : t);
     for (int j = 0; j < t; ++j) Y(e, j) *= std::conj(zb);
   }
+}
+
+}  // namespace
+
+void toneSnapshots(const AoaCycle& cycle, const SnapshotLayout& layout, double tone_cycles_per_sample,
+                   bool slot_reference, Eigen::MatrixXcd& Y, Eigen::MatrixXcd& z_ref) {
+  mixDown(cycle, layout, tone_cycles_per_sample, Y, z_ref, nullptr);
+  referenceProduct(layout, slot_reference, nullptr, Y, z_ref);
+}
+
+int flagBurstSubBlocks(const Eigen::MatrixXcd& z_ref, const Eigen::MatrixXd& ref_power, const BurstRejection& burst,
+                       Eigen::MatrixXd& clean, std::vector<double>& median_scratch) {
+  const auto n = z_ref.rows(), t = z_ref.cols();
+  // q(e, j): reference power outside the tone. Written into `clean` first, then replaced by the flags.
+  for (Eigen::Index e = 0; e < n; ++e)
+    for (Eigen::Index j = 0; j < t; ++j) clean(e, j) = std::max(ref_power(e, j) - std::norm(z_ref(e, j)), 0.0);
+  median_scratch.resize(static_cast<std::size_t>(n * t));
+  for (Eigen::Index e = 0; e < n; ++e)
+    for (Eigen::Index j = 0; j < t; ++j) median_scratch[static_cast<std::size_t>(e * t + j)] = clean(e, j);
+  const auto mid = median_scratch.begin() + static_cast<std::ptrdiff_t>(median_scratch.size() / 2);
+  std::nth_element(median_scratch.begin(), mid, median_scratch.end());
+  double median = *mid;
+  if (median_scratch.size() % 2 == 0) median = 0.5 * (median + *std::max_element(median_scratch.begin(), mid));
+  const double limit = median * std::pow(10.0, burst.threshold_db / 10.0);
+  int flagged = 0, inside = 0;
+  for (Eigen::Index e = 0; e < n; ++e) {
+    int kept = 0;
+    for (Eigen::Index j = 0; j < t; ++j) {
+      const bool corrupt = clean(e, j) > limit;
+      flagged += corrupt ? 1 : 0;
+      kept += corrupt ? 0 : 1;
+      clean(e, j) = corrupt ? 0.0 : 1.0;
+    }
+    if (kept < burst.min_clean_subblocks) ++inside;
+  }
+  const bool leave_out = inside <= burst.max_left_out_elements;
+  for (Eigen::Index e = 0; e < n && inside > 0; ++e)
+    if (clean.row(e).sum() < burst.min_clean_subblocks) {
+      if (leave_out)
+        clean.row(e).setZero();
+      else
+        clean.row(e).setOnes();
+    }
+  return flagged;
+}
+
+int toneSnapshotsRejectingBursts(const AoaCycle& cycle, const SnapshotLayout& layout, double tone_cycles_per_sample,
+                                 bool slot_reference, const BurstRejection& burst, Eigen::MatrixXcd& Y,
+                                 Eigen::MatrixXcd& z_ref, Eigen::MatrixXd& ref_power, Eigen::MatrixXd& clean,
+                                 std::vector<double>& median_scratch) {
+  mixDown(cycle, layout, tone_cycles_per_sample, Y, z_ref, &ref_power);
+  flagBurstSubBlocks(z_ref, ref_power, burst, clean, median_scratch);
+  const int left_out = static_cast<int>(clean.size() - static_cast<Eigen::Index>(clean.sum()));
+  referenceProduct(layout, slot_reference, left_out > 0 ? &clean : nullptr, Y, z_ref);
+  return left_out;
 }
 
 }  // namespace leash::aoa

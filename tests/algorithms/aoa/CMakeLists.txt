@@ -7,5 +7,6 @@ leash_add_test(test_aoa
     test_median_filter.cc
     test_phase_mode.cc
     test_snapshots.cc
+    test_burst_rejection.cc
     test_music.cc
   DEPS leash::aoa)

@@ -54,8 +54,10 @@ AoaCycle synthesize(const SynthConfig& c, Rng& rng, std::int64_t cycle_index) {
     std::complex<double> x0 = h[e] * carrier, x1 = h[ref] * carrier;
     if (c.interferer.enabled) {
       const std::complex<double> s = intf.complexNormal(1.0) * interferer_amp * std::polar(1.0, slot_phase[slot]);
-      x0 += s * hi[e];
-      x1 += s * hi[ref];
+      if (n >= c.interferer.on_begin && n < c.interferer.on_end) {
+        x0 += s * hi[e];
+        x1 += s * hi[ref];
+      }
     }
     if (noise_var > 0) {
       x0 += noise.complexNormal(noise_var);

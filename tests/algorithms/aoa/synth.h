@@ -30,6 +30,9 @@ struct Interferer {
   bool enabled = false;
   Eigen::Vector3d p_A_source{1000.0, 0.0, 0.0};
   double power_db = 0.0;  ///< per-sample power relative to a unit-amplitude beacon [dB]
+  /// A burst: the interferer transmits in cycle samples [on_begin, on_end) only (default: always).
+  int on_begin = 0;
+  int on_end = std::numeric_limits<int>::max();
 };
 
 struct SynthConfig {

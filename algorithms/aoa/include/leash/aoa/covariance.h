@@ -26,4 +26,22 @@ void sampleCovariance(const Eigen::MatrixXcd& Y, Eigen::MatrixXcd& R);
 /// Requires T > lag (else C is set to zero). `C` must already be N x N.
 void cyclicCorrelation(const Eigen::MatrixXcd& Y, int lag, Eigen::MatrixXcd& C);
 
+/// The correlation of snapshots some of which are left out (burst rejection, snapshots.h): with
+/// w(e, j) = clean(e, j) in {0, 1},
+///   C(e, f) = sum_j w(e, j) w(f, j + lag) y_e[j] conj(y_f[j + lag]) / sum_j w(e, j) w(f, j + lag),
+/// j < T - lag; lag 0 is the sample covariance, lag >= 1 the cyclic correlation. Each entry averages
+/// the pairs of its two elements that are both clean: the beacon term is the same in every sub-block, so
+/// every entry still estimates |s|^2 a_e conj(a_f). An entry without a clean pair (possible when both
+/// elements keep few sub-blocks) averages all its pairs, as without rejection.
+///
+/// An element whose row of `clean` is all 0 is left out: its row and column of C are 0. Then C is
+/// block diagonal with a zero block for the left-out elements; their unit vectors lie in the noise
+/// subspace (eigenvalue or singular value 0) and the signal subspace is zero on them, so the MUSIC cost
+/// of the full manifold is (L + (N - L) cost') / N and its signal fraction (N - L) / N fraction', with
+/// cost', fraction' those of element-space MUSIC on the N - L kept elements: the same peaks, on the
+/// array without the left-out elements (needs num_sources < N - L). A beamspace transform mixing all
+/// elements (phase modes) gets no such property: do not leave elements out there.
+/// Requires T > lag (else C is set to zero). `C` must already be N x N; does not allocate.
+void maskedCorrelation(const Eigen::MatrixXcd& Y, const Eigen::MatrixXd& clean, int lag, Eigen::MatrixXcd& C);
+
 }  // namespace leash::aoa

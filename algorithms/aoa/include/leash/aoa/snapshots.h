@@ -74,4 +74,47 @@ void productSnapshots(const AoaCycle& cycle, const SnapshotLayout& layout, Eigen
 void toneSnapshots(const AoaCycle& cycle, const SnapshotLayout& layout, double tone_cycles_per_sample,
                    bool slot_reference, Eigen::MatrixXcd& Y, Eigen::MatrixXcd& z_ref);
 
+/// Burst rejection of the tone front end (beyond the paper): which sub-blocks a wideband burst
+/// corrupts, seen on the reference channel (always on, so every sub-block of the cycle has its own
+/// reference samples taken at the same instants as the ring element's).
+///
+/// Detector: per sub-block (e, j) the reference power outside the tone,
+///   q(e, j) = mean over the sub-block of |ch1|^2 - |z_1(e, j)|^2
+/// (the sub-block's power minus that of its mean at the tone: noise, phase-noise residue and whatever
+/// else is on the channel). A sub-block is corrupt if q(e, j) > median over all N x T sub-blocks of q
+/// times 10^(threshold_db / 10). The median is the clean level as long as bursts cover less than half of
+/// the cycle's sub-blocks (a 30 % duty cycle covers at most about 49 % of an 8.2 ms cycle with 2 ms
+/// bursts); otherwise nothing, or too little, is flagged and the cycle is used as without rejection.
+///
+/// An element with fewer than `min_clean_subblocks` clean sub-blocks has its slot inside a burst. If
+/// at most `max_left_out_elements` elements are so, each of them is left out whole (its row of `clean`
+/// is all 0: maskedCorrelation zeroes its row and column, and element-space MUSIC then runs on the
+/// other elements, see maskedCorrelation); otherwise, and always with max_left_out_elements 0 (the
+/// phase-mode transform needs every element), they keep all their sub-blocks (row all 1: used as
+/// without rejection).
+struct BurstRejection {
+  double threshold_db = 20.0;     ///< q above the cycle's median by more than this: corrupt [dB]
+  int min_clean_subblocks = 2;    ///< fewer clean sub-blocks than this in an element's slot: inside a burst
+  int max_left_out_elements = 0;  ///< at most this many elements inside a burst are left out whole
+};
+
+/// The detector above on the reference sub-block means `z_ref` (N x T, before any derotation) and the
+/// reference powers `ref_power` (N x T, mean |ch1|^2 per sub-block). Writes `clean` (N x T; 1 = used,
+/// 0 = left out; a row of 0 = the element left out) and returns the number of sub-blocks flagged
+/// corrupt (before elements inside a burst are kept or left out whole). `median_scratch` is resized to
+/// N T. Does not check sizes.
+int flagBurstSubBlocks(const Eigen::MatrixXcd& z_ref, const Eigen::MatrixXd& ref_power, const BurstRejection& burst,
+                       Eigen::MatrixXd& clean, std::vector<double>& median_scratch);
+
+/// toneSnapshots with burst rejection: the same mix-down, then flagBurstSubBlocks, then the product
+/// with the reference where the slot reference (slot_reference) and its residual tone error use the
+/// clean sub-blocks only. Corrupt sub-blocks keep their (unused) product in Y; the correlation leaves
+/// them out through `clean` (maskedCorrelation). With nothing flagged, Y and z_ref are bit for bit those
+/// of toneSnapshots. `Y`, `z_ref`, `ref_power` and `clean` must already be N x T. Returns the number of
+/// sub-blocks left out (after the fallback).
+int toneSnapshotsRejectingBursts(const AoaCycle& cycle, const SnapshotLayout& layout, double tone_cycles_per_sample,
+                                 bool slot_reference, const BurstRejection& burst, Eigen::MatrixXcd& Y,
+                                 Eigen::MatrixXcd& z_ref, Eigen::MatrixXd& ref_power, Eigen::MatrixXd& clean,
+                                 std::vector<double>& median_scratch);
+
 }  // namespace leash::aoa
