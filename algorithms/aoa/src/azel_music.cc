@@ -38,6 +38,10 @@ MusicParams frontEndParams(const AzelMusicParams& p) {
   m.tone_slot_reference = p.tone_slot_reference;
   m.tone_fft_samples = p.tone_fft_samples;
   m.max_candidates = 1;
+  m.burst_rejection = p.burst_rejection;
+  m.burst_threshold_db = p.burst_threshold_db;
+  m.burst_min_clean_subblocks = p.burst_min_clean_subblocks;
+  m.burst_max_left_out_elements = p.burst_max_left_out_elements;
   return m;
 }
 
@@ -50,6 +54,7 @@ void AzelMusicParams::validate() const {
                                               params::formatNumber(elevation_min_deg) + ", got " +
                                               params::formatNumber(elevation_max_deg));
   validateFrontEndFields(correlation, snapshots_per_slot, cyclic_lag, tone_search_min_hz, tone_search_max_hz);
+  validateBurstFields(front_end, burst_rejection, burst_min_clean_subblocks, snapshots_per_slot);
 }
 
 AzelMusicEstimator::AzelMusicEstimator(const AzelMusicParams& params, const SensorSetup& setup)
@@ -63,6 +68,12 @@ AzelMusicEstimator::AzelMusicEstimator(const AzelMusicParams& params, const Sens
   if (params_.num_sources >= n_)
     throw ParamError("num_sources", "expected num_sources < " + std::to_string(n_) + " (the ring elements), got " +
                                         std::to_string(params_.num_sources));
+  const bool rejecting = params_.burst_rejection && params_.front_end == FrontEnd::kTone;
+  if (rejecting && params_.num_sources >= n_ - params_.burst_max_left_out_elements)
+    throw ParamError("burst_max_left_out_elements",
+                     "expected an integer < " + std::to_string(n_ - params_.num_sources) +
+                         " (the ring elements - num_sources), got " +
+                         std::to_string(params_.burst_max_left_out_elements));
   const double k = kTwoPi * setup.carrier_frequency_hz / kSpeedOfLight;
   kx_.resize(n_);
   ky_.resize(n_);
@@ -109,12 +120,14 @@ void AzelMusicEstimator::steer(double az, double el, Eigen::VectorXcd& a) const 
 double AzelMusicEstimator::signalFraction(double az, double el) {
   steer(az, el, a_);
   proj_s_.noalias() = subspace_->signalBasis().adjoint() * a_;
-  return proj_s_.squaredNorm() / a_.squaredNorm();
+  const double f = proj_s_.squaredNorm() / a_.squaredNorm();
+  return fraction_scale_ == 1.0 ? f : f * fraction_scale_;
 }
 
 Estimate AzelMusicEstimator::estimate(const AoaCycle& cycle) {
   const double tone_hz = front_.correlationOf(cycle, r_);
   if (!std::isfinite(tone_hz)) return Estimate{};
+  fraction_scale_ = static_cast<double>(n_) / (n_ - front_.lastLeftOutElements());
   Estimate e = fromCorrelation();
   e.tone_offset_hz = tone_hz;
   return e;
@@ -126,6 +139,7 @@ Estimate AzelMusicEstimator::estimateFromCorrelation(const Eigen::MatrixXcd& r) 
                                 " correlation matrix, got " + std::to_string(r.rows()) + " x " +
                                 std::to_string(r.cols()));
   r_ = r;
+  fraction_scale_ = 1.0;
   return fromCorrelation();
 }
 
@@ -163,7 +177,8 @@ Estimate AzelMusicEstimator::fromCorrelation() {
     int best_j = 0;
     for (int j = 0; j < nel; ++j) {
       const int col = j * na + i;
-      const double f = work_.col(col).squaredNorm() / a_norm2_(col);
+      double f = work_.col(col).squaredNorm() / a_norm2_(col);
+      if (fraction_scale_ != 1.0) f *= fraction_scale_;
       if (f > best) {
         best = f;
         best_j = j;
@@ -191,8 +206,13 @@ Estimate AzelMusicEstimator::fromCorrelation() {
       daz *= 0.5;
       del *= 0.5;
     }
-    steer(az, el, a_);
-    const double cost = std::max(musicCost(subspace_->basis(), a_, proj_n_), 1e-30);
+    double cost;
+    if (fraction_scale_ == 1.0) {
+      steer(az, el, a_);
+      cost = std::max(musicCost(subspace_->basis(), a_, proj_n_), 1e-30);
+    } else {  // the kept array's cost (the left-out elements' unit vectors are in the noise basis)
+      cost = std::max(1.0 - signalFraction(az, el), 1e-30);
+    }
     BearingCandidate& c = e.candidates[k];
     c.bearing_rad = wrapToPi(az);
     c.elevation_rad = el;

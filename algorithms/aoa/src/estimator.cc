@@ -36,9 +36,19 @@ void validateFrontEndFields(Correlation correlation, int snapshots_per_slot, int
                                                std::to_string(snapshots_per_slot));
 }
 
+void validateBurstFields(FrontEnd front_end, bool burst_rejection, int burst_min_clean_subblocks,
+                         int snapshots_per_slot) {
+  if (!burst_rejection || front_end != FrontEnd::kTone) return;  // the product front end ignores it
+  if (burst_min_clean_subblocks > snapshots_per_slot)
+    throw ParamError("burst_min_clean_subblocks", "expected an integer <= snapshots_per_slot = " +
+                                                      std::to_string(snapshots_per_slot) + ", got " +
+                                                      std::to_string(burst_min_clean_subblocks));
+}
+
 void MusicParams::validate() const {
   params::checkFields(*this);
   validateFrontEndFields(correlation, snapshots_per_slot, cyclic_lag, tone_search_min_hz, tone_search_max_hz);
+  validateBurstFields(front_end, burst_rejection, burst_min_clean_subblocks, snapshots_per_slot);
 }
 
 Estimator::~Estimator() = default;

@@ -70,11 +70,20 @@ MusicEstimator::MusicEstimator(const MusicParams& params, const SensorSetup& set
     if (params_.num_sources >= dim_)
       throw ParamError("num_sources", "expected num_sources < " + std::to_string(dim_) + " (the ring elements), got " +
                                           std::to_string(params_.num_sources));
+    const bool rejecting = params_.burst_rejection && params_.front_end == FrontEnd::kTone;
+    if (rejecting && params_.num_sources >= n - params_.burst_max_left_out_elements)
+      throw ParamError("burst_max_left_out_elements",
+                       "expected an integer < " + std::to_string(n - params_.num_sources) +
+                           " (the ring elements - num_sources), got " +
+                           std::to_string(params_.burst_max_left_out_elements));
   }
   if (params_.front_end == FrontEnd::kTone) tone_.emplace(layout_.cycleSamples(), params_.tone_fft_samples);
   subspace_.emplace(dim_, params_.num_sources, params_.correlation == Correlation::kSample);
   y_ = Eigen::MatrixXcd::Zero(n, t);
   z_ref_ = Eigen::MatrixXcd::Zero(n, t);
+  ref_power_ = Eigen::MatrixXd::Zero(n, t);
+  clean_ = Eigen::MatrixXd::Ones(n, t);
+  median_scratch_.reserve(static_cast<std::size_t>(n * t));
   r_ = Eigen::MatrixXcd::Zero(n, n);
   v_.resize(dim_);
   a_.resize(fb_ ? dim_ : n);
@@ -116,6 +125,8 @@ void MusicEstimator::steer(double phi, Eigen::VectorXcd& a) {
 
 double MusicEstimator::frontEnd(const AoaCycle& cycle) {
   checkCycle(cycle, layout_);
+  left_out_ = 0;
+  left_out_elements_ = 0;
   double tone_hz = 0.0;
   if (tone_) {
     const double fs = cycle.sample_rate_hz;
@@ -123,11 +134,23 @@ double MusicEstimator::frontEnd(const AoaCycle& cycle) {
                                                     std::min(0.5, params_.tone_search_max_hz / fs));
     if (!std::isfinite(f)) return f;
     tone_hz = f * fs;
-    toneSnapshots(cycle, layout_, f, params_.tone_slot_reference, y_, z_ref_);
+    if (params_.burst_rejection) {
+      // The phase-mode transform mixes every element: no element is left out whole there.
+      const BurstRejection burst{params_.burst_threshold_db, params_.burst_min_clean_subblocks,
+                                 fb_ ? 0 : params_.burst_max_left_out_elements};
+      left_out_ = toneSnapshotsRejectingBursts(cycle, layout_, f, params_.tone_slot_reference, burst, y_, z_ref_,
+                                               ref_power_, clean_, median_scratch_);
+      for (int e = 0; e < layout_.ringElements() && left_out_ > 0; ++e)
+        if (clean_.row(e).sum() == 0) ++left_out_elements_;
+    } else {
+      toneSnapshots(cycle, layout_, f, params_.tone_slot_reference, y_, z_ref_);
+    }
   } else {
     productSnapshots(cycle, layout_, y_);
   }
-  if (params_.correlation == Correlation::kSample)
+  if (left_out_ > 0)  // nothing left out: the unmasked correlation, bit for bit as without rejection
+    maskedCorrelation(y_, clean_, params_.correlation == Correlation::kSample ? 0 : params_.cyclic_lag, r_);
+  else if (params_.correlation == Correlation::kSample)
     sampleCovariance(y_, r_);
   else
     cyclicCorrelation(y_, params_.cyclic_lag, r_);

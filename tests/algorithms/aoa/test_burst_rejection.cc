@@ -4,13 +4,18 @@
 #include <string>
 #include <vector>
 
+#include "leash/aoa/azel_music.h"
 #include "leash/aoa/covariance.h"
+#include "leash/aoa/music_estimator.h"
 #include "leash/aoa/snapshots.h"
 #include "leash/core/angles.h"
+#include "leash/core/error.h"
 #include "synth.h"
 
 namespace leash::aoa {
 namespace {
+
+double errDeg(double a, double b) { return std::abs(rad2deg(wrapToPi(a - b))); }
 
 // The paper's array (8 slots of 1024 samples, 64 settle, 8 sub-blocks of 120) with a beacon 40 dB above
 // the noise and a white burst `power_db` above the beacon from 100 deg on cycle samples [begin, end).
@@ -76,6 +81,71 @@ TEST(BurstRejection, TheDetectorFlagsExactlyTheSubBlocksABurstTouches) {
   EXPECT_EQ(clean.sum(), 64.0);
 }
 
+TEST(BurstRejection, KeepsThePaperMethodOnTheBeaconWhereWithoutItTheBurstPullsItOff) {
+  // A burst inside slot 2 (sub-blocks 3-6): the slot keeps 4 clean sub-blocks.
+  const double az = deg2rad(-30.0);
+  const test::SynthConfig c = burstConfig(az, 2 * 1024 + 500, 2 * 1024 + 900, 30);
+  MusicParams on, off;
+  on.burst_rejection = true;
+  MusicEstimator est_on(on, test::setupOf(c)), est_off(off, test::setupOf(c));
+  double max_on = 0, mean_off = 0;
+  for (int i = 0; i < 10; ++i) {
+    Rng rng(200 + i, "burst");
+    const AoaCycle cyc = test::synthesize(c, rng, i);
+    max_on = std::max(max_on, errDeg(est_on.estimate(cyc).bearing_rad, az));
+    EXPECT_EQ(est_on.lastLeftOutSubBlocks(), 4);
+    mean_off += errDeg(est_off.estimate(cyc).bearing_rad, az) / 10;
+  }
+  EXPECT_LT(max_on, 0.5);
+  EXPECT_GT(mean_off, 10.0);  // measured: 0.02 deg at most with rejection, 51 deg on average without
+}
+
+TEST(BurstRejection, AzelMusicWithoutTheElementsInsideABurst) {
+  // A burst over the whole of slots 3 and 4 and part of 5: with up to two elements left out, azel_music
+  // runs on the other six; keeping them (the default) or no rejection lets the burst pull it off.
+  const double az = deg2rad(-30.0);
+  const test::SynthConfig c = burstConfig(az, 3 * 1024, 5 * 1024 + 500, 30);
+  AzelMusicParams drop, keep, off;
+  drop.burst_max_left_out_elements = 2;
+  off.burst_rejection = false;
+  AzelMusicEstimator est_drop(drop, test::setupOf(c)), est_keep(keep, test::setupOf(c)), est_off(off, test::setupOf(c));
+  double max_drop = 0, mean_keep = 0, mean_off = 0;
+  for (int i = 0; i < 10; ++i) {
+    Rng rng(300 + i, "burst");
+    const AoaCycle cyc = test::synthesize(c, rng, i);
+    const Estimate e = est_drop.estimate(cyc);
+    max_drop = std::max(max_drop, errDeg(e.bearing_rad, az));
+    EXPECT_GT(e.candidates[0].quality, 0.99);  // the kept array's fit, not diluted by the left-out elements
+    mean_keep += errDeg(est_keep.estimate(cyc).bearing_rad, az) / 10;
+    mean_off += errDeg(est_off.estimate(cyc).bearing_rad, az) / 10;
+  }
+  EXPECT_LT(max_drop, 0.5);  // measured: 0.007 deg at most; keeping them 24 deg, no rejection 20 deg on average
+  EXPECT_GT(mean_keep, 5.0);
+  EXPECT_GT(mean_off, 5.0);
+}
+
+TEST(BurstRejection, WithNothingFlaggedTheEstimateIsBitForBitTheOneWithout) {
+  test::SynthConfig c = test::paperConfig();
+  c.snr_db = 20;
+  c.paths = {test::Path{test::sourceAt(deg2rad(40.0)), {1.0, 0.0}}};
+  MusicParams m_on;
+  m_on.burst_rejection = true;
+  AzelMusicParams a_off;
+  a_off.burst_rejection = false;
+  MusicEstimator music_on(m_on, test::setupOf(c)), music_off(MusicParams{}, test::setupOf(c));
+  AzelMusicEstimator azel_on(AzelMusicParams{}, test::setupOf(c)), azel_off(a_off, test::setupOf(c));
+  for (int i = 0; i < 5; ++i) {
+    Rng rng(400 + i, "burst_same");
+    const AoaCycle cyc = test::synthesize(c, rng, i);
+    EXPECT_EQ(music_on.estimate(cyc).bearing_rad, music_off.estimate(cyc).bearing_rad);
+    EXPECT_EQ(music_on.lastLeftOutSubBlocks(), 0);
+    const Estimate a = azel_on.estimate(cyc), b = azel_off.estimate(cyc);
+    EXPECT_EQ(a.bearing_rad, b.bearing_rad);
+    EXPECT_EQ(a.elevation_rad, b.elevation_rad);
+    EXPECT_EQ(a.candidates[0].quality, b.candidates[0].quality);
+  }
+}
+
 TEST(BurstRejection, MaskedCorrelationAveragesCleanPairsAndZeroesLeftOutElements) {
   Eigen::MatrixXcd y(3, 4);
   y << 1, 2, 3, 4,  //
@@ -96,6 +166,56 @@ TEST(BurstRejection, MaskedCorrelationAveragesCleanPairsAndZeroesLeftOutElements
   EXPECT_EQ(c.col(2).norm(), 0.0);
   maskedCorrelation(y, clean, 0, c);  // lag 0: the sample covariance of the clean snapshots
   EXPECT_LT(std::abs(c(1, 1) - 1.0), 1e-12);
+}
+
+std::string musicError(const MusicParams& p) {
+  try {
+    p.validate();
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string azelError(const AzelMusicParams& p) {
+  try {
+    AzelMusicEstimator est(p, test::setupOf(test::paperConfig()));
+  } catch (const ParamError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(BurstRejection, BadParametersNameTheField) {
+  MusicParams p;
+  p.burst_rejection = true;
+  EXPECT_EQ(musicError(p), "");
+  p.front_end = FrontEnd::kProduct;
+  p.burst_min_clean_subblocks = 9;
+  EXPECT_EQ(musicError(p), "");  // the product front end ignores burst rejection
+  p = MusicParams();
+  p.burst_threshold_db = 0.5;
+  EXPECT_EQ(musicError(p), "burst_threshold_db: expected a number in [1, 60], got 0.5");
+  p = MusicParams();
+  p.burst_min_clean_subblocks = 0;
+  EXPECT_EQ(musicError(p), "burst_min_clean_subblocks: expected an integer >= 1, got 0");
+  p.burst_rejection = true;
+  p.burst_min_clean_subblocks = 9;
+  EXPECT_EQ(musicError(p), "burst_min_clean_subblocks: expected an integer <= snapshots_per_slot = 8, got 9");
+  p = MusicParams();
+  p.burst_max_left_out_elements = -1;
+  EXPECT_EQ(musicError(p), "burst_max_left_out_elements: expected an integer >= 0, got -1");
+  AzelMusicParams a;
+  a.burst_max_left_out_elements = 7;
+  EXPECT_EQ(azelError(a),
+            "burst_max_left_out_elements: expected an integer < 7 (the ring elements - num_sources), got 7");
+  a.burst_max_left_out_elements = 6;
+  EXPECT_EQ(azelError(a), "");
+  a.num_sources = 2;
+  EXPECT_EQ(azelError(a),
+            "burst_max_left_out_elements: expected an integer < 6 (the ring elements - num_sources), got 6");
+  a.burst_rejection = false;
+  EXPECT_EQ(azelError(a), "");
 }
 
 }  // namespace

@@ -74,7 +74,7 @@ TEST(MusicParams, EveryFieldIsVisitedWithADocLine) {
   MusicParams p;
   CountFields c;
   p.visit(c);
-  EXPECT_EQ(c.n, 18);
+  EXPECT_EQ(c.n, 22);
 }
 
 TEST(MusicEstimator, BuildsWithTheDefaultsAndSaysWhatItIs) {

@@ -15,6 +15,13 @@
 /// -> each refined jointly (alternating golden-section searches in azimuth and elevation, one grid step
 /// either side, three rounds with the interval halved each round) -> candidates.
 ///
+/// Burst rejection (burst_rejection, on by default; snapshots.h BurstRejection): the front end leaves
+/// out the sub-blocks a wideband burst corrupts, seen on the reference channel. Elements whose whole slot
+/// lies inside a burst keep their sub-blocks unless burst_max_left_out_elements > 0 (default 0: leaving
+/// out the two or three adjacent ring elements a 2 ms burst covers shrinks the aperture, and on
+/// aoa_paper's interferer case, seeds 1-5, that was worse: algorithms/aoa/README.md, "Burst rejection
+/// (s21)").
+///
 /// A planar ring sees +el and -el alike (the manifold depends on el through cos el only), so with the
 /// default band [0, 40] deg it reports the magnitude of the elevation.
 
@@ -48,6 +55,10 @@ struct AzelMusicParams {
   int tone_fft_samples = 2048;
   int max_candidates = 3;
   double candidate_separation_deg = 20.0;
+  bool burst_rejection = true;
+  double burst_threshold_db = 20.0;
+  int burst_min_clean_subblocks = 2;
+  int burst_max_left_out_elements = 0;
 
   template <class V>
   void visit(V& v) {
@@ -71,9 +82,11 @@ struct AzelMusicParams {
             params::inRange(0.1, 30));
     visitToneFields(v, tone_search_min_hz, tone_search_max_hz, tone_slot_reference, tone_fft_samples, cyclic_lag);
     visitCandidateFields(v, max_candidates, candidate_separation_deg);
+    visitBurstFields(v, burst_rejection, burst_threshold_db, burst_min_clean_subblocks, burst_max_left_out_elements);
   }
   /// Field bounds, then: elevation_min_deg < elevation_max_deg, tone_search_min_hz <
-  /// tone_search_max_hz, cyclic needs snapshots_per_slot > cyclic_lag. Throws ParamError naming the field.
+  /// tone_search_max_hz, cyclic needs snapshots_per_slot > cyclic_lag, with burst_rejection and the tone
+  /// front end burst_min_clean_subblocks <= snapshots_per_slot. Throws ParamError naming the field.
   void validate() const;
 };
 
@@ -125,6 +138,8 @@ class AzelMusicEstimator : public Estimator {
   std::vector<double> spectrum_db_;
   std::vector<int> best_elevation_;  // per azimuth: elevation index of the largest value
   bool have_subspace_ = false;
+  // N / (N - elements the front end left out): rescales signal fractions to those of the kept array.
+  double fraction_scale_ = 1.0;
 };
 
 }  // namespace leash::aoa

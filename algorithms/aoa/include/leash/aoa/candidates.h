@@ -89,7 +89,8 @@ struct CandidatesParams {
   int max_candidates = 4;
 
   /// The paper's method as `music` runs it here: MusicParams' defaults without the bias table (the
-  /// aoa specs' `paper` variant), 3 candidates.
+  /// aoa specs' `paper` variant), 3 candidates, with burst_rejection on (as azel_music's default; the
+  /// `paper` variant has none).
   static MusicParams paperMusicDefaults();
 
   template <class V>

@@ -56,6 +56,34 @@ void visitToneFields(V& v, double& tone_search_min_hz, double& tone_search_max_h
   v.field("cyclic_lag", cyclic_lag, "lag of the cyclic correlation in sub-blocks (cyclic only)", params::atLeast(1));
 }
 
+/// The burst rejection fields (snapshots.h, BurstRejection), shared like visitFrontEndChoices.
+template <class V>
+void visitBurstFields(V& v, bool& burst_rejection, double& burst_threshold_db, int& burst_min_clean_subblocks,
+                      int& burst_max_left_out_elements) {
+  v.field("burst_rejection", burst_rejection,
+          "tone front end (ignored with product): leave out of the correlation the sub-blocks a wideband burst "
+          "corrupts, detected on the reference channel (its power outside the tone per sub-block against the cycle's "
+          "median); off: as before");
+  v.field("burst_threshold_db", burst_threshold_db,
+          "burst_rejection: a sub-block whose reference power outside the tone exceeds the cycle's median by more "
+          "than this is corrupt [dB]",
+          params::inRange(1, 60));
+  v.field("burst_min_clean_subblocks", burst_min_clean_subblocks,
+          "burst_rejection: an element whose slot keeps fewer clean sub-blocks than this lies inside a burst",
+          params::atLeast(1));
+  v.field("burst_max_left_out_elements", burst_max_left_out_elements,
+          "burst_rejection, element space only: up to this many elements inside a burst are left out of the "
+          "correlation whole (MUSIC on the others); more, or with phase_mode_fb smoothing: they keep all sub-blocks",
+          params::atLeast(0));
+}
+
+/// With burst_rejection on and the tone front end: burst_min_clean_subblocks <= snapshots_per_slot.
+/// Throws ParamError naming the field. (The product front end ignores burst_rejection: the detector
+/// needs the sub-block means at the tone, which only the tone front end computes.) (burst_max_left_out_elements is checked against the array by
+/// the estimator: it must leave more elements than num_sources.)
+void validateBurstFields(FrontEnd front_end, bool burst_rejection, int burst_min_clean_subblocks,
+                         int snapshots_per_slot);
+
 /// The cross-field checks of those fields: tone_search_min_hz < tone_search_max_hz, and the cyclic
 /// correlation needs snapshots_per_slot > cyclic_lag. Throws ParamError naming the field.
 void validateFrontEndFields(Correlation correlation, int snapshots_per_slot, int cyclic_lag, double tone_search_min_hz,
@@ -76,6 +104,13 @@ void validateFrontEndFields(Correlation correlation, int snapshots_per_slot, int
 /// Hence whiten = false (two fewer products, one less thing to explain) and bias_correction = true
 /// (removes the ~1 deg bias for ~25 ms once at construction: 720 noise-free estimates). Element-space MUSIC
 /// (`smoothing: none`) has no model bias; both flags are ignored there.
+///
+/// burst_rejection (off by default: the paper's method has none; `candidates` turns it on for its copy):
+/// the tone front end leaves out of the correlation the sub-blocks a wideband burst corrupts
+/// (snapshots.h, BurstRejection; covariance.h, maskedCorrelation). With phase_mode_fb no element is ever
+/// left out whole (the transform mixes all elements); with smoothing none up to
+/// burst_max_left_out_elements are. A cycle in which nothing is flagged gives bit for bit the estimate
+/// without rejection.
 struct MusicParams {
   FrontEnd front_end = FrontEnd::kTone;
   Correlation correlation = Correlation::kCyclic;
@@ -95,6 +130,10 @@ struct MusicParams {
   double bias_table_step_deg = 0.5;
   int max_candidates = 3;
   double candidate_separation_deg = 20.0;
+  bool burst_rejection = false;  // the paper's method has none; candidates' copy turns it on
+  double burst_threshold_db = 20.0;
+  int burst_min_clean_subblocks = 2;
+  int burst_max_left_out_elements = 0;
 
   template <class V>
   void visit(V& v) {
@@ -124,9 +163,11 @@ struct MusicParams {
     v.field("bias_table_step_deg", bias_table_step_deg, "bearing step of the bias_correction table [deg]",
             params::inRange(0.01, 5));
     visitCandidateFields(v, max_candidates, candidate_separation_deg);
+    visitBurstFields(v, burst_rejection, burst_threshold_db, burst_min_clean_subblocks, burst_max_left_out_elements);
   }
   /// Field bounds, then: tone_search_min_hz < tone_search_max_hz; cyclic needs
-  /// snapshots_per_slot > cyclic_lag. Throws ParamError naming the field.
+  /// snapshots_per_slot > cyclic_lag; with burst_rejection and the tone front end,
+  /// burst_min_clean_subblocks <= snapshots_per_slot. Throws ParamError naming the field.
   void validate() const;
 };
 
@@ -170,6 +211,12 @@ class MusicEstimator : public Estimator {
   Estimate estimateFromCorrelation(const Eigen::MatrixXcd& r);
   /// The N x T snapshot matrix of the last estimate() call.
   const Eigen::MatrixXcd& lastSnapshots() const { return y_; }
+  /// burst_rejection: the N x T mask of the last cycle (1 = used, 0 = left out); all ones otherwise.
+  const Eigen::MatrixXd& lastCleanSubBlocks() const { return clean_; }
+  /// burst_rejection: the sub-blocks the last cycle left out (0 otherwise).
+  int lastLeftOutSubBlocks() const { return left_out_; }
+  /// burst_rejection: the elements the last cycle left out whole (0 otherwise; see BurstRejection).
+  int lastLeftOutElements() const { return left_out_elements_; }
   /// The params as validated.
   const MusicParams& params() const { return params_; }
   /// The bias table, or nullptr when bias correction is off or not applicable (smoothing none).
@@ -197,6 +244,11 @@ class MusicEstimator : public Estimator {
   Eigen::MatrixXcd y_;    // N x T snapshots
   Eigen::MatrixXcd z_ref_;  // N x T reference sub-block values (tone front end)
   Eigen::MatrixXcd r_;    // N x N correlation
+  Eigen::MatrixXd ref_power_;  // N x T mean |ch1|^2 per sub-block (burst_rejection)
+  Eigen::MatrixXd clean_;      // N x T burst mask (1 = used)
+  std::vector<double> median_scratch_;
+  int left_out_ = 0;
+  int left_out_elements_ = 0;
   Eigen::MatrixXcd tr_;   // L x N: T R
   Eigen::MatrixXcd b_;    // L x L beamspace
   Eigen::MatrixXcd bs_;   // S x S smoothed
