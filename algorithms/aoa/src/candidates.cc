@@ -30,7 +30,6 @@ const params::Choices<CandidateSelector>& candidateSelectorChoices() {
 MusicParams CandidatesParams::paperMusicDefaults() {
   MusicParams m;
   m.bias_correction = false;
-  m.burst_rejection = true;
   return m;
 }
 

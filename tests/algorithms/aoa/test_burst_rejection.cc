@@ -102,12 +102,13 @@ TEST(BurstRejection, KeepsThePaperMethodOnTheBeaconWhereWithoutItTheBurstPullsIt
 
 TEST(BurstRejection, AzelMusicWithoutTheElementsInsideABurst) {
   // A burst over the whole of slots 3 and 4 and part of 5: with up to two elements left out, azel_music
-  // runs on the other six; keeping them (the default) or no rejection lets the burst pull it off.
+  // runs on the other six; keeping them (burst_max_left_out_elements 0, the default) or no rejection
+  // (burst_rejection off, the default) lets the burst pull it off.
   const double az = deg2rad(-30.0);
   const test::SynthConfig c = burstConfig(az, 3 * 1024, 5 * 1024 + 500, 30);
   AzelMusicParams drop, keep, off;
+  drop.burst_rejection = keep.burst_rejection = true;
   drop.burst_max_left_out_elements = 2;
-  off.burst_rejection = false;
   AzelMusicEstimator est_drop(drop, test::setupOf(c)), est_keep(keep, test::setupOf(c)), est_off(off, test::setupOf(c));
   double max_drop = 0, mean_keep = 0, mean_off = 0;
   for (int i = 0; i < 10; ++i) {
@@ -206,6 +207,7 @@ TEST(BurstRejection, BadParametersNameTheField) {
   p.burst_max_left_out_elements = -1;
   EXPECT_EQ(musicError(p), "burst_max_left_out_elements: expected an integer >= 0, got -1");
   AzelMusicParams a;
+  a.burst_rejection = true;
   a.burst_max_left_out_elements = 7;
   EXPECT_EQ(azelError(a),
             "burst_max_left_out_elements: expected an integer < 7 (the ring elements - num_sources), got 7");

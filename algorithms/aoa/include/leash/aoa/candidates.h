@@ -89,8 +89,7 @@ struct CandidatesParams {
   int max_candidates = 4;
 
   /// The paper's method as `music` runs it here: MusicParams' defaults without the bias table (the
-  /// aoa specs' `paper` variant), 3 candidates, with burst_rejection on (as azel_music's default; the
-  /// `paper` variant has none).
+  /// aoa specs' `paper` variant), 3 candidates (burst_rejection off, as in azel_music).
   static MusicParams paperMusicDefaults();
 
   template <class V>

@@ -105,7 +105,7 @@ void validateFrontEndFields(Correlation correlation, int snapshots_per_slot, int
 /// (removes the ~1 deg bias for ~25 ms once at construction: 720 noise-free estimates). Element-space MUSIC
 /// (`smoothing: none`) has no model bias; both flags are ignored there.
 ///
-/// burst_rejection (off by default: the paper's method has none; `candidates` turns it on for its copy):
+/// burst_rejection (off by default: the paper's method has none):
 /// the tone front end leaves out of the correlation the sub-blocks a wideband burst corrupts
 /// (snapshots.h, BurstRejection; covariance.h, maskedCorrelation). With phase_mode_fb no element is ever
 /// left out whole (the transform mixes all elements); with smoothing none up to
@@ -130,7 +130,7 @@ struct MusicParams {
   double bias_table_step_deg = 0.5;
   int max_candidates = 3;
   double candidate_separation_deg = 20.0;
-  bool burst_rejection = false;  // the paper's method has none; candidates' copy turns it on
+  bool burst_rejection = false;  // the paper's method has none
   double burst_threshold_db = 20.0;
   int burst_min_clean_subblocks = 2;
   int burst_max_left_out_elements = 0;
