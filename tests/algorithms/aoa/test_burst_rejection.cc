@@ -15,7 +15,7 @@
 namespace leash::aoa {
 namespace {
 
-double errDeg(double a, double b) { return std::abs(rad2deg(wrapToPi(a - b))); }
+double burstErrorDeg(double a, double b) { return std::abs(rad2deg(wrapToPi(a - b))); }
 
 // The paper's array (8 slots of 1024 samples, 64 settle, 8 sub-blocks of 120) with a beacon 40 dB above
 // the noise and a white burst `power_db` above the beacon from 100 deg on cycle samples [begin, end).
@@ -92,9 +92,9 @@ TEST(BurstRejection, KeepsThePaperMethodOnTheBeaconWhereWithoutItTheBurstPullsIt
   for (int i = 0; i < 10; ++i) {
     Rng rng(200 + i, "burst");
     const AoaCycle cyc = test::synthesize(c, rng, i);
-    max_on = std::max(max_on, errDeg(est_on.estimate(cyc).bearing_rad, az));
+    max_on = std::max(max_on, burstErrorDeg(est_on.estimate(cyc).bearing_rad, az));
     EXPECT_EQ(est_on.lastLeftOutSubBlocks(), 4);
-    mean_off += errDeg(est_off.estimate(cyc).bearing_rad, az) / 10;
+    mean_off += burstErrorDeg(est_off.estimate(cyc).bearing_rad, az) / 10;
   }
   EXPECT_LT(max_on, 0.5);
   EXPECT_GT(mean_off, 10.0);  // measured: 0.02 deg at most with rejection, 51 deg on average without
@@ -115,10 +115,10 @@ TEST(BurstRejection, AzelMusicWithoutTheElementsInsideABurst) {
     Rng rng(300 + i, "burst");
     const AoaCycle cyc = test::synthesize(c, rng, i);
     const Estimate e = est_drop.estimate(cyc);
-    max_drop = std::max(max_drop, errDeg(e.bearing_rad, az));
+    max_drop = std::max(max_drop, burstErrorDeg(e.bearing_rad, az));
     EXPECT_GT(e.candidates[0].quality, 0.99);  // the kept array's fit, not diluted by the left-out elements
-    mean_keep += errDeg(est_keep.estimate(cyc).bearing_rad, az) / 10;
-    mean_off += errDeg(est_off.estimate(cyc).bearing_rad, az) / 10;
+    mean_keep += burstErrorDeg(est_keep.estimate(cyc).bearing_rad, az) / 10;
+    mean_off += burstErrorDeg(est_off.estimate(cyc).bearing_rad, az) / 10;
   }
   EXPECT_LT(max_drop, 0.5);  // measured: 0.007 deg at most; keeping them 24 deg, no rejection 20 deg on average
   EXPECT_GT(mean_keep, 5.0);
