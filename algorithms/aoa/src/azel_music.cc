@@ -120,8 +120,7 @@ void AzelMusicEstimator::steer(double az, double el, Eigen::VectorXcd& a) const 
 double AzelMusicEstimator::signalFraction(double az, double el) {
   steer(az, el, a_);
   proj_s_.noalias() = subspace_->signalBasis().adjoint() * a_;
-  const double f = proj_s_.squaredNorm() / a_.squaredNorm();
-  return fraction_scale_ == 1.0 ? f : f * fraction_scale_;
+  return proj_s_.squaredNorm() / a_.squaredNorm() * fraction_scale_;  // x * 1.0 is x: exact without rejection
 }
 
 Estimate AzelMusicEstimator::estimate(const AoaCycle& cycle) {
@@ -177,8 +176,7 @@ Estimate AzelMusicEstimator::fromCorrelation() {
     int best_j = 0;
     for (int j = 0; j < nel; ++j) {
       const int col = j * na + i;
-      double f = work_.col(col).squaredNorm() / a_norm2_(col);
-      if (fraction_scale_ != 1.0) f *= fraction_scale_;
+      const double f = work_.col(col).squaredNorm() / a_norm2_(col) * fraction_scale_;
       if (f > best) {
         best = f;
         best_j = j;
