@@ -1,6 +1,7 @@
 #include "leash/sim/rf_params.h"
 
 #include <cmath>
+#include <numeric>
 #include <string>
 
 #include "leash/core/aoa_sensor.h"
@@ -53,6 +54,10 @@ void RfScenarioParams::validate() const {
       throw ParamError("walls[" + std::to_string(i) + "].distance_m",
                        "expected a number > the ring radius (" + formatNumber(std::round(r * 1e4) / 1e4) + " m), got " +
                            formatNumber(walls[i].distance_m));
+  if (std::gcd(receiver.switch_stride, array.ring_elements) != 1)
+    throw ParamError("receiver.switch_stride", "expected an integer sharing no factor with ring_elements (" +
+                                                   std::to_string(array.ring_elements) + "), got " +
+                                                   std::to_string(receiver.switch_stride));
   const double nyquist = receiver.sample_rate_hz / 2.0;
   const double tone = beacon.tone_offset_hz + receiver.cfo_hz;
   if (!(std::abs(tone) < nyquist))

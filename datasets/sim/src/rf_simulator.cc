@@ -244,6 +244,8 @@ RfSimulator::RfSimulator(const RfScenarioParams& p, std::uint64_t seed)
       rng_interferer_(seed, "rf/interferer") {
   params_.validate();
   const int n_ring = params_.array.ring_elements;
+  for (int k = 0; k < n_ring; ++k)
+    sequence_.push_back(static_cast<int>((static_cast<std::int64_t>(k) * params_.receiver.switch_stride) % n_ring));
   const int n_el = n_ring + 1;
   k_ = kTwoPi / params_.wavelengthM();
   nominal_geometry_ = ArrayGeometry::uniformCircular(n_ring, params_.ringRadiusM());
@@ -339,8 +341,7 @@ TdmSchedule RfSimulator::schedule() const {
   TdmSchedule s;
   s.slot_samples = params_.receiver.slot_samples;
   s.settle_samples = params_.receiver.settle_samples;
-  s.sequence.clear();
-  for (int e = 0; e < params_.array.ring_elements; ++e) s.sequence.push_back(e);
+  s.sequence = sequence_;
   s.reference_element = params_.array.ring_elements;
   s.first_slot_start = 0;
   return s;
@@ -737,18 +738,18 @@ double RfSimulator::drawJitter() {
 
 void RfSimulator::addSwitched(const std::complex<float>* carrier, const std::vector<std::complex<double>>& h,
                               const double* switch_samples, std::complex<float>* out) const {
-  const int slots = params_.array.ring_elements;  // sequence 0..N-1
+  const int slots = params_.array.ring_elements;  // slot k carries element sequence_[k]
   const int total = params_.receiver.slot_samples * slots;
   const double tau = params_.receiver.switch_transient_samples;
   auto clampIndex = [total](double x) { return static_cast<int>(std::clamp(std::ceil(x), 0.0, double(total))); };
   // Before the first switch the port is still on the previous cycle's last element (settled).
   int n = 0;
   const int first = clampIndex(switch_samples[0]);
-  const std::complex<float> g_last(h[slots - 1]);
+  const std::complex<float> g_last(h[sequence_[slots - 1]]);
   for (; n < first; ++n) out[n] += carrier[n] * g_last;
   for (int k = 0; k < slots; ++k) {
     const int end = clampIndex(switch_samples[k + 1]);
-    const std::complex<double> h_new = h[k], h_old = h[(k + slots - 1) % slots];
+    const std::complex<double> h_new = h[sequence_[k]], h_old = h[sequence_[(k + slots - 1) % slots]];
     if (tau > 0.0) {
       const int transient_end = std::min(end, clampIndex(switch_samples[k] + 40.0 * tau));
       for (; n < transient_end; ++n) {

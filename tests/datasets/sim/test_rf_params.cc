@@ -24,6 +24,16 @@ TEST(RfParams, DefaultsAndIdealAreValid) {
   EXPECT_EQ(errorOf(RfScenarioParams::ideal()), "");
 }
 
+TEST(RfParams, SwitchStrideMustVisitEveryRingElement) {
+  RfScenarioParams p;
+  p.receiver.switch_stride = 2;
+  EXPECT_EQ(errorOf(p), "receiver.switch_stride: expected an integer sharing no factor with ring_elements (8), got 2");
+  p.receiver.switch_stride = 0;
+  EXPECT_EQ(errorOf(p), "receiver.switch_stride: expected an integer >= 1, got 0");
+  p.receiver.switch_stride = 3;
+  EXPECT_EQ(errorOf(p), "");
+}
+
 TEST(RfParams, PaperGeometry) {
   const RfScenarioParams p;
   EXPECT_NEAR(p.wavelengthM(), 0.12287, 1e-5);

@@ -112,6 +112,33 @@ TEST(RfSimulator, FarFieldProductPhaseIsSteeringVector) {
   }
 }
 
+TEST(RfSimulator, InterleavedSwitchingPutsEachElementInItsSlot) {
+  // switch_stride 3: slot k carries ring element 3k mod 8, so slot k's product phase is that element's
+  // steering phase, and the schedule says so (the estimators map slots to elements through it).
+  RfScenarioParams p = idealWithSnr(20.0);
+  p.beacon.distance_m = 1000.0;
+  p.receiver.switch_stride = 3;
+  RfSimulator sim(p, kSeed);
+  const TdmSchedule s = sim.schedule();
+  ASSERT_EQ(s.sequence, (std::vector<int>{0, 3, 6, 1, 4, 7, 2, 5}));
+  const double kr = wavenumber(p) * p.ringRadiusM();
+  for (double b_deg = 0; b_deg < 360; b_deg += 30) {
+    const Eigen::Vector3d p_AB = sim.beaconPosition(deg2rad(b_deg));
+    const AoaCycle c = sim.simulateCycleNoiseFree(p_AB);
+    for (int slot = 0; slot < 8; ++slot) {
+      const int e = s.sequence[static_cast<std::size_t>(slot)];
+      const double expected = kr * std::cos(deg2rad(b_deg) - kTwoPi * e / 8);
+      EXPECT_NEAR(angleDiff(std::arg(slotProduct(c, s, slot)), expected), 0.0, 5e-4) << b_deg << " " << slot;
+    }
+  }
+}
+
+TEST(RfSimulator, SwitchStrideFiveVisitsEveryElementOnce) {
+  RfScenarioParams p = RfScenarioParams::ideal();
+  p.receiver.switch_stride = 5;
+  EXPECT_EQ(RfSimulator(p, kSeed).schedule().sequence, (std::vector<int>{0, 5, 2, 7, 4, 1, 6, 3}));
+}
+
 TEST(RfSimulator, MeasuredReferenceSnrMatches) {
   for (double snr_db : {0.0, 12.0, 25.0}) {
     const RfScenarioParams p = idealWithSnr(snr_db);

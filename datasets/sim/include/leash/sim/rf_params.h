@@ -96,6 +96,7 @@ struct RfReceiverParams {
   double phase_noise_linewidth_hz = 5.0;    ///< Wiener phase noise linewidth of the LO [Hz]
   double cfo_hz = 0.0;                      ///< fixed beacon-vs-LO frequency offset [Hz]
   double cfo_std_hz = 1000.0;               ///< std of the per-seed frequency offset draw [Hz]
+  int switch_stride = 1;                    ///< slot k switches in ring element (k * stride) mod N
 
   template <class V>
   void visit(V& v) {
@@ -127,6 +128,12 @@ struct RfReceiverParams {
             "std of the per-seed random carrier frequency offset [Hz]; 1 kHz = 0.4 ppm at 2.44 GHz "
             "(two TCXOs)",
             params::atLeast(0));
+    v.field("switch_stride", switch_stride,
+            "TDM order: slot k of a cycle switches in ring element (k * switch_stride) mod ring_elements; 1 = ring "
+            "order 0, 1, ..., N-1 (the paper's sensor); 3 on 8 elements = 0, 3, 6, 1, 4, 7, 2, 5, which spreads "
+            "the consecutive slots an interference burst covers around the ring instead of over one arc; must "
+            "share no factor with ring_elements",
+            params::atLeast(1));
   }
   /// Field bounds, then: settle_samples < slot_samples, switch_jitter_std_samples <= slot_samples / 16.
   void validate() const;

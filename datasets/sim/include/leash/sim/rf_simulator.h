@@ -135,7 +135,8 @@ class RfSimulator {
   const ArrayGeometry& nominalGeometry() const { return nominal_geometry_; }
   /// The geometry used for propagation: nominal plus the per-seed element position errors (frame A).
   const ArrayGeometry& trueGeometry() const { return true_geometry_; }
-  /// The TDM schedule of every cycle: sequence 0..N-1, reference element N, first_slot_start 0.
+  /// The TDM schedule of every cycle: slot k switches in ring element (k * receiver.switch_stride) mod N,
+  /// reference element N, first_slot_start 0.
   TdmSchedule schedule() const;
   /// Receiver centre (LO) frequency: beacon.frequency_hz - beacon.tone_offset_hz [Hz].
   double carrierFrequencyHz() const;
@@ -233,6 +234,7 @@ class RfSimulator {
   std::vector<float> interferer_taps_;                // unit-energy low-pass FIR (empty = white)
   double burst_period_s_ = 1.0;
   double burst_phase_s_ = 0.0;
+  std::vector<int> sequence_;  // ring element per slot
   double tone_hz_ = 0.0;
 
   Rng rng_noise_;
