@@ -27,6 +27,17 @@ variants:
     description: the beacon-only tracker fed the combined candidates estimator (azel_music + the paper's method)
     set: {pipeline.tracker.type: beacon_only, pipeline.planner.type: beacon_only,
           pipeline.tracker.beacon_only.estimator.type: candidates}
+  beacon_only_continuity:
+    description: >-
+      beacon_only whose tracker keeps a bearing candidate within 30 deg of its filtered bearing when the
+      first jumps away (for at most 2 cycles in a row); plain MUSIC's candidates are its spectrum's peaks
+    set: {pipeline.tracker.type: beacon_only, pipeline.planner.type: beacon_only,
+          pipeline.tracker.beacon_only.candidate_continuity_deg: 30}
+  beacon_only_candidates_continuity:
+    description: beacon_only_candidates with the same candidate continuity rule
+    set: {pipeline.tracker.type: beacon_only, pipeline.planner.type: beacon_only,
+          pipeline.tracker.beacon_only.estimator.type: candidates,
+          pipeline.tracker.beacon_only.candidate_continuity_deg: 30}
   oracle_straight:
     description: the same no-avoidance follower fed the true leader (oracle_leader)
     set: {pipeline.tracker.type: oracle_leader, pipeline.planner.type: beacon_only}

@@ -85,7 +85,32 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
     b.valid = e.valid;
     if (e.valid) {
       b.raw_A_rad = e.bearing_rad;
-      b.used_A_rad = median_.push(e.bearing_rad);
+      double chosen = e.bearing_rad;
+      if (p_.candidate_continuity_deg > 0.0 && used_A_ &&
+          std::abs(angleDiff(e.bearing_rad, *used_A_)) > deg2rad(p_.candidate_continuity_deg)) {
+        std::optional<double> nearest;
+        for (int k = 1; k < std::min(e.num_candidates, aoa::kMaxBearingCandidates); ++k) {
+          const double c = e.candidates[static_cast<std::size_t>(k)].bearing_rad;
+          const double off = std::abs(angleDiff(c, *used_A_));
+          if (off <= deg2rad(p_.candidate_continuity_deg) &&
+              (!nearest || off < std::abs(angleDiff(*nearest, *used_A_))))
+            nearest = c;
+        }
+        // Counted while the first stays far, found or not: after candidate_continuity_cycles the firsts go
+        // in until the filter has followed them (a first near the filtered bearing again resets it).
+        if (far_in_a_row_ < p_.candidate_continuity_cycles) {
+          ++far_in_a_row_;
+          if (nearest) chosen = *nearest;
+        }
+      } else {
+        far_in_a_row_ = 0;
+      }
+      for (int k = 0; k < std::min(e.num_candidates, aoa::kMaxBearingCandidates); ++k) {
+        const double c = e.candidates[static_cast<std::size_t>(k)].bearing_rad;
+        if (c != chosen) b.more_A_rad.push_back(c);
+      }
+      b.used_A_rad = median_.push(chosen);
+      used_A_ = b.used_A_rad;
       bearing_R_ = wrapToPi(b.used_A_rad + yaw_RA);
       bearing_t_ns_ = messages.t_ns;
     }

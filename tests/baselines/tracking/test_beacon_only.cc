@@ -19,6 +19,7 @@ using leash::tracking::TrackState;
 class ScriptedEstimator final : public aoa::Estimator {
  public:
   std::vector<double> bearings;
+  std::vector<double> seconds;  ///< a second candidate per call when not empty
   std::size_t next = 0, invalid_from = 1000;
   bool uses_walls = false;
   int wall_calls = 0;
@@ -37,6 +38,13 @@ class ScriptedEstimator final : public aoa::Estimator {
     aoa::Estimate e;
     e.valid = next < invalid_from;
     e.bearing_rad = bearings[std::min(next, bearings.size() - 1)];
+    e.candidates[0].bearing_rad = e.bearing_rad;
+    e.num_candidates = 1;
+    if (!seconds.empty()) {
+      e.candidates[1].bearing_rad = seconds[std::min(next, seconds.size() - 1)];
+      e.candidates[1].relative_power = 0.5;
+      e.num_candidates = 2;
+    }
     ++next;
     return e;
   }
@@ -215,6 +223,45 @@ TEST(BeaconOnly, AGroupThatAppearsNearerThanTheLeaderIsAnOccluderUntilTheGateRea
   EXPECT_NEAR(t->update(f).p_OL.x(), 0.2 + leader, 1e-6);  // kept: 1.69 m is outside 0.5 + 3 * 0.1 m
   f.t_ns = 800'000'000;  // 0.7 s after the last accepted range: the gate is 2.6 m wide
   EXPECT_NEAR(t->update(f).p_OL.x(), 0.2 + std::hypot(1.54, 0.05) + 0.15, 1e-6);
+}
+
+TEST(BeaconOnly, ACandidateNearTheFilteredBearingReplacesAFarFirstForAFewCycles) {
+  // No median (window 1), so each cycle's choice is the used bearing. Continuity 30 deg, 2 cycles.
+  const std::vector<double> firsts{0.0, 1.5, 1.5, 1.5, 1.5, 1.5, -1.5};
+  const std::vector<double> seconds{0.9, 0.05, 0.1, 0.15, 0.2, 0.2, 1.45};
+  BeaconOnlyParams p;
+  p.median_window = 1;
+  SensorFrame f;
+  f.aoa.resize(firsts.size());
+  {  // off (the default): the firsts, and the other candidate logged
+    ScriptedEstimator* est = nullptr;
+    auto t = tracker(&est, p);
+    est->bearings = firsts;
+    est->seconds = seconds;
+    t->update(f);
+    for (std::size_t k = 0; k < firsts.size(); ++k) {
+      EXPECT_NEAR(t->lastBearings()[k].used_A_rad, firsts[k], 1e-12) << k;
+      ASSERT_EQ(t->lastBearings()[k].more_A_rad.size(), 1u);
+      EXPECT_DOUBLE_EQ(t->lastBearings()[k].more_A_rad[0], seconds[k]);
+    }
+  }
+  p.candidate_continuity_deg = 30.0;
+  p.candidate_continuity_cycles = 2;
+  ScriptedEstimator* est = nullptr;
+  auto t = tracker(&est, p);
+  est->bearings = firsts;
+  est->seconds = seconds;
+  t->update(f);
+  // 0: no filtered bearing yet, the first. 1, 2: the first 86 deg off, the second within 30 deg: the
+  // second. 3: a third far first in a row: the first (the bearing may really have moved). 4, 5: the
+  // first near the filtered bearing (1.5) again. 6: far (172 deg), the second is near: replaced.
+  const std::vector<double> used{0.0, 0.05, 0.1, 1.5, 1.5, 1.5, 1.45};
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    EXPECT_NEAR(t->lastBearings()[k].used_A_rad, used[k], 1e-12) << k;
+    EXPECT_DOUBLE_EQ(t->lastBearings()[k].raw_A_rad, firsts[k]) << k;  // raw stays the estimator's first
+    ASSERT_EQ(t->lastBearings()[k].more_A_rad.size(), 1u);
+    EXPECT_DOUBLE_EQ(t->lastBearings()[k].more_A_rad[0], used[k] == firsts[k] ? seconds[k] : firsts[k]) << k;
+  }
 }
 
 TEST(BeaconOnly, TheMedianFilterAndBadSetups) {

@@ -17,6 +17,15 @@
 /// array mount X_RA; LiDAR returns go from L to R through X_RL; R to O through the latest odometry
 /// pose (the time between a scan or a cycle and the update is not compensated: at 1 m/s and 50 ms of
 /// latency that is 5 cm).
+///
+/// Bearing candidates (`candidate_continuity_deg` > 0, beyond the related work): with an estimator that
+/// returns several candidates per cycle, a first candidate farther than candidate_continuity_deg from
+/// the last filtered bearing while another candidate lies within it is taken for a jump to a spurious
+/// peak, and the nearest such candidate goes into the median filter instead. Only in the first
+/// candidate_continuity_cycles cycles of a run of far firsts: after them the firsts go into the filter
+/// until it follows them, so a bearing that really moved (or a filter that locked onto a wrong
+/// direction) is followed that many cycles late. The cycle's other candidates are logged
+/// (AoaBearing::more_A_rad) whether or not the rule is on.
 
 #include <deque>
 #include <memory>
@@ -52,6 +61,8 @@ struct BeaconOnlyParams {
   double velocity_time_constant_s = 0.5; ///< low-pass of the finite-difference velocity [s]
   bool lidar_walls = true;               ///< pass the walls of the latest scan to an estimator that uses a map
   double wall_range_margin_m = 1.0;      ///< with walls: the leader's range +- this is where the beacon can be [m]
+  double candidate_continuity_deg = 0.0; ///< a candidate this near the last filtered bearing replaces a far first; 0 = off [deg]
+  int candidate_continuity_cycles = 2;   ///< the replacement happens at most this many cycles in a row
   leash::tracking::LidarWallParams walls;                 ///< how walls are found in the scan
 
   template <class V>
@@ -102,6 +113,16 @@ struct BeaconOnlyParams {
             "beacon within this of that range [m]",
             params::inHalfOpenRange(0, 100));
     v.field("walls", walls, "the wall search in the LiDAR scan (lidar_walls)");
+    v.field("candidate_continuity_deg", candidate_continuity_deg,
+            "with an estimator that gives several bearing candidates: when the first is farther than this from the "
+            "last filtered bearing and another candidate is within it, the nearest such candidate goes into the "
+            "median filter instead (a jump to a spurious peak is not followed) [deg]; 0 = off, the first is used",
+            params::inRange(0, 180));
+    v.field("candidate_continuity_cycles", candidate_continuity_cycles,
+            "candidate_continuity_deg acts only in the first this many cycles of a run of far first candidates; "
+            "after them the firsts go into the filter until it follows them, so a bearing that really moved is "
+            "followed this many cycles late",
+            params::inRange(1, 1000));
   }
   /// Field bounds, then min_height_m < max_height_m and min_range_m < max_range_m.
   void validate() const;
@@ -132,6 +153,8 @@ class BeaconOnlyTracker final : public leash::tracking::LeaderTracker {
   aoa::CircularMedianFilter median_;
   std::vector<leash::tracking::AoaBearing> bearings_;
   std::optional<double> bearing_R_;  // latest filtered bearing in R [rad]
+  std::optional<double> used_A_;     // latest filtered bearing in A [rad]
+  int far_in_a_row_ = 0;             // cycles in a row whose first was farther than candidate_continuity_deg
   TimeNs bearing_t_ns_ = 0;
   std::optional<double> range_m_;    // latest range from the array [m]
   TimeNs range_t_ns_ = 0;            // time of the latest range from a LiDAR group
