@@ -97,14 +97,23 @@ TEST(FollowKindLong, TheBeaconOnlyFollowerIsScored) {
   EXPECT_LT(m.at("follow_distance_error_mean_m"), 1.0);
   EXPECT_GT(m.at("aoa_in_gate_rate"), 0.9);
   for (const char* log : {"trajectories.csv", "estimates.csv", "aoa_bearings.csv"}) EXPECT_TRUE(fs::exists(dir / log)) << log;
-  // One bearing per cycle: the candidates column stays empty.
+  // The last column lists the cycle's other candidates (plain MUSIC's further peaks), ';'-separated.
   std::ifstream bearings(dir / "aoa_bearings.csv");
   std::string header, first;
   std::getline(bearings, header);
   std::getline(bearings, first);
   EXPECT_EQ(header, "t_s,valid,raw_deg,used_deg,true_deg,error_deg,more_deg");
-  ASSERT_FALSE(first.empty());
-  EXPECT_EQ(first.back(), ',') << first;
+  ASSERT_EQ(std::count(first.begin(), first.end(), ','), 6) << first;
+  const std::string more = first.substr(first.rfind(',') + 1);
+  ASSERT_FALSE(more.empty()) << first;
+  std::size_t at = 0;
+  for (int k = 0; k < 8 && at <= more.size(); ++k) {
+    std::size_t end = more.find(';', at);
+    if (end == std::string::npos) end = more.size();
+    const double deg = std::stod(more.substr(at, end - at));
+    EXPECT_TRUE(deg >= -180.0 && deg <= 180.0) << first;
+    at = end + 1;
+  }
 }
 
 // The estimate in O mapped into W for the tracking metrics: the position through X_WO, the velocity and

@@ -36,8 +36,8 @@ struct AoaBearing {
   bool valid = false;        ///< the estimator returned a bearing
   double raw_A_rad = 0.0;    ///< the estimator's bearing, frame A, CCW from +x_A [rad]
   double used_A_rad = 0.0;   ///< the bearing the tracker used (after its filter), frame A [rad]
-  /// Further bearing candidates of the cycle the tracker used beside used_A_rad (paper_candidates),
-  /// frame A [rad]; empty for trackers that use one bearing.
+  /// Further bearing candidates of the cycle beside the one the tracker used (paper_candidates; beacon_only:
+  /// the estimator's other candidates), frame A [rad]; empty for trackers that use one bearing.
   std::vector<double> more_A_rad;
 };
 
