@@ -68,12 +68,8 @@ AzelMusicEstimator::AzelMusicEstimator(const AzelMusicParams& params, const Sens
   if (params_.num_sources >= n_)
     throw ParamError("num_sources", "expected num_sources < " + std::to_string(n_) + " (the ring elements), got " +
                                         std::to_string(params_.num_sources));
-  const bool rejecting = params_.burst_rejection && params_.front_end == FrontEnd::kTone;
-  if (rejecting && params_.num_sources >= n_ - params_.burst_max_left_out_elements)
-    throw ParamError("burst_max_left_out_elements",
-                     "expected an integer < " + std::to_string(n_ - params_.num_sources) +
-                         " (the ring elements - num_sources), got " +
-                         std::to_string(params_.burst_max_left_out_elements));
+  checkBurstLeftOut(params_.burst_rejection && params_.front_end == FrontEnd::kTone, params_.num_sources, n_,
+                    params_.burst_max_left_out_elements);
   const double k = kTwoPi * setup.carrier_frequency_hz / kSpeedOfLight;
   kx_.resize(n_);
   ky_.resize(n_);

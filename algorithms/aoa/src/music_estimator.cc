@@ -70,12 +70,8 @@ MusicEstimator::MusicEstimator(const MusicParams& params, const SensorSetup& set
     if (params_.num_sources >= dim_)
       throw ParamError("num_sources", "expected num_sources < " + std::to_string(dim_) + " (the ring elements), got " +
                                           std::to_string(params_.num_sources));
-    const bool rejecting = params_.burst_rejection && params_.front_end == FrontEnd::kTone;
-    if (rejecting && params_.num_sources >= n - params_.burst_max_left_out_elements)
-      throw ParamError("burst_max_left_out_elements",
-                       "expected an integer < " + std::to_string(n - params_.num_sources) +
-                           " (the ring elements - num_sources), got " +
-                           std::to_string(params_.burst_max_left_out_elements));
+    checkBurstLeftOut(params_.burst_rejection && params_.front_end == FrontEnd::kTone, params_.num_sources, n,
+                      params_.burst_max_left_out_elements);
   }
   if (params_.front_end == FrontEnd::kTone) tone_.emplace(layout_.cycleSamples(), params_.tone_fft_samples);
   subspace_.emplace(dim_, params_.num_sources, params_.correlation == Correlation::kSample);

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "leash/core/error.h"
+
 namespace leash::aoa {
 
 SnapshotLayout::SnapshotLayout(const ArrayGeometry& geometry, const TdmSchedule& schedule,
@@ -216,6 +218,13 @@ int toneSnapshotsRejectingBursts(const AoaCycle& cycle, const SnapshotLayout& la
   const int left_out = static_cast<int>(clean.size() - static_cast<Eigen::Index>(clean.sum()));
   referenceProduct(layout, slot_reference, left_out > 0 ? &clean : nullptr, Y, z_ref);
   return left_out;
+}
+
+void checkBurstLeftOut(bool rejecting, int num_sources, int ring_elements, int max_left_out_elements) {
+  if (rejecting && num_sources >= ring_elements - max_left_out_elements)
+    throw ParamError("burst_max_left_out_elements", "expected an integer < " + std::to_string(ring_elements - num_sources) +
+                                                        " (the ring elements - num_sources), got " +
+                                                        std::to_string(max_left_out_elements));
 }
 
 }  // namespace leash::aoa

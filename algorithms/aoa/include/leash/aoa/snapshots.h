@@ -98,6 +98,10 @@ struct BurstRejection {
   int max_left_out_elements = 0;  ///< at most this many elements inside a burst are left out whole
 };
 
+/// Throws ParamError("burst_max_left_out_elements") when `rejecting` and leaving that many of the
+/// `ring_elements` out could leave no more elements than `num_sources` (the signal subspace needs more).
+void checkBurstLeftOut(bool rejecting, int num_sources, int ring_elements, int max_left_out_elements);
+
 /// The detector above on the reference sub-block means `z_ref` (N x T, before any derotation) and the
 /// reference powers `ref_power` (N x T, mean |ch1|^2 per sub-block). Writes `clean` (N x T; 1 = used,
 /// 0 = left out; a row of 0 = the element left out) and returns the number of sub-blocks flagged
