@@ -15,8 +15,8 @@
 /// -> each refined jointly (alternating golden-section searches in azimuth and elevation, one grid step
 /// either side, three rounds with the interval halved each round) -> candidates.
 ///
-/// Burst rejection (burst_rejection, off by default: on aoa_paper's interferer it cost 0.001 of the
-/// candidate hit rate, algorithms/aoa/README.md, "Burst rejection (s21)"; snapshots.h BurstRejection): the front end leaves
+/// Burst rejection (burst_rejection, off by default, since on aoa_paper's interferer it did not help:
+/// algorithms/aoa/README.md, "Burst rejection (s21)"; snapshots.h BurstRejection): the front end leaves
 /// out the sub-blocks a wideband burst corrupts, seen on the reference channel. Elements whose whole slot
 /// lies inside a burst keep their sub-blocks unless burst_max_left_out_elements > 0 (default 0: leaving
 /// out the two or three adjacent ring elements a 2 ms burst covers shrinks the aperture, and on
