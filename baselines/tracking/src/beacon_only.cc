@@ -85,11 +85,12 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
     b.valid = e.valid;
     if (e.valid) {
       b.raw_A_rad = e.bearing_rad;
+      const int n_candidates = std::min(e.num_candidates, aoa::kMaxBearingCandidates);
       double chosen = e.bearing_rad;
       if (p_.candidate_continuity_deg > 0.0 && used_A_ &&
           std::abs(angleDiff(e.bearing_rad, *used_A_)) > deg2rad(p_.candidate_continuity_deg)) {
         std::optional<double> nearest;
-        for (int k = 1; k < std::min(e.num_candidates, aoa::kMaxBearingCandidates); ++k) {
+        for (int k = 1; k < n_candidates; ++k) {
           const double c = e.candidates[static_cast<std::size_t>(k)].bearing_rad;
           const double off = std::abs(angleDiff(c, *used_A_));
           if (off <= deg2rad(p_.candidate_continuity_deg) &&
@@ -105,7 +106,7 @@ LeaderEstimate BeaconOnlyTracker::update(const SensorFrame& messages) {
       } else {
         far_in_a_row_ = 0;
       }
-      for (int k = 0; k < std::min(e.num_candidates, aoa::kMaxBearingCandidates); ++k) {
+      for (int k = 0; k < n_candidates; ++k) {
         const double c = e.candidates[static_cast<std::size_t>(k)].bearing_rad;
         if (c != chosen) b.more_A_rad.push_back(c);
       }
