@@ -60,18 +60,21 @@ std::vector<Obstacle> cellsAroundTheBase() {
   return cells;
 }
 
+/// guard:0 = the paper's planner, guard:1 = with the clearance guard (clearance_guard.h).
 void BM_RmpPlannerCycle(benchmark::State& state) {
   SensorSuite suite;
   suite.footprint = {0.93, 0.53, 0.7};
   suite.limits = {1.0, 0.5, 1.0, 1.0, 2.0};
-  RmpPlanner planner(RmpPlannerParams{}, suite, std::make_unique<FixedObstacleSource>(cellsAroundTheBase()),
+  RmpPlannerParams params;
+  params.guard.enabled = state.range(0) != 0;
+  RmpPlanner planner(params, suite, std::make_unique<FixedObstacleSource>(cellsAroundTheBase()),
                      std::make_unique<CirclingPeople>());
   FollowGoal goal;
   goal.valid = true;
   const tracking::LeaderEstimate leader;
   const SensorFrame frame;
   std::vector<double> ms;
-  double active = 0;
+  double active = 0, conditions = 0;
   long k = 0;
   for (auto _ : state) {
     const double t = 0.02 * static_cast<double>(k);
@@ -83,6 +86,7 @@ void BM_RmpPlannerCycle(benchmark::State& state) {
     ms.push_back(1e3 * sw.elapsedCpuS());
     benchmark::DoNotOptimize(cmd);
     active += planner.lastCycle().static_cells_active;
+    conditions += planner.lastCycle().guard_conditions;
     ++k;
   }
   std::sort(ms.begin(), ms.end());
@@ -92,7 +96,8 @@ void BM_RmpPlannerCycle(benchmark::State& state) {
   state.counters["max_ms"] = ms.back();
   state.counters["cells_active"] = active / static_cast<double>(k);
   state.counters["people"] = planner.lastCycle().people_boxes;
+  state.counters["guard_conditions"] = conditions / static_cast<double>(k);
 }
-BENCHMARK(BM_RmpPlannerCycle)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RmpPlannerCycle)->ArgName("guard")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -2,6 +2,7 @@
 # algebra, its four policies, the obstacle and people sources it reads).
 leash_add_library(navigation
   SOURCES
+    src/clearance_guard.cc
     src/footprint_contact.cc
     src/lidar_people.cc
     src/local_planner.cc

@@ -185,7 +185,8 @@ void EstimateLog::onStep(const StepRecord& step) {
 PlannerLog::PlannerLog(const std::string& dir, double cells_period_s)
     : log_(openCsv(dir + "/planner_log.csv",
                    "t_s,robot_x_m,robot_y_m,robot_yaw_rad,planned,goal_x_m,goal_y_m,a_goal_x,a_goal_y,a_static_x,"
-                   "a_static_y,a_people_x,a_people_y,a_total_x,a_total_y,cells,cells_active,people_boxes")),
+                   "a_static_y,a_people_x,a_people_y,a_total_x,a_total_y,cells,cells_active,people_boxes,guard_conditions,"
+                   "guard_dvx_mps,guard_dvy_mps,guard_dyaw_radps")),
       cells_(openCsv(dir + "/planner_cells.csv", "t_s,x_m,y_m,z_m,size_m")),
       people_(openCsv(dir + "/planner_people.csv", "t_s,x_m,y_m,half_x_m,half_y_m,capture_t_s,source,leader,vx_mps,vy_mps")),
       cells_period_ns_(std::max<TimeNs>(1, secondsToNs(cells_period_s))) {}
@@ -202,13 +203,14 @@ void PlannerLog::onStep(const StepRecord& step) {
   const auto dir = [&](const Eigen::Vector2d& a_O) { return rotation * a_O; };
   const Eigen::Vector2d goal = X_WO * trace_.p_OG;
   const Eigen::Vector2d ag = dir(trace_.a_goal), as = dir(trace_.a_static), ap = dir(trace_.a_people),
-                        at = dir(trace_.a_total);
+                        at = dir(trace_.a_total), guard_v = dir(trace_.guard_change.head<2>());
   const Pose2& X = step.truth->X_WR;
   log_ << csvNumber(nsToSeconds(t)) << "," << csvNumber(X.x) << "," << csvNumber(X.y) << "," << csvNumber(X.yaw) << ","
        << (trace_.planned ? 1 : 0) << "," << csvNumber(goal.x(), trace_.planned) << "," << csvNumber(goal.y(), trace_.planned)
        << "," << csvNumber(ag.x()) << "," << csvNumber(ag.y()) << "," << csvNumber(as.x()) << "," << csvNumber(as.y()) << "," << csvNumber(ap.x())
        << "," << csvNumber(ap.y()) << "," << csvNumber(at.x()) << "," << csvNumber(at.y()) << "," << p.planner()->obstacleCellsUsed() << ","
-       << trace_.cells_active << "," << trace_.people_boxes << "\n";
+       << trace_.cells_active << "," << trace_.people_boxes << "," << trace_.guard_conditions << ","
+       << csvNumber(guard_v.x()) << "," << csvNumber(guard_v.y()) << "," << csvNumber(trace_.guard_change.z()) << "\n";
   for (const navigation::TracedPerson& b : trace_.people) {
     const Eigen::Vector2d c_W = X_WO * b.center;
     const Eigen::Vector2d v_W = dir(b.v_O);

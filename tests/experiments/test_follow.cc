@@ -264,10 +264,24 @@ TEST(FollowKindLong, TheRmpPlannerAvoidsTheChairTheBeaconOnlyFollowerHits) {
   EXPECT_EQ(snapshots.size(), 29u);  // the first snapshot (t = 0, no image mapped yet) holds no cell
   // The people boxes: one row per box of each call (the log's people_boxes), each named by its source;
   // the leader's boxes are marked.
-  std::ifstream log(rmp_dir / "planner_log.csv");
-  std::getline(log, line);
+  // The guard is off in the spec: it holds no condition and changes nothing.
+  const std::vector<std::vector<std::string>> log = test_support::csvRows(rmp_dir / "planner_log.csv");
+  ASSERT_FALSE(log.empty());
+  const auto column = [&log](const std::string& name) {
+    const auto it = std::find(log[0].begin(), log[0].end(), name);
+    EXPECT_NE(it, log[0].end()) << name;
+    return static_cast<std::size_t>(it - log[0].begin());
+  };
+  const std::size_t boxes_col = column("people_boxes"), guard_col = column("guard_conditions"),
+                    guard_dvx_col = column("guard_dvx_mps");
+  EXPECT_EQ(log[0].size(), 22u);
   long boxes = 0;
-  while (std::getline(log, line)) boxes += std::stol(line.substr(line.rfind(',') + 1));
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    ASSERT_EQ(log[i].size(), log[0].size()) << "row " << i;
+    boxes += std::stol(log[i][boxes_col]);
+    EXPECT_EQ(log[i][guard_col], "0") << "row " << i;
+    EXPECT_EQ(std::stod(log[i][guard_dvx_col]), 0.0) << "row " << i;
+  }
   const std::vector<std::vector<std::string>> people = test_support::csvRows(rmp_dir / "planner_people.csv");
   ASSERT_FALSE(people.empty());
   EXPECT_EQ(people[0], (std::vector<std::string>{"t_s", "x_m", "y_m", "half_x_m", "half_y_m", "capture_t_s", "source",

@@ -328,7 +328,32 @@ bool RmpPlanner::lastTrace(PlannerTrace& out, bool with_cells) const {
   out.a_static = cycle_.a_static.head<2>();
   out.a_people = cycle_.a_people.head<2>();
   out.a_total = cycle_.a_total.head<2>();
+  out.guard_conditions = cycle_.guard_conditions;
+  out.guard_change = cycle_.guard_change;
   return true;
+}
+
+Eigen::Vector3d RmpPlanner::guarded(const Pose2& X_OR, const VelocityCommand& v_R, const Eigen::Vector3d& u) {
+  std::vector<GuardCondition> conditions;
+  const Eigen::Vector2d v_meas = rotate(X_OR.yaw, {v_R.vx_mps, v_R.vy_mps});
+  const Eigen::Vector3d excess = Eigen::Vector3d(v_meas.x(), v_meas.y(), v_R.yaw_rate_radps) - reference_;
+  const Eigen::Vector2d p_OR(X_OR.x, X_OR.y);
+  const auto add = [&](const Eigen::Vector3d& center, const Eigen::Vector3d& half_extents, const Eigen::Vector2d& v_O) {
+    const FootprintContact contact = footprintContact(footprint_, X_OR, center, half_extents);
+    if (contact.overlap || contact.distance_m >= p_.guard.within_m) return;
+    // The planar part of the 3D unit direction: d's rate is n_xy . (planar velocity of the nearest point).
+    const Eigen::Vector2d n = (contact.p_O_robot - contact.p_O_box).head<2>() / contact.distance_m;
+    if (n.norm() < 1e-6) return;  // the gap is vertical: planar motion does not close it
+    conditions.push_back(
+        guardCondition(p_.guard, contact.distance_m, n, contact.p_O_robot.head<2>() - p_OR, v_O, excess));
+  };
+  for (const ActiveCell& c : active_) add(c.center, c.half_extents, Eigen::Vector2d::Zero());
+  for (const MovingBox& b : moving_)
+    if (!b.leader || p_.people.leader_within_m > 0.0) add(b.center, b.half_extents, b.v_O);
+  cycle_.guard_conditions = static_cast<int>(conditions.size());
+  const Eigen::Vector3d v = guardCommand(p_.guard, u, conditions);
+  cycle_.guard_change = v - u;
+  return v;
 }
 
 VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
@@ -429,6 +454,7 @@ VelocityCommand RmpPlanner::plan(const PlannerInput& in) {
     q += 0.5 * (qdot + next) * dt;
     qdot = next;
   }
+  if (p_.guard.enabled) qdot = guarded(in.X_OR, in.v_R, qdot);
   const Eigen::Vector2d body = rotate(-in.X_OR.yaw, qdot.head<2>());
   const VelocityCommand cmd = clampToLimits({body.x(), body.y(), qdot.z()}, limits_);
   const Eigen::Vector2d o = rotate(in.X_OR.yaw, {cmd.vx_mps, cmd.vy_mps});

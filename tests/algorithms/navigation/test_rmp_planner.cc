@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <set>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -148,6 +150,7 @@ struct Outcome {
   double max_x_m = -1e9;
   double min_progress_speed_mps = 1e9;  // slowest forward speed after 2 s, farther than 1 m from the goal
   double cells_sum = 0.0;                // cells the source returned, summed over the cycles
+  long guard_cycles = 0;                 // cycles whose trace shows the guard changing the command
   long plans = 0;                        // planner cycles
 };
 
@@ -158,7 +161,8 @@ enum class Cells { kFlat, kMultiResolution };
 /// Drives the base from the origin towards `goal` for duration_s among `scene` and `walkers`.
 Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
               Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true,
-              bool people_are_leader = false, const Walker* leader_path = nullptr, double blind_within_m = 0.0) {
+              bool people_are_leader = false, const Walker* leader_path = nullptr, double blind_within_m = 0.0,
+              const std::function<Eigen::Vector2d(double)>& goal_at = {}) {
   sim::World world(scene.geometry);
   for (std::size_t i = 0; i < walkers.size(); ++i) {
     const Eigen::Vector2d p = walkers[i].at(0);
@@ -189,9 +193,15 @@ Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, con
     const double t = static_cast<double>(k) * kStepS;
     if (k % kStepsPerPlan == 0) {
       if (leader_path) g.p_OL = leader_path->at(t);
+      if (goal_at) g.p_OG = g.p_OL = goal_at(t);
       const Odometry odo = robot.odometry(secondsToNs(t));
       cmd = planner.plan({secondsToNs(t), odo.X_OR, {odo.vx_mps, odo.vy_mps, odo.yaw_rate_radps}, g, leader, frame});
       out.cells_sum += planner.lastCycle().static_cells;
+      PlannerTrace trace;
+      if (planner.lastTrace(trace, false) && trace.guard_change.norm() > 0.0) {
+        ++out.guard_cycles;
+        EXPECT_GT(trace.guard_conditions, 0);
+      }
       ++out.plans;
       out.within_limits &= std::abs(cmd.vx_mps) <= suite.limits.max_vx_mps &&
                            std::abs(cmd.vy_mps) <= suite.limits.max_vy_mps &&
@@ -205,7 +215,7 @@ Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, con
     out.min_people_m = std::min(out.min_people_m, c.people_m);
     out.collided |= c.collision_static || c.collision_people;
     out.max_x_m = std::max(out.max_x_m, robot.X_WR().x);
-    if (t > 2.0 && (goal - Eigen::Vector2d(robot.X_WR().x, robot.X_WR().y)).norm() > 1.0)
+    if (t > 2.0 && (g.p_OG - Eigen::Vector2d(robot.X_WR().x, robot.X_WR().y)).norm() > 1.0)
       out.min_progress_speed_mps = std::min(out.min_progress_speed_mps, robot.velocity().vx_mps);
   }
   out.final = robot.X_WR();
@@ -222,10 +232,20 @@ PlannerScene door() {
   return s;
 }
 
-class ClosedLoop : public ::testing::TestWithParam<Cells> {};
+/// The closed-loop behaviours hold for both queries, with the clearance guard (clearance_guard.h) off (the
+/// paper's planner) and on.
+class ClosedLoop : public ::testing::TestWithParam<std::tuple<Cells, bool>> {
+ protected:
+  Cells cells() const { return std::get<0>(GetParam()); }
+  /// `base` with the guard as the parameter says.
+  RmpPlannerParams params(RmpPlannerParams base = {}) const {
+    base.guard.enabled = std::get<1>(GetParam());
+    return base;
+  }
+};
 
 TEST_P(ClosedLoop, ReachesAGoalInFreeSpaceWithinTheLimits) {
-  const Outcome o = drive(PlannerScene{}, {}, {5.0, 1.0}, 15.0, GetParam());
+  const Outcome o = drive(PlannerScene{}, {}, {5.0, 1.0}, 15.0, cells(), params());
   EXPECT_LT(distanceTo(o.final, {5.0, 1.0}), 0.1);
   EXPECT_LT(o.final_speed_mps, 0.05);
   EXPECT_TRUE(o.within_limits);
@@ -236,7 +256,7 @@ TEST_P(ClosedLoop, ReachesAGoalInFreeSpaceWithinTheLimits) {
 TEST_P(ClosedLoop, StopsShortOfAWall) {
   PlannerScene s;  // 4 m wide, 1 m high, across the way to the goal
   s.addBox(2.5, 2.6, -2.0, 2.0, 1.0);
-  const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
+  const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, cells(), params());
   EXPECT_FALSE(o.collided);
   EXPECT_GT(o.min_static_m, 0.3);
   EXPECT_LT(o.min_static_m, 0.6);  // it went up to the wall
@@ -247,7 +267,7 @@ TEST_P(ClosedLoop, StopsShortOfAWall) {
 TEST_P(ClosedLoop, PassesThroughADoorway) {
   for (const double goal_y : {0.0, 0.25}) {
     SCOPED_TRACE(goal_y);
-    const Outcome o = drive(door(), {}, {5.0, goal_y}, 20.0, GetParam());
+    const Outcome o = drive(door(), {}, {5.0, goal_y}, 20.0, cells(), params());
     EXPECT_FALSE(o.collided);
     EXPECT_GT(o.min_static_m, 0.1);
     EXPECT_LT(distanceTo(o.final, {5.0, goal_y}), 0.25);
@@ -263,15 +283,46 @@ TEST_P(ClosedLoop, AvoidsAThinLegJustOffTheWay) {
     SCOPED_TRACE(off);
     PlannerScene s;
     s.addBox(2.4875, 2.5125, off - 0.0125, off + 0.0125, 0.45);
-    const Outcome o = drive(s, {}, {5.0, 0.0}, 15.0, GetParam());
+    // 20 s: with the guard the base stops before the leg's cells at 0.1 m and slides past in about 4 s.
+    const Outcome o = drive(s, {}, {5.0, 0.0}, 20.0, cells(), params());
     EXPECT_FALSE(o.collided);
     EXPECT_GT(o.min_static_m, 0.015);
     EXPECT_LT(distanceTo(o.final, {5.0, 0.0}), 0.2);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(RmpPlanner, ClosedLoop, ::testing::Values(Cells::kFlat, Cells::kMultiResolution),
-                         [](const ::testing::TestParamInfo<Cells>& p) { return p.param == Cells::kFlat ? "Flat" : "MultiResolution"; });
+// The guard on its own: with the static obstacle policy's gains at 0 the cells have no say in the
+// policies, and the base drives into a wall across its way at its top speed; with the guard it brakes
+// in time and stops before it. A person walking into the base's side is
+// not such a case (the guard cannot outrun them), so only the static wall is checked.
+TEST(RmpPlanner, TheGuardAloneStopsTheBaseBeforeAWallThePoliciesIgnore) {
+  PlannerScene s;
+  s.addBox(2.5, 2.6, -2.0, 2.0, 1.0);
+  RmpPlannerParams blind;
+  blind.static_obstacles.eta_rep = 0.0;
+  blind.static_obstacles.eta_damp = 0.0;
+  const Outcome unguarded = drive(s, {}, {5.0, 0.0}, 10.0, Cells::kFlat, blind);
+  EXPECT_TRUE(unguarded.collided);
+  EXPECT_EQ(unguarded.guard_cycles, 0);
+  RmpPlannerParams guarded = blind;
+  guarded.guard.enabled = true;
+  for (const Cells which : {Cells::kFlat, Cells::kMultiResolution}) {
+    const Outcome o = drive(s, {}, {5.0, 0.0}, 10.0, which, guarded);
+    EXPECT_FALSE(o.collided);
+    EXPECT_GT(o.min_static_m, 0.0);
+    EXPECT_LT(o.min_static_m, 0.1);  // it came up to the wall: the guard slows, it does not repel
+    EXPECT_LT(o.max_x_m, 2.5 - 0.465);
+    EXPECT_TRUE(o.within_limits);
+    EXPECT_GT(o.guard_cycles, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RmpPlanner, ClosedLoop,
+                         ::testing::Combine(::testing::Values(Cells::kFlat, Cells::kMultiResolution), ::testing::Bool()),
+                         [](const ::testing::TestParamInfo<std::tuple<Cells, bool>>& p) {
+                           return std::string(std::get<0>(p.param) == Cells::kFlat ? "Flat" : "MultiResolution") +
+                                  (std::get<1>(p.param) ? "Guarded" : "");
+                         });
 
 TEST(RmpPlanner, TheMultiResolutionQueryReturnsFarFewerCells) {
   const Outcome flat = drive(door(), {}, {5.0, 0.0}, 20.0, Cells::kFlat);
@@ -317,7 +368,7 @@ PlannerScene tallDoor() {
 TEST_P(ClosedLoop, PassesADoorInATallWallUnderALintel) {
   for (const double goal_y : {0.0, 0.3}) {
     SCOPED_TRACE(goal_y);
-    const Outcome o = drive(tallDoor(), {}, {6.0, goal_y}, 25.0, GetParam());
+    const Outcome o = drive(tallDoor(), {}, {6.0, goal_y}, 25.0, cells(), params());
     EXPECT_FALSE(o.collided);
     EXPECT_GT(o.min_static_m, 0.05);
     EXPECT_LT(distanceTo(o.final, {6.0, goal_y}), 0.3);
@@ -331,12 +382,12 @@ TEST_P(ClosedLoop, PassesADoorInATallWallUnderALintel) {
 TEST_P(ClosedLoop, FollowsTheLeadersPathWhenTheGoalIsBehindAWall) {
   const Walker leader{{0.5, 0.0}, {1.0, 0.0}, 0.0, 4.0};  // through the door on its axis, to (4.5, 0)
   const Eigen::Vector2d goal(4.0, 2.5);
-  const Outcome waits = drive(tallDoor(), {}, goal, 25.0, GetParam(), {}, true, false, &leader);
+  const Outcome waits = drive(tallDoor(), {}, goal, 25.0, cells(), params(), true, false, &leader);
   EXPECT_FALSE(waits.collided);
   EXPECT_LT(waits.max_x_m, 2.45);  // never through the door
   RmpPlannerParams fallback;
   fallback.path_fallback.enabled = true;
-  const Outcome o = drive(tallDoor(), {}, goal, 25.0, GetParam(), fallback, true, false, &leader);
+  const Outcome o = drive(tallDoor(), {}, goal, 25.0, cells(), params(fallback), true, false, &leader);
   EXPECT_FALSE(o.collided);
   EXPECT_GT(o.min_static_m, 0.05);
   EXPECT_LT(distanceTo(o.final, goal), 0.3);

@@ -20,8 +20,10 @@
 /// - planner_log.csv: one row per planner call of a planner that keeps a trace
 ///   (LocalPlanner::lastTrace): t_s, robot_x_m, robot_y_m, robot_yaw_rad (true, W), planned, goal_x_m,
 ///   goal_y_m, then the planar accelerations a_goal, a_static, a_people, a_total (_x/_y, m/s^2, W),
-///   cells, cells_active, people_boxes; positions and directions of O are drawn in W through the
-///   truth's X_WO (the planner's own view, odometry drift included);
+///   cells, cells_active, people_boxes, guard_conditions (obstacles a velocity guard held the command
+///   to; 0 without one), guard_dvx_mps, guard_dvy_mps (W), guard_dyaw_radps (the guard's change of the
+///   command); positions and directions of O are drawn in W through the truth's X_WO (the planner's own
+///   view, odometry drift included);
 /// - planner_cells.csv: the cells of the first planner call, then of the first call at least
 ///   `cells_period_s` after the previous snapshot: t_s, x_m, y_m, z_m (centre, W), size_m (edge);
 /// - planner_people.csv: per planner call, one row per person box it avoided: t_s (the call), x_m, y_m

@@ -60,6 +60,9 @@ struct PlannerTrace {
   Eigen::Vector2d a_static = Eigen::Vector2d::Zero();   ///< the static obstacles' push, combined
   Eigen::Vector2d a_people = Eigen::Vector2d::Zero();   ///< the people's push, combined
   Eigen::Vector2d a_total = Eigen::Vector2d::Zero();    ///< the resolved acceleration of everything
+  int guard_conditions = 0;                             ///< obstacles a velocity guard held the command to
+  Eigen::Vector3d guard_change = Eigen::Vector3d::Zero();  ///< the guard's change of the command (v_x, v_y
+                                                           ///< [m/s], yaw rate [rad/s]; O); 0 without one
 };
 
 /// A local planner. One per run; stateful.

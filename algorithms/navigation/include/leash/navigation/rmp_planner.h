@@ -14,7 +14,10 @@
 ///    evaluated at the propagated state and resolved, the acceleration is clamped to the base's
 ///    acceleration limits (planar magnitude and yaw, when given), v += a dt (then clamped to the
 ///    velocity limits in the propagated body frame), q += (v_old + v_new) / 2 dt (trapezoidal);
-/// 4. the final velocity, rotated into the body frame at the measured yaw and clamped to the limits
+/// 4. with guard.enabled (off by default: not in the paper), the clearance guard (clearance_guard.h)
+///    changes the final velocity as little as possible so that no cell or person box near the footprint
+///    closes faster than the base could stop from;
+/// 5. the final velocity, rotated into the body frame at the measured yaw and clamped to the limits
 ///    (clampToLimits), is the command, and the next cycle's initial velocity.
 /// Without a valid goal the command is zero (the sources still integrate).
 ///
@@ -77,6 +80,7 @@
 
 #include "leash/core/messages.h"
 #include "leash/core/params.h"
+#include "leash/navigation/clearance_guard.h"
 #include "leash/navigation/local_planner.h"
 #include "leash/navigation/obstacle_source.h"
 #include "leash/navigation/rmp_policies.h"
@@ -141,6 +145,7 @@ struct RmpPlannerParams {
   InitialVelocity initial_velocity = InitialVelocity::kCommand;  ///< start of each integration
   ObstaclePullback obstacle_pullback = ObstaclePullback::kBase;  ///< how obstacles act on the base
   PathFallbackParams path_fallback;              ///< the goal along the leader's path behind obstacles
+  ClearanceGuardParams guard;                    ///< the velocity-level clearance guard (off: the paper)
 
   template <class V>
   void visit(V& v) {
@@ -163,6 +168,9 @@ struct RmpPlannerParams {
              "they also turn the base (a base turned at a door frame can stall there)");
     v.field("path_fallback", path_fallback,
             "the goal along the leader's recent path while the set point is behind an obstacle as seen from the base");
+    v.field("guard", guard,
+            "a velocity-level guard on the command: no cell or person box near the footprint may close faster than "
+            "the base could still stop from before touching it (clearance_guard.h); off in the paper's planner");
   }
   void validate() const { params::checkFields(*this); }
 };
@@ -182,6 +190,10 @@ struct RmpCycle {
   Eigen::Vector3d a_total = Eigen::Vector3d::Zero();   ///< all four, before the acceleration limits
   Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();      ///< the goal the cycle steered to (O) [m]
   bool path_fallback = false;  ///< p_OG is a point of the leader's path, not the set point
+  int guard_conditions = 0;    ///< obstacles the guard held the command to (0 with the guard off)
+  /// The guard's change of the policies' final velocity (v_x, v_y [m/s], yaw rate [rad/s]; O), before
+  /// the limits' clamp.
+  Eigen::Vector3d guard_change = Eigen::Vector3d::Zero();
 };
 
 /// The RMP planner. One per run; stateful (the command reference and the people buffer).
@@ -232,6 +244,11 @@ class RmpPlanner final : public LocalPlanner {
   /// True if the cell's neighbour of the same size on the base's side (along the larger planar component
   /// of the direction from the cell's centre to p_OR) lies inside a cell of cells_.
   bool hiddenFrom(const Obstacle& cell, const Eigen::Vector2d& p_OR) const;
+  /// The guard's command (clearance_guard.h) for the command u (O) at the measured pose X_OR and twist v_R
+  /// (body frame; its excess over the previous command is the lag term): conditions from the active cells
+  /// and the people's boxes at the cycle's time (the leader's only when the people policy acts on it,
+  /// people.leader_within_m > 0). Counts the conditions in cycle_.guard_conditions.
+  Eigen::Vector3d guarded(const Pose2& X_OR, const VelocityCommand& v_R, const Eigen::Vector3d& u);
   /// Clamps the planar velocity of qdot (in O) to the velocity limits in the body frame at `yaw`.
   Eigen::Vector3d clampVelocity(const Eigen::Vector3d& qdot, double yaw) const;
 
