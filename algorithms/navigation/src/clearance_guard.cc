@@ -20,10 +20,13 @@ GuardCondition guardCondition(const ClearanceGuardParams& params, double d_m, co
 }
 
 Eigen::Vector3d guardCommand(const ClearanceGuardParams& params, const Eigen::Vector3d& u0,
-                             const std::vector<GuardCondition>& conditions) {
-  const bool all_met = std::all_of(conditions.begin(), conditions.end(),
-                                   [&u0](const GuardCondition& g) { return g.a.dot(u0) <= g.c; });
-  if (all_met) return u0;
+                             const std::vector<GuardCondition>& conditions, bool* met) {
+  const auto meets = [&conditions](const Eigen::Vector3d& u, double tolerance) {
+    return std::all_of(conditions.begin(), conditions.end(),
+                       [&](const GuardCondition& g) { return g.a.dot(u) <= g.c + tolerance; });
+  };
+  if (met) *met = true;
+  if (meets(u0, 0.0)) return u0;
   // Dual coordinate ascent on min 1/2 (u - u0)^T W (u - u0), A u <= c: u = u0 - W^-1 A^T lambda, lambda >= 0.
   const Eigen::Vector3d w_inv(1.0, 1.0, 1.0 / (params.yaw_weight_m * params.yaw_weight_m));
   std::vector<double> lambda(conditions.size(), 0.0), curvature(conditions.size(), 0.0);
@@ -44,6 +47,7 @@ Eigen::Vector3d guardCommand(const ClearanceGuardParams& params, const Eigen::Ve
     }
     if (change < 1e-9) break;
   }
+  if (met) *met = meets(u, 1e-6);
   return u;
 }
 

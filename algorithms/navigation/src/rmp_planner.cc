@@ -348,10 +348,18 @@ Eigen::Vector3d RmpPlanner::guarded(const Pose2& X_OR, const VelocityCommand& v_
         guardCondition(p_.guard, contact.distance_m, n, contact.p_O_robot.head<2>() - p_OR, v_O, excess));
   };
   for (const ActiveCell& c : active_) add(c.center, c.half_extents, Eigen::Vector2d::Zero());
-  for (const MovingBox& b : moving_)
-    if (!b.leader || p_.people.leader_within_m > 0.0) add(b.center, b.half_extents, b.v_O);
+  const std::size_t cell_conditions = conditions.size();
+  if (p_.guard.people)
+    for (const MovingBox& b : moving_)
+      if (!b.leader || p_.people.leader_within_m > 0.0) add(b.center, b.half_extents, b.v_O);
+  bool met = true;
+  Eigen::Vector3d v = guardCommand(p_.guard, u, conditions, &met);
+  if (!met && conditions.size() > cell_conditions) {  // the cells' conditions come first
+    conditions.resize(cell_conditions);
+    v = guardCommand(p_.guard, u, conditions);
+    cycle_.guard_people_dropped = true;
+  }
   cycle_.guard_conditions = static_cast<int>(conditions.size());
-  const Eigen::Vector3d v = guardCommand(p_.guard, u, conditions);
   cycle_.guard_change = v - u;
   return v;
 }

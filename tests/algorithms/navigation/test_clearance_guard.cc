@@ -65,6 +65,20 @@ TEST(GuardCommand, CoupledConditionsReachTheirCornerWithinTheSweeps) {
   EXPECT_NEAR(u.z(), 0.0, 1e-12);
 }
 
+TEST(GuardCommand, SaysWhetherItMetEveryCondition) {
+  const ClearanceGuardParams p;
+  bool met = false;
+  guardCommand(p, {1.0, 0.0, 0.0}, {{Eigen::Vector3d(1, 0, 0), 0.2}}, &met);
+  EXPECT_TRUE(met);
+  // v_x <= -0.1 and v_x >= 0.1 cannot both hold (a person walking into the base's front with a wall
+  // just behind it).
+  guardCommand(p, {0.0, 0.0, 0.0}, {{Eigen::Vector3d(1, 0, 0), -0.1}, {Eigen::Vector3d(-1, 0, 0), -0.1}}, &met);
+  EXPECT_FALSE(met);
+  met = false;
+  EXPECT_EQ(guardCommand(p, {0.1, 0.0, 0.0}, {}, &met), Eigen::Vector3d(0.1, 0.0, 0.0));
+  EXPECT_TRUE(met);
+}
+
 TEST(GuardCondition, IsMinusTheFootprintsClearanceRate) {
   // a^T u = -d/dt d for a static box: moving the pose by u dt changes the clearance by -(a^T u) dt, the
   // turn included (the nearest point's lever arm). And c = v_max(d) for a static box.

@@ -35,7 +35,7 @@ struct PlannerScene {
   std::vector<Obstacle> cells;
 
   void addBox(double x0, double x1, double y0, double y1, double height) {
-    const int id = static_cast<int>(geometry.boxes.size()) + 1;
+    const int id = static_cast<int>(geometry.boxes.size()) + 1001;  // apart from the walkers' 1, 2, ...
     geometry.boxes.push_back(sim::BoxParams::standing(id, sim::SemanticClass::kObstacle, 0.5 * (x0 + x1),
                                                       0.5 * (y0 + y1), x1 - x0, y1 - y0, height));
     const double s = 0.1;
@@ -315,6 +315,24 @@ TEST(RmpPlanner, TheGuardAloneStopsTheBaseBeforeAWallThePoliciesIgnore) {
     EXPECT_TRUE(o.within_limits);
     EXPECT_GT(o.guard_cycles, 0);
   }
+}
+
+// Cornered: a person walks into the base's front and stops where the base, with a wall 0.6 m behind it,
+// has no room to back away. The people policy pushes the base on into the wall; with the guard the base
+// stops before the wall and the person touches it instead (the planner keeps the cells' conditions
+// when they conflict with the person's; here the sweeps end on the wall's side either way).
+TEST(RmpPlanner, TheGuardDoesNotDriveTheBaseIntoAWallToMakeRoomForAPerson) {
+  PlannerScene s;
+  s.addBox(-1.2, -1.1, -2.0, 2.0, 1.0);
+  const std::vector<Walker> walker{{{4.0, 0.0}, {-1.0, 0.0}, 0.0, 4.2}};  // stops at x = -0.2
+  const Outcome unguarded = drive(s, walker, {0.0, 0.0}, 10.0);
+  EXPECT_LE(unguarded.min_static_m, 0.0);
+  RmpPlannerParams guarded;
+  guarded.guard.enabled = true;
+  const Outcome o = drive(s, walker, {0.0, 0.0}, 10.0, Cells::kFlat, guarded);
+  EXPECT_GT(o.min_static_m, 0.0);
+  EXPECT_LE(o.min_people_m, 0.0);
+  EXPECT_GT(o.guard_cycles, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(RmpPlanner, ClosedLoop,

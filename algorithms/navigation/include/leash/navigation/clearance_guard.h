@@ -30,7 +30,9 @@
 /// lagging base closes faster than v_max near contact and reaches the obstacle
 /// (tests/algorithms/navigation, "TheGuardAloneStopsTheBaseBeforeAWallThePoliciesIgnore").
 /// Obstacles the footprint already overlaps give no condition (their direction is undefined; the
-/// policies push out of them).
+/// policies push out of them). When the cells' and the people's conditions cannot all be met (a person
+/// walking into a base with a wall behind it), the planner drops the people's and keeps the cells': the
+/// guard never drives the base into the map to make room for a person.
 ///
 /// Solution: min (u - u0)^T W (u - u0) s.t. all a_i^T u <= c_i, W = diag(1, 1, yaw_weight_m^2), by
 /// Hildreth's dual coordinate ascent (exact at convergence for a feasible set; after `max_sweeps`
@@ -52,6 +54,7 @@ struct ClearanceGuardParams {
   double brake_mps2 = 0.5;    ///< deceleration the guard counts on [m/s^2]
   double within_m = 1.3;      ///< obstacles farther than this from the footprint give no condition [m]
   double margin_m = 0.0;      ///< the clearance the base may close to [m]
+  bool people = true;         ///< people's boxes give conditions too (else the map's cells only)
   double yaw_weight_m = 0.3;  ///< a yaw rate change of 1 rad/s costs as much as a speed change of this [m]
   int max_sweeps = 50;        ///< Hildreth sweeps over the conditions
 
@@ -77,6 +80,9 @@ struct ClearanceGuardParams {
             params::inHalfOpenRange(0, 100));
     v.field("margin_m", margin_m,
             "the clearance the base may close to [m]; nearer obstacles ask it to back away", params::inRange(0, 1));
+    v.field("people", people,
+            "true = people's boxes (moving, at their estimated velocities) give conditions as the map's cells do; "
+            "false = the map's cells only, people are left to the people policy");
     v.field("yaw_weight_m", yaw_weight_m,
             "the weight of the yaw rate in the change's norm, as a length [m]: a change of 1 rad/s costs as much as "
             "one of this many m/s, so a larger value keeps the turn and changes the translation instead",
@@ -104,8 +110,10 @@ GuardCondition guardCondition(const ClearanceGuardParams& params, double d_m, co
                               const Eigen::Vector3d& e_O = Eigen::Vector3d::Zero());
 
 /// The command nearest to u0 in the W norm that meets every condition (Hildreth's method, at most
-/// params.max_sweeps sweeps). Returns u0 when it already meets them all.
+/// params.max_sweeps sweeps). Returns u0 when it already meets them all. `met`, if given, is set to
+/// whether the result meets every condition to 1e-6 m/s (false for an infeasible set, or one the sweeps
+/// did not solve).
 Eigen::Vector3d guardCommand(const ClearanceGuardParams& params, const Eigen::Vector3d& u0,
-                             const std::vector<GuardCondition>& conditions);
+                             const std::vector<GuardCondition>& conditions, bool* met = nullptr);
 
 }  // namespace leash::navigation

@@ -191,6 +191,7 @@ struct RmpCycle {
   Eigen::Vector2d p_OG = Eigen::Vector2d::Zero();      ///< the goal the cycle steered to (O) [m]
   bool path_fallback = false;  ///< p_OG is a point of the leader's path, not the set point
   int guard_conditions = 0;    ///< obstacles the guard held the command to (0 with the guard off)
+  bool guard_people_dropped = false;  ///< the cells' and people's conditions conflicted: the cells' alone held
   /// The guard's change of the policies' final velocity (v_x, v_y [m/s], yaw rate [rad/s]; O), before
   /// the limits' clamp.
   Eigen::Vector3d guard_change = Eigen::Vector3d::Zero();
