@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Obstacle cells per planner snapshot while an obstacle is near, for rmp against rmp_flat.
 
-Usage: scripts/nav_cells_near.py RESULTS_DIR CASE [CASE ...]
+Usage: scripts/nav_cells_near.py [--pair MULTI,FLAT] RESULTS_DIR CASE [CASE ...]
 
 RESULTS_DIR is the output of `leash run` on a follow spec with `output.write_logs: true` and the
-variants `rmp` and `rmp_flat`. For each case it reads every seed's `planner_cells.csv` (the cells the
+variants `rmp` and `rmp_flat` (or the two named by --pair, e.g. `--pair rmp_guard,rmp_flat_guard`). For each case it reads every seed's `planner_cells.csv` (the cells the
 planner received, logged at 1 Hz when there are any) and `planner_log.csv` (the base's position), keeps
 the snapshots in which some cell's nearest point lies within RADIUS_M (the flat query's radius) of the
 base's ground point, and prints a markdown row: mean cells per kept snapshot of each variant (number of
@@ -49,12 +49,18 @@ def near_snapshot_sizes(run_dir):
 
 
 def main(argv):
+    pair = ('rmp', 'rmp_flat')
+    if len(argv) > 2 and argv[1] == '--pair':
+        pair = tuple(argv[2].split(','))
+        if len(pair) != 2 or not all(pair):
+            sys.exit(f'--pair: expected MULTI,FLAT (two variant names), got {argv[2]!r}')
+        argv = argv[:1] + argv[3:]
     if len(argv) < 3:
         sys.exit(__doc__.split('\n\n')[1])
     results = argv[1]
     for case in argv[2:]:
         row = {}
-        for variant in ('rmp', 'rmp_flat'):
+        for variant in pair:
             base = os.path.join(results, 'runs', case, variant)
             sizes = []
             for seed in sorted(os.listdir(base)):
@@ -62,7 +68,7 @@ def main(argv):
             if not sizes:
                 sys.exit(f'{base}: no snapshot with a cell within {RADIUS_M} m')
             row[variant] = (statistics.mean(sizes), len(sizes))
-        (m, n), (mf, nf) = row['rmp'], row['rmp_flat']
+        (m, n), (mf, nf) = row[pair[0]], row[pair[1]]
         print(f'| {case} | {m:.0f} ({n}) | {mf:.0f} ({nf}) | {m / mf:.2f} |')
 
 

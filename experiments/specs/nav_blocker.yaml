@@ -23,6 +23,12 @@ variants:
   rmp_flat:
     description: the RMP planner with the single-resolution (flat) obstacle query
     set: {pipeline.planner.type: rmp_flat}
+  rmp_guard:
+    description: the paper's RMP planner with the clearance guard (leash's addition, not in the paper; clearance_guard.h)
+    set: {pipeline.planner.type: rmp, pipeline.planner.rmp.guard.enabled: true}
+  rmp_flat_guard:
+    description: rmp_flat with the clearance guard
+    set: {pipeline.planner.type: rmp_flat, pipeline.planner.rmp_flat.guard.enabled: true}
   beacon_only:
     description: the no-avoidance follower (turn to the leader, hold the distance)
     set: {pipeline.planner.type: beacon_only}

@@ -6,6 +6,7 @@ snapshot ends with the script's message.
 Usage: test_nav_cells_near.py SOURCE_DIR
 """
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -38,6 +39,23 @@ def main():
         want = '| case_a | 3 (2) | 10 (2) | 0.30 |\n'  # (2 + 4) / 2 against (12 + 8) / 2
         if out.returncode != 0 or out.stdout != want:
             failures.append(f'row: exit {out.returncode}, stdout {out.stdout!r}, stderr {out.stderr!r}, want {want!r}')
+        # --pair names the two variants: the same folders copied under other names give the same row,
+        # and the pair reversed gives the reciprocal ratio.
+        shutil.copytree(os.path.join(root, 'runs', 'case_a', 'rmp'), os.path.join(root, 'runs', 'case_a', 'rmp_guard'))
+        shutil.copytree(os.path.join(root, 'runs', 'case_a', 'rmp_flat'),
+                        os.path.join(root, 'runs', 'case_a', 'rmp_flat_guard'))
+        out = subprocess.run([sys.executable, SCRIPT, '--pair', 'rmp_guard,rmp_flat_guard', root, 'case_a'],
+                             capture_output=True, text=True)
+        if out.returncode != 0 or out.stdout != want:
+            failures.append(f'--pair: exit {out.returncode}, stdout {out.stdout!r}, stderr {out.stderr!r}, want {want!r}')
+        out = subprocess.run([sys.executable, SCRIPT, '--pair', 'rmp_flat,rmp', root, 'case_a'], capture_output=True,
+                             text=True)
+        if out.returncode != 0 or out.stdout != '| case_a | 10 (2) | 3 (2) | 3.33 |\n':
+            failures.append(f'--pair reversed: exit {out.returncode}, stdout {out.stdout!r}')
+        out = subprocess.run([sys.executable, SCRIPT, '--pair', 'rmp', root, 'case_a'], capture_output=True, text=True)
+        want_error = "--pair: expected MULTI,FLAT (two variant names), got 'rmp'\n"
+        if out.returncode != 1 or out.stderr != want_error:
+            failures.append(f'--pair bad: exit {out.returncode}, stderr {out.stderr!r}, want {want_error!r}')
     with tempfile.TemporaryDirectory() as root:
         write_run(root, 'rmp', 1, [('1.0000', 0.0, 0.0)], [('1.0000', 5.0, 0.0, 0.3, 0.1)])
         write_run(root, 'rmp_flat', 1, [('1.0000', 0.0, 0.0)], [('1.0000', 5.0, 0.0, 0.3, 0.1)])
