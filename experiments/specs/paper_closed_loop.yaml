@@ -39,6 +39,9 @@ variants:
   paper:
     description: the paper's fusion tracker and RMP planner
     set: {pipeline.tracker.type: paper, pipeline.planner.type: rmp}
+  paper_guard:
+    description: the paper's fusion tracker and the RMP planner with leash's clearance guard (not in the paper; clearance_guard.h)
+    set: {pipeline.tracker.type: paper, pipeline.planner.type: rmp, pipeline.planner.rmp.guard.enabled: true}
   paper_ompl:
     description: the paper's fusion tracker and the OMPL sampling baseline (RRTConnect in SE(2), FCL checks, pure pursuit)
     set: {pipeline.tracker.type: paper, pipeline.planner.type: ompl}
