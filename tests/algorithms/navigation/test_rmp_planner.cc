@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <set>
@@ -151,6 +150,7 @@ struct Outcome {
   double min_progress_speed_mps = 1e9;  // slowest forward speed after 2 s, farther than 1 m from the goal
   double cells_sum = 0.0;                // cells the source returned, summed over the cycles
   long guard_cycles = 0;                 // cycles whose trace shows the guard changing the command
+  long guard_people_dropped = 0;         // cycles whose guard kept the cells' conditions only
   long plans = 0;                        // planner cycles
 };
 
@@ -161,8 +161,7 @@ enum class Cells { kFlat, kMultiResolution };
 /// Drives the base from the origin towards `goal` for duration_s among `scene` and `walkers`.
 Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, const Eigen::Vector2d& goal, double duration_s,
               Cells which = Cells::kFlat, const RmpPlannerParams& params = {}, bool see_people = true,
-              bool people_are_leader = false, const Walker* leader_path = nullptr, double blind_within_m = 0.0,
-              const std::function<Eigen::Vector2d(double)>& goal_at = {}) {
+              bool people_are_leader = false, const Walker* leader_path = nullptr, double blind_within_m = 0.0) {
   sim::World world(scene.geometry);
   for (std::size_t i = 0; i < walkers.size(); ++i) {
     const Eigen::Vector2d p = walkers[i].at(0);
@@ -193,7 +192,6 @@ Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, con
     const double t = static_cast<double>(k) * kStepS;
     if (k % kStepsPerPlan == 0) {
       if (leader_path) g.p_OL = leader_path->at(t);
-      if (goal_at) g.p_OG = g.p_OL = goal_at(t);
       const Odometry odo = robot.odometry(secondsToNs(t));
       cmd = planner.plan({secondsToNs(t), odo.X_OR, {odo.vx_mps, odo.vy_mps, odo.yaw_rate_radps}, g, leader, frame});
       out.cells_sum += planner.lastCycle().static_cells;
@@ -202,6 +200,7 @@ Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, con
         ++out.guard_cycles;
         EXPECT_GT(trace.guard_conditions, 0);
       }
+      out.guard_people_dropped += planner.lastCycle().guard_people_dropped ? 1 : 0;
       ++out.plans;
       out.within_limits &= std::abs(cmd.vx_mps) <= suite.limits.max_vx_mps &&
                            std::abs(cmd.vy_mps) <= suite.limits.max_vy_mps &&
@@ -215,7 +214,7 @@ Outcome drive(const PlannerScene& scene, const std::vector<Walker>& walkers, con
     out.min_people_m = std::min(out.min_people_m, c.people_m);
     out.collided |= c.collision_static || c.collision_people;
     out.max_x_m = std::max(out.max_x_m, robot.X_WR().x);
-    if (t > 2.0 && (g.p_OG - Eigen::Vector2d(robot.X_WR().x, robot.X_WR().y)).norm() > 1.0)
+    if (t > 2.0 && (goal - Eigen::Vector2d(robot.X_WR().x, robot.X_WR().y)).norm() > 1.0)
       out.min_progress_speed_mps = std::min(out.min_progress_speed_mps, robot.velocity().vx_mps);
   }
   out.final = robot.X_WR();
@@ -319,8 +318,9 @@ TEST(RmpPlanner, TheGuardAloneStopsTheBaseBeforeAWallThePoliciesIgnore) {
 
 // Cornered: a person walks into the base's front and stops where the base, with a wall 0.6 m behind it,
 // has no room to back away. The people policy pushes the base on into the wall; with the guard the base
-// stops before the wall and the person touches it instead (the planner keeps the cells' conditions
-// when they conflict with the person's; here the sweeps end on the wall's side either way).
+// stops before the wall and the person touches it instead. While cornered the planner keeps the cells'
+// conditions alone (RmpCycle::guard_people_dropped); in this scene the sweeps over all conditions would
+// also have ended on the wall's side, so the contact check alone does not single that rule out.
 TEST(RmpPlanner, TheGuardDoesNotDriveTheBaseIntoAWallToMakeRoomForAPerson) {
   PlannerScene s;
   s.addBox(-1.2, -1.1, -2.0, 2.0, 1.0);
@@ -333,6 +333,7 @@ TEST(RmpPlanner, TheGuardDoesNotDriveTheBaseIntoAWallToMakeRoomForAPerson) {
   EXPECT_GT(o.min_static_m, 0.0);
   EXPECT_LE(o.min_people_m, 0.0);
   EXPECT_GT(o.guard_cycles, 0);
+  EXPECT_GT(o.guard_people_dropped, 0);  // cornered, the person's conditions could not be met
 }
 
 INSTANTIATE_TEST_SUITE_P(RmpPlanner, ClosedLoop,
